@@ -1,0 +1,153 @@
+"""Rate-dependent clay on the anchor: Sharma (2019) equations (2.9)-(2.14), (2.17), (2.18).
+
+Conventions (NOTES.md): z is the position along the anchor in the source frame (m), h the
+position of the mudline in that frame (m), so a point at z lies at depth d = h - z below
+the mudline. u > 0 is the downward speed (m/s). Stresses and pressures are in Pa, tension
+positive. The strength is generalised to K = R_f (s_u0 + k d) (NOTES item 9).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+SQRT3 = math.sqrt(3.0)
+
+
+def strain_rate(speed_m_s, radius_m: float):
+    """Nominal strain rate u / (2R) (1/s) used in the rate law (section 2.2)."""
+    return np.asarray(speed_m_s, float) / (2.0 * radius_m)
+
+
+def rate_factor(speed_m_s, radius_m: float, rate_parameter: float,
+                reference_strain_rate_1_s: float):
+    """R_f = 1 + lambda max(ln(gamma_dot / gamma_dot_ref), 0), equation (2.11).
+
+    Natural logarithm; rate effects only above the reference rate (NOTES item 7). A
+    speed of zero or below gives R_f = 1.
+    """
+    rate = np.abs(strain_rate(speed_m_s, radius_m)) / reference_strain_rate_1_s
+    with np.errstate(divide="ignore"):
+        log_rate = np.log(np.where(rate > 0.0, rate, 1.0))
+    return 1.0 + rate_parameter * np.maximum(log_rate, 0.0)
+
+
+def shear_strength(depth_m, factor: float, strength_gradient_pa_m: float,
+                   mudline_strength_pa: float = 0.0):
+    """Maximum shear strength K = R_f (s_u0 + k d) (Pa): (2.10) with NOTES item 9."""
+    return factor * (mudline_strength_pa + strength_gradient_pa_m * np.asarray(depth_m, float))
+
+
+def stress_components(r_m, z_m, pressure_pa, strength_pa):
+    """(sigma_rr, sigma_zz, sigma_rz, sigma_thth) in Pa of the post-yield stress (2.12).
+
+    sigma = -p 1 + (K / sqrt 3) {(cos^2 - 2 sin^2) e_r e_r + e_th e_th
+            + (sin^2 - 2 cos^2) k k - 3 sin cos (e_r k + k e_r)}, phi the polar angle.
+    """
+    r, z = np.asarray(r_m, float), np.asarray(z_m, float)
+    rt = np.hypot(r, z)
+    s, c = r / rt, z / rt
+    kk = np.asarray(strength_pa, float) / SQRT3
+    p = np.asarray(pressure_pa, float)
+    return (-p + kk * (c * c - 2.0 * s * s),
+            -p + kk * (s * s - 2.0 * c * c),
+            -3.0 * kk * s * c,
+            -p + kk)
+
+
+def radial_pressure_gradient(r_m, z_m, h_m: float, speed_m_s: float, dudt_m_s2: float,
+                             radius_m: float, soil_density_kg_m3: float, factor: float,
+                             strength_gradient_pa_m: float, mudline_strength_pa: float = 0.0):
+    """dp/dr (Pa/m) of equation (2.17), with K = R_f (s_u0 + k (h - z)), dK/dz = -R_f k.
+
+    dp/dr = -rho_s R^2 r / (4 r~^3) {du/dt - 3 z u^2 / r~^2 - R^2 u^2 / (2 r~^3)}
+            - sqrt(3) r / r~^2 (2 K + z dK/dz).
+    """
+    r, z = np.asarray(r_m, float), np.asarray(z_m, float)
+    rt = np.hypot(r, z)
+    u2 = speed_m_s ** 2
+    inertia = -soil_density_kg_m3 * radius_m ** 2 * r / (4.0 * rt ** 3) * (
+        dudt_m_s2 - 3.0 * z * u2 / rt ** 2 - radius_m ** 2 * u2 / (2.0 * rt ** 3))
+    strength = factor * (mudline_strength_pa + strength_gradient_pa_m * (h_m - z))
+    two_k_plus_z_dk = 2.0 * strength - z * factor * strength_gradient_pa_m
+    return inertia - SQRT3 * r / rt ** 2 * two_k_plus_z_dk
+
+
+def pressure_bracket_terms(z_m, radius_m: float, plastic_radius_m: float,
+                           body_radius_m):
+    """The z-functions of (2.18) for the surface r = F(z), each [f]_{r=F}^{r=r_p}.
+
+    Returns (added, inertia, log) such that (2.18) reads
+    p_a = rho_s g (h - z) + rho_s (du/dt) added + rho_s u^2 inertia
+          + sqrt(3) R_f (2 s_u0 + k (2h - 3z)) log, with
+    added   = R^2/4 (1/r~_F - 1/r~_p)          (m)
+    inertia = [z R^2/(4 r~^3) + R^4/(32 r~^4)]  (dimensionless)
+    log     = ln(r~_p / r~_F)                  (dimensionless).
+    """
+    z = np.asarray(z_m, float)
+    rt_f2 = np.asarray(body_radius_m, float) ** 2 + z * z
+    rt_p2 = plastic_radius_m ** 2 + z * z
+    rt_f, rt_p = np.sqrt(rt_f2), np.sqrt(rt_p2)
+    added = radius_m ** 2 / 4.0 * (1.0 / rt_f - 1.0 / rt_p)
+    inertia = (z * radius_m ** 2 / 4.0 * (1.0 / (rt_p2 * rt_p) - 1.0 / (rt_f2 * rt_f))
+               + radius_m ** 4 / 32.0 * (1.0 / rt_p2 ** 2 - 1.0 / rt_f2 ** 2))
+    log = 0.5 * np.log(rt_p2 / rt_f2)
+    return added, inertia, log
+
+
+def surface_pressure(z_m, h_m: float, speed_m_s: float, dudt_m_s2: float, radius_m: float,
+                     body_radius_m, plastic_radius_m: float, soil_density_kg_m3: float,
+                     factor: float, strength_gradient_pa_m: float,
+                     mudline_strength_pa: float = 0.0, gravity_m_s2: float = 9.81):
+    """Pressure p_a (Pa) on the anchor's surface r = F(z), equation (2.18) with NOTES item 9.
+
+    p_a = rho_s g (h - z) + [-rho_s R^2 u'/(4 r~) + rho_s (z R^2/(4 r~^3) + R^4/(32 r~^4)) u^2
+          + sqrt(3) R_f (2 s_u0 + k (2h - 3z)) ln r~]_{r=F}^{r=r_p}
+    with a lithostatic far field at r_p.
+    """
+    z = np.asarray(z_m, float)
+    added, inertia, log = pressure_bracket_terms(z, radius_m, plastic_radius_m, body_radius_m)
+    return (soil_density_kg_m3 * gravity_m_s2 * (h_m - z)
+            + soil_density_kg_m3 * dudt_m_s2 * added
+            + soil_density_kg_m3 * speed_m_s ** 2 * inertia
+            + SQRT3 * factor * (2.0 * mudline_strength_pa
+                                + strength_gradient_pa_m * (2.0 * h_m - 3.0 * z)) * log)
+
+
+def traction_weights(z_m, body_radius_m, slope):
+    """z-functions of the vertical traction (2.14) per unit pressure and per unit strength.
+
+    (2.14): T = F'(2 s_rz F' - s_rr - s_zz F'^2) / (1 + F'^2)^(3/2) + alpha K / sqrt(1 + F'^2).
+    With (2.12) this is T = p g_p + K g_n + alpha K g_s, where
+      g_p = F' / sqrt(1 + F'^2)                                   (pressure),
+      g_n = F'(-2 sqrt3 sin cos F' - A_rr/sqrt3 - A_zz F'^2/sqrt3) / (1 + F'^2)^(3/2)
+            with A_rr = cos^2 - 2 sin^2, A_zz = sin^2 - 2 cos^2   (deviatoric normal),
+      g_s = 1 / sqrt(1 + F'^2)                                    (friction, (2.13)),
+    all dimensionless; sin = F/r~, cos = z/r~ on the surface.
+    """
+    z, f, fp = (np.asarray(a, float) for a in (z_m, body_radius_m, slope))
+    rt = np.hypot(f, z)
+    s, c = f / rt, z / rt
+    a_rr, a_zz = c * c - 2.0 * s * s, s * s - 2.0 * c * c
+    norm2 = 1.0 + fp * fp
+    g_p = fp / np.sqrt(norm2)
+    g_n = fp * (-2.0 * SQRT3 * s * c * fp - a_rr / SQRT3 - a_zz * fp * fp / SQRT3) / norm2 ** 1.5
+    g_s = 1.0 / np.sqrt(norm2)
+    return g_p, g_n, g_s
+
+
+def vertical_traction(z_m, h_m: float, speed_m_s: float, dudt_m_s2: float, radius_m: float,
+                      body_radius_m, slope, plastic_radius_m: float,
+                      soil_density_kg_m3: float, factor: float, strength_gradient_pa_m: float,
+                      adhesion_factor: float, mudline_strength_pa: float = 0.0,
+                      gravity_m_s2: float = 9.81):
+    """Upward vertical traction T (Pa) on the surface at z, equation (2.14) with (2.12)-(2.13)
+    and the pressure (2.18). Returns (normal part, shear part)."""
+    z = np.asarray(z_m, float)
+    p = surface_pressure(z, h_m, speed_m_s, dudt_m_s2, radius_m, body_radius_m,
+                         plastic_radius_m, soil_density_kg_m3, factor,
+                         strength_gradient_pa_m, mudline_strength_pa, gravity_m_s2)
+    k = shear_strength(h_m - z, factor, strength_gradient_pa_m, mudline_strength_pa)
+    g_p, g_n, g_s = traction_weights(z, body_radius_m, slope)
+    return p * g_p + k * g_n, adhesion_factor * k * g_s

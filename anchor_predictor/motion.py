@@ -1,0 +1,263 @@
+"""Integration of the equation of motion dd/dt = u, du/dt = a(d, u), with a stop event.
+
+The method is the Dormand-Prince 5(4) pair with its 4th-order dense output, i.e. the
+tableau and step control of scipy's ``RK45`` (whose coefficients are read from scipy, not
+copied). It is written out for this two-state system in plain Python floats because
+``solve_ivp`` spends tens of microseconds of array bookkeeping per step, more than the
+whole right-hand side costs here; ``test_motion`` checks both give the same solution.
+
+Units: d in m (positive down), u in m/s, t in s.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+from scipy.integrate import RK45
+
+_C = [float(c) for c in RK45.C]
+_A = [[float(a) for a in row] for row in RK45.A]
+_B = [float(b) for b in RK45.B]
+_E = [float(e) for e in RK45.E]
+_P = np.asarray(RK45.P, float)
+_PL = _P.tolist()
+_SAFETY, _MIN_FACTOR, _MAX_FACTOR = 0.9, 0.2, 10.0
+_ERR_EXP = -1.0 / 5.0
+
+
+class NoStopError(RuntimeError):
+    """The event (rest, or reaching the mudline) did not happen within the limits."""
+
+
+@dataclass
+class Trajectory:
+    """Accepted steps of one integration and the event that ended it.
+
+    ``t``, ``d``, ``u``, ``a`` hold the step boundaries (the last one is the event);
+    ``stages`` holds each step's 7 stage derivatives and ``h`` its full length: the
+    dense output of step i is valid on [t[i], t[i] + h[i]], and the last step is cut
+    short at the event.
+    """
+
+    t: list
+    d: list
+    u: list
+    a: list
+    stages: list
+    h: list
+    steps_rejected: int = 0
+    last_step: float = 0.0
+
+    @property
+    def t_end(self) -> float:
+        return self.t[-1]
+
+    def extend(self, other: "Trajectory") -> None:
+        """Append a trajectory that starts where this one ends."""
+        self.t += other.t[1:]
+        self.d += other.d[1:]
+        self.u += other.u[1:]
+        self.a += other.a[1:]
+        self.stages += other.stages
+        self.h += other.h
+        self.steps_rejected += other.steps_rejected
+        self.last_step = other.last_step
+
+    def state_in_step(self, j: int, x: float) -> tuple[float, float]:
+        """Dense output (d, u) at fraction x of step j, in plain floats."""
+        st, h = self.stages[j], self.h[j]
+        return (self.d[j] + h * _dense_component(st, 0, x),
+                self.u[j] + h * _dense_component(st, 1, x))
+
+    def step_fraction_end(self, j: int) -> float:
+        """Fraction of step j's full length that the trajectory uses (1 but at an event)."""
+        return (self.t[j + 1] - self.t[j]) / self.h[j]
+
+    def sample(self, times_s):
+        """Dense output (d, u) at times within [t[0], t[-1]] (arrays, m and m/s)."""
+        times = np.asarray(times_s, float)
+        t = np.asarray(self.t)
+        if len(t) == 1:
+            return np.full_like(times, self.d[0]), np.full_like(times, self.u[0])
+        idx = np.clip(np.searchsorted(t, times, side="right") - 1, 0, len(t) - 2)
+        h = np.asarray(self.h)[idx]
+        x = (times - t[idx]) / h
+        k = np.asarray(self.stages)  # (steps, 7, 2)
+        q = np.einsum("skc,kj->scj", k, _P)  # (steps, 2, 4)
+        powers = np.stack([x, x * x, x ** 3, x ** 4], axis=-1)  # (n, 4)
+        inc = np.einsum("ncj,nj->nc", q[idx], powers) * h[:, None]
+        return np.asarray(self.d)[idx] + inc[:, 0], np.asarray(self.u)[idx] + inc[:, 1]
+
+
+def _dense_coefficients(stages, comp):
+    """Q_j = sum_i k_i P_ij, j = 0..3: the dense output is y0 + h sum_j Q_j x^(j+1)."""
+    k = [st[comp] for st in stages]
+    return [sum(k[i] * _PL[i][j] for i in range(7)) for j in range(4)]
+
+
+def _dense_component(stages, comp, x):
+    """Dense-output increment / h of one component at fraction x of a step."""
+    q0, q1, q2, q3 = _dense_coefficients(stages, comp)
+    return x * (q0 + x * (q1 + x * (q2 + x * q3)))
+
+
+@dataclass(frozen=True)
+class Crossing:
+    """An event: state[component] (0 = d, 1 = u) crossing ``value`` in ``direction``
+    (+1 rising, -1 falling)."""
+
+    component: int
+    value: float
+    direction: int
+
+
+def integrate(acceleration: Callable[[float, float], float], d0: float, u0: float,
+              events: list, t_max: float, rtol: float = 1e-8,
+              atol: tuple = (1e-6, 1e-6), d_max: float = math.inf,
+              t0: float = 0.0, first_step: float | None = None) -> tuple[Trajectory, int]:
+    """Integrate from (d0, u0) at time t0 until the first of ``events`` (Crossings) occurs.
+
+    The crossing is located on the dense output by Newton's method with a bisection
+    safeguard and becomes the last point of the trajectory. Returns the trajectory and
+    the index of the event that ended it. ``atol`` is (m, m/s). Raises NoStopError when
+    t exceeds t_max or d exceeds d_max first.
+    """
+    a_fun = acceleration
+    (a21,), (a31, a32), (a41, a42, a43) = _A[1][:1], _A[2][:2], _A[3][:3]
+    a51, a52, a53, a54 = _A[4][:4]
+    a61, a62, a63, a64, a65 = _A[5][:5]
+    b1, _, b3, b4, b5, b6 = _B
+    e1, _, e3, e4, e5, e6, e7 = _E
+    sqrt = math.sqrt
+
+    atol_d, atol_u = atol
+    t, d, u = float(t0), float(d0), float(u0)
+    a = a_fun(d, u)
+    traj = Trajectory([t], [d], [u], [a], [], [])
+
+    h = first_step if first_step else _initial_step(a_fun, d, u, a, rtol, atol_d, atol_u)
+    rejected = False
+    while True:
+        if t > t_max or d > d_max:
+            raise NoStopError(f"no stop within t = {t_max:g} s, d = {d_max:g} m "
+                              f"(reached t = {t:.3g} s, d = {d:.4g} m, u = {u:.4g} m/s)")
+        while True:
+            k1d, k1u = u, a
+            d2, u2 = d + h * a21 * k1d, u + h * a21 * k1u
+            k2d, k2u = u2, a_fun(d2, u2)
+            d3 = d + h * (a31 * k1d + a32 * k2d)
+            u3 = u + h * (a31 * k1u + a32 * k2u)
+            k3d, k3u = u3, a_fun(d3, u3)
+            d4 = d + h * (a41 * k1d + a42 * k2d + a43 * k3d)
+            u4 = u + h * (a41 * k1u + a42 * k2u + a43 * k3u)
+            k4d, k4u = u4, a_fun(d4, u4)
+            d5 = d + h * (a51 * k1d + a52 * k2d + a53 * k3d + a54 * k4d)
+            u5 = u + h * (a51 * k1u + a52 * k2u + a53 * k3u + a54 * k4u)
+            k5d, k5u = u5, a_fun(d5, u5)
+            d6 = d + h * (a61 * k1d + a62 * k2d + a63 * k3d + a64 * k4d + a65 * k5d)
+            u6 = u + h * (a61 * k1u + a62 * k2u + a63 * k3u + a64 * k4u + a65 * k5u)
+            k6d, k6u = u6, a_fun(d6, u6)
+            dn = d + h * (b1 * k1d + b3 * k3d + b4 * k4d + b5 * k5d + b6 * k6d)
+            un = u + h * (b1 * k1u + b3 * k3u + b4 * k4u + b5 * k5u + b6 * k6u)
+            an = a_fun(dn, un)
+            ed = h * (e1 * k1d + e3 * k3d + e4 * k4d + e5 * k5d + e6 * k6d + e7 * un)
+            eu = h * (e1 * k1u + e3 * k3u + e4 * k4u + e5 * k5u + e6 * k6u + e7 * an)
+            sd = atol_d + max(abs(d), abs(dn)) * rtol
+            su = atol_u + max(abs(u), abs(un)) * rtol
+            err = sqrt(((ed / sd) ** 2 + (eu / su) ** 2) / 2)
+            if err < 1.0:
+                break
+            h *= max(_MIN_FACTOR, _SAFETY * err ** _ERR_EXP)
+            traj.steps_rejected += 1
+            rejected = True
+        stages = ((k1d, k1u), (k2d, k2u), (k3d, k3u), (k4d, k4u), (k5d, k5u),
+                  (k6d, k6u), (un, an))
+        # The earliest crossing within the step ends it.
+        index, x = -1, 2.0
+        for i, ev in enumerate(events):
+            comp, value, sign = ev.component, ev.value, ev.direction
+            y_old = u if comp else d
+            y_new = un if comp else dn
+            if sign * (y_old - value) < 0.0 <= sign * (y_new - value):
+                xi = _locate(stages, comp, value, y_old, h)
+                if xi < x:
+                    index, x = i, xi
+        if index >= 0:
+            comp, value = events[index].component, events[index].value
+            dx = value if comp == 0 else d + h * _dense_component(stages, 0, x)
+            ux = value if comp == 1 else u + h * _dense_component(stages, 1, x)
+            traj.stages.append(stages)
+            traj.h.append(h)
+            traj.t.append(t + x * h)
+            traj.d.append(dx)
+            traj.u.append(ux)
+            traj.a.append(a_fun(dx, ux))
+            traj.last_step = h
+            return traj, index
+        traj.stages.append(stages)
+        traj.h.append(h)
+        t, d, u, a = t + h, dn, un, an
+        traj.t.append(t)
+        traj.d.append(d)
+        traj.u.append(u)
+        traj.a.append(a)
+        # After a rejection the next step may not grow (Hairer, Norsett & Wanner II.4).
+        factor = _MAX_FACTOR if err == 0.0 else min(_MAX_FACTOR, _SAFETY * err ** _ERR_EXP)
+        h *= min(factor, 1.0) if rejected else factor
+        rejected = False
+
+
+def _initial_step(a_fun, d, u, a, rtol, atol_d, atol_u):
+    """First step size (Hairer, Norsett & Wanner, as in scipy's select_initial_step)."""
+    sqrt = math.sqrt
+    sd, su = atol_d + abs(d) * rtol, atol_u + abs(u) * rtol
+    n0 = sqrt(((d / sd) ** 2 + (u / su) ** 2) / 2)
+    n1 = sqrt(((u / sd) ** 2 + (a / su) ** 2) / 2)
+    h0 = 1e-6 if n0 < 1e-5 or n1 < 1e-5 else 0.01 * n0 / n1
+    a1 = a_fun(d + h0 * u, u + h0 * a)
+    n2 = sqrt((((u + h0 * a) - u) / sd) ** 2 / 2 + ((a1 - a) / su) ** 2 / 2) / h0
+    h1 = (max(1e-6, h0 * 1e-3) if max(n1, n2) <= 1e-15
+          else (0.01 / max(n1, n2)) ** (1.0 / 5.0))
+    h = min(100 * h0, h1)
+    return h
+
+
+def _locate(stages, comp, value, y_old, h):
+    """Fraction x in (0, 1] of the step where the dense output of comp equals value."""
+    lo, hi = 0.0, 1.0
+    f_lo = y_old - value
+    x = 0.5
+    for _ in range(60):
+        f = y_old + h * _dense_component(stages, comp, x) - value
+        if abs(f) < 1e-14 * (1.0 + abs(value)) or hi - lo < 1e-15:
+            return x
+        if (f < 0.0) == (f_lo < 0.0):
+            lo, f_lo = x, f
+        else:
+            hi = x
+        # Newton step on the polynomial, kept inside the bracket.
+        q0, q1, q2, q3 = _dense_coefficients(stages, comp)
+        slope = h * (q0 + x * (2.0 * q1 + x * (3.0 * q2 + x * 4.0 * q3)))
+        x_new = x - f / slope if slope != 0.0 else 0.5 * (lo + hi)
+        x = x_new if lo < x_new < hi else 0.5 * (lo + hi)
+    return x
+
+
+def integrate_piecewise(acceleration, d0: float, u0: float, stop: Crossing,
+                        breakpoints: list, t0: float = 0.0, **options) -> Trajectory:
+    """Integrate until ``stop``, restarting at each of ``breakpoints`` on the way.
+
+    Breakpoints are crossings where the right-hand side has a kink (a derivative
+    jump); stepping across one costs rejected steps and accuracy, restarting on it
+    costs nothing. Returns one trajectory from start to stop.
+    """
+    events = [stop] + list(breakpoints)
+    traj, index = integrate(acceleration, d0, u0, events, t0=t0, **options)
+    while index != 0:
+        piece, index = integrate(acceleration, traj.d[-1], traj.u[-1], events,
+                                 t0=traj.t[-1], first_step=traj.last_step, **options)
+        traj.extend(piece)
+    return traj

@@ -1,0 +1,311 @@
+"""The one parameter schema of anchor_predictor, its validation and its file format.
+
+Every model input has a dotted name (``anchor.mass``), an SI unit, a physical range and,
+where the paper or NOTES.md fixes one, a default. The same schema serves the command line
+(parameter files), the ROS node (declared parameters with descriptors) and the soil topic,
+so a value is accepted or refused by exactly the same rule everywhere.
+
+Parameter files are ROS 2 parameter YAML::
+
+    anchor_predictor:          # or /** for any node
+      ros__parameters:
+        anchor: {mass: 100000.0, radius: 0.6, length: 15.3}
+        soil: {density: 2000.0, ...}
+
+No rclpy import here: this module is part of the pure library.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Iterable, Mapping
+
+import yaml
+
+NODE_NAME = "anchor_predictor"
+
+
+class ParameterError(ValueError):
+    """A parameter value, name or file that the schema refuses (message is one line)."""
+
+
+@dataclass(frozen=True)
+class ParameterSpec:
+    """One entry of the schema: name, unit, meaning and the allowed values."""
+
+    name: str
+    unit: str
+    description: str
+    default: float | str | None = None
+    minimum: float | None = None
+    minimum_inclusive: bool = True
+    maximum: float | None = None
+    maximum_inclusive: bool = True
+    choices: tuple[str, ...] | None = None
+
+    @property
+    def is_text(self) -> bool:
+        return self.choices is not None
+
+    def allowed(self) -> str:
+        """Human description of the allowed values, e.g. ``a number > 0 (kg)``."""
+        if self.choices is not None:
+            return "one of " + ", ".join(repr(c) for c in self.choices)
+        parts = []
+        if self.minimum is not None:
+            parts.append(f"{'>=' if self.minimum_inclusive else '>'} {self.minimum:g}")
+        if self.maximum is not None:
+            parts.append(f"{'<=' if self.maximum_inclusive else '<'} {self.maximum:g}")
+        text = "a finite number" + (" " + " and ".join(parts) if parts else "")
+        return text + (f" ({self.unit})" if self.unit else "")
+
+    def validate(self, value: Any) -> float | str:
+        """Return the value in its canonical type or raise ParameterError."""
+        if self.choices is not None:
+            if isinstance(value, str) and value in self.choices:
+                return value
+            raise ParameterError(f"{self.name} = {value!r}: must be {self.allowed()}")
+        # bool is an int subclass; 'true' is never a mass.
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ParameterError(f"{self.name} = {value!r}: must be {self.allowed()}, "
+                                 f"not {type(value).__name__}")
+        number = float(value)
+        if not math.isfinite(number):
+            raise ParameterError(f"{self.name} = {value!r}: must be {self.allowed()}")
+        low_ok = (self.minimum is None or number > self.minimum
+                  or (self.minimum_inclusive and number == self.minimum))
+        high_ok = (self.maximum is None or number < self.maximum
+                   or (self.maximum_inclusive and number == self.maximum))
+        if not (low_ok and high_ok):
+            raise ParameterError(f"{self.name} = {value!r}: must be {self.allowed()}")
+        return number
+
+
+def _spec(name, unit, description, default=None, **limits) -> ParameterSpec:
+    return ParameterSpec(name, unit, description, default, **limits)
+
+
+SCHEMA: tuple[ParameterSpec, ...] = (
+    _spec("anchor.mass", "kg", "Anchor mass m (dry, in air).",
+          minimum=0.0, minimum_inclusive=False),
+    _spec("anchor.radius", "m", "Shank radius R of the Rankine-ovoid body (2.8).",
+          minimum=0.0, minimum_inclusive=False),
+    _spec("anchor.length", "m", "Overall length, tip to tail (NOTES item 2: the paper's "
+          "L is this minus R/2). Must exceed anchor.radius.",
+          minimum=0.0, minimum_inclusive=False),
+    _spec("anchor.volume", "m^3", "Displaced volume for buoyancy and added mass in the "
+          "water; 0 = volume of the Rankine-ovoid body from tip to tail.",
+          default=0.0, minimum=0.0),
+    _spec("anchor.drag_coefficient", "", "Axial drag coefficient C_D in water, on the "
+          "frontal area pi R^2. Calibrate for a given anchor.",
+          default=0.7, minimum=0.0, maximum=10.0),
+    _spec("anchor.added_mass_coefficient", "", "Axial added-mass coefficient C_a in "
+          "water (added mass C_a rho_w V). Calibrate for a given anchor.",
+          default=0.02, minimum=0.0, maximum=10.0),
+    _spec("soil.density", "kg/m^3", "Bulk density rho_s of the seabed clay.",
+          minimum=0.0, minimum_inclusive=False, maximum=5000.0),
+    _spec("soil.strength_gradient", "Pa/m", "Shear strength gradient k with depth (2.10).",
+          minimum=0.0),
+    _spec("soil.mudline_strength", "Pa", "Undrained shear strength s_u0 at the mudline "
+          "(NOTES item 9: K = R_f (s_u0 + k d)).", default=0.0, minimum=0.0),
+    _spec("soil.adhesion_factor", "", "Adhesion factor alpha, tau = alpha K (2.13).",
+          minimum=0.0, maximum=1.0),
+    _spec("soil.rate_parameter", "", "Rate parameter lambda, strength increase per "
+          "natural-log cycle of strain rate (2.11).", minimum=0.0, maximum=5.0),
+    _spec("soil.reference_strain_rate", "1/s", "Reference strain rate of the rate law "
+          "(2.11).", default=0.17, minimum=0.0, minimum_inclusive=False),
+    _spec("soil.plastic_radius_ratio", "", "Plastic radius r_p / R where (2.17) is "
+          "integrated to (the paper sets 4).", default=4.0, minimum=1.0,
+          minimum_inclusive=False, maximum=100.0),
+    _spec("water.density", "kg/m^3", "Sea water density rho_w for the free fall.",
+          default=1025.0, minimum=0.0, maximum=1500.0),
+    _spec("model.traction_integral", "", "Surface form of (2.15): 'paper' integrates "
+          "T F dz as the paper does; 'area_weighted' includes sqrt(1 + F'^2) (NOTES "
+          "item 5).", default="paper", choices=("paper", "area_weighted")),
+    _spec("gravity", "m/s^2", "Gravitational acceleration g.", default=9.81,
+          minimum=0.0, minimum_inclusive=False, maximum=100.0),
+)
+
+SPECS: dict[str, ParameterSpec] = {spec.name: spec for spec in SCHEMA}
+
+
+def _field(name: str) -> str:
+    return name.replace(".", "_")
+
+
+@dataclass(frozen=True)
+class Parameters:
+    """A complete, validated parameter set (SI units; see SCHEMA for each meaning)."""
+
+    anchor_mass: float
+    anchor_radius: float
+    anchor_length: float
+    soil_density: float
+    soil_strength_gradient: float
+    soil_adhesion_factor: float
+    soil_rate_parameter: float
+    anchor_volume: float = 0.0
+    anchor_drag_coefficient: float = 0.7
+    anchor_added_mass_coefficient: float = 0.02
+    soil_mudline_strength: float = 0.0
+    soil_reference_strain_rate: float = 0.17
+    soil_plastic_radius_ratio: float = 4.0
+    water_density: float = 1025.0
+    model_traction_integral: str = "paper"
+    gravity: float = 9.81
+
+    def __getitem__(self, name: str) -> float | str:
+        if name not in SPECS:
+            raise KeyError(name)
+        return getattr(self, _field(name))
+
+    def as_dict(self) -> dict[str, float | str]:
+        """Flat mapping of dotted names to values, in schema order."""
+        return {spec.name: self[spec.name] for spec in SCHEMA}
+
+    def updated(self, changes: Mapping[str, Any]) -> "Parameters":
+        """A new validated set with ``changes`` (dotted names) applied; self is unchanged."""
+        values = self.as_dict()
+        values.update(changes)
+        return make_parameters(values)
+
+
+_SCHEMA_FIELDS = {_field(s.name) for s in SCHEMA}
+assert _SCHEMA_FIELDS == {f.name for f in dataclasses.fields(Parameters)}, \
+    "Parameters fields and SCHEMA disagree"
+
+
+def validate_value(name: str, value: Any) -> float | str:
+    """Validate one value by dotted name (raises ParameterError for unknown names too)."""
+    spec = SPECS.get(name)
+    if spec is None:
+        raise ParameterError(f"{name}: unknown parameter (known: {', '.join(SPECS)})")
+    return spec.validate(value)
+
+
+def check_consistency(values: Mapping[str, float | str]) -> None:
+    """Rules that involve more than one parameter."""
+    from .shape import ovoid_volume
+    radius, length = values["anchor.radius"], values["anchor.length"]
+    if length <= radius:
+        raise ParameterError(
+            f"anchor.length = {length:g}: must exceed anchor.radius = {radius:g} m "
+            "(the model is for slender bodies)")
+    volume = values["anchor.volume"] or ovoid_volume(radius, length)
+    displaced = values["water.density"] * volume
+    if values["anchor.mass"] <= displaced:
+        raise ParameterError(
+            f"anchor.mass = {values['anchor.mass']:g}: must exceed the mass of water it "
+            f"displaces, {displaced:.6g} kg (water.density x volume {volume:.4g} m^3), "
+            "or the anchor does not sink")
+
+
+def make_parameters(values: Mapping[str, Any]) -> Parameters:
+    """Validate a flat mapping of dotted names; fill defaults; refuse unknown or missing."""
+    checked: dict[str, float | str] = {}
+    for name, value in values.items():
+        checked[name] = validate_value(name, value)
+    for spec in SCHEMA:
+        if spec.name not in checked:
+            if spec.default is None:
+                raise ParameterError(f"{spec.name}: required parameter is missing "
+                                     f"(must be {spec.allowed()})")
+            checked[spec.name] = spec.default
+    check_consistency(checked)
+    return Parameters(**{_field(name): value for name, value in checked.items()})
+
+
+def flatten(tree: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
+    """Nested mapping {anchor: {mass: 1}} -> {'anchor.mass': 1}."""
+    flat: dict[str, Any] = {}
+    for key, value in tree.items():
+        if not isinstance(key, str):
+            raise ParameterError(f"{prefix}{key!r}: parameter names must be text")
+        name = prefix + key
+        if isinstance(value, Mapping):
+            flat.update(flatten(value, name + "."))
+        else:
+            flat[name] = value
+    return flat
+
+
+def parameters_from_yaml_text(text: str, source: str = "<text>",
+                              node_names: Iterable[str] = (NODE_NAME,)) -> dict[str, Any]:
+    """The flat ``ros__parameters`` of a ROS 2 parameter YAML document (not yet validated).
+
+    Entries under ``/**`` and under any of ``node_names`` (with or without a leading
+    slash) are merged, the node's own entries winning, as rcl does.
+    """
+    try:
+        document = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        line = getattr(getattr(exc, "problem_mark", None), "line", None)
+        where = f" line {line + 1}" if line is not None else ""
+        raise ParameterError(f"{source}:{where} is not valid YAML "
+                             f"({getattr(exc, 'problem', exc)})") from None
+    if not isinstance(document, Mapping):
+        raise ParameterError(f"{source}: expected a mapping of node names to "
+                             "'ros__parameters'")
+    wanted = {"/**"} | {n.strip("/") for n in node_names} | {"/" + n.strip("/")
+                                                             for n in node_names}
+    merged: dict[str, Any] = {}
+    found = False
+    # "/**" first so that node-specific entries override it.
+    for key in sorted(document, key=lambda k: k != "/**"):
+        if key not in wanted:
+            continue
+        section = document[key]
+        if not isinstance(section, Mapping) or "ros__parameters" not in section:
+            raise ParameterError(f"{source}: '{key}' must contain 'ros__parameters'")
+        params = section["ros__parameters"]
+        if not isinstance(params, Mapping):
+            raise ParameterError(f"{source}: '{key}.ros__parameters' must be a mapping")
+        merged.update(flatten(params))
+        found = True
+    if not found:
+        raise ParameterError(f"{source}: no section for node '{NODE_NAME}' or '/**'")
+    return merged
+
+
+# ROS-level parameters a shared params file may carry for the node; not model inputs.
+ROS_ONLY_PREFIXES = ("use_sim_time", "node.", "qos_overrides.")
+
+
+def model_values(flat: Mapping[str, Any]) -> dict[str, Any]:
+    """Drop the node's own settings from a flat params mapping, keep model inputs."""
+    return {k: v for k, v in flat.items() if not k.startswith(ROS_ONLY_PREFIXES)}
+
+
+def load_parameters(path: str | Path) -> Parameters:
+    """Read a ROS 2 parameter YAML file into a validated :class:`Parameters`.
+
+    Raises ParameterError (one line, naming the parameter, the bad value and what is
+    allowed) for unreadable files, unknown or missing names and bad values.
+    """
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise ParameterError(f"{path}: cannot read parameter file ({exc.strerror})") from None
+    flat = parameters_from_yaml_text(text, source=str(path))
+    return make_parameters(model_values(flat))
+
+
+def default_params_path() -> Path:
+    """The bundled ``config/params.yaml``: ament share dir, pip data dir or source tree."""
+    import sys
+    candidates = []
+    try:
+        from ament_index_python.packages import get_package_share_directory
+        candidates.append(Path(get_package_share_directory(NODE_NAME)) / "config")
+    except Exception:  # ament index absent or package not registered: try the others
+        pass
+    candidates.append(Path(sys.prefix) / "share" / NODE_NAME / "config")
+    candidates.append(Path(__file__).resolve().parent.parent / "config")
+    for folder in candidates:
+        if (folder / "params.yaml").is_file():
+            return folder / "params.yaml"
+    raise ParameterError("bundled config/params.yaml not found; pass --params-file")

@@ -1,0 +1,274 @@
+"""Predictions: from a start state (at the mudline, in the water, or in the soil) to rest.
+
+The soil phase integrates Sharma (2019) equation (2.1) in the form of NOTES.md,
+(m + M_a) du/dt = m g - N_0 (resistance.PenetrationResistance), from the instant the tip
+touches the mudline (NOTES item 3) until the speed reaches zero (NOTES item 8). The water
+phase (water.WaterColumn) brings a measured state above the mudline to that instant.
+
+Depth is the tip's depth below the mudline (m, positive down, negative above); speed is
+downward (m/s); time runs from the start state (s).
+
+Profile grid: the soil phase is sampled at ``samples`` instants equally spaced in time
+from impact (or the start, if it is in the soil) to rest, both included; a water phase
+adds ``water_samples`` instants equally spaced from the start, included, to the impact,
+excluded. Summary values come from the continuous solution, not from the samples.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import brentq
+
+from . import motion
+from .motion import Crossing
+from .parameters import Parameters
+from .resistance import PenetrationResistance
+from .water import WaterColumn
+
+# Integration tolerances: 1e-8 relative, 1e-6 m and 1e-6 m/s absolute, which keeps the
+# final depth within about 1e-6 relative of a converged solution.
+RTOL = 1e-8
+ATOL = (1e-6, 1e-6)
+# A prediction that has not come to rest by then describes no real installation.
+MAX_DEPTH_M = 1000.0
+MAX_TIME_S = 3600.0
+
+
+class PredictionError(ValueError):
+    """A start state the model cannot predict from (bad value, or no rest reached)."""
+
+
+@dataclass(frozen=True)
+class Profile:
+    """Sampled trajectory (arrays of equal length; see the module doc for the grid)."""
+
+    time: np.ndarray          # s since the start state
+    depth: np.ndarray         # m, tip below the mudline (negative above)
+    speed: np.ndarray         # m/s, downward
+    acceleration: np.ndarray  # m/s^2, downward
+    normal_force: np.ndarray  # N, upward soil resistance from normal tractions + added mass
+    shear_force: np.ndarray   # N, upward soil resistance from friction (2.13)
+    phase: np.ndarray         # 'water' or 'soil'
+
+    @property
+    def deceleration(self) -> np.ndarray:
+        """-du/dt (m/s^2): positive while the anchor slows down."""
+        return -self.acceleration
+
+
+@dataclass(frozen=True)
+class Prediction:
+    """Result of :func:`predict` (SI units)."""
+
+    final_depth: float           # m, tip depth at rest
+    time_to_rest: float          # s, from the start state
+    max_speed: float             # m/s, over the whole trajectory
+    depth_at_max_speed: float    # m, tip depth where max_speed occurs
+    impact_speed: float | None   # m/s at the mudline; None when the start is in the soil
+    time_to_impact: float | None  # s from the start; 0 at the mudline; None in the soil
+    start_depth: float           # m, tip depth of the start state (negative above)
+    start_speed: float           # m/s
+    profile: Profile = field(repr=False)
+    steps: int = 0               # accepted integration steps (diagnostics)
+
+    @property
+    def time(self) -> np.ndarray:
+        return self.profile.time
+
+    @property
+    def depth(self) -> np.ndarray:
+        return self.profile.depth
+
+    @property
+    def speed(self) -> np.ndarray:
+        return self.profile.speed
+
+    @property
+    def drop_height(self) -> float:
+        """Height of the tip above the mudline at the start (m); 0 at or below it."""
+        return max(-self.start_depth, 0.0)
+
+
+def _finite(name: str, value) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise PredictionError(f"{name} = {value!r}: must be a finite number")
+    return float(value)
+
+
+class Predictor:
+    """The model for one parameter set, tables built once; ``predict`` is cheap."""
+
+    def __init__(self, params: Parameters):
+        self.params = params
+        self.resistance = PenetrationResistance(params)
+        self.water = WaterColumn.from_parameters(params)
+        self._soil_acceleration = self.resistance.scalar_acceleration()
+        self._water_acceleration = self.water.scalar_acceleration()
+        u_ref = self.resistance.reference_speed
+        # Kinks of the right-hand side: full embedment and the rate-law threshold (2.11).
+        self._soil_breakpoints = [Crossing(0, params.anchor_length, +1),
+                                  Crossing(1, u_ref, +1), Crossing(1, u_ref, -1)]
+
+    def predict(self, *, impact_speed=None, drop_height=None, tip_depth=None, speed=None,
+                samples: int = 201, water_samples: int = 101) -> Prediction:
+        """Predict to rest from one start state (keywords as :func:`predict`)."""
+        given = [name for name, v in (("impact_speed", impact_speed),
+                                      ("drop_height", drop_height),
+                                      ("tip_depth", tip_depth)) if v is not None]
+        if len(given) != 1:
+            raise PredictionError("give exactly one of impact_speed, drop_height, tip_depth"
+                                  f" (got {', '.join(given) or 'none'})")
+        if samples < 2 or water_samples < 1:
+            raise PredictionError("samples must be >= 2 and water_samples >= 1")
+        if impact_speed is not None:
+            if speed is not None:
+                raise PredictionError("speed goes with drop_height or tip_depth, "
+                                      "not with impact_speed")
+            start_depth, start_speed = 0.0, _finite("impact_speed", impact_speed)
+            label = "impact_speed"
+        else:
+            start_speed = 0.0 if speed is None else _finite("speed", speed)
+            label = "speed"
+            if drop_height is not None:
+                height = _finite("drop_height", drop_height)
+                if height < 0.0:
+                    raise PredictionError(f"drop_height = {drop_height!r} m: must be >= 0 "
+                                          "(height of the tip above the mudline)")
+                start_depth = 0.0 - height  # never -0.0
+            else:
+                start_depth = _finite("tip_depth", tip_depth)
+                if start_depth < 0.0:
+                    raise PredictionError(f"tip_depth = {tip_depth!r} m: must be >= 0 "
+                                          "(use drop_height above the mudline)")
+        if start_speed < 0.0:
+            raise PredictionError(f"{label} = {start_speed!r} m/s: must be >= 0 "
+                                  "(downward speed)")
+        return self._run(start_depth, start_speed, samples, water_samples)
+
+    def _run(self, d0: float, u0: float, samples: int, water_samples: int) -> Prediction:
+        water = None
+        if d0 < 0.0:
+            water = self._water_phase(d0, u0)
+            t_impact, u_impact = water.t[-1], water.u[-1]
+        else:
+            t_impact, u_impact = 0.0, u0
+        soil = self._soil_phase(max(d0, 0.0), u_impact, t_impact)
+        profile = self._profile(water, soil, samples, water_samples)
+        max_speed, depth_at_max = self._max_speed(water, soil)
+        in_soil = d0 > 0.0
+        return Prediction(
+            final_depth=soil.d[-1], time_to_rest=soil.t[-1], max_speed=max_speed,
+            depth_at_max_speed=depth_at_max,
+            impact_speed=None if in_soil else u_impact,
+            time_to_impact=None if in_soil else t_impact,
+            start_depth=d0, start_speed=u0, profile=profile,
+            steps=len(soil.h) + (len(water.h) if water else 0))
+
+    def _water_phase(self, d0: float, u0: float) -> motion.Trajectory:
+        if self.water.submerged_weight_n <= 0.0 and u0 == 0.0:
+            raise PredictionError("the anchor is not heavier than the water it displaces; "
+                                  "released at rest it never reaches the mudline")
+        try:
+            traj, _ = motion.integrate(self._water_acceleration, d0, u0,
+                                       [Crossing(0, 0.0, +1)], t_max=MAX_TIME_S,
+                                       rtol=RTOL, atol=ATOL)
+        except motion.NoStopError as exc:
+            raise PredictionError(f"the anchor does not reach the mudline: {exc}") from None
+        return traj
+
+    def _soil_phase(self, d0: float, u0: float, t0: float) -> motion.Trajectory:
+        acc = self._soil_acceleration
+        if u0 == 0.0 and acc(d0, 0.0) <= 0.0:
+            # At rest where the static resistance carries the weight: it stays there.
+            return motion.Trajectory([t0], [d0], [0.0], [0.0], [], [])
+        try:
+            return motion.integrate_piecewise(
+                acc, d0, u0, Crossing(1, 0.0, -1), self._soil_breakpoints,
+                t_max=t0 + MAX_TIME_S, rtol=RTOL, atol=ATOL, d_max=MAX_DEPTH_M, t0=t0)
+        except motion.NoStopError as exc:
+            raise PredictionError(f"the anchor does not come to rest within "
+                                  f"{MAX_DEPTH_M:g} m of soil (soil too weak for this "
+                                  f"anchor?): {exc}") from None
+
+    def _profile(self, water, soil, samples, water_samples) -> Profile:
+        t_soil = np.linspace(soil.t[0], soil.t[-1], samples)
+        d_soil, u_soil = soil.sample(t_soil)
+        # The ends are exact states of the solution, not interpolated ones.
+        d_soil[0], u_soil[0], d_soil[-1], u_soil[-1] = soil.d[0], soil.u[0], soil.d[-1], 0.0
+        a_soil, normal, shear = self.resistance.forces(d_soil, u_soil)
+        if soil.t[-1] == soil.t[0]:
+            # Resting from the start: the soil carries exactly the weight, shared in
+            # proportion to the static normal and shear resistances at that depth.
+            weight = self.params.anchor_mass * self.params.gravity
+            a0, n0, s0 = (float(v) for v in self.resistance.forces(soil.d[0], 0.0))
+            total = n0 + s0
+            a_soil = np.zeros_like(t_soil)
+            normal = np.full_like(t_soil, weight * n0 / total)
+            shear = np.full_like(t_soil, weight * s0 / total)
+        parts = [(t_soil, d_soil, u_soil, a_soil, normal, shear,
+                  np.full(samples, "soil"))]
+        if water is not None:
+            t_w = np.linspace(water.t[0], water.t[-1], water_samples, endpoint=False)
+            d_w, u_w = water.sample(t_w)
+            d_w[0], u_w[0] = water.d[0], water.u[0]
+            zeros = np.zeros_like(t_w)
+            parts.insert(0, (t_w, d_w, u_w, self.water.acceleration(u_w), zeros, zeros,
+                             np.full(water_samples, "water")))
+        return Profile(*(np.concatenate(cols) for cols in zip(*parts)))
+
+    def _max_speed(self, water, soil) -> tuple[float, float]:
+        best_u, best_d = -1.0, 0.0
+        for traj, acc in ((water, self._water_acceleration), (soil, self._soil_acceleration)):
+            if traj is None:
+                continue
+            i = int(np.argmax(traj.u))
+            u, d = traj.u[i], traj.d[i]
+            # A maximum inside a step: where du/dt falls through zero on the dense output.
+            for j in (i - 1, i):
+                if 0 <= j < len(traj.h) and traj.a[j] > 0.0 >= traj.a[j + 1]:
+                    uj, dj = _refine_maximum(traj, j, acc)
+                    if uj > u:
+                        u, d = uj, dj
+            if u > best_u:
+                best_u, best_d = u, d
+        return best_u, best_d
+
+
+def _refine_maximum(traj: motion.Trajectory, j: int, acc) -> tuple[float, float]:
+    """(u, d) where du/dt = 0 inside step j (a root of the model's acceleration along the
+    dense output)."""
+    def accel(x):
+        return acc(*traj.state_in_step(j, x))
+
+    x = brentq(accel, 0.0, traj.step_fraction_end(j), xtol=1e-13)
+    d, u = traj.state_in_step(j, x)
+    return u, d
+
+
+@functools.lru_cache(maxsize=16)
+def predictor(params: Parameters) -> Predictor:
+    """The cached :class:`Predictor` for a parameter set (tables are built once)."""
+    return Predictor(params)
+
+
+def predict(params: Parameters, *, impact_speed: float | None = None,
+            drop_height: float | None = None, tip_depth: float | None = None,
+            speed: float | None = None, samples: int = 201,
+            water_samples: int = 101) -> Prediction:
+    """Predict the anchor's motion to rest from one start state.
+
+    Give exactly one of
+      - ``impact_speed`` U0 (m/s): the tip touches the mudline at U0 (paper's start);
+      - ``drop_height`` H >= 0 (m) with ``speed`` u >= 0 (m/s, default 0, released at
+        rest): tip H above the mudline moving down at u; H = 0 is the mudline start;
+      - ``tip_depth`` d >= 0 (m) with ``speed`` u (default 0): a state in the soil.
+    Returns a :class:`Prediction`; raises :class:`PredictionError` for a bad state or
+    when the anchor would not come to rest.
+    """
+    return predictor(params).predict(impact_speed=impact_speed, drop_height=drop_height,
+                                     tip_depth=tip_depth, speed=speed, samples=samples,
+                                     water_samples=water_samples)

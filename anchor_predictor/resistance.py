@@ -1,0 +1,242 @@
+"""Soil resistance on the anchor, Sharma (2019) equation (2.15), tabulated for speed.
+
+N = 2 pi * integral over the embedded surface z_s..min(L, h) of T F w dz, with T from
+(2.14), w = 1 in the paper's form and w = sqrt(1 + F'^2) in the area-weighted form
+(NOTES item 5). Because the pressure (2.18) is affine in du/dt, h and R_f and quadratic in
+u, the force splits as (NOTES, "Evaluating it fast")
+
+    N = A(h) + B(h) u^2 + R_f(u) [C_n(h) + C_s(h)] + M_a(h) du/dt,
+
+where A is the lithostatic part, B the clay inertia, C_n the strength part of the normal
+traction, C_s the friction (2.13) and M_a the added mass. Each coefficient is a sum of
+geometry-only integrals of the form integral_{z_s}^{z_u} f(z) {1, z} dz, tabulated once per
+geometry as cumulative integrals of the upper limit z_u. The tip singularity of F' is
+removed by z = z_s + s^2, so s = sqrt(tip depth) while the anchor is entering; the
+integrands are then analytic in s and Gauss-Legendre converges fast.
+
+Units: N, kg, m, s throughout.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.interpolate import CubicSpline
+
+from . import clay, shape
+from .parameters import Parameters
+
+TWO_PI = 2.0 * math.pi
+
+# Cumulative geometry integrals, in this order (see GeometryTable).
+_BASIS = ("p", "pz", "p_inertia", "p_log", "p_log_z", "n", "nz", "s", "sz", "added")
+
+
+def surface_integrands(z_m, radius_m: float, plastic_radius_m: float, area_weighted: bool):
+    """The geometry-only integrands of (2.15) at positions z (m), as a dict by basis name.
+
+    With c = 2 pi F g_p w, e = 2 pi F g_n w, f = 2 pi F g_s w (clay.traction_weights):
+    p = c, pz = c z, p_inertia = c [..u^2 term of (2.18)], p_log = c ln(r~_p/r~_F),
+    p_log_z = p_log z, n = e, nz = e z, s = f, sz = f z, added = c R^2/4 (1/r~_F - 1/r~_p).
+    """
+    z = np.asarray(z_m, float)
+    f = shape.ovoid_radius(z, radius_m)
+    fp = shape.ovoid_slope(z, radius_m)
+    g_p, g_n, g_s = clay.traction_weights(z, f, fp)
+    w = np.sqrt(1.0 + fp * fp) if area_weighted else 1.0
+    added, inertia, log = clay.pressure_bracket_terms(z, radius_m, plastic_radius_m, f)
+    c = TWO_PI * f * g_p * w
+    e = TWO_PI * f * g_n * w
+    fr = TWO_PI * f * g_s * w
+    return {"p": c, "pz": c * z, "p_inertia": c * inertia, "p_log": c * log,
+            "p_log_z": c * log * z, "n": e, "nz": e * z, "s": fr, "sz": fr * z,
+            "added": c * added}
+
+
+@dataclass(frozen=True)
+class GeometryTable:
+    """Cumulative integrals of the basis integrands on a uniform grid in s = sqrt(z_u - z_s).
+
+    ``values[name][i]`` is integral_{z_s}^{z_s + s_i^2} integrand dz; s_i = i * ds,
+    i = 0..panels, and the last node is the tail (s^2 = overall length).
+    """
+
+    radius_m: float
+    length_m: float
+    panels: int
+    s_grid: np.ndarray
+    values: dict
+
+    @property
+    def full(self) -> dict:
+        """Integrals over the whole body (tip to tail)."""
+        return {name: float(v[-1]) for name, v in self.values.items()}
+
+
+@functools.lru_cache(maxsize=32)
+def geometry_table(radius_m: float, length_m: float, plastic_radius_ratio: float,
+                   area_weighted: bool, panels: int = 2048, gauss_points: int = 6
+                   ) -> GeometryTable:
+    """Build (and cache) the cumulative integrals for one anchor geometry."""
+    z_s = shape.tip_position(radius_m)
+    s_max = math.sqrt(length_m)
+    edges = np.linspace(0.0, s_max, panels + 1)
+    x, wts = np.polynomial.legendre.leggauss(gauss_points)
+    half = 0.5 * (edges[1] - edges[0])
+    s_nodes = (0.5 * (edges[:-1] + edges[1:]))[:, None] + half * x[None, :]
+    z_nodes = z_s + s_nodes * s_nodes
+    integrands = surface_integrands(z_nodes, radius_m, plastic_radius_ratio * radius_m,
+                                    area_weighted)
+    jac = 2.0 * s_nodes * half * wts[None, :]
+    values = {}
+    for name in _BASIS:
+        per_panel = np.sum(integrands[name] * jac, axis=1)
+        values[name] = np.concatenate(([0.0], np.cumsum(per_panel)))
+    return GeometryTable(radius_m, length_m, panels, edges, values)
+
+
+@dataclass(frozen=True)
+class ResistanceCoefficients:
+    """A, B, C_n, C_s, M_a of the force split above, at tip depths (arrays or floats)."""
+
+    lithostatic: object      # A (N)
+    inertia: object          # B (N s^2/m^2)
+    strength_normal: object  # C_n (N), multiplied by R_f
+    friction: object         # C_s (N), multiplied by R_f
+    added_mass: object       # M_a (kg)
+
+
+_FIELDS = tuple(ResistanceCoefficients.__dataclass_fields__)
+
+
+class PenetrationResistance:
+    """Soil force model (2.15) for one parameter set, fast to evaluate at any (d, u).
+
+    ``tip_depth`` d is the tip's depth below the mudline (m): the mudline sits at
+    h = d - R/2 in the source frame (NOTES item 3).
+    """
+
+    def __init__(self, params: Parameters, panels: int = 256):
+        self.params = params
+        radius, length = params.anchor_radius, params.anchor_length
+        self.half_radius = 0.5 * radius
+        self.length = length
+        self.table = geometry_table(radius, length, params.soil_plastic_radius_ratio,
+                                    params.model_traction_integral == "area_weighted",
+                                    panels)
+        s = self.table.s_grid
+        h = s * s - self.half_radius
+        coeffs = self._combine(self.table.values, h)
+        # C2 cubic splines in s: a merely continuous interpolant (linear) puts a kink
+        # in the right-hand side at every node, and the step control then crawls.
+        self._splines = ResistanceCoefficients(*(
+            CubicSpline(s, getattr(coeffs, f)) for f in _FIELDS))
+        # While the anchor enters, the upper limit is h itself; afterwards it is the tail
+        # and every integral is constant, so the coefficients are affine in h.
+        self._full = self.table.full
+        self.reference_speed = 2.0 * radius * params.soil_reference_strain_rate
+
+    def _combine(self, integrals, h):
+        p = self.params
+        rho, g = p.soil_density, p.gravity
+        k, su0, alpha = p.soil_strength_gradient, p.soil_mudline_strength, p.soil_adhesion_factor
+        lith = rho * g * (h * integrals["p"] - integrals["pz"])
+        inertia = rho * integrals["p_inertia"]
+        strength = (clay.SQRT3 * ((2.0 * su0 + 2.0 * k * h) * integrals["p_log"]
+                                  - 3.0 * k * integrals["p_log_z"])
+                    + (su0 + k * h) * integrals["n"] - k * integrals["nz"])
+        friction = alpha * ((su0 + k * h) * integrals["s"] - k * integrals["sz"])
+        added = rho * integrals["added"]
+        return ResistanceCoefficients(lith, inertia, strength, friction, added)
+
+    def coefficients(self, tip_depth_m) -> ResistanceCoefficients:
+        """Coefficients at tip depths d >= 0 (m), vectorised."""
+        d = np.maximum(np.asarray(tip_depth_m, float), 0.0)
+        entering = d < self.length
+        s = np.sqrt(np.minimum(d, self.length))
+        beyond = self._combine(self._full, d - self.half_radius)
+        return ResistanceCoefficients(*(
+            np.where(entering, getattr(self._splines, f)(s), getattr(beyond, f))
+            for f in _FIELDS))
+
+    def rate_factor(self, speed_m_s):
+        """R_f (2.11) at downward speeds u (m/s)."""
+        p = self.params
+        return clay.rate_factor(speed_m_s, p.anchor_radius, p.soil_rate_parameter,
+                                p.soil_reference_strain_rate)
+
+    def forces(self, tip_depth_m, speed_m_s):
+        """Acceleration du/dt (m/s^2), normal and shear resistance (N) at (d, u), from (2.1):
+        (m + M_a) du/dt = m g - N_0, N = normal + shear = N_0 + M_a du/dt."""
+        c = self.coefficients(tip_depth_m)
+        u = np.asarray(speed_m_s, float)
+        rf = self.rate_factor(u)
+        m, g = self.params.anchor_mass, self.params.gravity
+        normal0 = c.lithostatic + c.inertia * u * u + rf * c.strength_normal
+        shear = rf * c.friction
+        accel = (m * g - normal0 - shear) / (m + c.added_mass)
+        return accel, normal0 + c.added_mass * accel, shear
+
+    def scalar_acceleration(self):
+        """A fast pure-Python du/dt(d, u) for the ODE solver; same model as ``forces``.
+
+        The same cubic splines in s as ``coefficients``, evaluated by hand (one index,
+        four Horner polynomials); every lookup is bound to a local, since this runs
+        several hundred times per prediction.
+        """
+        sp = self._splines
+        # Per interval i: (c0, c1, c2, c3) with value = ((c0 t + c1) t + c2) t + c3.
+        lith, inertia, added = (list(zip(*getattr(sp, f).c.tolist()))
+                                for f in ("lithostatic", "inertia", "added_mass"))
+        total = list(zip(*(sp.strength_normal.c + sp.friction.c).tolist()))
+        panels = self.table.panels
+        ds = self.table.s_grid[-1] / panels
+        inv_ds = 1.0 / ds
+        length, half_radius = self.length, self.half_radius
+        full = self._full
+        # Fully embedded: coefficients affine in h, taken at h = 0 and h = 1 m.
+        at_0, at_1 = self._combine(full, 0.0), self._combine(full, 1.0)
+        lith0 = float(at_0.lithostatic)
+        lith1 = float(at_1.lithostatic) - lith0
+        tot0 = float(at_0.strength_normal + at_0.friction)
+        tot1 = float(at_1.strength_normal + at_1.friction) - tot0
+        inertia_full, added_full = float(at_0.inertia), float(at_0.added_mass)
+        p = self.params
+        m, weight = p.anchor_mass, p.anchor_mass * p.gravity
+        lam = p.soil_rate_parameter
+        u_ref = self.reference_speed
+        inv_u_ref = 1.0 / u_ref
+        sqrt, log = math.sqrt, math.log
+
+        def acceleration(d, u):
+            if d < length:
+                if d > 0.0:
+                    s = sqrt(d)
+                    i = int(s * inv_ds)
+                    if i >= panels:
+                        i = panels - 1
+                    w = s - i * ds
+                    p0, p1, p2, p3 = lith[i]
+                    a = ((p0 * w + p1) * w + p2) * w + p3
+                    p0, p1, p2, p3 = inertia[i]
+                    b = ((p0 * w + p1) * w + p2) * w + p3
+                    p0, p1, p2, p3 = total[i]
+                    c = ((p0 * w + p1) * w + p2) * w + p3
+                    p0, p1, p2, p3 = added[i]
+                    ma = ((p0 * w + p1) * w + p2) * w + p3
+                else:
+                    a = b = c = ma = 0.0
+            else:
+                h = d - half_radius
+                a = lith0 + lith1 * h
+                b = inertia_full
+                c = tot0 + tot1 * h
+                ma = added_full
+            if u > u_ref:
+                c *= 1.0 + lam * log(u * inv_u_ref)
+            return (weight - a - b * u * u - c) / (m + ma)
+
+        return acceleration

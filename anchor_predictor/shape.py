@@ -1,0 +1,57 @@
+"""Geometry of the anchor: the Rankine ovoid of Sharma (2019), equation (2.8).
+
+Frame (NOTES.md): the point source sits at z = 0 and z grows towards the tail; the tip is
+the stagnation point z_s = -R/2; the tail is at z = L = length - R/2 (NOTES item 2).
+All lengths in metres.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def tip_position(radius_m: float) -> float:
+    """Stagnation point z_s = -R/2 (m), the anchor's tip."""
+    return -0.5 * radius_m
+
+
+def tail_position(radius_m: float, length_m: float) -> float:
+    """Tail position L = overall length - R/2 (m) in the source frame (NOTES item 2)."""
+    return length_m - 0.5 * radius_m
+
+
+def ovoid_radius(z_m, radius_m: float):
+    """Body radius F(z) (m) of the Rankine ovoid, equation (2.8).
+
+    F(z) = sqrt((R^2 - z^2 + z sqrt(z^2 + 2 R^2)) / 2); F(-R/2) = 0 and F -> R as
+    z -> infinity. Values of z below the tip return 0.
+    """
+    z = np.asarray(z_m, dtype=float)
+    radicand = 0.5 * (radius_m ** 2 - z * z + z * np.sqrt(z * z + 2.0 * radius_m ** 2))
+    return np.sqrt(np.maximum(radicand, 0.0))
+
+
+def ovoid_slope(z_m, radius_m: float):
+    """dF/dz (dimensionless) of (2.8); singular like (z - z_s)^(-1/2) at the tip.
+
+    From 2 F F' = (-2 z + sqrt(z^2 + 2R^2) + z^2 / sqrt(z^2 + 2R^2)) / 2.
+    """
+    z = np.asarray(z_m, dtype=float)
+    root = np.sqrt(z * z + 2.0 * radius_m ** 2)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return (-2.0 * z + root + z * z / root) / (4.0 * ovoid_radius(z, radius_m))
+
+
+def ovoid_volume(radius_m: float, length_m: float) -> float:
+    """Volume (m^3) of the Rankine ovoid from tip to tail: pi * integral of F^2 dz.
+
+    F^2 is a closed-form expression, so is its integral:
+    int z sqrt(z^2 + 2R^2) dz = (z^2 + 2R^2)^(3/2) / 3.
+    """
+    z_s, z_l = tip_position(radius_m), tail_position(radius_m, length_m)
+
+    def antiderivative(z):
+        return 0.5 * (radius_m ** 2 * z - z ** 3 / 3.0
+                      + (z * z + 2.0 * radius_m ** 2) ** 1.5 / 3.0)
+
+    return float(np.pi * (antiderivative(z_l) - antiderivative(z_s)))

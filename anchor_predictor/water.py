@@ -1,0 +1,89 @@
+"""Free fall of the anchor through the water column, from release (or a measured state)
+to the instant its tip touches the mudline.
+
+Equation of motion (downward positive, SI units):
+
+    (m + C_a rho_w V) du/dt = (m - rho_w V) g - 1/2 rho_w C_D A u |u|,   A = pi R^2,
+
+with V the displaced volume (``anchor.volume``, or the Rankine-ovoid volume of (2.8)
+when that is 0). With constant coefficients it has the closed form, in the distance
+fallen s,
+
+    u^2 = v_t^2 + (u_0^2 - v_t^2) exp(-rho_w C_D A s / m_eff),
+    v_t^2 = 2 (m - rho_w V) g / (rho_w C_D A),
+
+which the tests hold the numerical solution to (``terminal_speed`` and
+``speed_after_distance`` below are that closed form).
+
+What this leaves out, so a user knows when not to trust it: the drag and weight of the
+installation line and any line tension (a line paid out too slowly slows the anchor);
+tilt and lateral drift (the model is vertical only, drag on the frontal area only); the
+wake and ground effect near the seabed; drag coefficients that change with Reynolds
+number; current. Heights are of the tip above the mudline, in m.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import shape
+from .parameters import Parameters
+
+
+def displaced_volume(params: Parameters) -> float:
+    """V (m^3): ``anchor.volume`` or, when it is 0, the Rankine-ovoid volume tip to tail."""
+    if params.anchor_volume > 0.0:
+        return params.anchor_volume
+    return shape.ovoid_volume(params.anchor_radius, params.anchor_length)
+
+
+@dataclass(frozen=True)
+class WaterColumn:
+    """Constant coefficients of the free-fall equation for one parameter set (SI)."""
+
+    submerged_weight_n: float   # (m - rho_w V) g
+    effective_mass_kg: float    # m + C_a rho_w V
+    drag_factor_kg_m: float     # 1/2 rho_w C_D A
+
+    @classmethod
+    def from_parameters(cls, params: Parameters) -> "WaterColumn":
+        volume = displaced_volume(params)
+        rho_w = params.water_density
+        area = math.pi * params.anchor_radius ** 2
+        return cls((params.anchor_mass - rho_w * volume) * params.gravity,
+                   params.anchor_mass + params.anchor_added_mass_coefficient * rho_w * volume,
+                   0.5 * rho_w * params.anchor_drag_coefficient * area)
+
+    def acceleration(self, speed_m_s):
+        """du/dt (m/s^2) at downward speed u (m/s); arrays allowed."""
+        u = np.asarray(speed_m_s, float)
+        return (self.submerged_weight_n - self.drag_factor_kg_m * u * np.abs(u)) \
+            / self.effective_mass_kg
+
+    def scalar_acceleration(self):
+        """du/dt(d, u) in plain floats for the ODE solver."""
+        w, c, m = self.submerged_weight_n, self.drag_factor_kg_m, self.effective_mass_kg
+
+        def acceleration(d, u):
+            return (w - c * u * abs(u)) / m
+
+        return acceleration
+
+    def terminal_speed(self) -> float:
+        """v_t = sqrt(2 (m - rho_w V) g / (rho_w C_D A)) (m/s); inf without drag."""
+        if self.drag_factor_kg_m == 0.0:
+            return math.inf
+        return math.sqrt(self.submerged_weight_n / self.drag_factor_kg_m)
+
+    def speed_after_distance(self, start_speed_m_s: float, distance_m):
+        """Closed-form u (m/s) after falling ``distance_m`` from ``start_speed_m_s`` >= 0."""
+        s = np.asarray(distance_m, float)
+        if self.drag_factor_kg_m == 0.0:
+            return np.sqrt(start_speed_m_s ** 2
+                           + 2.0 * self.submerged_weight_n / self.effective_mass_kg * s)
+        vt2 = self.submerged_weight_n / self.drag_factor_kg_m
+        decay = np.exp(-2.0 * self.drag_factor_kg_m * s / self.effective_mass_kg)
+        return np.sqrt(vt2 + (start_speed_m_s ** 2 - vt2) * decay)
