@@ -1,0 +1,263 @@
+"""A synthetic installation: the sensor readings of one simulated anchor drop.
+
+Pure library (no rclpy). The project's drop simulator node publishes what this module
+returns, and ``scripts/make_sample_bag.py`` records it into the bundled sample bag, so
+both carry the same realistic data.
+
+What is simulated, on a time axis starting at the recording's first instant (s):
+
+1. **Hanging** (``hang_time`` s): the anchor hangs on its line with the tip
+   ``drop_height`` m above the mudline, heaving with the vessel:
+   ``height(t) = drop_height + heave_amplitude (cos(2 pi (t - t_release) / heave_period) - 1)``,
+   so it is released at a heave crest, at rest, exactly ``drop_height`` above the mudline.
+2. **Free fall and penetration**: the truth is the library's own prediction
+   ``predict(params, drop_height=drop_height)`` (water phase, then Sharma (2019) in the
+   clay), sampled densely and interpolated with cubic Hermite splines (depth with its
+   speed, speed with its acceleration).
+3. **At rest** (``rest_time`` s) with the tip at the final depth.
+
+Sensors, as the node's topics carry them:
+
+- **Altimeter** (``drop_height``, ``sensor_msgs/Range.range``): tip height above the
+  mudline (m), i.e. the acoustic range with the sensor-to-tip offset already removed,
+  plus white Gaussian noise of ``altimeter_noise`` m, clipped to
+  [:data:`ALTIMETER_MIN_RANGE`, :data:`ALTIMETER_MAX_RANGE`], sampled at
+  ``altimeter_rate`` Hz. Below the mudline an altimeter has no useful range. The
+  decision here: from the first sample at or after the impact instant the altimeter
+  reports ``0.0`` m ("tip at or below the mudline") at its normal rate
+  (``after_impact="zero"``, the default: a reading of 0 is what a saturated altimeter
+  on the seabed returns and tells the consumer that the tip is in the soil), or
+  sends nothing more (``after_impact="silent"``). In the soil the tip depth is not
+  measured; a consumer obtains it by integrating the speed from the impact instant.
+- **Vertical velocity** (``speed``, ``geometry_msgs/TwistStamped.twist.linear.z``):
+  REP 103, z up, so a falling anchor reads negative. It is an accelerometer-integrating
+  IMU: white noise of ``speed_noise`` m/s per sample plus a random-walk drift of
+  ``speed_drift`` m/s per square-root second (the integrated accelerometer bias),
+  sampled at ``imu_rate`` Hz through the whole recording, in the soil and at rest too.
+- **Soil** (``soil``, ``std_msgs/String.data``): a YAML mapping of the ``soil.*``
+  parameter names to the values the simulated seabed has, sent once at ``soil_time`` s.
+
+Stamps are integer nanoseconds, ``start_ns`` at t = 0. The two sensors sample on their
+own clocks: the IMU's first sample is ``imu_offset`` s after the altimeter's, so
+height and speed stamps are close but never equal, as with real hardware.
+
+Example (what the simulator node does, with its own clock and publishers)::
+
+    from anchor_predictor.drop_simulation import simulate_drop
+    drop = simulate_drop(params, drop_height=30.0, seed=1)
+    for event in drop.events():            # time-ordered
+        wait_until(event.stamp_ns)
+        publish(event.topic, event.value)  # Range.range, Twist.linear.z or String.data
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Iterator
+
+import numpy as np
+import yaml
+from scipy.interpolate import CubicHermiteSpline
+
+from .parameters import SCHEMA, Parameters
+from .prediction import predict
+
+# sensor_msgs/Range metadata of the simulated altimeter (what the simulator node and the
+# sample bag put in min_range, max_range, field_of_view, radiation_type).
+ALTIMETER_MIN_RANGE = 0.0      # m: 0 is a valid reading, "at or below the mudline"
+ALTIMETER_MAX_RANGE = 200.0    # m
+ALTIMETER_FIELD_OF_VIEW = 0.1  # rad, a narrow-beam acoustic altimeter
+ALTIMETER_RADIATION_TYPE = 0   # sensor_msgs/Range.ULTRASOUND
+
+TOPIC_HEIGHT = "drop_height"
+TOPIC_SPEED = "speed"
+TOPIC_SOIL = "soil"
+
+AFTER_IMPACT_CHOICES = ("zero", "silent")
+
+# Dense sampling of the truth; Hermite interpolation between these samples is accurate
+# to well below a millimetre for the installations the model describes.
+_TRUTH_SAMPLES = 4001
+_TRUTH_WATER_SAMPLES = 2001
+
+
+@dataclass(frozen=True)
+class SensorEvent:
+    """One reading, as the simulator publishes it.
+
+    ``topic`` is one of ``drop_height`` (value: tip height above the mudline, m),
+    ``speed`` (value: vertical velocity, m/s, z up) or ``soil`` (value: YAML text).
+    """
+
+    stamp_ns: int
+    topic: str
+    value: float | str
+
+
+@dataclass(frozen=True)
+class SimulatedDrop:
+    """Readings and truth of one simulated installation (SI units, stamps in ns).
+
+    Arrays of readings are in time order. ``true_*`` arrays are the noise-free values at
+    the same stamps: tip height above the mudline (m, negative once in the soil) at the
+    altimeter stamps, and vertical velocity (m/s, z up) and tip depth below the mudline
+    (m) at the IMU stamps.
+    """
+
+    height_stamps_ns: np.ndarray   # int64
+    heights: np.ndarray            # m, Range.range
+    speed_stamps_ns: np.ndarray    # int64
+    vertical_velocities: np.ndarray  # m/s, z up
+    soil_stamp_ns: int
+    soil_text: str
+    true_heights: np.ndarray       # m at height_stamps_ns
+    true_vertical_velocities: np.ndarray  # m/s at speed_stamps_ns
+    true_depths_at_speed: np.ndarray      # m at speed_stamps_ns
+    start_ns: int                  # stamp of t = 0, the recording's first instant
+    release_ns: int                # instant of release
+    impact_ns: int                 # instant the tip touches the mudline (rounded to ns)
+    rest_ns: int                   # instant the anchor comes to rest
+    end_ns: int                    # end of the recording
+    drop_height: float             # m, tip height at release
+    impact_speed: float            # m/s, downward, from the library's prediction
+    final_depth: float             # m, tip depth at rest
+    params: Parameters = field(repr=False)
+
+    @property
+    def duration(self) -> float:
+        """Length of the recording (s)."""
+        return (self.end_ns - self.start_ns) * 1e-9
+
+    def events(self) -> Iterator[SensorEvent]:
+        """All readings as :class:`SensorEvent` in stamp order (ties: soil, height, speed)."""
+        rows = [(self.soil_stamp_ns, 0, TOPIC_SOIL, self.soil_text)]
+        rows += [(int(s), 1, TOPIC_HEIGHT, float(v))
+                 for s, v in zip(self.height_stamps_ns, self.heights)]
+        rows += [(int(s), 2, TOPIC_SPEED, float(v))
+                 for s, v in zip(self.speed_stamps_ns, self.vertical_velocities)]
+        rows.sort(key=lambda row: (row[0], row[1]))
+        for stamp, _, topic, value in rows:
+            yield SensorEvent(stamp, topic, value)
+
+    def __len__(self) -> int:
+        """Number of readings (messages) in the recording."""
+        return 1 + len(self.heights) + len(self.speed_stamps_ns)
+
+
+def soil_message_text(params: Parameters) -> str:
+    """The ``soil`` topic text for a parameter set: YAML, every ``soil.*`` name to its value.
+
+    Example: ``"soil.adhesion_factor: 0.4\\nsoil.density: 2000.0\\n..."``; the node
+    applies it as a (here complete) soil update.
+    """
+    values = {spec.name: params[spec.name] for spec in SCHEMA
+              if spec.name.startswith("soil.")}
+    return yaml.safe_dump(values, default_flow_style=False, sort_keys=True)
+
+
+def _truth(params: Parameters, drop_height: float):
+    """Depth d(t) and downward speed u(t) splines from release (t = 0) to rest, and the
+    prediction they come from."""
+    result = predict(params, drop_height=drop_height, speed=0.0,
+                     samples=_TRUTH_SAMPLES, water_samples=_TRUTH_WATER_SAMPLES)
+    prof = result.profile
+    depth = CubicHermiteSpline(prof.time, prof.depth, prof.speed)
+    speed = CubicHermiteSpline(prof.time, prof.speed, prof.acceleration)
+    return result, depth, speed
+
+
+def simulate_drop(params: Parameters, drop_height: float = 30.0, *,
+                  altimeter_rate: float = 10.0, imu_rate: float = 20.0,
+                  altimeter_noise: float = 0.05, speed_noise: float = 0.03,
+                  speed_drift: float = 0.01, heave_amplitude: float = 0.15,
+                  heave_period: float = 8.0, hang_time: float = 5.0,
+                  rest_time: float = 2.0, soil_time: float = 0.05,
+                  imu_offset: float = 0.003, after_impact: str = "zero",
+                  start_ns: int = 0, seed: int = 0) -> SimulatedDrop:
+    """Simulate one installation and return its sensor readings (see the module doc).
+
+    Arguments (SI units): ``params`` are the truth (anchor, soil, water);
+    ``drop_height`` m, tip above the mudline at release; ``altimeter_rate`` and
+    ``imu_rate`` Hz; ``altimeter_noise`` m and ``speed_noise`` m/s, standard deviations of
+    the white noise; ``speed_drift`` m/s/sqrt(s), random-walk intensity of the IMU's
+    velocity error; ``heave_amplitude`` m and ``heave_period`` s of the hanging anchor;
+    ``hang_time`` s before release, ``rest_time`` s recorded after rest; ``soil_time`` s,
+    when the soil message is sent; ``imu_offset`` s, IMU clock phase behind the
+    altimeter's; ``after_impact`` ``"zero"`` or ``"silent"`` (altimeter in the soil);
+    ``start_ns`` the stamp of t = 0; ``seed`` for the noise (same seed, same readings).
+
+    Raises ValueError for a bad setting and PredictionError if the model cannot predict
+    the drop.
+    """
+    if after_impact not in AFTER_IMPACT_CHOICES:
+        raise ValueError(f"after_impact = {after_impact!r}: must be one of "
+                         f"{', '.join(AFTER_IMPACT_CHOICES)}")
+    positive = {"altimeter_rate": altimeter_rate, "imu_rate": imu_rate,
+                "heave_period": heave_period}
+    non_negative = {"drop_height": drop_height, "altimeter_noise": altimeter_noise,
+                    "speed_noise": speed_noise, "speed_drift": speed_drift,
+                    "heave_amplitude": heave_amplitude, "hang_time": hang_time,
+                    "rest_time": rest_time, "soil_time": soil_time,
+                    "imu_offset": imu_offset}
+    for name, value in {**positive, **non_negative}.items():
+        if not isinstance(value, (int, float)) or not math.isfinite(value) or \
+                value < 0 or (name in positive and value == 0):
+            raise ValueError(f"{name} = {value!r}: must be a finite number "
+                             f"{'> 0' if name in positive else '>= 0'}")
+    if heave_amplitude * 2.0 > drop_height:
+        raise ValueError(f"heave_amplitude = {heave_amplitude!r} m: the heave trough "
+                         f"would put the tip below the mudline (drop_height "
+                         f"{drop_height!r} m)")
+    # One noise stream per sensor, so that a setting of one sensor (its rate, or
+    # after_impact) leaves the other's readings unchanged for the same seed.
+    rng_h, rng_v = (np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(2))
+    result, depth_of, speed_of = _truth(params, drop_height)
+    t_release = float(hang_time)
+    t_impact = t_release + result.time_to_impact
+    t_rest = t_release + result.time_to_rest
+    t_end = t_rest + rest_time
+    omega = 2.0 * math.pi / heave_period
+
+    def true_state(t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Tip depth (m, down) and vertical velocity (m/s, z up) at recording times t."""
+        phase = omega * (t - t_release)
+        hang_depth = -(drop_height + heave_amplitude * (np.cos(phase) - 1.0))
+        hang_vz = -heave_amplitude * omega * np.sin(phase)
+        tau = np.clip(t - t_release, 0.0, result.time_to_rest)
+        moving_depth, moving_vz = depth_of(tau), -speed_of(tau)
+        hanging = t < t_release
+        depth = np.where(hanging, hang_depth, moving_depth)
+        vz = np.where(hanging, hang_vz, np.where(t >= t_rest, 0.0, moving_vz))
+        return depth, vz
+
+    def sample_times(rate: float, offset: float) -> np.ndarray:
+        return offset + np.arange(int(math.floor((t_end - offset) * rate)) + 1) / rate
+
+    t_h = sample_times(altimeter_rate, 0.0)
+    if after_impact == "silent":
+        t_h = t_h[t_h < t_impact]
+    depth_h, _ = true_state(t_h)
+    true_heights = -depth_h
+    heights = true_heights + rng_h.normal(0.0, altimeter_noise, t_h.size)
+    heights = np.clip(heights, ALTIMETER_MIN_RANGE, ALTIMETER_MAX_RANGE)
+    heights[t_h >= t_impact] = 0.0
+
+    t_v = sample_times(imu_rate, imu_offset)
+    depth_v, vz = true_state(t_v)
+    drift = np.cumsum(rng_v.normal(0.0, speed_drift * math.sqrt(1.0 / imu_rate), t_v.size))
+    readings = vz + drift + rng_v.normal(0.0, speed_noise, t_v.size)
+
+    def ns(t):
+        return start_ns + np.round(np.asarray(t) * 1e9).astype(np.int64)
+
+    return SimulatedDrop(
+        height_stamps_ns=ns(t_h), heights=heights,
+        speed_stamps_ns=ns(t_v), vertical_velocities=readings,
+        soil_stamp_ns=int(ns(soil_time)), soil_text=soil_message_text(params),
+        true_heights=true_heights, true_vertical_velocities=vz,
+        true_depths_at_speed=depth_v,
+        start_ns=int(start_ns), release_ns=int(ns(t_release)), impact_ns=int(ns(t_impact)),
+        rest_ns=int(ns(t_rest)), end_ns=int(ns(t_end)), drop_height=float(drop_height),
+        impact_speed=float(result.impact_speed), final_depth=float(result.final_depth),
+        params=params)
