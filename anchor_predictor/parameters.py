@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Iterable, Mapping
@@ -232,6 +233,26 @@ def flatten(tree: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
     return flat
 
 
+class _Yaml12FloatLoader(yaml.SafeLoader):
+    """SafeLoader that also reads 1e5 and 1.0e5 as floats (YAML 1.2, as rcl's parameter
+    parser does); PyYAML's YAML 1.1 rules would make them strings."""
+
+
+_Yaml12FloatLoader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
+                   |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
+                   |\.[0-9_]+(?:[eE][-+]?[0-9]+)?
+                   |[-+]?\.(?:inf|Inf|INF)
+                   |\.(?:nan|NaN|NAN))$""", re.X),
+    list("-+0123456789."))
+
+
+def load_yaml(text: str):
+    """Parse YAML text with the float rules of ROS 2 parameter files."""
+    return yaml.load(text, Loader=_Yaml12FloatLoader)
+
+
 def parameters_from_yaml_text(text: str, source: str = "<text>",
                               node_names: Iterable[str] = (NODE_NAME,)) -> dict[str, Any]:
     """The flat ``ros__parameters`` of a ROS 2 parameter YAML document (not yet validated).
@@ -240,7 +261,7 @@ def parameters_from_yaml_text(text: str, source: str = "<text>",
     slash) are merged, the node's own entries winning, as rcl does.
     """
     try:
-        document = yaml.safe_load(text)
+        document = load_yaml(text)
     except yaml.YAMLError as exc:
         line = getattr(getattr(exc, "problem_mark", None), "line", None)
         where = f" line {line + 1}" if line is not None else ""

@@ -7,7 +7,7 @@
       mass: 100000.0          # kg, "m = 100 metric tons" (Figure 3 caption)
       radius: 0.6             # m, shank radius R (Figure 3)
       length: 15.3            # m, overall tip-to-tail = caption's L = 15 m + R/2 (NOTES item 2)
-      volume: 0.0             # m^3, 0 = Rankine-ovoid volume (17.4 m^3 here)
+      volume: 0.0             # m^3, 0 = Rankine-ovoid volume (16.75 m^3 here)
       drag_coefficient: 0.7   # C_D in water, typical of finned torpedo anchors; calibrate
       added_mass_coefficient: 0.02  # C_a in water, slender-body axial value; calibrate
     soil:

@@ -1,0 +1,219 @@
+"""Predictions from the mudline: NOTES.md's reference table, the paper's section-3 claims,
+the solver against scipy, and the API's contract."""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from anchor_predictor import motion
+from anchor_predictor.model import PredictionError, load_parameters, predict
+from anchor_predictor.resistance import PenetrationResistance
+
+from .helpers import PARAMS_FILE
+
+# NOTES.md, "Reference values": U0 -> (depth, time, max speed) paper; (depth, time) area.
+REFERENCE = {
+    0: ((30.41, 3.716, 13.63), (27.42, 3.562)),
+    10: ((33.56, 2.857, 16.91), (30.48, 2.707)),
+    20: ((40.71, 2.392, 24.29), (37.25, 2.259)),
+    30: ((49.39, 2.154, 33.16), (45.30, 2.033)),
+}
+
+
+@pytest.fixture(scope="module")
+def params():
+    return load_parameters(PARAMS_FILE)
+
+
+@pytest.mark.parametrize("u0", sorted(REFERENCE))
+def test_reference_table_paper_form(params, u0):
+    (depth, time, vmax), _ = REFERENCE[u0]
+    r = predict(params, impact_speed=u0)
+    assert r.final_depth == pytest.approx(depth, rel=5e-3)
+    assert r.time_to_rest == pytest.approx(time, rel=5e-3)
+    assert r.max_speed == pytest.approx(vmax, rel=5e-3)
+
+
+@pytest.mark.parametrize("u0", sorted(REFERENCE))
+def test_reference_table_area_weighted_form(params, u0):
+    _, (depth, time) = REFERENCE[u0]
+    r = predict(params.updated({"model.traction_integral": "area_weighted"}), impact_speed=u0)
+    assert r.final_depth == pytest.approx(depth, rel=5e-3)
+    assert r.time_to_rest == pytest.approx(time, rel=5e-3)
+
+
+def test_surface_forms_differ_by_about_ten_percent(params):
+    paper = predict(params, impact_speed=20).final_depth
+    area = predict(params.updated({"model.traction_integral": "area_weighted"}),
+                   impact_speed=20).final_depth
+    assert 0.05 < (paper - area) / paper < 0.15
+
+
+@pytest.mark.parametrize("u0", [0.0, 5.0, 20.0, 30.0])
+def test_speed_grows_peaks_then_falls_to_zero(params, u0):
+    r = predict(params, impact_speed=u0)
+    i = int(np.argmax(r.speed))
+    assert 0 < i < len(r.speed) - 1
+    assert np.all(np.diff(r.speed[: i + 1]) > 0)
+    assert np.all(np.diff(r.speed[i:]) < 0)
+    assert r.speed[-1] == 0.0 and r.max_speed >= r.speed.max()
+    assert r.depth_at_max_speed == pytest.approx(np.interp(r.max_speed, r.speed[: i + 1],
+                                                           r.depth[: i + 1]), abs=0.5)
+
+
+def test_faster_impact_goes_deeper_and_stops_earlier(params):
+    results = [predict(params, impact_speed=u) for u in (0, 5, 10, 15, 20, 25, 30)]
+    depths = [r.final_depth for r in results]
+    times = [r.time_to_rest for r in results]
+    assert np.all(np.diff(depths) > 0)
+    assert np.all(np.diff(times) < 0)
+    # "This maximum is reached earlier for anchors whose impact speed is greater."
+    t_peak = [r.time[np.argmax(r.speed)] for r in results]
+    assert np.all(np.diff(t_peak) <= 0)
+
+
+@pytest.mark.parametrize("u0", [10.0, 20.0, 30.0])
+def test_shear_exceeds_normal_over_most_of_the_run(params, u0):
+    """Section 3: shear and normal resistance are comparable, the former greater, for
+    the most part of the run."""
+    r = predict(params, impact_speed=u0, samples=801)
+    prof = r.profile
+    moving = prof.speed > 0.05 * r.max_speed
+    assert np.mean(prof.shear_force[moving] > prof.normal_force[moving]) > 0.6
+    late = prof.time > prof.time[np.argmax(prof.speed)]
+    assert np.all(prof.shear_force[late] > prof.normal_force[late])
+    assert np.all(prof.shear_force[late] < 2.0 * prof.normal_force[late])
+
+
+@pytest.mark.parametrize("u0", [10.0, 20.0, 30.0])
+def test_resistance_peaks_with_deceleration_and_rate_effect_with_speed(params, u0):
+    """Section 3 also says both resistances peak at peak speed. That cannot hold
+    literally: N = m (g - du/dt) equals m g at peak speed and must exceed it for the
+    anchor to stop, so the total peaks at the peak deceleration (NOTES.md's reference
+    motion, which this model reproduces, has it late in the run). What does peak at
+    peak speed is the rate enhancement R_f of the strength, i.e. the shear resistance
+    relative to its static value at the same depth."""
+    r = predict(params, impact_speed=u0, samples=801)
+    prof = r.profile
+    total = prof.normal_force + prof.shear_force
+    assert prof.time[np.argmax(total)] == pytest.approx(
+        prof.time[np.argmax(prof.deceleration)], abs=2 * (prof.time[1] - prof.time[0]))
+    i_peak = int(np.argmax(prof.speed))
+    m, g = params.anchor_mass, params.gravity
+    # The sample nearest the peak, not the peak itself: within a percent of m g.
+    assert total[i_peak] == pytest.approx(m * g, rel=1e-2)
+    static_shear = PenetrationResistance(params).coefficients(prof.depth).friction
+    embedded = prof.depth > 0.5
+    amplification = prof.shear_force[embedded] / static_shear[embedded]
+    assert prof.time[embedded][np.argmax(amplification)] == pytest.approx(
+        prof.time[i_peak], abs=2 * (prof.time[1] - prof.time[0]))
+
+
+def test_forces_balance_the_motion(params):
+    """m (g - du/dt) = N = normal + shear at every sample, (2.1)."""
+    r = predict(params, impact_speed=20)
+    p = r.profile
+    m, g = params.anchor_mass, params.gravity
+    assert np.allclose(m * (g - p.acceleration), p.normal_force + p.shear_force,
+                       rtol=1e-10, atol=1e-6)
+    assert np.array_equal(p.deceleration, -p.acceleration)
+
+
+def test_profile_grid_and_units(params):
+    r = predict(params, impact_speed=20, samples=51)
+    assert len(r.time) == len(r.depth) == len(r.speed) == 51
+    assert r.time[0] == 0.0 and r.time[-1] == r.time_to_rest
+    assert np.allclose(np.diff(r.time), r.time_to_rest / 50)
+    assert r.depth[0] == 0.0 and r.depth[-1] == r.final_depth
+    assert r.speed[0] == 20.0 and set(r.profile.phase) == {"soil"}
+    assert r.impact_speed == 20.0 and r.time_to_impact == 0.0
+
+
+def test_solver_matches_scipy_solve_ivp_on_the_same_right_hand_side(params):
+    res = PenetrationResistance(params)
+    acc = res.scalar_acceleration()
+
+    def stop(t, y):
+        return y[1]
+    stop.terminal, stop.direction = True, -1
+    for u0 in (0.0, 20.0):
+        ref = solve_ivp(lambda t, y: (y[1], acc(y[0], y[1])), (0, 50), [0.0, u0],
+                        method="DOP853", rtol=1e-12, atol=1e-12, events=stop,
+                        dense_output=True)
+        r = predict(params, impact_speed=u0)
+        assert r.final_depth == pytest.approx(ref.y_events[0][0][0], rel=2e-6)
+        assert r.time_to_rest == pytest.approx(ref.t_events[0][0], rel=2e-6)
+        d_ref, u_ref = ref.sol(r.time)
+        assert np.allclose(r.depth, d_ref, rtol=0, atol=1e-4)
+        assert np.allclose(r.speed, u_ref, rtol=0, atol=1e-4)
+
+
+def test_dopri_solves_a_linear_oscillator_exactly():
+    """d'' = -w^2 d from rest at d = 1: u = -w sin(w t) reaches 0 again at t = pi / w."""
+    w = 2.0
+    traj, index = motion.integrate(lambda d, u: -w * w * d, 1.0, 0.0,
+                                   [motion.Crossing(1, 0.0, +1)], t_max=10.0,
+                                   rtol=1e-10, atol=(1e-12, 1e-12))
+    assert index == 0
+    assert traj.t_end == pytest.approx(math.pi / w, rel=1e-9)
+    assert traj.d[-1] == pytest.approx(-1.0, rel=1e-8)
+    t = np.linspace(0, traj.t_end, 37)
+    d, u = traj.sample(t)
+    assert np.allclose(d, np.cos(w * t), atol=1e-7)
+    assert np.allclose(u, -w * np.sin(w * t), atol=1e-7)
+
+
+def test_stop_is_located_accurately(params):
+    """At the reported stop the speed is zero and the deceleration is the model's."""
+    r = predict(params, impact_speed=20)
+    acc = PenetrationResistance(params).scalar_acceleration()
+    a_end = acc(r.final_depth, 0.0)
+    assert a_end < 0
+    # Stepping back by dt from the stop on the dense profile gives u ~ -a dt.
+    dt = r.time[-1] - r.time[-2]
+    assert r.speed[-2] == pytest.approx(-a_end * dt, rel=0.05)
+
+
+def test_start_in_soil_and_resting_state(params):
+    r = predict(params, impact_speed=20)
+    mid = len(r.time) // 3
+    again = predict(params, tip_depth=float(r.depth[mid]), speed=float(r.speed[mid]))
+    assert again.final_depth == pytest.approx(r.final_depth, rel=1e-5)
+    assert again.impact_speed is None and again.time_to_impact is None
+    # At rest deep in the soil, the static resistance carries the weight: it stays.
+    rest = predict(params, tip_depth=r.final_depth, speed=0.0)
+    assert rest.final_depth == r.final_depth and rest.time_to_rest == 0.0
+    m, g = params.anchor_mass, params.gravity
+    assert np.allclose(rest.profile.normal_force + rest.profile.shear_force, m * g)
+
+
+@pytest.mark.parametrize("kwargs,match", [
+    (dict(impact_speed=-1.0), "impact_speed = -1.0 m/s: must be >= 0"),
+    (dict(impact_speed=float("nan")), "impact_speed = nan: must be a finite number"),
+    (dict(impact_speed="fast"), "impact_speed = 'fast': must be a finite number"),
+    (dict(drop_height=-2.0), "drop_height = -2.0 m: must be >= 0"),
+    (dict(drop_height=float("inf")), "drop_height = inf: must be a finite number"),
+    (dict(tip_depth=-0.5, speed=1.0), "tip_depth = -0.5 m: must be >= 0"),
+    (dict(drop_height=5.0, speed=-3.0), "speed = -3.0 m/s: must be >= 0"),
+    (dict(), "give exactly one of impact_speed, drop_height, tip_depth"),
+    (dict(impact_speed=3.0, drop_height=2.0), "give exactly one of"),
+    (dict(impact_speed=3.0, speed=2.0), "speed goes with drop_height or tip_depth"),
+])
+def test_bad_start_states_are_refused_clearly(params, kwargs, match):
+    with pytest.raises(PredictionError, match=match.replace("(", r"\(").replace(")", r"\)")):
+        predict(params, **kwargs)
+
+
+def test_soil_too_weak_to_stop_the_anchor_is_an_error(params):
+    # Without strength only the lithostatic pressure on the nose resists (NOTES item 6).
+    weak = params.updated({"soil.strength_gradient": 0.0, "soil.density": 10.0})
+    with pytest.raises(PredictionError, match="does not come to rest within 1000 m"):
+        predict(weak, impact_speed=20)
+
+
+def test_mudline_strength_slows_the_anchor(params):
+    base = predict(params, impact_speed=20).final_depth
+    stiffer = predict(params.updated({"soil.mudline_strength": 5000.0}), impact_speed=20)
+    assert stiffer.final_depth < base
