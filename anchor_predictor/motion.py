@@ -24,6 +24,7 @@ _B = [float(b) for b in RK45.B]
 _E = [float(e) for e in RK45.E]
 _P = np.asarray(RK45.P, float)
 _PL = _P.tolist()
+assert not any(_PL[1]), "_dense_coefficients relies on stage 2 having no dense weight"
 _SAFETY, _MIN_FACTOR, _MAX_FACTOR = 0.9, 0.2, 10.0
 _ERR_EXP = -1.0 / 5.0
 
@@ -93,9 +94,12 @@ class Trajectory:
 
 
 def _dense_coefficients(stages, comp):
-    """Q_j = sum_i k_i P_ij, j = 0..3: the dense output is y0 + h sum_j Q_j x^(j+1)."""
-    k = [st[comp] for st in stages]
-    return [sum(k[i] * _PL[i][j] for i in range(7)) for j in range(4)]
+    """Q_j = sum_i k_i P_ij, j = 0..3: the dense output is y0 + h sum_j Q_j x^(j+1).
+    (Row 1 of P is zero, as stage 2 has no weight in the solution.)"""
+    k1, _, k3, k4, k5, k6, k7 = (st[comp] for st in stages)
+    p1, _, p3, p4, p5, p6, p7 = _PL
+    return [k1 * p1[j] + k3 * p3[j] + k4 * p4[j] + k5 * p5[j] + k6 * p6[j] + k7 * p7[j]
+            for j in range(4)]
 
 
 def _dense_component(stages, comp, x):
@@ -230,8 +234,9 @@ def _locate(stages, comp, value, y_old, h):
     lo, hi = 0.0, 1.0
     f_lo = y_old - value
     x = 0.5
+    q0, q1, q2, q3 = _dense_coefficients(stages, comp)
     for _ in range(60):
-        f = y_old + h * _dense_component(stages, comp, x) - value
+        f = y_old + h * x * (q0 + x * (q1 + x * (q2 + x * q3))) - value
         if abs(f) < 1e-14 * (1.0 + abs(value)) or hi - lo < 1e-15:
             return x
         if (f < 0.0) == (f_lo < 0.0):
@@ -239,7 +244,6 @@ def _locate(stages, comp, value, y_old, h):
         else:
             hi = x
         # Newton step on the polynomial, kept inside the bracket.
-        q0, q1, q2, q3 = _dense_coefficients(stages, comp)
         slope = h * (q0 + x * (2.0 * q1 + x * (3.0 * q2 + x * 4.0 * q3)))
         x_new = x - f / slope if slope != 0.0 else 0.5 * (lo + hi)
         x = x_new if lo < x_new < hi else 0.5 * (lo + hi)
