@@ -22,13 +22,14 @@ Sensors, as the node's topics carry them:
   mudline (m), i.e. the acoustic range with the sensor-to-tip offset already removed,
   plus white Gaussian noise of ``altimeter_noise`` m, clipped to
   [:data:`ALTIMETER_MIN_RANGE`, :data:`ALTIMETER_MAX_RANGE`], sampled at
-  ``altimeter_rate`` Hz. Below the mudline an altimeter has no useful range. The
-  decision here: from the first sample at or after the impact instant the altimeter
-  reports ``0.0`` m ("tip at or below the mudline") at its normal rate
-  (``after_impact="zero"``, the default: a reading of 0 is what a saturated altimeter
-  on the seabed returns and tells the consumer that the tip is in the soil), or
-  sends nothing more (``after_impact="silent"``). In the soil the tip depth is not
-  measured; a consumer obtains it by integrating the speed from the impact instant.
+  ``altimeter_rate`` Hz. Below the mudline a buried acoustic altimeter gets no echo and
+  gives no useful range. The decision here: its last reading is the last sample before
+  the tip touches the mudline, and it sends nothing after (``after_impact="silent"``,
+  the default), so a consumer that predicts from the newest height keeps the state of
+  the last moment it was measured; or, with ``after_impact="zero"``, it keeps sending
+  ``0.0`` m ("tip at or below the mudline") at its normal rate, for consumers that
+  detect the impact from it. Either way the tip depth in the soil is not measured; it
+  is the integral of the downward speed from the impact instant.
 - **Vertical velocity** (``speed``, ``geometry_msgs/TwistStamped.twist.linear.z``):
   REP 103, z up, so a falling anchor reads negative. It is an accelerometer-integrating
   IMU: white noise of ``speed_noise`` m/s per sample plus a random-walk drift of
@@ -74,7 +75,7 @@ TOPIC_HEIGHT = "drop_height"
 TOPIC_SPEED = "speed"
 TOPIC_SOIL = "soil"
 
-AFTER_IMPACT_CHOICES = ("zero", "silent")
+AFTER_IMPACT_CHOICES = ("silent", "zero")
 
 # Dense sampling of the truth; Hermite interpolation between these samples is accurate
 # to well below a millimetre for the installations the model describes.
@@ -173,7 +174,7 @@ def simulate_drop(params: Parameters, drop_height: float = 30.0, *,
                   speed_drift: float = 0.01, heave_amplitude: float = 0.15,
                   heave_period: float = 8.0, hang_time: float = 5.0,
                   rest_time: float = 2.0, soil_time: float = 0.05,
-                  imu_offset: float = 0.003, after_impact: str = "zero",
+                  imu_offset: float = 0.003, after_impact: str = "silent",
                   start_ns: int = 0, seed: int = 0) -> SimulatedDrop:
     """Simulate one installation and return its sensor readings (see the module doc).
 
@@ -184,7 +185,7 @@ def simulate_drop(params: Parameters, drop_height: float = 30.0, *,
     velocity error; ``heave_amplitude`` m and ``heave_period`` s of the hanging anchor;
     ``hang_time`` s before release, ``rest_time`` s recorded after rest; ``soil_time`` s,
     when the soil message is sent; ``imu_offset`` s, IMU clock phase behind the
-    altimeter's; ``after_impact`` ``"zero"`` or ``"silent"`` (altimeter in the soil);
+    altimeter's; ``after_impact`` ``"silent"`` or ``"zero"`` (altimeter in the soil);
     ``start_ns`` the stamp of t = 0; ``seed`` for the noise (same seed, same readings).
 
     Raises ValueError for a bad setting and PredictionError if the model cannot predict

@@ -102,7 +102,7 @@ def test_altimeter_after_impact(params):
     assert in_soil.any() and np.all(zero.heights[in_soil] == 0.0)
     assert zero.height_stamps_ns[-1] > zero.rest_ns
     assert np.all(zero.heights >= ds.ALTIMETER_MIN_RANGE)
-    silent = ds.simulate_drop(params, 30.0, after_impact="silent", seed=1)
+    silent = ds.simulate_drop(params, 30.0, seed=1)   # the default
     assert np.all(silent.height_stamps_ns < silent.impact_ns)
     assert np.array_equal(silent.heights, zero.heights[~in_soil])
     assert np.array_equal(silent.vertical_velocities, zero.vertical_velocities)
