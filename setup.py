@@ -25,6 +25,10 @@ setup(
     entry_points={
         "console_scripts": [
             "anchor-predict = anchor_predictor.cli:main",
+            "anchor_predictor_node = anchor_predictor.node:main",
+            "drop_simulator = anchor_predictor.drop_simulator:main",
+            "anchor_monitor = anchor_predictor.monitor:main",
+            "anchor_predictor_demo = anchor_predictor.demo:main",
         ],
     },
 )

@@ -1,0 +1,386 @@
+"""ROS 2 node ``anchor_predictor``: measured drop height, speed and soil in; predicted
+profile, final depth and impact speed out, computed in one worker thread.
+
+A thin shell around :class:`anchor_predictor.tracking.Tracker` (validation, pairing,
+time jumps, coalescing) and :func:`anchor_predictor.model.predict`. Subscription and
+parameter callbacks only validate and store; the worker thread predicts from the newest
+state and publishes. The interface is documented in the README, section "ROS 2 node".
+
+Run: ``anchor_predictor_node --ros-args --params-file config/params.yaml``.
+"""
+
+from __future__ import annotations
+
+import sys
+import threading
+import time
+from typing import Any
+
+import rclpy
+from builtin_interfaces.msg import Duration as DurationMsg
+from builtin_interfaces.msg import Time as TimeMsg
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import TwistStamped
+from rcl_interfaces.msg import SetParametersResult
+from rclpy.clock import JumpThreshold
+from rclpy.duration import Duration
+from rclpy.exceptions import ParameterException
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy)
+from rclpy.qos_overriding_options import QoSOverridingOptions
+from sensor_msgs.msg import Range
+from std_msgs.msg import Float64, String
+from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+
+from .parameters import (NODE_NAME, SCHEMA, SPECS, ParameterError, default_params_path,
+                         make_parameters, model_values, parameters_from_yaml_text)
+from .prediction import PredictionError
+from .ros_parameters import declarations
+from .tracking import (ERROR, FRAME_ID_DEFAULT, FRAME_ID_NAME, HEIGHT, NS_PER_S, OK,
+                       PARAMETER, SETTING_SPECS, SETTING_SPECS_BY_NAME, SOIL, SPEED,
+                       InputRejected, Outcome, Request, Settings, Tracker, WARN,
+                       predict_request)
+
+# Subscriptions: best effort matches both reliable and best-effort (sensor data)
+# publishers; the newest sample is what counts, so a short queue is enough.
+INPUT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
+                       reliability=ReliabilityPolicy.BEST_EFFORT,
+                       durability=DurabilityPolicy.VOLATILE)
+# Results: the latest one, kept for late subscribers.
+LATCHED_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                         reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+DIAGNOSTICS_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
+                             reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.VOLATILE)
+JOINT_NAME = "anchor_tip"
+_LEVEL_BYTES = {OK: DiagnosticStatus.OK, WARN: DiagnosticStatus.WARN,
+                ERROR: DiagnosticStatus.ERROR}
+# A repeated rejection of one kind is logged at most this often (s); a new reason at
+# once. Rate-limiting a log is no decision about the data, so it uses a monotonic clock.
+LOG_REPEAT_S = 2.0
+_OUR_NAMES = set(SPECS) | set(SETTING_SPECS_BY_NAME) | {FRAME_ID_NAME}
+_FLOAT_NAMES = {s.name for s in SCHEMA if not s.is_text} | set(SETTING_SPECS_BY_NAME)
+
+
+class StartupError(RuntimeError):
+    """The node cannot start on the parameters it was given (message is one line)."""
+
+
+def stamp_ns(stamp: TimeMsg) -> int:
+    """builtin_interfaces/Time as integer ns."""
+    return int(stamp.sec) * NS_PER_S + int(stamp.nanosec)
+
+
+def time_msg(ns: int) -> TimeMsg:
+    return TimeMsg(sec=ns // NS_PER_S, nanosec=ns % NS_PER_S)
+
+
+def duration_msg(seconds: float) -> DurationMsg:
+    ns = round(seconds * NS_PER_S)
+    return DurationMsg(sec=ns // NS_PER_S, nanosec=ns % NS_PER_S)
+
+
+def bundled_defaults() -> dict[str, Any]:
+    """Declared defaults: schema defaults overlaid with the bundled config/params.yaml
+    (so the node runs without --params-file on the Figure 3 anchor in Kaolin clay)."""
+    values: dict[str, Any] = {s.name: s.default for s in SCHEMA + SETTING_SPECS}
+    values[FRAME_ID_NAME] = FRAME_ID_DEFAULT
+    try:
+        path = default_params_path()
+        flat = parameters_from_yaml_text(path.read_text(encoding="utf-8"), str(path))
+    except (ParameterError, OSError):
+        return values
+    values.update({k: v for k, v in flat.items() if k in values})
+    return values
+
+
+class PredictorNode(Node):
+    """The anchor_predictor node (see the module doc and the README)."""
+
+    def __init__(self, **kwargs):
+        super().__init__(NODE_NAME, **kwargs)
+        defaults = bundled_defaults()
+        missing = [name for name, value in defaults.items() if value is None]
+        if missing:
+            raise StartupError(f"no value for {', '.join(missing)} and the bundled "
+                               "config/params.yaml was not found: pass --params-file")
+        try:
+            for name, default, descriptor in declarations(defaults):
+                self.declare_parameter(name, default, descriptor)
+        except ParameterException as exc:
+            raise StartupError(f"parameter refused at start: {exc}") from None
+        values = {name: self.get_parameter(name).value for name in _OUR_NAMES}
+        try:
+            params = make_parameters(model_values(values))
+            settings = Settings.from_values(values)
+        except ParameterError as exc:
+            raise StartupError(f"parameter refused at start: {exc}") from None
+        # A params file may write 100000 for a float; store it as the double it is.
+        integers = [Parameter(n, Parameter.Type.DOUBLE, float(v)) for n, v in values.items()
+                    if n in _FLOAT_NAMES and isinstance(v, int)]
+        if integers:
+            self.set_parameters(integers)
+
+        self.tracker = Tracker(params, settings)
+        self._diag_lock = threading.Lock()
+        self._last_diag: tuple[int, str] | None = None
+        self._logged: dict[str, tuple[str, float]] = {}
+        self._setting_kind = PARAMETER
+        self.add_pre_set_parameters_callback(self._pre_set)
+        self.add_on_set_parameters_callback(self._on_set)
+        self.add_post_set_parameters_callback(self._post_set)
+
+        self._profile_pub = self.create_publisher(JointTrajectory, "profile", LATCHED_QOS)
+        self._depth_pub = self.create_publisher(Float64, "final_depth", LATCHED_QOS)
+        self._impact_pub = self.create_publisher(Float64, "impact_speed", LATCHED_QOS)
+        self._diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics",
+                                               DIAGNOSTICS_QOS)
+        overrides = QoSOverridingOptions.with_default_policies()
+        self.create_subscription(Range, "drop_height", self._on_height, INPUT_QOS,
+                                 qos_overriding_options=overrides)
+        self.create_subscription(TwistStamped, "speed", self._on_speed, INPUT_QOS,
+                                 qos_overriding_options=overrides)
+        self.create_subscription(String, "soil", self._on_soil, INPUT_QOS,
+                                 qos_overriding_options=overrides)
+        # Any backward jump reaches the tracker, which applies node.time_jump_threshold.
+        self._jump_handle = self.get_clock().create_jump_callback(
+            JumpThreshold(min_forward=None, min_backward=Duration(nanoseconds=-1),
+                          on_clock_change=True),
+            post_callback=self._on_clock_jump)
+        self._diag_timer = self.create_timer(settings.diagnostic_period,
+                                             self._periodic_status)
+        self._worker = threading.Thread(target=self._work, name="anchor_predictor_worker")
+        self._worker.start()
+        self.get_logger().info(
+            "ready: anchor.mass {:g} kg, anchor.length {:g} m, soil.strength_gradient {:g} "
+            "Pa/m; subscribed to {}, {}, {}".format(
+                params.anchor_mass, params.anchor_length, params.soil_strength_gradient,
+                *(self.resolve_topic_name(t) for t in ("drop_height", "speed", "soil"))))
+
+    # -- inputs (executor thread: validate, store, wake the worker; never compute) ----
+
+    def _now_ns(self) -> int:
+        return self.get_clock().now().nanoseconds
+
+    def _on_height(self, msg: Range) -> None:
+        self._after_input(self.tracker.height(stamp_ns(msg.header.stamp), msg.range,
+                                              self._now_ns(), msg.min_range, msg.max_range))
+
+    def _on_speed(self, msg: TwistStamped) -> None:
+        self._after_input(self.tracker.speed(stamp_ns(msg.header.stamp),
+                                             msg.twist.linear.z, self._now_ns()))
+
+    def _on_soil(self, msg: String) -> None:
+        now = self._now_ns()
+        try:
+            changes = self.tracker.check_soil(msg.data)
+        except InputRejected as exc:
+            self.tracker.reject(SOIL, exc.reason, now)
+            self._after_input(Outcome(False, SOIL, exc.reason))
+            return
+        # Through the parameter interface, so the change shows in the node's parameters
+        # and passes the very checks of `ros2 param set`; atomic: all or nothing.
+        self._setting_kind = SOIL
+        try:
+            result = self.set_parameters_atomically(
+                [Parameter(name, Parameter.Type.DOUBLE, value)
+                 for name, value in changes.items()])
+        finally:
+            self._setting_kind = PARAMETER
+        if not result.successful:
+            self.tracker.reject(SOIL, result.reason, now)
+            self._after_input(Outcome(False, SOIL, result.reason))
+            return
+        self.get_logger().info("soil updated: " + ", ".join(
+            f"{name} = {value:g}" for name, value in changes.items()))
+        self._publish_status()
+
+    def _after_input(self, outcome: Outcome) -> None:
+        if outcome.reset:
+            self.get_logger().info(f"inputs reset: {outcome.reset}")
+        if not outcome.accepted and not outcome.ignored:
+            self._log_rejection(outcome.kind, outcome.reason)
+        self._publish_status()
+
+    def _log_rejection(self, kind: str, reason: str) -> None:
+        now = time.monotonic()
+        last = self._logged.get(kind)
+        if last is None or last[0] != reason or now - last[1] > LOG_REPEAT_S:
+            self._logged[kind] = (reason, now)
+            self.get_logger().warning(f"{kind} rejected: {reason}")
+
+    def _on_clock_jump(self, jump) -> None:
+        reason = self.tracker.clock(self._now_ns())
+        if reason:
+            self.get_logger().info(f"inputs reset: {reason}")
+            self._publish_status()
+
+    # -- parameters --------------------------------------------------------------
+
+    @staticmethod
+    def _changes(parameters: list[Parameter]) -> dict[str, Any]:
+        return {p.name: p.value for p in parameters if p.name in _OUR_NAMES}
+
+    def _pre_set(self, parameters: list[Parameter]) -> list[Parameter]:
+        """Integers become doubles; a change that will be refused is counted and logged
+        here, before rclpy's own range check could refuse it unseen."""
+        out = [Parameter(p.name, Parameter.Type.DOUBLE, float(p.value))
+               if p.name in _FLOAT_NAMES and p.type_ == Parameter.Type.INTEGER else p
+               for p in parameters]
+        changes = self._changes(out)
+        if changes and self._setting_kind == PARAMETER:
+            try:
+                self.tracker.check_parameters(changes)
+            except InputRejected as exc:
+                self.tracker.reject(PARAMETER, exc.reason, self._now_ns())
+                self._log_rejection(PARAMETER, exc.reason)
+                self._publish_status()
+        return out
+
+    def _on_set(self, parameters: list[Parameter]) -> SetParametersResult:
+        changes = self._changes(parameters)
+        if changes:
+            try:
+                self.tracker.check_parameters(changes)
+            except InputRejected as exc:
+                return SetParametersResult(successful=False, reason=exc.reason)
+        return SetParametersResult(successful=True)
+
+    def _post_set(self, parameters: list[Parameter]) -> None:
+        changes = self._changes(parameters)
+        if not changes:
+            return
+        params, settings = self.tracker.check_parameters(changes)
+        period = self.tracker.settings.diagnostic_period
+        rerun = self.tracker.apply(params, settings, self._now_ns(), kind=self._setting_kind)
+        if settings.diagnostic_period != period:
+            self._diag_timer.cancel()
+            self.destroy_timer(self._diag_timer)
+            self._diag_timer = self.create_timer(settings.diagnostic_period,
+                                                 self._periodic_status)
+        if self._setting_kind == PARAMETER:
+            self.get_logger().info("parameters set: " + ", ".join(
+                f"{k} = {v!r}" for k, v in changes.items())
+                + ("; re-predicting" if rerun else ""))
+        self._publish_status()
+
+    # -- the worker thread -------------------------------------------------------
+
+    def _work(self) -> None:
+        while True:
+            request = self.tracker.take()
+            if request is None:
+                return
+            started = time.perf_counter()
+            try:
+                prediction = predict_request(request)
+            except PredictionError as exc:
+                self.tracker.done(request, error=str(exc))
+                self._worker_log(f"prediction failed: {exc}")
+                self._publish_status()
+                continue
+            except Exception as exc:  # the worker must outlive any model failure
+                self.tracker.done(request, error=f"{type(exc).__name__}: {exc}")
+                self._worker_log(f"prediction failed: {type(exc).__name__}: {exc}")
+                self._publish_status()
+                continue
+            compute_s = time.perf_counter() - started
+            try:
+                self._publish_prediction(request, prediction)
+            except Exception as exc:  # context shut down under us while stopping
+                if not self.tracker.stopped:
+                    self._worker_log(f"publishing failed: {exc}")
+            self.tracker.done(request, prediction, compute_s=compute_s)
+            self._publish_status()
+
+    def _worker_log(self, text: str) -> None:
+        if not self.tracker.stopped:
+            self.get_logger().error(text)
+
+    def _publish_prediction(self, request: Request, prediction) -> None:
+        profile = prediction.profile
+        trajectory = JointTrajectory()
+        trajectory.header.stamp = time_msg(request.stamp_ns)
+        trajectory.header.frame_id = self.tracker.settings.frame_id
+        trajectory.joint_names = [JOINT_NAME]
+        points = []
+        for t, d, u, a in zip(profile.time.tolist(), profile.depth.tolist(),
+                              profile.speed.tolist(), profile.acceleration.tolist()):
+            point = JointTrajectoryPoint()
+            point.positions = [d]
+            point.velocities = [u]
+            point.accelerations = [a]
+            point.time_from_start = duration_msg(t)
+            points.append(point)
+        trajectory.points = points
+        self._profile_pub.publish(trajectory)
+        self._depth_pub.publish(Float64(data=float(prediction.final_depth)))
+        self._impact_pub.publish(Float64(data=float(prediction.impact_speed)))
+
+    # -- diagnostics -------------------------------------------------------------
+
+    def _periodic_status(self) -> None:
+        self._publish_status(force=True)
+
+    def _publish_status(self, force: bool = False) -> None:
+        """Publish the status if forced (period) or its level or message changed."""
+        if self.tracker.stopped:
+            return
+        now = self._now_ns()
+        status = self.tracker.status(now)
+        with self._diag_lock:
+            key = (status.level, status.message)
+            if not force and key == self._last_diag:
+                return
+            self._last_diag = key
+            array = DiagnosticArray()
+            array.header.stamp = time_msg(max(now, 0))
+            array.status = [DiagnosticStatus(
+                level=_LEVEL_BYTES[status.level], name=f"{self.get_name()}: prediction",
+                message=status.message, hardware_id=self.get_fully_qualified_name(),
+                values=[KeyValue(key=k, value=v) for k, v in status.values])]
+            try:
+                self._diag_pub.publish(array)
+            except Exception:  # context already shut down while stopping
+                if not self.tracker.stopped:
+                    raise
+
+    # -- life cycle --------------------------------------------------------------
+
+    def close(self, timeout: float = 1.0) -> None:
+        """Stop and join the worker, then destroy the node."""
+        self.tracker.stop()
+        self._worker.join(timeout)
+        self.destroy_node()
+
+
+def main(args: list[str] | None = None) -> int:
+    """Console script ``anchor_predictor_node``; exit status 0 on SIGINT/SIGTERM."""
+    rclpy.init(args=sys.argv if args is None else args)
+    node = None
+    status = 0
+    try:
+        node = PredictorNode()
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except StartupError as exc:
+        rclpy.logging.get_logger(NODE_NAME).fatal(str(exc))
+        status = 2
+    finally:
+        try:
+            if node is not None:
+                node.close()
+        except KeyboardInterrupt:  # a second Ctrl-C while stopping
+            pass
+        rclpy.try_shutdown()
+    return status
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,248 @@
+"""The pure tracker: validation, pairing, time jumps, coalescing, soil messages, health."""
+
+import threading
+
+import pytest
+
+from anchor_predictor.model import load_parameters, predict
+from anchor_predictor.parameters import default_params_path
+from anchor_predictor.tracking import (ERROR, OK, WARN, InputRejected, Settings, Tracker,
+                                       parse_soil)
+
+S = 1_000_000_000
+T0 = 1_700_000_000 * S  # an arbitrary epoch stamp (ns)
+
+
+@pytest.fixture(scope="module")
+def params():
+    return load_parameters(default_params_path())
+
+
+@pytest.fixture
+def tracker(params):
+    return Tracker(params, Settings(input_timeout=2.0, max_skew=0.05))
+
+
+def take(tracker):
+    request = tracker.take(timeout=0)
+    assert request is not None
+    return request
+
+
+def test_first_height_without_speed_is_hanging_at_rest(tracker):
+    outcome = tracker.height(T0, 30.0, now_ns=T0)
+    assert outcome.accepted and outcome.requested
+    request = take(tracker)
+    assert (request.drop_height, request.speed, request.speed_stamp_ns) == (30.0, 0.0, None)
+    assert request.stamp_ns == T0
+
+
+def test_pairs_nearest_speed_within_skew_and_stamps_newest(tracker):
+    tracker.speed(T0 - 40_000_000, -3.0, now_ns=T0)   # 40 ms before the height
+    tracker.speed(T0 + 10_000_000, -4.0, now_ns=T0)   # 10 ms after: nearest
+    tracker.height(T0, 25.0, now_ns=T0 + 10_000_000)
+    request = take(tracker)
+    assert (request.drop_height, request.speed) == (25.0, 4.0)
+    assert request.stamp_ns == T0 + 10_000_000
+
+
+def test_speed_too_far_from_height_gives_no_prediction_and_warns(tracker):
+    tracker.speed(T0, -3.0, now_ns=T0)
+    tracker.height(T0 + 200_000_000, 25.0, now_ns=T0 + 200_000_000)
+    assert tracker.take(timeout=0) is None
+    status = tracker.status(T0 + 200_000_000)
+    assert status.level == WARN and "not paired" in status.message
+
+
+def test_heave_within_tolerance_is_rest_beyond_is_rejected(tracker):
+    assert tracker.speed(T0, 0.4, now_ns=T0).accepted
+    tracker.height(T0, 30.0, now_ns=T0)
+    assert take(tracker).speed == 0.0
+    outcome = tracker.speed(T0 + 1, 2.0, now_ns=T0)
+    assert not outcome.accepted and "upward_speed_tolerance" in outcome.reason
+    assert tracker.rejected_by_kind["speed"] == 1
+
+
+@pytest.mark.parametrize("kind,value,words", [
+    ("height", float("nan"), "finite"), ("height", float("inf"), "finite"),
+    ("height", -0.5, ">= 0"), ("height", "ten", "number"),
+    ("speed", float("nan"), "finite"), ("speed", float("-inf"), "finite"),
+])
+def test_bad_measurements_rejected_with_reason_and_last_state_kept(tracker, kind, value,
+                                                                   words):
+    tracker.height(T0, 20.0, now_ns=T0)
+    take(tracker)
+    outcome = getattr(tracker, kind)(T0 + 1000, value, now_ns=T0)
+    assert not outcome.accepted and words in outcome.reason
+    assert tracker.take(timeout=0) is None
+    status = tracker.status(T0)
+    assert status.level == WARN and status.message.startswith(
+        ("drop_height" if kind == "height" else "speed") + " rejected")
+    assert dict(status.values)["inputs_rejected"] == "1"
+
+
+def test_range_outside_declared_sensor_span_rejected(tracker):
+    outcome = tracker.height(T0, 150.0, now_ns=T0, min_range=0.0, max_range=100.0)
+    assert not outcome.accepted and "span" in outcome.reason
+    assert tracker.height(T0, 50.0, now_ns=T0, min_range=0.0, max_range=100.0).accepted
+    # An undeclared span (both 0, the message default) is not a limit.
+    assert tracker.height(T0 + 1, 150.0, now_ns=T0, min_range=0.0, max_range=0.0).accepted
+
+
+def test_unstamped_and_stale_and_future_inputs_rejected(tracker):
+    assert "unstamped" in tracker.height(0, 10.0, now_ns=T0).reason
+    assert "stale" in tracker.height(T0 - 3 * S, 10.0, now_ns=T0).reason
+    assert "ahead" in tracker.speed(T0 + 3 * S, -1.0, now_ns=T0).reason
+    assert tracker.take(timeout=0) is None
+
+
+def test_no_clock_yet_skips_age_checks(tracker):
+    assert tracker.height(5 * S, 10.0, now_ns=0).accepted
+    assert take(tracker).drop_height == 10.0
+
+
+def test_stale_state_is_not_repredicted_on_parameter_change(tracker, params):
+    tracker.height(T0, 20.0, now_ns=T0)
+    take(tracker)
+    changed = params.updated({"soil.strength_gradient": 1800.0})
+    assert not tracker.apply(changed, now_ns=T0 + 5 * S)
+    assert tracker.params == changed
+    status = tracker.status(T0 + 5 * S)
+    assert status.level == WARN and "stale" in status.message
+    # Fresh: a parameter change re-runs from the current state.
+    tracker.height(T0 + 6 * S, 20.0, now_ns=T0 + 6 * S)
+    take(tracker)
+    assert tracker.apply(params, now_ns=T0 + 6 * S)
+    assert take(tracker).trigger == "parameters"
+
+
+def test_backward_stamp_jump_resets_and_accepts_new_run(tracker):
+    tracker.speed(T0 + 100 * S, -2.0, now_ns=T0 + 100 * S)
+    tracker.height(T0 + 100 * S, 20.0, now_ns=T0 + 100 * S)
+    take(tracker)
+    outcome = tracker.height(T0 + 1 * S, 30.0, now_ns=T0 + 1 * S)   # the bag looped
+    assert outcome.accepted and "jumped back" in outcome.reset
+    request = take(tracker)
+    # The speed of the old run is gone: hanging at rest again.
+    assert (request.drop_height, request.speed) == (30.0, 0.0)
+    assert tracker.resets == 1
+
+
+def test_clock_going_back_resets(tracker):
+    tracker.height(T0, 20.0, now_ns=T0)
+    take(tracker)
+    assert "clock jumped back" in tracker.clock(T0 - 10 * S)
+    assert tracker.height(T0 - 10 * S, 5.0, now_ns=T0 - 10 * S).accepted
+    assert take(tracker).drop_height == 5.0
+
+
+def test_small_reordering_ignored_not_rejected(tracker):
+    tracker.height(T0, 20.0, now_ns=T0)
+    outcome = tracker.height(T0 - 1000, 21.0, now_ns=T0)
+    assert not outcome.accepted and outcome.ignored
+    assert tracker.inputs_rejected == 0 and tracker.out_of_order == 1
+
+
+def test_superseded_requests_are_coalesced(tracker):
+    for i in range(5):
+        tracker.height(T0 + i * 1000, 20.0 + i, now_ns=T0)
+    request = take(tracker)
+    assert request.drop_height == 24.0
+    assert tracker.requests_coalesced == 4
+
+
+def test_identical_state_is_not_requested_twice(tracker):
+    tracker.height(T0, 20.0, now_ns=T0)
+    take(tracker)
+    assert not tracker.height(T0, 20.0, now_ns=T0).requested
+
+
+def test_worker_wakes_on_input_and_on_stop(tracker):
+    taken = []
+    thread = threading.Thread(target=lambda: taken.append(tracker.take()))
+    thread.start()
+    tracker.height(T0, 20.0, now_ns=T0)
+    thread.join(2.0)
+    assert taken and taken[0].drop_height == 20.0
+    thread = threading.Thread(target=lambda: taken.append(tracker.take()))
+    thread.start()
+    tracker.stop()
+    thread.join(2.0)
+    assert not thread.is_alive() and taken[-1] is None
+
+
+def test_run_pending_matches_library_and_reports_ok(tracker, params):
+    tracker.speed(T0, -6.0, now_ns=T0)
+    tracker.height(T0, 18.0, now_ns=T0)
+    request, prediction, error = tracker.run_pending()
+    assert error == ""
+    assert prediction.final_depth == predict(params, drop_height=18.0,
+                                             speed=6.0).final_depth
+    status = tracker.status(T0)
+    assert status.level == OK and status.message == "predicting"
+    values = dict(status.values)
+    assert values["predictions_made"] == "1"
+    assert float(values["final_depth (m)"]) == pytest.approx(prediction.final_depth,
+                                                             abs=1e-4)
+
+
+def test_prediction_failure_is_error_until_next_success(tracker, params):
+    weak = params.updated({"soil.strength_gradient": 0.0, "soil.density": 1.0})
+    tracker.apply(weak, now_ns=T0)
+    tracker.height(T0, 10.0, now_ns=T0)
+    _, prediction, error = tracker.run_pending()
+    assert prediction is None and error
+    assert tracker.status(T0).level == ERROR
+    tracker.apply(params, now_ns=T0)
+    tracker.run_pending()
+    assert tracker.status(T0).level == OK
+
+
+def test_soil_text_forms_and_rejections(tracker, params):
+    assert parse_soil('{"soil.density": 1900, "soil.rate_parameter": 2e-1}') == {
+        "soil.density": 1900.0, "soil.rate_parameter": 0.2}
+    assert parse_soil("soil:\n  strength_gradient: 1800.0\n") == {
+        "soil.strength_gradient": 1800.0}
+    for text, words in [("", "empty"), ("[1, 2]", "mapping"), ("soil: {density: [",
+                                                               "not valid"),
+                        ("anchor.mass: 5.0", "only soil"), ("soil.colour: 1.0", "unknown"),
+                        ("soil.density: -1.0", "soil.density"),
+                        ("soil.density: .nan", "soil.density"),
+                        ("soil.density: heavy", "not str"),
+                        ("x" * 20000, "characters")]:
+        with pytest.raises(InputRejected, match=words):
+            parse_soil(text)
+    before = tracker.params
+    outcome = tracker.soil("soil.adhesion_factor: 1.5")
+    assert not outcome.accepted and tracker.params == before
+    assert tracker.soil("soil.adhesion_factor: 0.5").accepted
+    assert tracker.params.soil_adhesion_factor == 0.5
+
+
+def test_yaml_alias_bomb_refused_quickly():
+    text = "a: &a {soil.density: 1.0}\n" + "".join(
+        f"b{i}: &b{i} {{x: *{'a' if i == 0 else f'b{i - 1}'}, y: *{'a' if i == 0 else f'b{i - 1}'}}}\n"
+        for i in range(30))
+    with pytest.raises(InputRejected):
+        parse_soil(text)
+
+
+def test_parameter_checks_use_the_schema_and_cross_field_rules(tracker):
+    with pytest.raises(InputRejected, match="anchor.length"):
+        tracker.check_parameters({"anchor.length": 0.5})
+    with pytest.raises(InputRejected, match="not str"):
+        tracker.check_parameters({"anchor.mass": "heavy"})
+    with pytest.raises(InputRejected, match="node.input_timeout"):
+        tracker.check_parameters({"node.input_timeout": 0.0})
+    params, settings = tracker.check_parameters({"node.max_skew": 0.1,
+                                                 "anchor.mass": 120000,
+                                                 "use_sim_time": True})
+    assert settings.max_skew == 0.1 and params.anchor_mass == 120000.0
+
+
+def test_settings_from_params_file_values():
+    settings = Settings.from_values({"node.input_timeout": 3.0, "node.frame_id": "seabed",
+                                     "anchor.mass": 1.0})
+    assert (settings.input_timeout, settings.frame_id) == (3.0, "seabed")
+    with pytest.raises(ValueError, match="unknown node setting"):
+        Settings.from_values({"node.colour": 1.0})
