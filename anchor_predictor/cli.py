@@ -1,0 +1,312 @@
+"""``anchor-predict``: predict an anchor installation from the command line.
+
+    anchor-predict [--params-file FILE]
+                   (--impact-speed U0 [U0 ...] | --drop-height H [H ...] [--speed u])
+                   [--json] [--csv PATH] [--plot PATH]
+
+One prediction (``anchor_predictor.model.predict``) per impact speed or drop height, all
+with the same parameter file. Output: a readable summary per case, or with ``--json``
+exactly one JSON value on stdout; optionally a CSV of the profiles and a PNG of the
+paper's Figure 3 panels. Exit status 0 on success, 2 for a usage error, a bad parameter
+file or a start state the model refuses, 1 when an output file cannot be written.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import sys
+import textwrap
+from pathlib import Path
+from typing import Sequence, TextIO
+
+import numpy as np
+
+from .model import load_parameters, predict
+from .parameters import SCHEMA, ParameterError, Parameters, default_params_path
+from .prediction import Prediction, PredictionError
+
+PROG = "anchor-predict"
+
+# Profile columns: JSON key (also the CSV header: name_unit), Profile attribute.
+PROFILE_COLUMNS = (
+    ("time_s", "time"),
+    ("depth_m", "depth"),
+    ("speed_m_s", "speed"),
+    ("deceleration_m_s2", "deceleration"),
+    ("normal_force_n", "normal_force"),
+    ("shear_force_n", "shear_force"),
+)
+TABLE_ROWS = 10
+
+
+def _params_help() -> str:
+    lines = []
+    for spec in SCHEMA:
+        default = "required" if spec.default is None else f"default {spec.default!r}"
+        lines.append(f"    {spec.name:<30} {spec.allowed()}; {default}")
+    return "\n".join(lines)
+
+
+EPILOG = f"""\
+units:
+  SI throughout: m, s, m/s, m/s^2, kg, N (the text table shows forces in kN).
+  Depth is the tip's depth below the mudline, positive down (negative above it, during
+  the fall). Speed is downward. Time runs from the start state: the impact with
+  --impact-speed, the release with --drop-height.
+
+parameter file (--params-file):
+  A ROS 2 parameter YAML file, the same the node reads; entries under '/**' or
+  'anchor_predictor' are used, the node's own settings (use_sim_time, node.*) ignored:
+
+    /**:
+      ros__parameters:
+        anchor: {{mass: 100000.0, radius: 0.6, length: 15.3}}
+        soil: {{density: 2000.0, strength_gradient: 1500.0, adhesion_factor: 0.4,
+                rate_parameter: 0.2}}
+        model: {{traction_integral: paper}}
+
+  Parameters (allowed values; default):
+{_params_help()}
+  Unknown names, missing required ones and bad values are refused with a one-line
+  message. Scenario files for the paper's figures are in config/scenarios.
+
+--json output:
+  One object per case (a list of them for several cases) with impact_speed_m_s,
+  final_depth_m, time_to_rest_s, max_speed_m_s, depth_at_max_speed_m and profile =
+  {{time_s, depth_m, speed_m_s, deceleration_m_s2, normal_force_n, shear_force_n}}
+  (arrays); with --drop-height also drop_height_m, time_to_impact_s and profile.phase
+  ('water' or 'soil'). Profiles have 201 instants equally spaced in time from impact
+  to rest, both included, and after a fall 101 more from release up to the impact.
+  Nothing else goes to stdout; messages go to stderr. --csv writes the same profiles.
+
+examples:
+  anchor-predict --impact-speed 0 10 20 30 --plot out/figure3.png
+  anchor-predict --drop-height 30 --json > drop30.json
+  anchor-predict --params-file config/scenarios/figure4_tyro86.yaml \\
+                 --drop-height 10 20 --speed 5 --csv tyro.csv
+
+exit status:
+  0 success; 2 usage error, bad parameter file or refused start state (one-line message
+  on stderr); 1 an output file could not be written.
+"""
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog=PROG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description=textwrap.fill(
+            "Predict how a dynamically installed (torpedo) anchor penetrates "
+            "rate-dependent clay: final tip depth, time to rest and the speed profile, "
+            "from an impact speed at the mudline or a drop height above it (Sharma "
+            "2019, J. Fluid Mech. Rapids, plus a free fall through the water).", 86),
+        epilog=EPILOG)
+    parser.add_argument(
+        "--params-file", metavar="FILE", type=Path, default=None,
+        help="ROS 2 parameter YAML file (format below); default: the bundled "
+             "config/params.yaml (the paper's Figure 3 anchor in Kaolin clay)")
+    start = parser.add_mutually_exclusive_group(required=True)
+    start.add_argument(
+        "--impact-speed", metavar="U0", type=float, nargs="+",
+        help="speed(s) in m/s (>= 0, downward) at which the tip reaches the mudline; "
+             "one prediction per value")
+    start.add_argument(
+        "--drop-height", metavar="H", type=float, nargs="+",
+        help="height(s) in m (>= 0) of the tip above the mudline at release; the anchor "
+             "falls through the water, then penetrates; one prediction per value")
+    parser.add_argument(
+        "--speed", metavar="u", type=float, default=None,
+        help="with --drop-height only: downward speed in m/s at the drop height "
+             "(default 0, released at rest)")
+    parser.add_argument(
+        "--json", action="store_true",
+        help="print exactly one JSON value (object, or list for several cases) instead "
+             "of the text summary")
+    parser.add_argument(
+        "--csv", metavar="PATH", type=Path, default=None,
+        help="write all profiles to one CSV file: a case column (impact_speed_m_s or "
+             "drop_height_m), then the profile columns with their SI unit in the header")
+    parser.add_argument(
+        "--plot", metavar="PATH", type=Path, default=None,
+        help="write a PNG of the paper's Figure 3 panels: speed against time and "
+             "against depth (one curve per case), and with several drop heights the "
+             "final depth against drop height")
+    return parser
+
+
+def _case_value(args) -> tuple[str, list[float]]:
+    if args.impact_speed is not None:
+        return "impact_speed", list(args.impact_speed)
+    return "drop_height", list(args.drop_height)
+
+
+def run_predictions(params: Parameters, kind: str, values: Sequence[float],
+                    speed: float | None) -> list[Prediction]:
+    """One prediction per case value (m/s for impact speeds, m for drop heights)."""
+    if kind == "impact_speed":
+        return [predict(params, impact_speed=v) for v in values]
+    return [predict(params, drop_height=v, speed=speed) for v in values]
+
+
+def case_record(kind: str, value: float, result: Prediction) -> dict:
+    """The JSON object of one case (see the --help epilog for the keys)."""
+    record: dict = {}
+    if kind == "drop_height":
+        record["drop_height_m"] = float(value)
+        record["time_to_impact_s"] = float(result.time_to_impact)
+    record.update({
+        "impact_speed_m_s": float(result.impact_speed),
+        "final_depth_m": float(result.final_depth),
+        "time_to_rest_s": float(result.time_to_rest),
+        "max_speed_m_s": float(result.max_speed),
+        "depth_at_max_speed_m": float(result.depth_at_max_speed),
+    })
+    profile = {key: getattr(result.profile, attr).astype(float).tolist()
+               for key, attr in PROFILE_COLUMNS}
+    if kind == "drop_height":
+        profile["phase"] = [str(p) for p in result.profile.phase]
+    record["profile"] = profile
+    return record
+
+
+def write_csv(path: Path, kind: str, values: Sequence[float],
+              results: Sequence[Prediction]) -> None:
+    """All profiles in one CSV, one row per profile sample, the case in the first column."""
+    case_column = "impact_speed_m_s" if kind == "impact_speed" else "drop_height_m"
+    header = [case_column] + [key for key, _ in PROFILE_COLUMNS]
+    if kind == "drop_height":
+        header.append("phase")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "w", newline="", encoding="utf-8") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(header)
+        for value, result in zip(values, results):
+            columns = [getattr(result.profile, attr) for _, attr in PROFILE_COLUMNS]
+            for i in range(len(result.profile.time)):
+                row = [repr(float(value))] + [repr(float(c[i])) for c in columns]
+                if kind == "drop_height":
+                    row.append(str(result.profile.phase[i]))
+                writer.writerow(row)
+
+
+def _nearest(t: np.ndarray, targets: np.ndarray, offset: int) -> set[int]:
+    return {offset + int(np.argmin(np.abs(t - x))) for x in targets}
+
+
+def _table_rows(result: Prediction) -> list[int]:
+    """About TABLE_ROWS sample indices, evenly spaced in time within each phase.
+
+    The soil phase is what the table is for, so a fall gets only a few rows (its start
+    included) and the soil phase keeps most of them, its impact and rest instants
+    included, however long the fall took.
+    """
+    pr = result.profile
+    soil = np.flatnonzero(pr.phase == "soil")
+    first = int(soil[0])
+    rows: set[int] = set()
+    soil_rows = TABLE_ROWS
+    if first > 0:
+        water_rows = 3
+        soil_rows = TABLE_ROWS + 1 - water_rows
+        t_w = pr.time[:first]
+        rows |= _nearest(t_w, np.linspace(t_w[0], result.time_to_impact, water_rows,
+                                          endpoint=False), 0)
+    t_s = pr.time[first:]
+    rows |= _nearest(t_s, np.linspace(t_s[0], t_s[-1], soil_rows), first)
+    return sorted(rows)
+
+
+def _summary_header(params: Parameters, params_path: Path) -> str:
+    p = params
+    return (f"Parameters: {params_path}\n"
+            f"  anchor: mass {p.anchor_mass:g} kg, radius {p.anchor_radius:g} m, "
+            f"length {p.anchor_length:g} m\n"
+            f"  clay:   density {p.soil_density:g} kg/m^3, strength gradient "
+            f"{p.soil_strength_gradient:g} Pa/m, mudline strength "
+            f"{p.soil_mudline_strength:g} Pa, adhesion {p.soil_adhesion_factor:g}, "
+            f"rate parameter {p.soil_rate_parameter:g}\n"
+            f"  traction integral: {p.model_traction_integral}")
+
+
+def format_case(kind: str, value: float, start_speed: float | None,
+                result: Prediction) -> str:
+    """Readable summary and short profile table of one case."""
+    lines = []
+    if kind == "impact_speed":
+        lines.append(f"Impact at the mudline at {value:g} m/s")
+        lines.append(f"  impact speed        {result.impact_speed:9.3f} m/s")
+        since = "since impact"
+    else:
+        released = ("at rest" if not start_speed
+                    else f"moving down at {start_speed:g} m/s")
+        lines.append(f"Drop from {value:g} m above the mudline, released {released}")
+        lines.append(f"  time to impact      {result.time_to_impact:9.3f} s")
+        lines.append(f"  impact speed        {result.impact_speed:9.3f} m/s")
+        since = "since release"
+    lines.append(f"  final tip depth     {result.final_depth:9.3f} m below the mudline")
+    lines.append(f"  time to rest        {result.time_to_rest:9.3f} s ({since})")
+    lines.append(f"  max speed           {result.max_speed:9.3f} m/s at tip depth "
+                 f"{result.depth_at_max_speed:.3f} m")
+    pr = result.profile
+    with_phase = bool(np.any(pr.phase == "water"))
+    head = (f"  {'time s':>8} {'depth m':>9} {'speed m/s':>10} {'decel m/s^2':>12} "
+            f"{'normal kN':>10} {'shear kN':>10}")
+    lines.append("  profile:")
+    lines.append(head + ("  phase" if with_phase else ""))
+    for i in _table_rows(result):
+        row = (f"  {pr.time[i]:8.3f} {pr.depth[i]:9.3f} {pr.speed[i]:10.3f} "
+               f"{pr.deceleration[i]:12.3f} {pr.normal_force[i] / 1e3:10.1f} "
+               f"{pr.shear_force[i] / 1e3:10.1f}")
+        lines.append(row + (f"  {pr.phase[i]}" if with_phase else ""))
+    return "\n".join(lines)
+
+
+def _error(stream: TextIO, message: str) -> None:
+    # One line: parameter messages are one line already; this guards against others.
+    stream.write(f"{PROG}: error: {' '.join(str(message).split())}\n")
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if args.speed is not None and args.drop_height is None:
+        parser.error("--speed goes with --drop-height (the speed at the drop height); "
+                     "with --impact-speed the speed is the impact speed itself")
+    kind, values = _case_value(args)
+    try:
+        params_path = args.params_file or default_params_path()
+        params = load_parameters(params_path)
+        results = run_predictions(params, kind, values, args.speed)
+    except (ParameterError, PredictionError) as exc:
+        _error(sys.stderr, exc)
+        return 2
+
+    if args.json:
+        records = [case_record(kind, v, r) for v, r in zip(values, results)]
+        document = records[0] if len(records) == 1 else records
+        sys.stdout.write(json.dumps(document, allow_nan=False) + "\n")
+    else:
+        blocks = [_summary_header(params, params_path)]
+        blocks += [format_case(kind, v, args.speed, r) for v, r in zip(values, results)]
+        sys.stdout.write("\n\n".join(blocks) + "\n")
+
+    # File notices go to stderr so that stdout stays one JSON value under --json.
+    try:
+        if args.csv is not None:
+            write_csv(args.csv, kind, values, results)
+            print(f"{PROG}: wrote {args.csv}", file=sys.stderr)
+        if args.plot is not None:
+            from . import plots  # matplotlib only when a plot is asked for
+            plots.write_figure3(args.plot, kind, values, results, params,
+                                start_speed=args.speed)
+            print(f"{PROG}: wrote {args.plot}", file=sys.stderr)
+    except OSError as exc:
+        _error(sys.stderr, f"cannot write {exc.filename or ''}: {exc.strerror or exc}")
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
