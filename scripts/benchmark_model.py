@@ -1,0 +1,139 @@
+#!/usr/bin/env python3
+"""Speed benchmark of the model: the project's solver against the straightforward one.
+
+Times, on the bundled config/params.yaml anchor (Sharma 2019 Figure 3):
+
+* the table build (``Predictor(params)``: geometry integrals and splines), once, cold;
+* a full prediction from the mudline, ``predict(params, impact_speed=20.0)``, with the
+  tables already built (median of many repetitions after a warm-up);
+* the same prediction by ``anchor_predictor.direct_solver`` (per-point quadrature at
+  every right-hand-side call, scipy's solve_ivp), median of a few repetitions;
+* a prediction from release, ``predict(params, drop_height=30.0)`` (fall plus
+  penetration), and its ratio to the mudline start.
+
+Prints the medians, the speed-up, and both final depths with their relative difference.
+Exit status 1 if the two solvers' final depths differ by more than 1e-4 relative (a
+correctness failure); speed targets (>= 300x, <= 1 ms, release <= 1.5x mudline) are
+reported as met or missed but do not change the exit status, since they depend on the
+machine. Run with ``make bench``.
+
+    python scripts/benchmark_model.py [--repeat N] [--direct-repeat N]
+"""
+
+from __future__ import annotations
+
+import argparse
+import gc
+import os
+import platform
+import statistics
+import sys
+import time
+
+from anchor_predictor import direct_solver, resistance
+from anchor_predictor.model import load_parameters, predict
+from anchor_predictor.parameters import default_params_path
+from anchor_predictor.prediction import Predictor, predictor
+
+IMPACT_SPEED = 20.0      # m/s
+DROP_HEIGHT = 30.0       # m, released at rest
+AGREEMENT = 1e-4         # relative, final depth
+TARGET_SPEEDUP = 300.0
+TARGET_MEDIAN_S = 1e-3
+TARGET_RELEASE_RATIO = 1.5
+
+
+def median_time(call, repeat: int, warmup: int) -> float:
+    """Median wall time of ``call()`` in seconds, after ``warmup`` untimed calls.
+
+    The garbage collector is paused while timing so that a collection triggered by an
+    earlier allocation does not land in one repetition and skew the spread.
+    """
+    for _ in range(warmup):
+        call()
+    times = []
+    gc.collect()
+    gc.disable()
+    try:
+        for _ in range(repeat):
+            start = time.perf_counter()
+            call()
+            times.append(time.perf_counter() - start)
+    finally:
+        gc.enable()
+    return statistics.median(times)
+
+
+def table_build_time(params, repeat: int = 5) -> float:
+    """Median time (s) to build a Predictor from nothing: the geometry table's cache is
+    cleared first, so this is what a new parameter set costs."""
+    times = []
+    for _ in range(repeat):
+        resistance.geometry_table.cache_clear()
+        start = time.perf_counter()
+        Predictor(params)
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def verdict(ok: bool) -> str:
+    return "met" if ok else "MISSED"
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--repeat", type=int, default=200,
+                        help="timed repetitions of predict (default 200)")
+    parser.add_argument("--direct-repeat", type=int, default=3,
+                        help="timed repetitions of the straightforward solver (default 3)")
+    args = parser.parse_args(argv)
+
+    params_path = default_params_path()
+    params = load_parameters(params_path)
+    print(f"anchor_predictor model benchmark  ({params_path})")
+    print(f"python {platform.python_version()}, {platform.machine()}, "
+          f"{os.cpu_count()} CPUs, {platform.platform()}")
+
+    build = table_build_time(params)
+    predictor(params)  # tables built and cached before any prediction is timed
+
+    fast_s = median_time(lambda: predict(params, impact_speed=IMPACT_SPEED),
+                         args.repeat, warmup=20)
+    release_s = median_time(lambda: predict(params, drop_height=DROP_HEIGHT),
+                            args.repeat, warmup=20)
+    direct_s = median_time(lambda: direct_solver.solve(params, IMPACT_SPEED),
+                           args.direct_repeat, warmup=0)
+
+    fast = predict(params, impact_speed=IMPACT_SPEED)
+    direct = direct_solver.solve(params, IMPACT_SPEED)
+    rel = abs(fast.final_depth - direct.final_depth) / direct.final_depth
+    speedup = direct_s / fast_s
+    release_ratio = release_s / fast_s
+
+    print()
+    print(f"table build (Predictor, cold)            {build * 1e3:9.3f} ms")
+    print(f"predict, impact_speed={IMPACT_SPEED:g} m/s        "
+          f"{fast_s * 1e3:9.3f} ms  median of {args.repeat}   "
+          f"target <= {TARGET_MEDIAN_S * 1e3:g} ms: {verdict(fast_s <= TARGET_MEDIAN_S)}")
+    print(f"straightforward solver, same start       {direct_s * 1e3:9.1f} ms  median of "
+          f"{args.direct_repeat} ({direct.rhs_evaluations} right-hand sides)")
+    print(f"speed-up                                 {speedup:9.0f} x   "
+          f"target >= {TARGET_SPEEDUP:g} x: {verdict(speedup >= TARGET_SPEEDUP)}")
+    print(f"predict, drop_height={DROP_HEIGHT:g} m (release)    "
+          f"{release_s * 1e3:9.3f} ms  median of {args.repeat}")
+    print(f"release / mudline start                  {release_ratio:9.2f} x   "
+          f"target <= {TARGET_RELEASE_RATIO:g} x: "
+          f"{verdict(release_ratio <= TARGET_RELEASE_RATIO)}")
+    print()
+    print(f"final depth, predict                     {fast.final_depth:.9f} m")
+    print(f"final depth, straightforward             {direct.final_depth:.9f} m")
+    print(f"relative difference                      {rel:.2e}   "
+          f"required <= {AGREEMENT:g}: {verdict(rel <= AGREEMENT)}")
+    if rel > AGREEMENT:
+        print("FAIL: the two solvers disagree", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
