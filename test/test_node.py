@@ -1,0 +1,473 @@
+"""The anchor_predictor node as a real process over DDS on loopback.
+
+conftest.py gives this test process its own locked ROS_DOMAIN_ID, loopback-only
+discovery and a temporary ROS_LOG_DIR; the node processes inherit them. The test side
+talks to them with rclpy. Waits poll with bounded timeouts; inputs are re-published
+with fresh stamps while waiting, because a best-effort sample sent before both sides
+have matched is lost.
+"""
+
+from __future__ import annotations
+
+import fcntl
+import math
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import pytest
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import TwistStamped
+from rcl_interfaces.msg import ParameterType
+from rclpy.context import Context
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.parameter import Parameter
+from rclpy.parameter_client import AsyncParameterClient
+from rclpy.qos import (DurabilityPolicy, QoSProfile, ReliabilityPolicy,
+                       qos_profile_sensor_data)
+from rclpy.signals import SignalHandlerOptions
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import Range
+from std_msgs.msg import Float64, String
+from trajectory_msgs.msg import JointTrajectory
+
+from anchor_predictor.model import load_parameters, predict
+
+REPO = Path(__file__).resolve().parent.parent
+PARAMS_FILE = REPO / "config" / "params.yaml"
+NODE_SCRIPT = Path(sys.executable).parent / "anchor_predictor_node"
+LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+RELIABLE = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+# The node's functional tests run with a long input timeout, so that a parameter change
+# seconds after the last measurement still re-runs the prediction.
+TEST_TIMEOUT_S = 30.0
+
+
+def claim_other_domain() -> tuple[int, object]:
+    """Another ROS_DOMAIN_ID, locked in conftest.py's lock folder for this process."""
+    lock_dir = Path(tempfile.gettempdir()) / "anchor_predictor_test_domains"
+    mine = int(os.environ["ROS_DOMAIN_ID"])
+    for offset in range(1, 200):
+        domain = 1 + (mine - 1 + offset * 37) % 200
+        handle = open(lock_dir / f"{domain}.lock", "w")
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            handle.close()
+            continue
+        return domain, handle
+    raise RuntimeError("no second free ROS_DOMAIN_ID")
+
+
+class NodeProcess:
+    """The console script in a subprocess, its output in a file."""
+
+    def __init__(self, log_path: Path, *ros_args: str, script: Path = NODE_SCRIPT,
+                 env: dict | None = None, params_file: Path | None = PARAMS_FILE,
+                 input_timeout: float | None = TEST_TIMEOUT_S):
+        assert script.exists(), f"{script} missing: run .venv/bin/pip install --no-deps -e ."
+        args = [str(script), "--ros-args"]
+        if params_file is not None:
+            args += ["--params-file", str(params_file)]
+        if input_timeout is not None:
+            args += ["-p", f"node.input_timeout:={input_timeout}"]
+        args += list(ros_args)
+        self.log_path = log_path
+        self._log = open(log_path, "w")
+        self.process = subprocess.Popen(args, stdout=self._log, stderr=subprocess.STDOUT,
+                                        env=env)
+
+    def output(self) -> str:
+        if not self._log.closed:
+            self._log.flush()
+        return self.log_path.read_text()
+
+    def stop(self, sig=signal.SIGINT, timeout: float = 5.0) -> tuple[int, float]:
+        """Send ``sig``; (exit status, seconds until exit)."""
+        started = time.monotonic()
+        if self.process.poll() is None:
+            self.process.send_signal(sig)
+        try:
+            code = self.process.wait(timeout)
+        except subprocess.TimeoutExpired:
+            self.process.kill()
+            code = self.process.wait()
+        self._log.close()
+        return code, time.monotonic() - started
+
+
+class Side:
+    """The test's end: publishers to and subscribers from one node, in one domain."""
+
+    def __init__(self, name: str, domain_id: int | None = None, namespace: str = "/"):
+        self.context = Context()
+        rclpy.init(context=self.context, domain_id=domain_id,
+                   signal_handler_options=SignalHandlerOptions.NO)
+        self.node = rclpy.create_node(name, context=self.context, namespace=namespace)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self.height_pub = self.node.create_publisher(Range, "drop_height", RELIABLE)
+        self.height_be_pub = self.node.create_publisher(Range, "drop_height",
+                                                        qos_profile_sensor_data)
+        self.speed_pub = self.node.create_publisher(TwistStamped, "speed",
+                                                    qos_profile_sensor_data)
+        self.soil_pub = self.node.create_publisher(String, "soil", RELIABLE)
+        self.clock_pub = self.node.create_publisher(Clock, "/clock", RELIABLE)
+        self.depths: list[float] = []
+        self.impacts: list[float] = []
+        self.profiles: list[JointTrajectory] = []
+        self.diagnostics: list = []
+        self.subscribe()
+        self.node.create_subscription(DiagnosticArray, "/diagnostics",
+                                      self._on_diagnostics, RELIABLE)
+
+    def subscribe(self):
+        """(Again) subscribe to the latched results."""
+        self.node.create_subscription(Float64, "final_depth",
+                                      lambda m: self.depths.append(m.data), LATCHED)
+        self.node.create_subscription(Float64, "impact_speed",
+                                      lambda m: self.impacts.append(m.data), LATCHED)
+        self.node.create_subscription(JointTrajectory, "profile", self.profiles.append,
+                                      LATCHED)
+
+    def _on_diagnostics(self, msg: DiagnosticArray):
+        for status in msg.status:
+            if status.name.endswith(": prediction"):
+                self.diagnostics.append((msg.header.stamp, status))
+
+    def now_msg(self):
+        return self.node.get_clock().now().to_msg()
+
+    def publish_height(self, height, stamp=None, best_effort=False):
+        msg = Range()
+        msg.header.stamp = stamp or self.now_msg()
+        msg.range = height
+        (self.height_be_pub if best_effort else self.height_pub).publish(msg)
+        return msg.header.stamp
+
+    def publish_speed(self, vz, stamp=None):
+        msg = TwistStamped()
+        msg.header.stamp = stamp or self.now_msg()
+        msg.twist.linear.z = vz
+        self.speed_pub.publish(msg)
+
+    def publish_state(self, height, vz, stamp=None):
+        stamp = stamp or self.now_msg()
+        self.publish_speed(vz, stamp)
+        self.publish_height(height, stamp)
+        return stamp
+
+    def spin_until(self, predicate, timeout: float = 10.0, every=None, period=0.25):
+        """Spin until predicate() is true (call every() each ``period`` s meanwhile);
+        returns predicate()'s last value."""
+        deadline = time.monotonic() + timeout
+        next_call = 0.0
+        while True:
+            result = predicate()
+            if result or time.monotonic() > deadline:
+                return result
+            if every is not None and time.monotonic() >= next_call:
+                every()
+                next_call = time.monotonic() + period
+            self.executor.spin_once(timeout_sec=0.02)
+
+    def spin_for(self, seconds: float):
+        self.spin_until(lambda: False, timeout=seconds)
+
+    def wait_depth(self, expected: float, every=None, timeout: float = 15.0) -> bool:
+        return bool(self.spin_until(
+            lambda: self.depths and self.depths[-1] == expected, timeout, every))
+
+    def wait_status(self, words: str, timeout: float = 10.0, every=None):
+        """The newest status whose message contains ``words`` (None if none came)."""
+        def found():
+            for stamp, status in reversed(self.diagnostics):
+                if words in status.message:
+                    return status
+            return None
+        return self.spin_until(found, timeout, every)
+
+    def parameters(self, node_name="/anchor_predictor") -> AsyncParameterClient:
+        client = AsyncParameterClient(self.node, node_name)
+        assert self.spin_until(client.services_are_ready, 10.0)
+        return client
+
+    def call(self, future, timeout=10.0):
+        assert self.spin_until(future.done, timeout), "service call timed out"
+        return future.result()
+
+    def close(self):
+        self.executor.shutdown()
+        self.node.destroy_node()
+        rclpy.shutdown(context=self.context)
+
+
+def values_of(status) -> dict[str, str]:
+    return {kv.key: kv.value for kv in status.values}
+
+
+@pytest.fixture(scope="module")
+def params():
+    return load_parameters(PARAMS_FILE)
+
+
+@pytest.fixture(scope="module")
+def node_proc(tmp_path_factory):
+    proc = NodeProcess(tmp_path_factory.mktemp("node") / "node.log")
+    yield proc
+    proc.stop()
+
+
+@pytest.fixture(scope="module")
+def side(node_proc):
+    s = Side("anchor_predictor_test")
+    yield s
+    s.close()
+
+
+def test_prediction_equals_library_for_the_measured_state(side, params):
+    expected = predict(params, drop_height=20.0, speed=5.0)
+    stamps = []
+    assert side.wait_depth(expected.final_depth,
+                           every=lambda: stamps.append(side.publish_state(20.0, -5.0)))
+    assert side.spin_until(lambda: side.impacts and side.impacts[-1]
+                           == expected.impact_speed, 5.0)
+    assert side.spin_until(lambda: side.profiles and side.profiles[-1].header.stamp
+                           in stamps, 5.0)
+    profile = side.profiles[-1]
+    assert profile.joint_names == ["anchor_tip"]
+    assert profile.header.frame_id == "mudline"
+    ref = expected.profile
+    assert len(profile.points) == len(ref.time)
+    for i, point in enumerate(profile.points):
+        assert point.positions[0] == ref.depth[i]
+        assert point.velocities[0] == ref.speed[i]
+        assert point.accelerations[0] == ref.acceleration[i]
+        t = point.time_from_start.sec + point.time_from_start.nanosec * 1e-9
+        assert t == pytest.approx(ref.time[i], abs=1e-9)
+    assert profile.points[0].positions[0] == -20.0
+    status = side.wait_status("predicting")
+    assert status is not None and status.level == b"\x00"
+    assert status.hardware_id == "/anchor_predictor"
+    values = values_of(status)
+    for key in ("final_depth (m)", "impact_speed (m/s)", "time_to_rest (s)",
+                "compute_time (ms)", "input_age (s)", "predictions_made",
+                "requests_coalesced", "inputs_rejected", "last_error"):
+        assert key in values
+    assert float(values["final_depth (m)"]) == pytest.approx(expected.final_depth,
+                                                             abs=1e-4)
+
+
+def test_late_subscriber_gets_latched_results(side, params):
+    expected = predict(params, drop_height=15.0, speed=2.0)
+    assert side.wait_depth(expected.final_depth,
+                           every=lambda: side.publish_state(15.0, -2.0))
+    late = Side("anchor_predictor_late")
+    try:
+        assert late.spin_until(lambda: late.depths and late.impacts and late.profiles, 10.0)
+        assert late.depths == [expected.final_depth]
+        assert late.impacts == [expected.impact_speed]
+        assert late.profiles[0].points[-1].positions[0] == expected.final_depth
+    finally:
+        late.close()
+
+
+def test_best_effort_and_reliable_publishers_both_accepted(side, params):
+    def send(height, best_effort):
+        stamp = side.now_msg()
+        side.publish_speed(0.0, stamp)
+        side.publish_height(height, stamp, best_effort=best_effort)
+
+    for height, best_effort in ((11.0, True), (12.0, False)):
+        expected = predict(params, drop_height=height, speed=0.0)
+        assert side.wait_depth(expected.final_depth, every=lambda: send(
+            height, best_effort)), (height, best_effort)
+
+
+def test_parameter_change_reruns_prediction_and_bad_values_refused(side, node_proc,
+                                                                  params):
+    side.publish_state(22.0, -3.0)
+    assert side.wait_depth(predict(params, drop_height=22.0, speed=3.0).final_depth,
+                           every=lambda: side.publish_state(22.0, -3.0))
+    client = side.parameters()
+    changed = params.updated({"anchor.mass": 120000.0})
+    # An integer is accepted for a float parameter, as `ros2 param set` sends one.
+    result = side.call(client.set_parameters([Parameter("anchor.mass", value=120000)]))
+    assert result.results[0].successful, result.results[0].reason
+    assert side.wait_depth(predict(changed, drop_height=22.0, speed=3.0).final_depth)
+    got = side.call(client.get_parameters(["anchor.mass"])).values[0]
+    assert (got.type, got.double_value) == (ParameterType.PARAMETER_DOUBLE, 120000.0)
+
+    for name, value, words in [("anchor.mass", "heavy", "not str"),
+                               ("anchor.length", 0.5, "must exceed anchor.radius"),
+                               ("soil.adhesion_factor", 1.5, "soil.adhesion_factor"),
+                               ("anchor.mass", 0.0, "anchor.mass = 0.0"),
+                               ("node.max_skew", -1.0, "node.max_skew")]:
+        result = side.call(client.set_parameters([Parameter(name, value=value)]))
+        assert not result.results[0].successful, name
+        assert result.results[0].reason
+        status = side.wait_status(f"parameter rejected: {name}")
+        assert status is not None and status.level == b"\x01", (name, value)
+        assert words in status.message
+    # Nothing changed: the set still gives the prediction of the accepted change.
+    assert side.wait_depth(predict(changed, drop_height=21.0, speed=3.0).final_depth,
+                           every=lambda: side.publish_state(21.0, -3.0))
+    result = side.call(client.set_parameters([Parameter("anchor.mass", value=100000.0)]))
+    assert result.results[0].successful
+    assert "parameter rejected: anchor.length" in node_proc.output()  # the log line
+
+
+def test_soil_message_changes_prediction_and_shows_in_parameters(side, params):
+    assert side.wait_depth(predict(params, drop_height=18.0, speed=4.0).final_depth,
+                           every=lambda: side.publish_state(18.0, -4.0))
+    side.soil_pub.publish(String(data='{"soil.strength_gradient": 1800, '
+                                      '"soil.adhesion_factor": 0.35}'))
+    soil = params.updated({"soil.strength_gradient": 1800.0, "soil.adhesion_factor": 0.35})
+    assert side.wait_depth(predict(soil, drop_height=18.0, speed=4.0).final_depth)
+    client = side.parameters()
+    got = side.call(client.get_parameters(["soil.strength_gradient",
+                                           "soil.adhesion_factor"])).values
+    assert [v.double_value for v in got] == [1800.0, 0.35]
+    # Back to the file's soil, in YAML this time.
+    side.soil_pub.publish(String(data="soil:\n  strength_gradient: 1500.0\n"
+                                      "  adhesion_factor: 0.4\n"))
+    assert side.wait_depth(predict(params, drop_height=18.0, speed=4.0).final_depth)
+
+
+@pytest.mark.parametrize("text,words", [
+    ("soil: {density: [", "not valid JSON or YAML"),
+    ("[1, 2, 3]", "expected a mapping"),
+    ('{"soil.adhesion_factor": 1.5}', "soil.adhesion_factor = 1.5"),
+    ('{"soil.density": "heavy"}', "not str"),
+    ('{"anchor.mass": 5.0}', "only soil.* parameters"),
+    ('{"soil.porosity": 0.5}', "unknown soil parameter"),
+])
+def test_bad_soil_message_rejected_and_changes_nothing(side, params, text, words):
+    side.soil_pub.publish(String(data=text))
+    status = side.wait_status("soil rejected: ")
+    assert status is not None
+    status = side.wait_status(words)
+    assert status is not None and status.level == b"\x01", text
+    client = side.parameters()
+    got = side.call(client.get_parameters(["soil.adhesion_factor", "soil.density"])).values
+    assert [v.double_value for v in got] == [0.4, 2000.0]
+    assert side.wait_depth(predict(params, drop_height=17.0, speed=1.0).final_depth,
+                           every=lambda: side.publish_state(17.0, -1.0))
+
+
+@pytest.mark.parametrize("kind,value,words", [
+    ("height", math.nan, "range = nan m: must be finite"),
+    ("height", math.inf, "range = inf m: must be finite"),
+    ("height", -2.0, "range = -2.0 m: must be >= 0"),
+    ("speed", math.nan, "twist.linear.z = nan m/s: must be finite"),
+    ("speed", -math.inf, "twist.linear.z = -inf m/s: must be finite"),
+    ("speed", 3.0, "upward faster than node.upward_speed_tolerance"),
+    ("stale", 0.0, "stale: stamp"),
+])
+def test_bad_measurement_rejected_and_node_keeps_answering(side, node_proc, params, kind,
+                                                           value, words):
+    good = predict(params, drop_height=19.0, speed=2.5)
+    assert side.wait_depth(good.final_depth, every=lambda: side.publish_state(19.0, -2.5))
+    count = len(side.depths)
+
+    def send_bad():
+        if kind == "height":
+            side.publish_height(value)
+        elif kind == "speed":
+            side.publish_speed(value)
+        else:
+            now = side.node.get_clock().now().nanoseconds - int(2 * TEST_TIMEOUT_S * 1e9)
+            side.publish_height(25.0, stamp=rclpy.time.Time(nanoseconds=now).to_msg())
+
+    status = side.wait_status(words, every=send_bad)
+    assert status is not None and status.level == b"\x01", words
+    assert len(side.depths) == count, "a rejected input produced a prediction"
+    assert words.split(":")[0] in node_proc.output()  # the log line
+    other = predict(params, drop_height=16.5, speed=2.5)
+    assert side.wait_depth(other.final_depth, every=lambda: side.publish_state(16.5, -2.5))
+
+
+def test_heave_of_hanging_anchor_is_no_error(side, params):
+    expected = predict(params, drop_height=23.0, speed=0.0)
+    assert side.wait_depth(expected.final_depth,
+                           every=lambda: side.publish_state(23.0, +0.4))
+    assert side.wait_status("predicting") is not None
+
+
+def test_sigint_and_sigterm_exit_clean_within_a_second(tmp_path, side):
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        proc = NodeProcess(tmp_path / f"node_{sig.name}.log", "-r", "__ns:=/stopping")
+        other = Side("stopper", namespace="/stopping")
+        try:
+            assert other.spin_until(lambda: other.diagnostics, 15.0,
+                                    every=lambda: other.publish_state(20.0, -5.0))
+            # Stop it while it works: a burst of inputs just before the signal.
+            for i in range(20):
+                other.publish_state(20.0 + 0.1 * i, -5.0)
+            code, seconds = proc.stop(sig)
+        finally:
+            other.close()
+        output = proc.output()
+        assert code == 0, output
+        assert seconds < 1.0, seconds
+        assert "Traceback" not in output, output
+
+
+def test_sim_time_stamps_and_backward_jump_resets(tmp_path, params):
+    proc = NodeProcess(tmp_path / "node_sim.log", "-r", "__ns:=/simtime",
+                       "-p", "use_sim_time:=true", input_timeout=None)
+    other = Side("simtime_test", namespace="/simtime")
+    try:
+        bag = rclpy.time.Time(seconds=1000.0).to_msg()
+
+        def feed(clock_msg, height, vz=None):
+            other.clock_pub.publish(Clock(clock=clock_msg))
+            if vz is not None:
+                other.publish_speed(vz, clock_msg)
+            other.publish_height(height, clock_msg)
+
+        first = predict(params, drop_height=20.0, speed=5.0)
+        # Bag time is decades old for the wall clock: accepted only on the bag's clock.
+        assert other.wait_depth(first.final_depth, every=lambda: feed(bag, 20.0, -5.0))
+        assert other.spin_until(lambda: other.profiles
+                                and other.profiles[-1].header.stamp == bag, 5.0)
+        # The bag loops: time goes back to 10 s. The speed of the old run is forgotten.
+        looped = rclpy.time.Time(seconds=10.0).to_msg()
+        second = predict(params, drop_height=25.0, speed=0.0)
+        assert other.wait_depth(second.final_depth, every=lambda: feed(looped, 25.0))
+        assert other.profiles[-1].header.stamp == looped
+        status = other.wait_status("predicting")
+        assert status is not None and int(values_of(status)["resets"]) >= 1
+        assert "jumped back" in values_of(status)["last_reset"]
+        stamp, _ = other.diagnostics[-1]
+        assert stamp.sec < 100, "diagnostics not stamped in bag time"
+    finally:
+        other.close()
+        code, _ = proc.stop()
+    assert code == 0
+
+
+def test_two_runs_in_two_domains_do_not_see_each_other(tmp_path, side, params):
+    domain, lock = claim_other_domain()
+    env = dict(os.environ, ROS_DOMAIN_ID=str(domain))
+    proc = NodeProcess(tmp_path / "node_b.log", env=env)
+    other = Side("anchor_predictor_test_b", domain_id=domain)
+    try:
+        mine = predict(params, drop_height=13.0, speed=1.0).final_depth
+        theirs = predict(params, drop_height=27.0, speed=6.0).final_depth
+        assert other.wait_depth(theirs, every=lambda: other.publish_state(27.0, -6.0))
+        assert side.wait_depth(mine, every=lambda: side.publish_state(13.0, -1.0))
+        other.spin_for(1.0)
+        assert mine not in other.depths
+        assert theirs not in side.depths
+        assert other.depths[-1] == theirs
+    finally:
+        other.close()
+        proc.stop()
+        lock.close()
