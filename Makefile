@@ -19,9 +19,10 @@ $(STAMP): requirements.txt constraints.txt setup.py package.xml
 	$(PY) -m pip install --quiet --no-deps -e .
 	touch $(STAMP)
 
-# The main job on the bundled defaults.
+# The main job: the ROS 2 node on config/params.yaml with the drop simulator and the
+# console monitor (loopback only; a private ROS_DOMAIN_ID is claimed if none is set).
 demo: $(STAMP)
-	$(VENV)/bin/anchor-predict --impact-speed 0 10 20 30 --plot out/figure3.png
+	$(VENV)/bin/anchor_predictor_demo --params-file config/params.yaml --log-dir out/demo
 
 test: $(STAMP)
 	$(PY) -m pytest -q test

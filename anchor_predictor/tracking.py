@@ -639,7 +639,8 @@ class Tracker:
                 return False
         stamp = height.stamp_ns if speed is None else max(height.stamp_ns, speed.stamp_ns)
         if now_ns and (now_ns - stamp) / NS_PER_S > self.settings.input_timeout:
-            self._problem = "inputs stale: no prediction from them"
+            self._problem = ("no fresh drop_height (older than node.input_timeout): "
+                             "last prediction kept")
             return False
         self._problem = ""
         key = (height, speed, self.params)

@@ -1,0 +1,134 @@
+"""The main job (``make demo``): the predictor node on a params file, the drop simulator
+and the console monitor, as three ROS 2 processes on this machine only; the monitor
+prints the prediction converging during a simulated drop and a summary, then all exit.
+
+ROS isolation: the children get ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`` (always)
+and, if ``ROS_DOMAIN_ID`` is not set, a domain id of their own, locked for the run so
+that concurrent demos and test runs on the machine do not meet. The node's and the
+simulator's logs go to files (``--log-dir``); the monitor prints to the console.
+
+    anchor_predictor_demo [--params-file config/params.yaml] [--log-dir out/demo]
+"""
+
+from __future__ import annotations
+
+import argparse
+import fcntl
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from .parameters import ParameterError, default_params_path, load_parameters
+
+DOMAIN_LOCK_DIR = Path(tempfile.gettempdir()) / "anchor_predictor_test_domains"
+STOP_TIMEOUT_S = 5.0
+
+
+def claim_domain(first: int = 101, last: int = 200):
+    """(domain id, open lock file): the first id in [first, last] no other run holds."""
+    DOMAIN_LOCK_DIR.mkdir(exist_ok=True)
+    for domain in range(first, last + 1):
+        handle = open(DOMAIN_LOCK_DIR / f"{domain}.lock", "w")
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            handle.close()
+            continue
+        return domain, handle
+    raise RuntimeError("no free ROS_DOMAIN_ID")
+
+
+def _stop(process: subprocess.Popen) -> int:
+    if process.poll() is None:
+        process.send_signal(signal.SIGINT)
+    try:
+        return process.wait(STOP_TIMEOUT_S)
+    except subprocess.TimeoutExpired:
+        process.kill()
+        return process.wait()
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="anchor_predictor_demo", description=__doc__.split(
+        "\n\n")[0], formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--params-file", type=Path, default=None,
+                        help="ROS 2 parameter file for the node and the simulator "
+                             "(default: the bundled config/params.yaml)")
+    parser.add_argument("--log-dir", type=Path, default=Path("out/demo"),
+                        help="folder for the node's and the simulator's logs")
+    parser.add_argument("--drop-height", type=float, default=30.0,
+                        help="simulated release height of the tip above the mudline (m)")
+    parser.add_argument("--timeout", type=float, default=120.0,
+                        help="give up after this long (s)")
+    args = parser.parse_args(argv)
+    try:
+        params_file = (args.params_file or default_params_path()).resolve()
+        load_parameters(params_file)
+    except ParameterError as exc:
+        print(f"anchor_predictor_demo: {exc}", file=sys.stderr)
+        return 2
+
+    env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+    env.pop("ROS_STATIC_PEERS", None)
+    lock = None
+    if not env.get("ROS_DOMAIN_ID"):
+        domain, lock = claim_domain()
+        env["ROS_DOMAIN_ID"] = str(domain)
+    args.log_dir.mkdir(parents=True, exist_ok=True)
+    env.setdefault("ROS_LOG_DIR", str(args.log_dir.resolve() / "ros"))
+    python = [sys.executable, "-m"]
+    ros = ["--ros-args", "--params-file", str(params_file)]
+    commands = {
+        "node": python + ["anchor_predictor.node"] + ros,
+        "simulator": python + ["anchor_predictor.drop_simulator", "--ros-args",
+                               "-p", f"params_file:={params_file}",
+                               "-p", f"drop_height:={args.drop_height!r}",
+                               "-p", "wait_for_monitor:=true"],
+    }
+    print(f"anchor_predictor demo: node on {params_file}, simulated drop from "
+          f"{args.drop_height:g} m (ROS_DOMAIN_ID {env['ROS_DOMAIN_ID']}, loopback only; "
+          f"logs in {args.log_dir}/)", flush=True)
+    processes: dict[str, subprocess.Popen] = {}
+    logs = []
+    codes: dict[str, int] = {}
+    try:
+        for name, command in commands.items():
+            log = open(args.log_dir / f"{name}.log", "w")
+            logs.append(log)
+            processes[name] = subprocess.Popen(command, env=env, stdout=log,
+                                               stderr=subprocess.STDOUT)
+        monitor = subprocess.Popen(python + ["anchor_predictor.monitor", "--ros-args", "-p",
+                                             f"max_duration:={args.timeout!r}"], env=env)
+        processes["monitor"] = monitor
+        deadline = time.monotonic() + args.timeout + 10.0
+        while monitor.poll() is None and time.monotonic() < deadline:
+            if processes["node"].poll() is not None:
+                print("anchor_predictor demo: the node stopped early; see "
+                      f"{args.log_dir}/node.log", file=sys.stderr)
+                break
+            time.sleep(0.1)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        for name in ("monitor", "simulator", "node"):
+            if name in processes:
+                codes[name] = _stop(processes[name])
+        for log in logs:
+            log.close()
+        if lock is not None:
+            lock.close()
+    failed = {name: code for name, code in codes.items() if code != 0}
+    if failed:
+        print("anchor_predictor demo: exit status " + ", ".join(
+            f"{name} {code}" for name, code in failed.items()), file=sys.stderr)
+        return 1
+    print("anchor_predictor demo: all processes exited cleanly", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

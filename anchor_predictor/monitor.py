@@ -1,0 +1,174 @@
+"""ROS 2 node ``anchor_monitor``: prints the prediction as it converges during a drop,
+then a summary, then exits.
+
+Subscribes (relative names) to ``profile``, ``final_depth`` and ``impact_speed`` of the
+predictor (reliable, transient local), ``/diagnostics`` for the predictor's counters and
+``drop_simulator/truth`` (the simulator's JSON truth, with the recording's end stamp).
+It prints one line per prediction, at most one per ``print_period`` s of measurement
+time (the first, and every change of phase, always), and the summary once the node
+clock passes the recording's end by ``settle_time`` s; without a simulator, after
+``max_duration`` s. Exit status 0 if a prediction was received, 1 otherwise.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from std_msgs.msg import Float64, String
+from trajectory_msgs.msg import JointTrajectory
+
+LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+NS = 1_000_000_000
+
+
+def _stamp_ns(stamp) -> int:
+    return stamp.sec * NS + stamp.nanosec
+
+
+class Monitor(Node):
+    """Console view of the predictor's output."""
+
+    def __init__(self, out=sys.stdout, **kwargs):
+        super().__init__("anchor_monitor", **kwargs)
+        self.out = out
+        self.print_period = self.declare_parameter("print_period", 0.25).value
+        self.settle_time = self.declare_parameter("settle_time", 1.0).value
+        self.max_duration = self.declare_parameter("max_duration", 120.0).value
+        self.predictor = self.declare_parameter("predictor_status",
+                                                "anchor_predictor: prediction").value
+        self.truth: dict | None = None
+        self.status = None
+        self.received = 0
+        self.last: tuple | None = None      # (stamp_ns, height, speed, depth, impact)
+        self.impact: float | None = None
+        self.depth: float | None = None
+        self.printed_ns: int | None = None
+        self.printed_phase = ""
+        self.done = False
+        self.started_ns = self.get_clock().now().nanoseconds
+        self.create_subscription(JointTrajectory, "profile", self._on_profile, LATCHED)
+        self.create_subscription(Float64, "final_depth", self._on_depth, LATCHED)
+        self.create_subscription(Float64, "impact_speed", self._on_impact, LATCHED)
+        self.create_subscription(DiagnosticArray, "/diagnostics", self._on_diag, 10)
+        self.create_subscription(String, "drop_simulator/truth", self._on_truth, LATCHED)
+        self.create_timer(0.1, self._check_end)
+        self._print(f"{'time [s]':>9} {'height [m]':>11} {'speed [m/s]':>12} "
+                    f"{'final depth [m]':>16} {'impact [m/s]':>13}  phase")
+
+    def _print(self, text: str) -> None:
+        print(text, file=self.out, flush=True)
+
+    def _on_truth(self, msg: String) -> None:
+        self.truth = json.loads(msg.data)
+
+    def _on_diag(self, msg: DiagnosticArray) -> None:
+        for status in msg.status:
+            if status.name == self.predictor:
+                self.status = status
+
+    def _on_depth(self, msg: Float64) -> None:
+        self.depth = msg.data
+
+    def _on_impact(self, msg: Float64) -> None:
+        self.impact = msg.data
+
+    def _phase(self, stamp_ns: int) -> str:
+        if self.truth is None:
+            return ""
+        if stamp_ns < self.truth["release_ns"]:
+            return "hanging"
+        if stamp_ns < self.truth["impact_ns"]:
+            return "falling"
+        return "in the soil"
+
+    def _on_profile(self, msg: JointTrajectory) -> None:
+        if not msg.points:
+            return
+        self.received += 1
+        first, last = msg.points[0], msg.points[-1]
+        stamp = _stamp_ns(msg.header.stamp)
+        # Impact speed: the speed where the profile crosses the mudline.
+        impact = next((p.velocities[0] for p in msg.points if p.positions[0] >= 0.0),
+                      first.velocities[0])
+        self.last = (stamp, -first.positions[0], first.velocities[0], last.positions[0],
+                     impact)
+        phase = self._phase(stamp)
+        due = (self.printed_ns is None or phase != self.printed_phase
+               or stamp - self.printed_ns >= self.print_period * NS)
+        if due:
+            self._print_line(phase)
+
+    def _print_line(self, phase: str) -> None:
+        stamp, height, speed, depth, impact = self.last
+        origin = self.truth["release_ns"] if self.truth else self.started_ns
+        self._print(f"{(stamp - origin) / NS:+9.2f} {height:11.2f} {speed:12.2f} "
+                    f"{depth:16.2f} {impact:13.2f}  {phase}")
+        self.printed_ns, self.printed_phase = stamp, phase
+
+    def _check_end(self) -> None:
+        now = self.get_clock().now().nanoseconds
+        if self.truth is not None:
+            end = self.truth["end_ns"] + self.settle_time * NS
+        else:
+            end = self.started_ns + self.max_duration * NS
+        if now >= end or now - self.started_ns > self.max_duration * NS:
+            self._summary()
+            self.done = True
+
+    def _summary(self) -> None:
+        if self.last is not None and self.printed_ns != self.last[0]:
+            self._print_line(self._phase(self.last[0]))
+        self._print("")
+        if self.last is None:
+            self._print("summary: no prediction received")
+            return
+        values = {kv.key: kv.value for kv in self.status.values} if self.status else {}
+        counts = ", ".join(f"{values.get(k, '?')} {k.replace('_', ' ')}" for k in (
+            "predictions_made", "requests_coalesced", "inputs_rejected"))
+        _, height, speed, depth, impact = self.last
+        self._print(f"summary: {self.received} predictions received (node: {counts})")
+        self._print(f"  last measured state: tip {height:.2f} m above the mudline, "
+                    f"{speed:.2f} m/s down")
+        if self.truth is not None:
+            true_depth, true_impact = self.truth["final_depth"], self.truth["impact_speed"]
+            self._print(f"  final depth:  predicted {depth:7.2f} m, simulated "
+                        f"{true_depth:7.2f} m (error {depth - true_depth:+.2f} m)")
+            self._print(f"  impact speed: predicted {impact:7.2f} m/s, simulated "
+                        f"{true_impact:7.2f} m/s (error {impact - true_impact:+.2f} m/s)")
+        else:
+            self._print(f"  final depth {depth:.2f} m, impact speed {impact:.2f} m/s")
+        if self.status is not None:
+            level = {b"\x00": "OK", b"\x01": "WARN", b"\x02": "ERROR"}.get(
+                self.status.level, "?")
+            self._print(f"  node status: {level}: {self.status.message}")
+
+
+def main(args: list[str] | None = None) -> int:
+    """Console script ``anchor_monitor``."""
+    rclpy.init(args=sys.argv if args is None else args)
+    node = None
+    try:
+        node = Monitor()
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        while not node.done:
+            executor.spin_once(timeout_sec=0.1)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        received = node is not None and node.last is not None
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0 if received else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
