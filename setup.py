@@ -13,6 +13,10 @@ setup(
         ("share/" + package_name, ["package.xml"]),
         ("share/" + package_name + "/config", glob("config/*.yaml")),
         ("share/" + package_name + "/config/scenarios", glob("config/scenarios/*.yaml")),
+        # The synthetic sample recording, for `anchor-replay` examples on an install.
+        *(("share/" + package_name + "/" + folder, glob(folder + "/*.*"))
+          for folder in ("data/sample_installation", "data/sample_installation/sqlite3",
+                         "data/sample_installation/mcap")),
     ],
     install_requires=["setuptools"],
     zip_safe=True,
@@ -25,6 +29,7 @@ setup(
     entry_points={
         "console_scripts": [
             "anchor-predict = anchor_predictor.cli:main",
+            "anchor-replay = anchor_predictor.replay:main",
             "anchor_predictor_node = anchor_predictor.node:main",
             "drop_simulator = anchor_predictor.drop_simulator:main",
             "anchor_monitor = anchor_predictor.monitor:main",

@@ -1,0 +1,592 @@
+"""anchor-replay offline: the sample recording, library equality for every state, output
+bag readers, the node's message filling, CSV/plot, and the robustness cases.
+
+No ROS graph here (the live --play tests are in test_replay_live.py). The CLI runs
+in-process through ``replay.main`` so that a traceback would fail the test; one test
+runs the console script itself.
+"""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+import yaml
+
+from anchor_predictor import bags, drop_simulation, replay
+from anchor_predictor.model import predict
+from anchor_predictor.parameters import load_parameters
+
+REPO = Path(__file__).resolve().parent.parent
+SAMPLE = REPO / "data" / "sample_installation"
+PARAMS_FILE = REPO / "config" / "params.yaml"
+STORAGES = ("sqlite3", "mcap")
+OUTPUT_TOPICS = ("/profile", "/final_depth", "/impact_speed", "/diagnostics")
+
+
+def run_cli(capsys, *args) -> tuple[int, str, str]:
+    status = replay.main([str(a) for a in args])
+    captured = capsys.readouterr()
+    assert "Traceback" not in captured.err + captured.out
+    return status, captured.out, captured.err
+
+
+def read_all(path: Path) -> list[tuple[bags.RawMessage, object]]:
+    with bags.BagReader(path) as reader:
+        return [(raw, bags.deserialize(raw)) for raw in reader.messages()]
+
+
+def stamp(header) -> int:
+    return header.stamp.sec * 1_000_000_000 + header.stamp.nanosec
+
+
+@pytest.fixture(scope="module")
+def params():
+    return load_parameters(PARAMS_FILE)
+
+
+@pytest.fixture(scope="module")
+def sample_soil():
+    """The soil the sample's /soil message carries (dotted names)."""
+    with bags.BagReader(SAMPLE / "mcap") as reader:
+        raw = next(reader.messages(["/soil"]))
+    return yaml.safe_load(bags.deserialize(raw).data)
+
+
+@pytest.fixture(scope="module")
+def replayed(tmp_path_factory):
+    """Both sample storages replayed once by the CLI into OUT bags of their storage."""
+    out = {}
+    root = tmp_path_factory.mktemp("replayed")
+    for storage in STORAGES:
+        target = root / storage
+        assert replay.main([str(SAMPLE / storage), "--out", str(target)]) == 0
+        out[storage] = target
+    return out
+
+
+def make_drop(params, **kwargs):
+    settings = dict(drop_height=12.0, hang_time=1.0, rest_time=0.5, soil_time=0.2,
+                    imu_offset=0.047, start_ns=1_700_000_000_000_000_000, seed=3)
+    settings.update(kwargs)
+    return drop_simulation.simulate_drop(params, **settings)
+
+
+@pytest.fixture(scope="module")
+def small_bag(params, tmp_path_factory):
+    """A short simulated installation in sqlite3, for the robustness variants."""
+    path = tmp_path_factory.mktemp("small") / "bag"
+    bags.write_simulated_drop(make_drop(params), path)
+    return path
+
+
+def rewrite(source: Path, target: Path, *, drop=(), rename=None, add=(), edit=None,
+            storage="sqlite3") -> Path:
+    """Copy a bag, leaving out topics in ``drop``, renaming per ``rename``, with extra
+    ``add`` = [(topic, msgtype, msgdef or None, [(bag_time, bytes)])] and ``edit``(raw)
+    returning replacement bytes (or None to keep)."""
+    rename = rename or {}
+    with bags.BagReader(source) as reader:
+        messages = list(reader.messages())
+        topics = dict(reader.topics)
+    ts = bags.typestore()
+    with bags.BagWriter(target, storage=storage) as writer:
+        for topic, info in topics.items():
+            if topic not in drop:
+                writer.add_topic(rename.get(topic, topic), info.msgtype, info.offered_qos)
+        for topic, msgtype, msgdef, _ in add:
+            if msgdef is None:
+                writer.add_topic(topic, msgtype)
+            else:   # a type rosbags does not know, as a recorder of custom messages has
+                conn = writer._writer.add_connection(topic, msgtype, msgdef=msgdef,
+                                                     rihs01="RIHS01_" + "0" * 64)
+                writer._connections[topic] = conn
+                writer.counts[topic] = 0
+        rows = [(raw.timestamp, rename.get(raw.topic, raw.topic),
+                 (edit(raw) if edit else None) or raw.data)
+                for raw in messages if raw.topic not in drop]
+        rows += [(t, topic, data) for topic, _, _, msgs in add for t, data in msgs]
+        for t, topic, data in sorted(rows, key=lambda r: r[0]):
+            writer.write_raw(topic, t, data)
+    assert ts is bags.typestore()
+    return target
+
+
+# -- the bundled sample ----------------------------------------------------------------
+
+
+def test_sample_recording_is_labelled_synthetic_small_and_the_same_in_both_storages():
+    size = sum(p.stat().st_size for p in SAMPLE.rglob("*") if p.is_file())
+    assert size < 2 * 1024 * 1024
+    assert "Synthetic data" in (SAMPLE / "README.md").read_text()
+    contents = {}
+    for storage in STORAGES:
+        with bags.BagReader(SAMPLE / storage) as reader:
+            assert reader.storage == storage
+            assert reader.custom_data["synthetic"] == "true"
+            assert "drop simulator" in reader.custom_data["description"]
+            assert {t: i.msgtype for t, i in reader.topics.items()} == bags.INPUT_TYPES
+            contents[storage] = [(m.topic, m.timestamp, m.data) for m in reader.messages()]
+    assert contents["sqlite3"] == contents["mcap"]
+    assert 200 < len(contents["mcap"]) < 3000
+
+
+def test_sample_recording_is_what_the_script_writes(tmp_path):
+    result = subprocess.run([sys.executable, str(REPO / "scripts" / "make_sample_bag.py"),
+                             "--out", str(tmp_path)], capture_output=True, text=True,
+                            timeout=60)
+    assert result.returncode == 0, result.stderr
+    for storage in STORAGES:
+        fresh = [(m.topic, m.timestamp, m.data) for m, _ in read_all(tmp_path / storage)]
+        bundled = [(m.topic, m.timestamp, m.data) for m, _ in read_all(SAMPLE / storage)]
+        assert fresh == bundled
+    assert (tmp_path / "README.md").read_text() == (SAMPLE / "README.md").read_text()
+
+
+# -- library equality for every state --------------------------------------------------
+
+
+@pytest.mark.parametrize("storage", STORAGES)
+def test_every_input_state_gets_exactly_the_library_prediction(storage, replayed, params,
+                                                              sample_soil):
+    inputs = read_all(SAMPLE / storage)
+    heights = {stamp(m.header): m for raw, m in inputs if raw.topic == "/drop_height"}
+    speeds = {stamp(m.header): m for raw, m in inputs if raw.topic == "/speed"}
+    soil_time = next(raw.timestamp for raw, _ in inputs if raw.topic == "/soil")
+    site = params.updated(sample_soil)
+    outputs = read_all(replayed[storage])
+    by_topic = {t: [(raw, m) for raw, m in outputs if raw.topic == t] for t in OUTPUT_TOPICS}
+    profiles = by_topic["/profile"]
+    assert len(profiles) == len(by_topic["/final_depth"]) == len(by_topic["/impact_speed"])
+    # The states the README's pairing rule gives, input after input: the newest height
+    # with the speed nearest to it in stamp (none yet: hanging at rest), and the soil.
+    # Nothing is coalesced offline: each new state is one prediction.
+    states, height, got, soil = [], None, [], False
+    for raw, m in inputs:
+        if raw.topic == "/drop_height":
+            height = stamp(m.header)
+        elif raw.topic == "/speed":
+            got.append(stamp(m.header))
+        else:
+            soil = True
+        if height is not None:
+            near = min(got, key=lambda s: abs(s - height)) if got else None
+            if not states or states[-1] != (height, near, soil):
+                states.append((height, near, soil))
+    assert len(profiles) == len(states)
+    input_times = {raw.timestamp for raw, _ in inputs}
+    used_heights = set()
+    for (raw, traj), (_, depth), (_, impact), (h_stamp, s_stamp, soiled) in zip(
+            profiles, by_topic["/final_depth"], by_topic["/impact_speed"], states):
+        assert raw.timestamp in input_times          # written when its input came in
+        assert soiled == (raw.timestamp >= soil_time)
+        # Stamped with the newest measurement used.
+        assert stamp(traj.header) == max(h_stamp, s_stamp or 0)
+        used_heights.add(h_stamp)
+        u = 0.0 if s_stamp is None else max(-speeds[s_stamp].twist.linear.z, 0.0)
+        expected = predict(site if soiled else params,
+                           drop_height=float(heights[h_stamp].range), speed=u)
+        prof = expected.profile
+        assert [p.positions[0] for p in traj.points] == prof.depth.tolist()
+        assert [p.velocities[0] for p in traj.points] == prof.speed.tolist()
+        assert [p.accelerations[0] for p in traj.points] == prof.acceleration.tolist()
+        assert [p.time_from_start.sec * 10**9 + p.time_from_start.nanosec
+                for p in traj.points] == [round(t * 1e9) for t in prof.time.tolist()]
+        assert traj.joint_names == ["anchor_tip"] and traj.header.frame_id == "mudline"
+        assert depth.data == expected.final_depth
+        assert impact.data == expected.impact_speed
+    assert used_heights == set(heights)
+    # Statuses, stamped in bag time: the last one counts every prediction.
+    diags = by_topic["/diagnostics"]
+    assert diags and all(raw.timestamp == stamp(m.header) for raw, m in diags)
+    values = {kv.key: kv.value for kv in diags[-1][1].status[0].values}
+    assert int(values["predictions_made"]) == len(profiles)
+    assert values["requests_coalesced"] == "0"
+
+
+def test_replay_api_records_match_the_output_bag(replayed, params):
+    loaded, settings, _ = replay.load_config(None)
+    run = replay.replay(SAMPLE / "mcap", loaded, settings)
+    assert run.tracker.requests_coalesced == 0
+    assert not run.rejected and not run.skipped and not run.broken
+    profiles = [m for raw, m in read_all(replayed["mcap"]) if raw.topic == "/profile"]
+    assert [stamp(m.header) for m in profiles] == [r.request.stamp_ns for r in run.records]
+    assert run.final.prediction.final_depth == pytest.approx(39.3, abs=0.2)
+
+
+# -- the output bag ---------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("storage", STORAGES)
+def test_output_bag_is_read_by_rosbags_and_rclpy(storage, replayed):
+    from rclpy.serialization import deserialize_message
+    from diagnostic_msgs.msg import DiagnosticArray
+    from std_msgs.msg import Float64
+    from trajectory_msgs.msg import JointTrajectory
+
+    classes = {"/profile": JointTrajectory, "/final_depth": Float64,
+               "/impact_speed": Float64, "/diagnostics": DiagnosticArray}
+    with bags.BagReader(replayed[storage]) as reader:
+        assert reader.storage == storage
+        assert {t: i.msgtype for t, i in reader.topics.items()} == replay.OUTPUT_TYPES
+        latched = reader.topics["/final_depth"].offered_qos[0]
+        assert latched.durability.name == "TRANSIENT_LOCAL" and latched.depth == 1
+        count = 0
+        for raw in reader.messages():
+            ours = bags.deserialize(raw)
+            theirs = deserialize_message(raw.data, classes[raw.topic])
+            if raw.topic == "/profile":
+                assert [p.positions[0] for p in theirs.points] == \
+                    [p.positions[0] for p in ours.points]
+            elif raw.topic == "/diagnostics":
+                assert theirs.status[0].message == ours.status[0].message
+            else:
+                assert theirs.data == ours.data
+            count += 1
+        assert count == reader.message_count > 0
+
+
+def test_mcap_output_is_read_by_mcap_ros2_support(replayed):
+    from mcap_ros2.reader import read_ros2_messages
+
+    with bags.BagReader(replayed["mcap"]) as reader:
+        ours = [(m.topic, m.timestamp, bags.deserialize(m)) for m in reader.messages()]
+    files = list(replayed["mcap"].glob("*.mcap"))
+    theirs = [(m.channel.topic, m.log_time_ns, m.ros_msg)
+              for m in read_ros2_messages(str(files[0]))]
+    assert [(t, n) for t, n, _ in theirs] == [(t, n) for t, n, _ in ours]
+    for (topic, _, a), (_, _, b) in zip(theirs, ours):
+        if topic == "/profile":
+            assert [p.positions[0] for p in a.points] == [p.positions[0] for p in b.points]
+            assert a.header.stamp.nanosec == b.header.stamp.nanosec
+        elif topic in ("/final_depth", "/impact_speed"):
+            assert a.data == b.data
+
+
+def test_outputs_are_filled_exactly_as_the_node_fills_them(replayed, params):
+    """node.py's own publishing code, run on the replay's requests, gives the same
+    messages as the output bag holds (compared after CDR round trips)."""
+    from diagnostic_msgs.msg import DiagnosticArray
+    from rclpy.serialization import deserialize_message
+    from std_msgs.msg import Float64
+    from trajectory_msgs.msg import JointTrajectory
+
+    from anchor_predictor import node
+
+    loaded, settings, _ = replay.load_config(None)
+    run = replay.replay(SAMPLE / "sqlite3", loaded, settings)
+    published = []
+    sink = SimpleNamespace(publish=published.append)
+    fake = SimpleNamespace(tracker=SimpleNamespace(settings=settings, stopped=False,
+                                                   status=run.tracker.status),
+                           _profile_pub=sink, _depth_pub=sink, _impact_pub=sink,
+                           _diag_pub=sink, _diag_lock=__import__("threading").Lock(),
+                           _last_diag=None, get_name=lambda: "anchor_predictor",
+                           get_fully_qualified_name=lambda: "/anchor_predictor",
+                           _now_ns=lambda: run.end_ns)
+    record = run.records[-1]
+    node.PredictorNode._publish_prediction(fake, record.request, record.prediction)
+    node.PredictorNode._publish_status(fake, force=True)
+    profile, depth, impact, status = published
+    # rclpy's generated __eq__ compares every field (its CDR leaves padding undefined).
+    assert profile == deserialize_message(
+        replay.profile_cdr(record.request, record.prediction, settings.frame_id),
+        JointTrajectory)
+    assert depth == deserialize_message(
+        replay.float64_cdr(record.prediction.final_depth), Float64)
+    assert impact == deserialize_message(
+        replay.float64_cdr(record.prediction.impact_speed), Float64)
+    assert status == deserialize_message(
+        replay.diagnostics_cdr(run.tracker.status(run.end_ns), run.end_ns), DiagnosticArray)
+    assert len(profile.points) == 302 and len(status.status[0].values) > 10
+
+
+# -- summary, CSV, plot, the console script ----------------------------------------------
+
+
+def test_summary_csv_and_plot(tmp_path, capsys):
+    status, out, err = run_cli(capsys, SAMPLE / "mcap", "--csv", tmp_path / "p.csv",
+                               "--plot", tmp_path / "p.png")
+    assert status == 0
+    assert "inputs read: 320 (/drop_height 78, /speed 241, /soil 1)" in out
+    assert "predictions made: 80" in out
+    assert "final prediction" in out and "final tip depth 39.3" in out
+    assert "measured after impact" in out
+    rows = (tmp_path / "p.csv").read_text().splitlines()
+    assert rows[0].split(",") == list(replay.PREDICTION_COLUMNS)
+    assert len(rows) == 1 + 80
+    soil = (tmp_path / "p_speed_depth.csv").read_text().splitlines()
+    assert soil[0] == "bag_time_s,depth_m,measured_speed_m_s,predicted_speed_m_s"
+    table = np.array([[float(v) for v in line.split(",")] for line in soil[1:]])
+    assert len(table) > 30
+    assert np.all(np.diff(table[:, 1]) > 0)            # deeper with time, to rest
+    # Truth = model: the measured speed follows the prediction to within the noise.
+    assert np.median(np.abs(table[:, 2] - table[:, 3])) < 0.3
+    png = (tmp_path / "p.png").read_bytes()
+    assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 50_000
+
+
+def test_console_script_runs(tmp_path):
+    script = Path(sys.executable).parent / "anchor-replay"
+    result = subprocess.run([str(script), str(SAMPLE / "sqlite3"), "--out",
+                             str(tmp_path / "o")], capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    assert "predictions written: 80" in result.stdout
+    assert (tmp_path / "o" / "metadata.yaml").is_file()
+
+
+# -- robustness --------------------------------------------------------------------------
+
+
+def test_existing_out_is_not_overwritten_without_force(tmp_path, capsys):
+    out = tmp_path / "o"
+    assert run_cli(capsys, SAMPLE / "sqlite3", "--out", out)[0] == 0
+    before = (out / "metadata.yaml").read_bytes()
+    status, _, err = run_cli(capsys, SAMPLE / "sqlite3", "--out", out)
+    assert status == 2 and "exists already; pass --force" in err
+    assert (out / "metadata.yaml").read_bytes() == before
+    status, _, err = run_cli(capsys, SAMPLE / "mcap", "--out", out, "--force")
+    assert status == 0
+    assert list(out.glob("*.mcap")) and not list(out.glob("*.db3"))
+    folder = tmp_path / "notes"
+    folder.mkdir()
+    (folder / "keep.txt").write_text("mine")
+    status, _, err = run_cli(capsys, SAMPLE / "mcap", "--out", folder, "--force")
+    assert status == 2 and "not a rosbag2 bag directory" in err
+    assert (folder / "keep.txt").read_text() == "mine"
+    assert {p.name for p in tmp_path.iterdir()} == {"o", "notes"}   # no temporary left
+
+
+def test_bag_without_speed_and_soil_predicts_hanging_at_rest(small_bag, tmp_path, capsys,
+                                                             params):
+    bag = rewrite(small_bag, tmp_path / "heights_only", drop=("/speed", "/soil"))
+    status, out, err = run_cli(capsys, bag, "--out", tmp_path / "o")
+    assert status == 0
+    assert "warning: no /speed topic in the bag: the anchor is taken to hang at rest" in err
+    assert "warning: no /soil topic" in err
+    heights = [m for raw, m in read_all(bag)]
+    finals = [m.data for raw, m in read_all(tmp_path / "o") if raw.topic == "/final_depth"]
+    assert finals == [predict(params, drop_height=float(m.range)).final_depth
+                      for m in heights]
+
+
+def test_bag_without_heights_is_a_clear_error(small_bag, tmp_path, capsys):
+    bag = rewrite(small_bag, tmp_path / "no_heights", drop=("/drop_height",))
+    status, out, err = run_cli(capsys, bag, "--out", tmp_path / "o")
+    assert status == 2
+    assert "no /drop_height topic, nothing to predict from" in err
+    assert "/speed (geometry_msgs/msg/TwistStamped)" in err and "--remap" in err
+    assert not (tmp_path / "o").exists()
+
+
+def test_unknown_extra_topics_are_ignored_with_a_note(small_bag, tmp_path, capsys):
+    log = bags.typestore().types["std_msgs/msg/String"](data="hello")
+    bag = rewrite(small_bag, tmp_path / "extra", add=[
+        ("/rosout_text", "std_msgs/msg/String", None,
+         [(1_700_000_000_100_000_000, bags.serialize(log, "std_msgs/msg/String"))]),
+        ("/sonar", "acme_msgs/msg/Ping", "uint32 strength\n",
+         [(1_700_000_000_200_000_000, b"\x00\x01\x00\x00\x07\x00\x00\x00")])])
+    status, out, err = run_cli(capsys, bag, "--out", tmp_path / "o")
+    assert status == 0
+    assert "ignored topics (not node inputs): /rosout_text, /sonar" in err
+    reference = replay.replay(small_bag, *replay.load_config(None)[:2])
+    assert f"predictions written: {len(reference.predictions)}" in out
+
+
+def test_unexpected_type_on_an_input_topic_is_skipped_by_name(small_bag, tmp_path, capsys):
+    twist = bags.typestore().types["geometry_msgs/msg/Twist"]
+    vec = bags.typestore().types["geometry_msgs/msg/Vector3"]
+    data = bags.serialize(twist(linear=vec(x=0.0, y=0.0, z=-1.0),
+                                angular=vec(x=0.0, y=0.0, z=0.0)), "geometry_msgs/msg/Twist")
+    bag = rewrite(small_bag, tmp_path / "wrong", drop=("/speed",),
+                  add=[("/speed", "geometry_msgs/msg/Twist", None,
+                        [(1_700_000_000_500_000_000 + k, data) for k in range(3)])])
+    status, out, err = run_cli(capsys, bag, "--out", tmp_path / "o")
+    assert status == 0
+    assert "/speed has type geometry_msgs/msg/Twist, not geometry_msgs/msg/TwistStamped" in err
+    assert "skipped messages: 3" in out
+    assert "/speed message #0: type geometry_msgs/msg/Twist, expected " \
+           "geometry_msgs/msg/TwistStamped" in out
+
+
+def test_mixed_types_on_one_topic_name_each_bad_message(small_bag, tmp_path, capsys):
+    f64 = bags.typestore().types["std_msgs/msg/Float64"](data=3.0)
+    bag = rewrite(small_bag, tmp_path / "mixed", add=[
+        ("/drop_height", "std_msgs/msg/Float64", None,
+         [(1_700_000_000_550_000_000, bags.serialize(f64, "std_msgs/msg/Float64"))])])
+    status, out, err = run_cli(capsys, bag, "--out", tmp_path / "o")
+    assert status == 0
+    assert "/drop_height message #6: type std_msgs/msg/Float64, expected " \
+           "sensor_msgs/msg/Range" in out
+
+
+def test_corrupt_message_is_named_and_skipped(small_bag, tmp_path, capsys):
+    def garble(raw):
+        return b"\x00\x01\x00\x00\xff" if raw.topic == "/speed" and raw.index == 5 else None
+
+    bag = rewrite(small_bag, tmp_path / "garbled", edit=garble)
+    status, out, err = run_cli(capsys, bag, "--out", tmp_path / "o")
+    assert status == 0
+    assert "skipped messages: 1" in out
+    assert "/speed message #5 (geometry_msgs/msg/TwistStamped) cannot be deserialized" in out
+
+
+def test_invalid_readings_are_rejected_with_reasons(small_bag, tmp_path, capsys):
+    types = bags.typestore().types
+
+    def spoil(raw):
+        msg = bags.deserialize(raw)
+        if raw.topic == "/drop_height" and raw.index in (3, 4):
+            msg.range = float("nan") if raw.index == 3 else -2.0
+        elif raw.topic == "/speed" and raw.index == 7:
+            msg.twist.linear.z = 5.0
+        elif raw.topic == "/soil":
+            msg = types["std_msgs/msg/String"](data="soil.density: heavy")
+        else:
+            return None
+        return bags.serialize(msg, raw.msgtype)
+
+    bag = rewrite(small_bag, tmp_path / "spoiled", edit=spoil)
+    status, out, err = run_cli(capsys, bag, "--out", tmp_path / "o")
+    assert status == 0
+    assert "rejected inputs: 4" in out
+    assert "/drop_height message #3: range = nan m: must be finite" in out
+    assert "/drop_height message #4: range = -2.0 m: must be >= 0" in out
+    assert "/speed message #7: twist.linear.z = 5.0 m/s: upward faster than" in out
+    assert "/soil message #0: soil.density = 'heavy'" in out
+    diags = [m for raw, m in read_all(tmp_path / "o") if raw.topic == "/diagnostics"]
+    assert any(d.status[0].level == 1 and "rejected" in d.status[0].message for d in diags)
+
+
+def test_bag_without_metadata_is_read_from_its_storage_file(small_bag, tmp_path, capsys):
+    bag = tmp_path / "interrupted"
+    shutil.copytree(small_bag, bag)
+    (bag / "metadata.yaml").unlink()
+    status, out, err = run_cli(capsys, bag, "--out", tmp_path / "o")
+    assert status == 0
+    assert "no metadata.yaml (recording interrupted?): read bag.db3 directly" in err
+    finals = [m.data for raw, m in read_all(tmp_path / "o") if raw.topic == "/final_depth"]
+    direct = replay.replay(small_bag, *replay.load_config(None)[:2])
+    assert finals == [r.prediction.final_depth for r in direct.predictions]
+
+
+@pytest.mark.parametrize("storage", STORAGES)
+def test_truncated_bag_replays_up_to_the_break_or_says_why(params, tmp_path, capsys,
+                                                            storage):
+    bag = tmp_path / "whole"
+    bags.write_simulated_drop(make_drop(params), bag, storage=storage)
+    (data,) = [p for p in bag.iterdir() if p.suffix in (".db3", ".mcap")]
+    blob = data.read_bytes()
+    data.write_bytes(blob[: len(blob) * 2 // 3])
+    status, out, err = run_cli(capsys, bag, "--out", tmp_path / "o")
+    assert status in (1, 2)
+    if status == 2:   # the storage cannot even be opened: said in one line
+        assert err.startswith("anchor-replay: error: ") and err.count("\n") == 1
+        assert str(bag) in err
+    else:             # replayed up to the break, which is named
+        assert "the bag is truncated or corrupt after /" in err and "message #" in err
+        assert (tmp_path / "o" / "metadata.yaml").is_file()
+
+
+def test_garbage_files_are_clear_errors(tmp_path, capsys):
+    status, _, err = run_cli(capsys, tmp_path / "missing", "--out", tmp_path / "o")
+    assert status == 2 and "no such bag" in err
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    status, _, err = run_cli(capsys, empty, "--out", tmp_path / "o")
+    assert status == 2 and "not a rosbag2 bag" in err
+    junk = tmp_path / "junk"
+    junk.mkdir()
+    (junk / "metadata.yaml").write_text("rosbag2_bagfile_information: [1, 2\n")
+    status, _, err = run_cli(capsys, junk, "--out", tmp_path / "o")
+    assert status == 2 and "cannot open the bag" in err
+    fake = tmp_path / "fake.mcap"
+    fake.write_bytes(b"not an mcap file at all")
+    status, _, err = run_cli(capsys, fake, "--out", tmp_path / "o")
+    assert status == 2 and "cannot open the bag" in err
+
+
+def test_remap_renames_recorded_topics(small_bag, tmp_path, capsys):
+    bag = rewrite(small_bag, tmp_path / "renamed",
+                  rename={"/drop_height": "/sensors/altimeter", "/speed": "/ins/velocity"})
+    status, _, err = run_cli(capsys, bag, "--out", tmp_path / "a")
+    assert status == 2 and "/sensors/altimeter (sensor_msgs/msg/Range)" in err
+    status, out, err = run_cli(capsys, bag, "--out", tmp_path / "b", "--remap",
+                               "/sensors/altimeter:=/drop_height", "--remap",
+                               "ins/velocity:=speed")
+    assert status == 0
+    direct = replay.replay(small_bag, *replay.load_config(None)[:2])
+    finals = [m.data for raw, m in read_all(tmp_path / "b") if raw.topic == "/final_depth"]
+    assert finals == [r.prediction.final_depth for r in direct.predictions]
+    with pytest.raises(SystemExit):
+        replay.main([str(bag), "--out", str(tmp_path / "c"), "--remap", "nothing"])
+    with pytest.raises(SystemExit):
+        replay.main([str(bag), "--out", str(tmp_path / "c"), "--remap", "/a:=/x",
+                     "--remap", "/b:=/x"])
+    capsys.readouterr()
+
+
+def test_rewound_stamps_reset_the_inputs(params, tmp_path, capsys):
+    """A recording of a looped playback made without sim time: bag time runs on, the
+    header stamps start again. With an input timeout that lets old stamps in, the
+    tracker resets at the jump and the second pass predicts as the first did; with the
+    default timeout the old stamps are refused as stale, as the node would."""
+    one = tmp_path / "once"
+    bags.write_simulated_drop(make_drop(params, seed=3), one)
+    with bags.BagReader(one) as reader:
+        messages = list(reader.messages())
+        topics = dict(reader.topics)
+    shift = messages[-1].timestamp - messages[0].timestamp + 500_000_000
+    bag = tmp_path / "looped"
+    with bags.BagWriter(bag) as writer:
+        for topic, info in topics.items():
+            writer.add_topic(topic, info.msgtype, info.offered_qos)
+        for loop in range(2):
+            for raw in messages:   # the same header stamps, later bag time
+                writer.write_raw(raw.topic, raw.timestamp + loop * shift, raw.data)
+    lenient = tmp_path / "lenient.yaml"
+    lenient.write_text("/**:\n  ros__parameters:\n    node: {input_timeout: 3600.0}\n")
+    status, out, err = run_cli(capsys, bag, "--out", tmp_path / "o", "--params-file",
+                               lenient)
+    assert status == 0
+    assert "input resets: 1" in out
+    assert "older than the newest input (time jumped back)" in out
+    finals = [m.data for raw, m in read_all(tmp_path / "o") if raw.topic == "/final_depth"]
+    half = len(finals) // 2
+    assert len(finals) % 2 == 0 and finals[:half] == finals[half:]
+    status, out, err = run_cli(capsys, bag, "--out", tmp_path / "strict")
+    assert status == 0
+    assert "input resets: 1" in out and "stale: stamp" in out
+
+
+def test_usage_errors(capsys):
+    for args in (["x"], ["x", "--play", "--out", "y"], ["x", "--play", "--rate", "0"]):
+        with pytest.raises(SystemExit) as exc:
+            replay.main(args)
+        assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert "give --out OUT" in err and "go with offline replay, not --play" in err
+    assert "--rate 0: must be > 0" in err
+
+
+def test_bad_params_file_is_a_clear_error(tmp_path, capsys):
+    bad = tmp_path / "p.yaml"
+    bad.write_text("/**:\n  ros__parameters:\n    anchor: {mass: -1.0}\n")
+    status, _, err = run_cli(capsys, SAMPLE / "mcap", "--out", tmp_path / "o",
+                             "--params-file", bad)
+    assert status == 2 and "anchor.mass = -1.0" in err
+    assert not (tmp_path / "o").exists()
+
+
+def test_partial_params_file_overlays_the_bundled_one(tmp_path, capsys, params):
+    partial = tmp_path / "p.yaml"
+    partial.write_text("/**:\n  ros__parameters:\n    soil: {strength_gradient: 2500.0}\n"
+                       "    node: {frame_id: seabed}\n")
+    loaded, settings, _ = replay.load_config(partial)
+    assert loaded == params.updated({"soil.strength_gradient": 2500.0})
+    assert settings.frame_id == "seabed"
