@@ -40,6 +40,7 @@ from sensor_msgs.msg import Range
 from std_msgs.msg import String
 
 from . import drop_simulation as sim
+from .node import init_with_stop_signals, spin_until
 from .parameters import ParameterError, default_params_path, load_parameters
 from .tracking import InputRejected, parse_soil
 
@@ -146,15 +147,14 @@ class DropSimulator(Node):
 
 def main(args: list[str] | None = None) -> int:
     """Console script ``drop_simulator``: exits 0 after the drop (or on SIGINT/SIGTERM)."""
-    rclpy.init(args=sys.argv if args is None else args)
+    stop = init_with_stop_signals(args)
     node = None
     status = 0
     try:
         node = DropSimulator()
         executor = SingleThreadedExecutor()
         executor.add_node(node)
-        while not node.finished:
-            executor.spin_once(timeout_sec=0.1)
+        spin_until(executor, stop, lambda: node.finished)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except (ParameterError, InputRejected, ValueError) as exc:

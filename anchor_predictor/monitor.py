@@ -23,6 +23,8 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Float64, String
 from trajectory_msgs.msg import JointTrajectory
 
+from .node import init_with_stop_signals, spin_until
+
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
 NS = 1_000_000_000
@@ -152,14 +154,13 @@ class Monitor(Node):
 
 def main(args: list[str] | None = None) -> int:
     """Console script ``anchor_monitor``."""
-    rclpy.init(args=sys.argv if args is None else args)
+    stop = init_with_stop_signals(args)
     node = None
     try:
         node = Monitor()
         executor = SingleThreadedExecutor()
         executor.add_node(node)
-        while not node.done:
-            executor.spin_once(timeout_sec=0.1)
+        spin_until(executor, stop, lambda: node.done)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

@@ -11,10 +11,26 @@ Run: ``anchor_predictor_node --ros-args --params-file config/params.yaml``.
 
 from __future__ import annotations
 
+import signal
 import sys
 import threading
 import time
+from pathlib import Path
 from typing import Any
+
+# Set by SIGINT/SIGTERM. Started as the console script, the node catches them from its
+# first line on, so that one arriving while rclpy, numpy and scipy load (~0.5 s) also
+# ends it with status 0 and no traceback.
+_STOP = threading.Event()
+
+
+def _on_stop_signal(signum, frame):
+    _STOP.set()
+
+
+if Path(sys.argv[0]).name == "anchor_predictor_node":
+    signal.signal(signal.SIGINT, _on_stop_signal)
+    signal.signal(signal.SIGTERM, _on_stop_signal)
 
 import rclpy
 from builtin_interfaces.msg import Duration as DurationMsg
@@ -30,6 +46,7 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy)
 from rclpy.qos_overriding_options import QoSOverridingOptions
+from rclpy.signals import SignalHandlerOptions
 from sensor_msgs.msg import Range
 from std_msgs.msg import Float64, String
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
@@ -357,27 +374,43 @@ class PredictorNode(Node):
         self.destroy_node()
 
 
+def init_with_stop_signals(args: list[str] | None) -> threading.Event:
+    """rclpy.init without rclpy's signal handlers; SIGINT and SIGTERM set the returned
+    event instead. (A KeyboardInterrupt may land anywhere, even in a finalizer, and
+    print a traceback; a flag cannot.) Spin with :func:`spin_until`."""
+    signal.signal(signal.SIGINT, _on_stop_signal)
+    signal.signal(signal.SIGTERM, _on_stop_signal)
+    rclpy.init(args=sys.argv if args is None else args,
+               signal_handler_options=SignalHandlerOptions.NO)
+    return _STOP
+
+
+def spin_until(executor, stop: threading.Event, done=lambda: False,
+               period: float = 0.05) -> None:
+    """Spin until a stop signal, ``done()`` or an external shutdown; a signal is seen
+    within ``period`` s."""
+    while not stop.is_set() and not done() and executor.context.ok():
+        executor.spin_once(timeout_sec=period)
+
+
 def main(args: list[str] | None = None) -> int:
     """Console script ``anchor_predictor_node``; exit status 0 on SIGINT/SIGTERM."""
-    rclpy.init(args=sys.argv if args is None else args)
+    stop = init_with_stop_signals(args)
     node = None
     status = 0
     try:
         node = PredictorNode()
         executor = SingleThreadedExecutor()
         executor.add_node(node)
-        executor.spin()
+        spin_until(executor, stop)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except StartupError as exc:
         rclpy.logging.get_logger(NODE_NAME).fatal(str(exc))
         status = 2
     finally:
-        try:
-            if node is not None:
-                node.close()
-        except KeyboardInterrupt:  # a second Ctrl-C while stopping
-            pass
+        if node is not None:
+            node.close()
         rclpy.try_shutdown()
     return status
 

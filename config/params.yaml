@@ -23,3 +23,11 @@
     model:
       traction_integral: paper  # 'paper' or 'area_weighted' (NOTES item 5)
     gravity: 9.81             # m/s^2
+    # The ROS node's own settings (anchor_predictor_node; the model ignores node.*).
+    node:
+      input_timeout: 1.0      # s, inputs further than this from the node clock are stale
+      max_skew: 0.05          # s, largest drop_height/speed stamp difference paired
+      upward_speed_tolerance: 1.5  # m/s, upward velocity taken as heave (speed 0)
+      time_jump_threshold: 1.0     # s, a backward jump larger than this resets the inputs
+      diagnostic_period: 1.0  # s, period of the /diagnostics status
+      frame_id: mudline       # header.frame_id of the profile

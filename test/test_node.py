@@ -405,8 +405,10 @@ def test_sigint_and_sigterm_exit_clean_within_a_second(tmp_path, side):
         proc = NodeProcess(tmp_path / f"node_{sig.name}.log", "-r", "__ns:=/stopping")
         other = Side("stopper", namespace="/stopping")
         try:
-            assert other.spin_until(lambda: other.diagnostics, 15.0,
-                                    every=lambda: other.publish_state(20.0, -5.0))
+            assert other.spin_until(lambda: any(
+                status.hardware_id == "/stopping/anchor_predictor"
+                for _, status in other.diagnostics), 15.0,
+                every=lambda: other.publish_state(20.0, -5.0))
             # Stop it while it works: a burst of inputs just before the signal.
             for i in range(20):
                 other.publish_state(20.0 + 0.1 * i, -5.0)
@@ -417,6 +419,14 @@ def test_sigint_and_sigterm_exit_clean_within_a_second(tmp_path, side):
         assert code == 0, output
         assert seconds < 1.0, seconds
         assert "Traceback" not in output, output
+
+
+def test_signal_during_startup_exits_clean(tmp_path):
+    proc = NodeProcess(tmp_path / "node_early.log", "-r", "__ns:=/early")
+    time.sleep(0.6)  # the signal should land while rclpy, numpy and scipy still load
+    code, seconds = proc.stop(signal.SIGINT)
+    assert code == 0 and seconds < 1.0, proc.output()
+    assert "Traceback" not in proc.output()
 
 
 def test_sim_time_stamps_and_backward_jump_resets(tmp_path, params):

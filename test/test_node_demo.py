@@ -1,0 +1,24 @@
+"""The main job end to end: node + drop simulator + monitor, all exit cleanly."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+DEMO = Path(sys.executable).parent / "anchor_predictor_demo"
+
+
+def test_demo_converges_and_exits_cleanly(tmp_path):
+    # ROS_DOMAIN_ID (this test process's own) and loopback discovery are inherited.
+    run = subprocess.run([str(DEMO), "--log-dir", str(tmp_path), "--drop-height", "20",
+                          "--timeout", "60"], capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stdout + run.stderr
+    out = run.stdout
+    assert "hanging" in out and "falling" in out
+    assert "all processes exited cleanly" in out
+    summary = out[out.index("summary:"):]
+    line = next(ln for ln in summary.splitlines() if "final depth:" in ln)
+    error = float(line.split("error")[1].split("m")[0])
+    assert abs(error) < 0.5, line  # noisy last state vs. the simulated truth
+    assert "Traceback" not in run.stderr
+    for log in ("node.log", "simulator.log"):
+        assert "Traceback" not in (tmp_path / log).read_text()
