@@ -11,6 +11,7 @@ Run: ``anchor_predictor_node --ros-args --params-file config/params.yaml``.
 
 from __future__ import annotations
 
+import gc
 import signal
 import sys
 import threading
@@ -396,12 +397,19 @@ def spin_until(executor, stop: threading.Event, done=lambda: False,
 def main(args: list[str] | None = None) -> int:
     """Console script ``anchor_predictor_node``; exit status 0 on SIGINT/SIGTERM."""
     stop = init_with_stop_signals(args)
+    # The executor and the worker share the GIL; at the default 5 ms switch interval a
+    # waiting thread can stall that long, which is most of the latency budget.
+    sys.setswitchinterval(0.0005)
     node = None
     status = 0
     try:
         node = PredictorNode()
         executor = SingleThreadedExecutor()
         executor.add_node(node)
+        # Everything loaded so far (rclpy, numpy, scipy: ~10^5 objects) lives as long as
+        # the process; kept out of the collector, a full collection takes microseconds
+        # instead of the milliseconds that showed as latency spikes.
+        gc.freeze()
         spin_until(executor, stop)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass

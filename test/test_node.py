@@ -184,11 +184,15 @@ class Side:
         return bool(self.spin_until(
             lambda: self.depths and self.depths[-1] == expected, timeout, every))
 
-    def wait_status(self, words: str, timeout: float = 10.0, every=None):
-        """The newest status whose message contains ``words`` (None if none came)."""
+    def wait_status(self, words: str, timeout: float = 10.0, every=None, check=None):
+        """The newest status of this side's node whose message contains ``words`` (and
+        for which check(status) holds), None if none came."""
+        hardware_id = self.node.get_namespace().rstrip("/") + "/anchor_predictor"
+
         def found():
             for stamp, status in reversed(self.diagnostics):
-                if words in status.message:
+                if status.hardware_id == hardware_id and words in status.message \
+                        and (check is None or check(status)):
                     return status
             return None
         return self.spin_until(found, timeout, every)
@@ -252,9 +256,9 @@ def test_prediction_equals_library_for_the_measured_state(side, params):
         t = point.time_from_start.sec + point.time_from_start.nanosec * 1e-9
         assert t == pytest.approx(ref.time[i], abs=1e-9)
     assert profile.points[0].positions[0] == -20.0
-    status = side.wait_status("predicting")
+    status = side.wait_status("predicting", check=lambda s: values_of(s)[
+        "final_depth (m)"] == f"{expected.final_depth:.4f}")
     assert status is not None and status.level == b"\x00"
-    assert status.hardware_id == "/anchor_predictor"
     values = values_of(status)
     for key in ("final_depth (m)", "impact_speed (m/s)", "time_to_rest (s)",
                 "compute_time (ms)", "input_age (s)", "predictions_made",

@@ -1,0 +1,190 @@
+#!/usr/bin/env python3
+"""Load benchmark of the anchor_predictor node: drop_height and speed at 200 Hz each for
+10 s, end-to-end latency from the measurement stamp to the arrival of the profile that
+used it, predictions made and coalesced, and the node's memory at start and end.
+
+    .venv/bin/python scripts/benchmark_node_latency.py [--rate 200] [--duration 10]
+
+Runs the node as its console script in a subprocess, on loopback only, in a ROS domain
+of its own (claimed like the tests' when ROS_DOMAIN_ID is unset). The measured state
+falls as a real drop does (height down from 30 m, speed up), so every sample is a new
+state. Latency uses the one system clock of this machine on both ends.
+"""
+
+from __future__ import annotations
+
+import argparse
+import gc
+import json
+import struct
+import os
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parent.parent
+os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+os.environ.pop("ROS_STATIC_PEERS", None)
+os.environ.setdefault("ROS_LOG_DIR", tempfile.mkdtemp(prefix="anchor_bench_roslog_"))
+sys.path.insert(0, str(REPO))
+from anchor_predictor.demo import claim_domain  # noqa: E402
+
+_LOCK = None
+if not os.environ.get("ROS_DOMAIN_ID"):
+    domain, _LOCK = claim_domain()
+    os.environ["ROS_DOMAIN_ID"] = str(domain)
+
+import numpy as np  # noqa: E402
+import rclpy  # noqa: E402
+from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
+from geometry_msgs.msg import TwistStamped  # noqa: E402
+from rclpy.executors import SingleThreadedExecutor  # noqa: E402
+from rclpy.qos import (DurabilityPolicy, QoSProfile, ReliabilityPolicy,  # noqa: E402
+                       qos_profile_sensor_data)
+from rclpy.signals import SignalHandlerOptions  # noqa: E402
+from sensor_msgs.msg import Range  # noqa: E402
+from trajectory_msgs.msg import JointTrajectory  # noqa: E402
+
+
+def rss_mib(pid: int) -> float:
+    for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+        if line.startswith("VmRSS:"):
+            return int(line.split()[1]) / 1024.0
+    return float("nan")
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--rate", type=float, default=200.0, help="Hz, each topic")
+    parser.add_argument("--duration", type=float, default=10.0, help="s of load")
+    parser.add_argument("--warmup", type=float, default=2.0, help="s of load before")
+    parser.add_argument("--json", action="store_true", help="print JSON only")
+    args = parser.parse_args()
+    sys.setswitchinterval(0.0005)  # as the node does: the receiving thread must not wait
+
+    script = Path(sys.executable).parent / "anchor_predictor_node"
+    log = tempfile.NamedTemporaryFile("w", prefix="anchor_bench_node_", suffix=".log",
+                                      delete=False)
+    node_proc = subprocess.Popen([str(script), "--ros-args", "--params-file",
+                                  str(REPO / "config" / "params.yaml")],
+                                 stdout=log, stderr=subprocess.STDOUT)
+    rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
+    node = rclpy.create_node("anchor_benchmark")
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    height_pub = node.create_publisher(Range, "drop_height", qos_profile_sensor_data)
+    speed_pub = node.create_publisher(TwistStamped, "speed", qos_profile_sensor_data)
+    latched = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    latencies: list[float] = []
+    measuring = threading.Event()
+    status = {}
+
+    def on_profile(data: bytes):
+        # Raw CDR: 4 bytes of encapsulation, then header.stamp (int32 sec, uint32
+        # nanosec). Reading only those keeps this process's own deserialization of the
+        # 302 points out of the figure.
+        if measuring.is_set():
+            little = data[1] == 1
+            sec, nanosec = struct.unpack("<iI" if little else ">iI", data[4:12])
+            latencies.append((time.time_ns() - (sec * 10**9 + nanosec)) * 1e-6)
+
+    def on_diag(msg: DiagnosticArray):
+        for s in msg.status:
+            if s.name == "anchor_predictor: prediction":
+                status.update({kv.key: kv.value for kv in s.values})
+
+    node.create_subscription(JointTrajectory, "profile", on_profile, latched, raw=True)
+    node.create_subscription(DiagnosticArray, "/diagnostics", on_diag, 10)
+    stop = threading.Event()
+
+    def publish_loop():
+        period = 1.0 / args.rate
+        t0 = time.monotonic()
+        i = 0
+        while not stop.is_set():
+            t = i * period
+            height = max(30.0 - 0.5 * 9.81 * 0.25 * (t % 4.0) ** 2, 0.5)
+            vz = -min(2.45 * (t % 4.0), 19.0)
+            stamp = rclpy.time.Time(nanoseconds=time.time_ns()).to_msg()
+            speed = TwistStamped()
+            speed.header.stamp = stamp
+            speed.twist.linear.z = vz
+            speed_pub.publish(speed)
+            rng = Range()
+            rng.header.stamp = stamp
+            rng.range = height
+            height_pub.publish(rng)
+            i += 1
+            delay = t0 + i * period - time.monotonic()
+            if delay > 0:
+                time.sleep(delay)
+
+    def spin_for(seconds):
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            executor.spin_once(timeout_sec=0.01)
+
+    try:
+        deadline = time.monotonic() + 20.0
+        while (height_pub.get_subscription_count() == 0 or not status) \
+                and time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.05)
+        if not status:
+            raise SystemExit("node did not come up; log: " + log.name)
+        gc.freeze()  # as the node does: no collector pauses in the receiving process
+        rss_start = rss_mib(node_proc.pid)
+        publisher = threading.Thread(target=publish_loop, daemon=True)
+        publisher.start()
+        spin_for(args.warmup)
+        spin_for(0.2)
+        before = dict(status)
+        measuring.set()
+        t_start = time.monotonic()
+        spin_for(args.duration)
+        measuring.clear()
+        elapsed = time.monotonic() - t_start
+        stop.set()
+        publisher.join()
+        spin_for(1.5)  # the node's next periodic status carries the final counters
+        after = dict(status)
+        rss_end = rss_mib(node_proc.pid)
+    finally:
+        stop.set()
+        node.destroy_node()
+        rclpy.try_shutdown()
+        node_proc.send_signal(2)
+        code = node_proc.wait(10)
+        log.close()
+
+    lat = np.array(latencies)
+    made = int(after["predictions_made"]) - int(before["predictions_made"])
+    coalesced = int(after["requests_coalesced"]) - int(before["requests_coalesced"])
+    result = {
+        "rate_hz_each_topic": args.rate, "duration_s": round(elapsed, 2),
+        "inputs_published": int(2 * args.rate * args.duration),
+        "profiles_received": int(lat.size),
+        "latency_ms_p50": round(float(np.percentile(lat, 50)), 2) if lat.size else None,
+        "latency_ms_p99": round(float(np.percentile(lat, 99)), 2) if lat.size else None,
+        "latency_ms_max": round(float(lat.max()), 2) if lat.size else None,
+        "predictions_made": made, "requests_coalesced": coalesced,
+        "inputs_rejected": int(after["inputs_rejected"]) - int(before["inputs_rejected"]),
+        "compute_ms_last": float(after["compute_time (ms)"] or "nan"),
+        "node_rss_mib_start": round(rss_start, 1), "node_rss_mib_end": round(rss_end, 1),
+        "node_exit_status": code,
+    }
+    if args.json:
+        print(json.dumps(result))
+    else:
+        for key, value in result.items():
+            print(f"{key:24s} {value}")
+    ok = (result["latency_ms_p99"] is not None and result["latency_ms_p99"] < 20.0
+          and code == 0)
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
