@@ -74,12 +74,14 @@ class RawMessage:
 
 @dataclass(frozen=True)
 class TopicInfo:
-    """A topic of a bag: its type, message count and recorded QoS profiles."""
+    """A topic of a bag: its type (the first recorded, if several publishers used
+    different ones: ``msgtypes`` lists all), message count and recorded QoS profiles."""
 
     name: str
     msgtype: str
     count: int
     offered_qos: tuple[Qos, ...]
+    msgtypes: tuple[str, ...] = ()
 
 
 class BagReader:
@@ -118,14 +120,21 @@ class BagReader:
                 from None
         self.topics: dict[str, TopicInfo] = {}
         for conn in self._reader.connections:
+            qos_profiles = tuple(getattr(conn.ext, "offered_qos_profiles", ()) or ())
             known = self.topics.get(conn.topic)
-            if known is not None and known.msgtype != conn.msgtype:
-                # Two types on one name: keep the first; messages() reports the others.
+            if known is None:
+                self.topics[conn.topic] = TopicInfo(conn.topic, conn.msgtype, conn.msgcount,
+                                                    qos_profiles, (conn.msgtype,))
                 continue
-            count = conn.msgcount + (known.count if known else 0)
-            self.topics[conn.topic] = TopicInfo(
-                conn.topic, conn.msgtype, count,
-                tuple(getattr(conn.ext, "offered_qos_profiles", ()) or ()))
+            types = known.msgtypes + (() if conn.msgtype in known.msgtypes
+                                      else (conn.msgtype,))
+            if conn.msgtype == known.msgtype:
+                qos_profiles = known.offered_qos + qos_profiles
+            else:
+                qos_profiles = known.offered_qos
+            self.topics[conn.topic] = TopicInfo(conn.topic, known.msgtype,
+                                                known.count + conn.msgcount, qos_profiles,
+                                                types)
         self.connections = list(self._reader.connections)
         metadata = getattr(self._reader.storage, "metadata", None)
         self.custom_data: Mapping[str, str] = dict(getattr(metadata, "custom", None) or {})

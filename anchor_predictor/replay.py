@@ -311,8 +311,7 @@ def replay(bag_path: str | Path, params: Parameters, settings: Settings | None =
     replay there with ``run.broken`` set."""
     remaps = remaps or {}
     with BagReader(bag_path) as reader:
-        renamed = {remaps.get(t, t): info for t, info in reader.topics.items()}
-        source = {remaps.get(t, t): t for t in reader.topics}
+        renamed, source = _renamed_topics(reader, remaps)
         run = ReplayRun(Path(bag_path), reader.storage, reader.start_time, reader.end_time,
                         {t: info.msgtype for t, info in reader.topics.items()},
                         {t: 0 for t in INPUT_KINDS})
@@ -357,10 +356,21 @@ def replay(bag_path: str | Path, params: Parameters, settings: Settings | None =
     return run
 
 
+def _renamed_topics(reader: BagReader, remaps: dict[str, str]):
+    """{name after --remap: TopicInfo} and {name after --remap: recorded name}."""
+    renamed, source = {}, {}
+    for topic, info in reader.topics.items():
+        name = remaps.get(topic, topic)
+        if name in source:
+            raise ReplayError(f"--remap: {source[name]} and {topic} would both be {name}")
+        renamed[name], source[name] = info, topic
+    return renamed, source
+
+
 def _check_topics(run: ReplayRun, renamed: dict, source: dict[str, str]) -> None:
     listing = ", ".join(f"{t} ({run.topics[t]})" for t in sorted(run.topics)) or "none"
     height = renamed.get("/drop_height")
-    if height is None or height.msgtype != INPUT_TYPES["/drop_height"]:
+    if height is None or INPUT_TYPES["/drop_height"] not in height.msgtypes:
         found = "no /drop_height topic" if height is None else \
             f"/drop_height of type {height.msgtype}, not {INPUT_TYPES['/drop_height']}"
         raise ReplayError(f"{run.bag}: {found}, nothing to predict from (topics in the "
@@ -373,7 +383,7 @@ def _check_topics(run: ReplayRun, renamed: dict, source: dict[str, str]) -> None
                 ("the anchor is taken to hang at rest (speed 0), as the node does before "
                  "any speed arrives" if topic == "/speed"
                  else "the soil of the parameter file is used throughout"))
-        elif info.msgtype != INPUT_TYPES[topic]:
+        elif INPUT_TYPES[topic] not in info.msgtypes:
             run.warnings.append(f"{source[topic]} has type {info.msgtype}, not "
                                 f"{INPUT_TYPES[topic]}: its {info.count} messages are "
                                 "skipped")
@@ -686,57 +696,81 @@ def play(bag_path: str | Path, *, rate: float = 1.0, loops: int = 1,
     ``loops`` passes (0: until SIGINT or SIGTERM). Waits up to ``wait`` s for a
     subscriber on each node input first. Returns the exit status."""
     import rclpy
-    from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
     from rclpy.signals import SignalHandlerOptions
-    from rosgraph_msgs.msg import Clock
 
     remaps = remaps or {}
+    reader = BagReader(bag_path)
     stop = threading.Event()
     previous = {s: signal.signal(s, lambda *_: stop.set())
                 for s in (signal.SIGINT, signal.SIGTERM)}
-    reader = BagReader(bag_path)
-    rclpy.init(args=[], signal_handler_options=SignalHandlerOptions.NO)
-    node = rclpy.create_node("anchor_replay")
     try:
-        publishers = {}
-        for topic, info in reader.topics.items():
-            if topic == "/clock":
-                continue   # the player's own /clock is the one that counts
-            msg_class = _message_class(info.msgtype)
-            if msg_class is None:
-                err.write(f"{PROG}: warning: {topic}: type {info.msgtype} unknown here; "
-                          "not played\n")
-                continue
-            publishers[topic] = node.create_publisher(
-                msg_class, remaps.get(topic, topic), _play_qos(info.offered_qos))
-        clock_pub = node.create_publisher(
-            Clock, "/clock", QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
-                                        reliability=ReliabilityPolicy.RELIABLE,
-                                        durability=DurabilityPolicy.VOLATILE))
-        inputs = [p for t, p in publishers.items() if remaps.get(t, t) in INPUT_KINDS]
-        deadline = time.monotonic() + wait
-        while (not stop.is_set() and time.monotonic() < deadline
-               and not all(p.get_subscription_count() for p in inputs)):
-            time.sleep(0.02)
-        if inputs and not all(p.get_subscription_count() for p in inputs):
-            err.write(f"{PROG}: warning: no subscriber yet on some inputs after {wait:g} s;"
-                      " playing anyway\n")
+        rclpy.init(args=[], signal_handler_options=SignalHandlerOptions.NO)
+        try:
+            node = rclpy.create_node("anchor_replay")
+            try:
+                return _play(node, reader, stop, rate, loops, remaps, clock_rate, wait,
+                             out, err)
+            finally:
+                node.destroy_node()
+        finally:
+            rclpy.try_shutdown()
+    finally:
+        reader.close()
+        for s, handler in previous.items():
+            signal.signal(s, handler)
 
-        def publish_clock(ns: int) -> None:
-            sec, nanosec = divmod(int(ns), NS_PER_S)
-            msg = Clock()
-            msg.clock.sec, msg.clock.nanosec = sec, nanosec
-            clock_pub.publish(msg)
 
-        start_ns = reader.start_time
-        passes = 0
-        published = 0
+def _play(node, reader: BagReader, stop: threading.Event, rate: float, loops: int,
+          remaps: dict[str, str], clock_rate: float, wait: float, out: TextIO,
+          err: TextIO) -> int:
+    from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+    from rosgraph_msgs.msg import Clock
+
+    publishers, types = {}, {}
+    for topic, info in reader.topics.items():
+        if topic == "/clock":
+            continue   # the player's own /clock is the one that counts
+        msg_class = _message_class(info.msgtype)
+        if msg_class is None:
+            err.write(f"{PROG}: warning: {topic}: type {info.msgtype} unknown here; "
+                      "not played\n")
+            continue
+        if len(info.msgtypes) > 1:
+            err.write(f"{PROG}: warning: {topic}: only its {info.msgtype} messages are "
+                      f"played, not those of type {', '.join(info.msgtypes[1:])}\n")
+        publishers[topic] = node.create_publisher(
+            msg_class, remaps.get(topic, topic), _play_qos(info.offered_qos))
+        types[topic] = info.msgtype
+    clock_pub = node.create_publisher(
+        Clock, "/clock", QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                                    reliability=ReliabilityPolicy.RELIABLE,
+                                    durability=DurabilityPolicy.VOLATILE))
+    inputs = [p for t, p in publishers.items() if remaps.get(t, t) in INPUT_KINDS]
+    deadline = time.monotonic() + wait
+    while (not stop.is_set() and time.monotonic() < deadline
+           and not all(p.get_subscription_count() for p in inputs)):
+        time.sleep(0.02)
+    if inputs and not all(p.get_subscription_count() for p in inputs):
+        err.write(f"{PROG}: warning: no subscriber yet on some inputs after {wait:g} s; "
+                  "playing anyway\n")
+
+    def publish_clock(ns: int) -> None:
+        msg = Clock()
+        msg.clock.sec, msg.clock.nanosec = divmod(int(ns), NS_PER_S)
+        clock_pub.publish(msg)
+
+    start_ns = reader.start_time
+    passes = published = 0
+    status = 0
+    try:
         while not stop.is_set() and (loops == 0 or passes < loops):
             wall0 = time.monotonic()
             publish_clock(start_ns)
             for raw in reader.messages(publishers):
+                if raw.msgtype != types[raw.topic]:
+                    continue
                 due = wall0 + (raw.timestamp - start_ns) / NS_PER_S / rate
-                # /clock keeps running between messages, as `ros2 bag play --clock`.
+                # /clock keeps running between messages, as with `ros2 bag play --clock`.
                 while not stop.is_set():
                     left = due - time.monotonic()
                     if left <= 0.0:
@@ -750,20 +784,14 @@ def play(bag_path: str | Path, *, rate: float = 1.0, loops: int = 1,
                 publishers[raw.topic].publish(raw.data)
                 published += 1
             passes += 1
-        # Reliable samples still in flight must reach the node before we go.
-        time.sleep(0.5)
-        out.write(f"{PROG}: played {published} messages from {bag_path} "
-                  f"({passes} pass{'es' if passes != 1 else ''}, rate {rate:g})\n")
-        return 0
     except BagError as exc:
-        err.write(f"{PROG}: error: {exc}\n")
-        return 1
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
-        reader.close()
-        for s, handler in previous.items():
-            signal.signal(s, handler)
+        err.write(f"{PROG}: warning: {exc}; stopped there\n")
+        status = 1
+    # Reliable samples still in flight must reach the subscribers before we go.
+    time.sleep(0.5)
+    out.write(f"{PROG}: played {published} messages from {reader.path} ({passes} "
+              f"pass{'es' if passes != 1 else ''}, rate {rate:g})\n")
+    return status
 
 
 def _message_class(msgtype: str):

@@ -144,7 +144,7 @@ def test_sample_recording_is_what_the_script_writes(tmp_path):
     for storage in STORAGES:
         fresh = [(m.topic, m.timestamp, m.data) for m, _ in read_all(tmp_path / storage)]
         bundled = [(m.topic, m.timestamp, m.data) for m, _ in read_all(SAMPLE / storage)]
-        assert fresh == bundled
+        assert fresh == bundled, "the model changed? run scripts/make_sample_bag.py --force"
     assert (tmp_path / "README.md").read_text() == (SAMPLE / "README.md").read_text()
 
 
@@ -425,6 +425,35 @@ def test_mixed_types_on_one_topic_name_each_bad_message(small_bag, tmp_path, cap
            "sensor_msgs/msg/Range" in out
 
 
+def test_wrong_type_recorded_first_on_an_input_topic(small_bag, tmp_path, capsys):
+    """The Range connection comes second: its messages are still the node's input."""
+    f64 = bags.typestore().types["std_msgs/msg/Float64"](data=3.0)
+    with bags.BagReader(small_bag) as reader:
+        messages = list(reader.messages())
+    bag = tmp_path / "float_first"
+    with bags.BagWriter(bag) as writer:
+        writer.add_topic("/drop_height", "std_msgs/msg/Float64")
+        for topic, msgtype in bags.INPUT_TYPES.items():
+            if topic == "/drop_height":
+                conn = writer._writer.add_connection(topic, msgtype,
+                                                     typestore=bags.typestore())
+                writer._connections["/drop_height range"] = conn
+                writer.counts["/drop_height range"] = 0
+            else:
+                writer.add_topic(topic, msgtype)
+        writer.write("/drop_height", messages[0].timestamp - 1, f64)
+        for raw in messages:
+            name = "/drop_height range" if raw.topic == "/drop_height" else raw.topic
+            writer.write_raw(name, raw.timestamp, raw.data)
+    status, out, err = run_cli(capsys, bag, "--out", tmp_path / "o")
+    assert status == 0
+    assert "/drop_height message #0: type std_msgs/msg/Float64, expected " \
+           "sensor_msgs/msg/Range" in out
+    direct = replay.replay(small_bag, *replay.load_config(None)[:2])
+    finals = [m.data for raw, m in read_all(tmp_path / "o") if raw.topic == "/final_depth"]
+    assert finals == [r.prediction.final_depth for r in direct.predictions]
+
+
 def test_corrupt_message_is_named_and_skipped(small_bag, tmp_path, capsys):
     def garble(raw):
         return b"\x00\x01\x00\x00\xff" if raw.topic == "/speed" and raw.index == 5 else None
@@ -523,6 +552,11 @@ def test_remap_renames_recorded_topics(small_bag, tmp_path, capsys):
     direct = replay.replay(small_bag, *replay.load_config(None)[:2])
     finals = [m.data for raw, m in read_all(tmp_path / "b") if raw.topic == "/final_depth"]
     assert finals == [r.prediction.final_depth for r in direct.predictions]
+    status, _, err = run_cli(capsys, bag, "--out", tmp_path / "c", "--remap",
+                             "/sensors/altimeter:=/soil")
+    assert status == 2
+    assert "--remap: /sensors/altimeter and /soil would both be /soil" in err \
+        or "--remap: /soil and /sensors/altimeter would both be /soil" in err
     with pytest.raises(SystemExit):
         replay.main([str(bag), "--out", str(tmp_path / "c"), "--remap", "nothing"])
     with pytest.raises(SystemExit):
@@ -562,6 +596,11 @@ def test_rewound_stamps_reset_the_inputs(params, tmp_path, capsys):
     status, out, err = run_cli(capsys, bag, "--out", tmp_path / "strict")
     assert status == 0
     assert "input resets: 1" in out and "stale: stamp" in out
+
+
+def test_play_of_an_unreadable_bag_is_a_clear_error(tmp_path, capsys):
+    status, _, err = run_cli(capsys, tmp_path / "missing", "--play")
+    assert status == 2 and "no such bag" in err
 
 
 def test_usage_errors(capsys):

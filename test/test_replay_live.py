@@ -202,3 +202,16 @@ def test_replaying_again_and_looping_reset_the_nodes_inputs(node, listener, offl
             assert depth in finals[made]
     assert profiles[-1][1] == last.prediction.final_depth
     assert "jumped back" in status["last_reset"]
+
+
+def test_play_stops_cleanly_on_sigint(node):
+    process = subprocess.Popen([str(BIN / "anchor-replay"), str(SAMPLE), "--play",
+                                "--loop", "--wait", "0"], stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, text=True)
+    time.sleep(2.0)
+    sent = time.monotonic()
+    process.send_signal(signal.SIGINT)
+    out, err = process.communicate(timeout=10)
+    assert process.returncode == 0, err
+    assert time.monotonic() - sent < 2.0
+    assert "Traceback" not in err and "played" in out
