@@ -838,20 +838,20 @@ def build_parser() -> argparse.ArgumentParser:
                         "or a single .db3 / .mcap file")
     mode = parser.add_argument_group("offline")
     mode.add_argument("--out", type=Path, help="new bag for the node's outputs")
-    mode.add_argument("--storage", choices=sorted(bags.STORAGES),
+    mode.add_argument("--storage", choices=list(bags.STORAGES),
                       help="storage of OUT (default: that of BAG)")
     mode.add_argument("--force", action="store_true",
                       help="replace OUT if it is an existing bag")
-    mode.add_argument("--params-file", type=Path,
+    mode.add_argument("--params-file", type=Path, metavar="FILE",
                       help="ROS 2 parameter file as the node reads it (default: the "
                            "bundled config/params.yaml); node.* settings apply too")
-    mode.add_argument("--csv", type=Path, help="predictions against time (and measured "
+    mode.add_argument("--csv", type=Path, metavar="PATH", help="predictions against time (and measured "
                       "against predicted speed versus depth) as CSV")
-    mode.add_argument("--plot", type=Path, help="the same as a PNG figure")
+    mode.add_argument("--plot", type=Path, metavar="PATH", help="the same as a PNG figure")
     live = parser.add_argument_group("live")
     live.add_argument("--play", action="store_true",
                       help="publish into the ROS graph with /clock instead")
-    live.add_argument("--rate", type=float, default=1.0,
+    live.add_argument("--rate", type=float, default=1.0, metavar="R",
                       help="playback speed factor (default 1)")
     live.add_argument("--loop", type=int, nargs="?", const=0, default=1, metavar="N",
                       help="play N times (without N: until Ctrl-C)")
