@@ -41,6 +41,7 @@ from geometry_msgs.msg import TwistStamped
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import JumpThreshold
 from rclpy.duration import Duration
+from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
@@ -70,6 +71,9 @@ INPUT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
 LATCHED_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                          reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
+SOIL_LATCHED_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                              reliability=ReliabilityPolicy.RELIABLE,
+                              durability=DurabilityPolicy.TRANSIENT_LOCAL)
 DIAGNOSTICS_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
                              reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.VOLATILE)
@@ -163,6 +167,13 @@ class PredictorNode(Node):
                                  qos_overriding_options=overrides)
         self.create_subscription(String, "soil", self._on_soil, INPUT_QOS,
                                  qos_overriding_options=overrides)
+        # A second soil subscription, reliable and transient local, gets the message of a
+        # latched publisher that sent it before the node was up, and without loss; a
+        # publisher matching both delivers twice, and the repeat is a no-op. It cannot
+        # match volatile publishers (the first one serves those), hence no QoS warning.
+        self.create_subscription(String, "soil", self._on_soil, SOIL_LATCHED_QOS,
+                                 event_callbacks=SubscriptionEventCallbacks(
+                                     incompatible_qos=lambda event: None))
         # Any backward jump reaches the tracker, which applies node.time_jump_threshold.
         self._jump_handle = self.get_clock().create_jump_callback(
             JumpThreshold(min_forward=None, min_backward=Duration(nanoseconds=-1),
@@ -198,6 +209,12 @@ class PredictorNode(Node):
         except InputRejected as exc:
             self.tracker.reject(SOIL, exc.reason, now)
             self._after_input(Outcome(False, SOIL, exc.reason))
+            return
+        current = self.tracker.params.as_dict()
+        if all(current[name] == value for name, value in changes.items()):
+            # Valid but nothing to change (e.g. the same message on both subscriptions).
+            self.tracker.apply(kind=SOIL)
+            self._publish_status()
             return
         # Through the parameter interface, so the change shows in the node's parameters
         # and passes the very checks of `ros2 param set`; atomic: all or nothing.

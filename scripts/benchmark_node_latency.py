@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Load benchmark of the anchor_predictor node: drop_height and speed at 200 Hz each for
 10 s, end-to-end latency from the measurement stamp to the arrival of the profile that
-used it, predictions made and coalesced, and the node's memory at start and end.
+used it, predictions made and coalesced, and the node's memory (RSS) when it is up, after
+the warm-up load and at the end. Exit status 1 if p99 is not under 20 ms.
 
     .venv/bin/python scripts/benchmark_node_latency.py [--rate 200] [--duration 10]
 
@@ -141,6 +142,7 @@ def main() -> int:
         publisher.start()
         spin_for(args.warmup)
         spin_for(0.2)
+        rss_loaded = rss_mib(node_proc.pid)
         before = dict(status)
         measuring.set()
         t_start = time.monotonic()
@@ -173,7 +175,9 @@ def main() -> int:
         "predictions_made": made, "requests_coalesced": coalesced,
         "inputs_rejected": int(after["inputs_rejected"]) - int(before["inputs_rejected"]),
         "compute_ms_last": float(after["compute_time (ms)"] or "nan"),
-        "node_rss_mib_start": round(rss_start, 1), "node_rss_mib_end": round(rss_end, 1),
+        "node_rss_mib_start": round(rss_start, 1),
+        "node_rss_mib_after_warmup": round(rss_loaded, 1),
+        "node_rss_mib_end": round(rss_end, 1),
         "node_exit_status": code,
     }
     if args.json:
