@@ -16,7 +16,7 @@ prediction. Every output the node publishes (``/profile``, ``/final_depth``,
 new bag OUT at the bag time of the input that caused it.
 
 Live (``--play``): the recorded messages are published into the ROS graph at their
-recorded timing times R, with ``/clock``, for a running ``anchor_predictor_node
+recorded timing, ``--rate`` R times as fast, with ``/clock``, for a running ``anchor_predictor_node
 --ros-args -p use_sim_time:=true``, like ``ros2 bag play --clock``.
 
 ``--remap FROM:=TO`` renames the recorded topic FROM to TO, as ``ros2 bag play
