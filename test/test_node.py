@@ -242,8 +242,11 @@ def test_prediction_equals_library_for_the_measured_state(side, params):
                            every=lambda: stamps.append(side.publish_state(20.0, -5.0)))
     assert side.spin_until(lambda: side.impacts and side.impacts[-1]
                            == expected.impact_speed, 5.0)
+    # final_depth and profile are separate topics: the (larger) profile of the same
+    # prediction may arrive after the depth, so wait for the one of this state.
     assert side.spin_until(lambda: side.profiles and side.profiles[-1].header.stamp
-                           in stamps, 5.0)
+                           in stamps and side.profiles[-1].points[0].velocities[0]
+                           == expected.speed[0], 5.0)
     profile = side.profiles[-1]
     assert profile.joint_names == ["anchor_tip"]
     assert profile.header.frame_id == "mudline"
@@ -455,7 +458,7 @@ def test_sim_time_stamps_and_backward_jump_resets(tmp_path, params):
         looped = rclpy.time.Time(seconds=10.0).to_msg()
         second = predict(params, drop_height=25.0, speed=0.0)
         assert other.wait_depth(second.final_depth, every=lambda: feed(looped, 25.0))
-        assert other.profiles[-1].header.stamp == looped
+        assert other.spin_until(lambda: other.profiles[-1].header.stamp == looped, 5.0)
         status = other.wait_status("predicting")
         assert status is not None and int(values_of(status)["resets"]) >= 1
         assert "jumped back" in values_of(status)["last_reset"]
