@@ -14,7 +14,7 @@ setup: $(STAMP)
 
 $(STAMP): requirements.txt constraints.txt setup.py package.xml
 	python3 -m venv $(VENV)
-	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet pip==26.3
 	$(PY) -m pip install --quiet -r requirements.txt -c constraints.txt
 	$(PY) -m pip install --quiet --no-deps -e .
 	touch $(STAMP)
@@ -27,8 +27,11 @@ demo: $(STAMP)
 test: $(STAMP)
 	$(PY) -m pytest -q test
 
+# Speed, measured (not asserted in tests): the model, offline replay, node latency.
 bench: $(STAMP)
 	$(PY) scripts/benchmark_model.py
+	$(PY) scripts/benchmark_replay.py
+	$(PY) scripts/benchmark_node_latency.py
 
 clean:
 	rm -rf $(VENV) build install log out .pytest_cache
