@@ -33,7 +33,7 @@ def test_water_coefficients_from_parameters(params):
 @pytest.mark.parametrize("start_speed", [0.0, 8.0, 45.0, 70.0])
 def test_water_phase_matches_closed_form(params, height, start_speed):
     """u^2 = v_t^2 + (u0^2 - v_t^2) exp(-rho_w C_D A s / m_eff) at the mudline, to 1e-6;
-    covers starts below and above the terminal speed (43.6 m/s here)."""
+    covers starts below and above the terminal speed (44.8 m/s here)."""
     col = WaterColumn.from_parameters(params)
     r = predict(params, drop_height=height, speed=start_speed)
     expected = float(col.speed_after_distance(start_speed, height))
