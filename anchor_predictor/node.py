@@ -53,6 +53,7 @@ from sensor_msgs.msg import Range
 from std_msgs.msg import Float64, String
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
+from . import outputs
 from .parameters import (NODE_NAME, SCHEMA, SPECS, ParameterError, default_params_path,
                          make_parameters, model_values, parameters_from_yaml_text)
 from .prediction import PredictionError
@@ -67,17 +68,20 @@ from .tracking import (ERROR, FRAME_ID_DEFAULT, FRAME_ID_NAME, HEIGHT, NS_PER_S,
 INPUT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
                        reliability=ReliabilityPolicy.BEST_EFFORT,
                        durability=DurabilityPolicy.VOLATILE)
-# Results: the latest one, kept for late subscribers.
-LATCHED_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
-                         reliability=ReliabilityPolicy.RELIABLE,
-                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
 SOIL_LATCHED_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                               reliability=ReliabilityPolicy.RELIABLE,
                               durability=DurabilityPolicy.TRANSIENT_LOCAL)
-DIAGNOSTICS_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
-                             reliability=ReliabilityPolicy.RELIABLE,
-                             durability=DurabilityPolicy.VOLATILE)
-JOINT_NAME = "anchor_tip"
+
+
+def qos_profile(spec: outputs.QosSpec) -> QoSProfile:
+    """The rclpy QoSProfile of an output's QoS."""
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=spec.depth,
+                      reliability=ReliabilityPolicy.RELIABLE if spec.reliable
+                      else ReliabilityPolicy.BEST_EFFORT,
+                      durability=DurabilityPolicy.TRANSIENT_LOCAL if spec.transient_local
+                      else DurabilityPolicy.VOLATILE)
+
+
 _LEVEL_BYTES = {OK: DiagnosticStatus.OK, WARN: DiagnosticStatus.WARN,
                 ERROR: DiagnosticStatus.ERROR}
 # A repeated rejection of one kind is logged at most this often (s); a new reason at
@@ -100,8 +104,8 @@ def time_msg(ns: int) -> TimeMsg:
     return TimeMsg(sec=ns // NS_PER_S, nanosec=ns % NS_PER_S)
 
 
-def duration_msg(seconds: float) -> DurationMsg:
-    ns = round(seconds * NS_PER_S)
+def duration_msg(ns: int) -> DurationMsg:
+    """builtin_interfaces/Duration of integer ns."""
     return DurationMsg(sec=ns // NS_PER_S, nanosec=ns % NS_PER_S)
 
 
@@ -155,11 +159,11 @@ class PredictorNode(Node):
         self.add_on_set_parameters_callback(self._on_set)
         self.add_post_set_parameters_callback(self._post_set)
 
-        self._profile_pub = self.create_publisher(JointTrajectory, "profile", LATCHED_QOS)
-        self._depth_pub = self.create_publisher(Float64, "final_depth", LATCHED_QOS)
-        self._impact_pub = self.create_publisher(Float64, "impact_speed", LATCHED_QOS)
-        self._diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics",
-                                               DIAGNOSTICS_QOS)
+        # Topics and QoS of the outputs: outputs.OUTPUTS (the replay records the same).
+        self._profile_pub = self._output_publisher(JointTrajectory, outputs.PROFILE_TOPIC)
+        self._depth_pub = self._output_publisher(Float64, outputs.FINAL_DEPTH_TOPIC)
+        self._impact_pub = self._output_publisher(Float64, outputs.IMPACT_SPEED_TOPIC)
+        self._diag_pub = self._output_publisher(DiagnosticArray, outputs.DIAGNOSTICS_TOPIC)
         overrides = QoSOverridingOptions.with_default_policies()
         self.create_subscription(Range, "drop_height", self._on_height, INPUT_QOS,
                                  qos_overriding_options=overrides)
@@ -188,6 +192,10 @@ class PredictorNode(Node):
             "Pa/m; subscribed to {}, {}, {}".format(
                 params.anchor_mass, params.anchor_length, params.soil_strength_gradient,
                 *(self.resolve_topic_name(t) for t in ("drop_height", "speed", "soil"))))
+
+    def _output_publisher(self, msg_class, topic: str):
+        return self.create_publisher(msg_class, topic,
+                                     qos_profile(outputs.OUTPUTS[topic][1]))
 
     # -- inputs (executor thread: validate, store, wake the worker; never compute) ----
 
@@ -336,24 +344,25 @@ class PredictorNode(Node):
             self.get_logger().error(text)
 
     def _publish_prediction(self, request: Request, prediction) -> None:
-        profile = prediction.profile
+        contents = outputs.profile_contents(request, prediction,
+                                            self.tracker.settings.frame_id)
         trajectory = JointTrajectory()
-        trajectory.header.stamp = time_msg(request.stamp_ns)
-        trajectory.header.frame_id = self.tracker.settings.frame_id
-        trajectory.joint_names = [JOINT_NAME]
+        trajectory.header.stamp = time_msg(contents.stamp_ns)
+        trajectory.header.frame_id = contents.frame_id
+        trajectory.joint_names = contents.joint_names
         points = []
-        for t, d, u, a in zip(profile.time.tolist(), profile.depth.tolist(),
-                              profile.speed.tolist(), profile.acceleration.tolist()):
+        for d, u, a, t_ns in contents.points():
             point = JointTrajectoryPoint()
             point.positions = [d]
             point.velocities = [u]
             point.accelerations = [a]
-            point.time_from_start = duration_msg(t)
+            point.time_from_start = duration_msg(t_ns)
             points.append(point)
         trajectory.points = points
+        final_depth, impact_speed = outputs.scalar_results(prediction)
         self._profile_pub.publish(trajectory)
-        self._depth_pub.publish(Float64(data=float(prediction.final_depth)))
-        self._impact_pub.publish(Float64(data=float(prediction.impact_speed)))
+        self._depth_pub.publish(Float64(data=final_depth))
+        self._impact_pub.publish(Float64(data=impact_speed))
 
     # -- diagnostics -------------------------------------------------------------
 
@@ -371,12 +380,14 @@ class PredictorNode(Node):
             if not force and key == self._last_diag:
                 return
             self._last_diag = key
+            fields = outputs.status_fields(status, self.get_name(),
+                                           self.get_fully_qualified_name())
             array = DiagnosticArray()
-            array.header.stamp = time_msg(max(now, 0))
+            array.header.stamp = time_msg(outputs.diagnostics_stamp_ns(now))
             array.status = [DiagnosticStatus(
-                level=_LEVEL_BYTES[status.level], name=f"{self.get_name()}: prediction",
-                message=status.message, hardware_id=self.get_fully_qualified_name(),
-                values=[KeyValue(key=k, value=v) for k, v in status.values])]
+                level=_LEVEL_BYTES[fields.level], name=fields.name,
+                message=fields.message, hardware_id=fields.hardware_id,
+                values=[KeyValue(key=k, value=v) for k, v in fields.values])]
             try:
                 self._diag_pub.publish(array)
             except Exception:  # context already shut down while stopping

@@ -44,7 +44,7 @@ from typing import Iterable, Sequence, TextIO
 
 import numpy as np
 
-from . import bags
+from . import bags, outputs
 from .bags import BagError, BagReader, RawMessage
 from .parameters import (NODE_NAME, ParameterError, Parameters, default_params_path,
                          make_parameters, model_values, parameters_from_yaml_text)
@@ -54,23 +54,22 @@ from .tracking import (HEIGHT, NS_PER_S, SOIL, SPEED, Outcome, Request, Settings
 
 PROG = "anchor-replay"
 
+
+def _absolute(name: str) -> str:
+    return name if name.startswith("/") else "/" + name
+
+
 # The node's inputs under the root namespace, as `ros2 bag record` names them.
 INPUT_KINDS = {"/drop_height": HEIGHT, "/speed": SPEED, "/soil": SOIL}
 INPUT_TYPES = bags.INPUT_TYPES
-# The node's outputs and their QoS (node.py: LATCHED_QOS, DIAGNOSTICS_QOS), recorded in
-# OUT so that `ros2 bag play OUT` offers them the way the node does.
-OUTPUT_TYPES = {"/profile": "trajectory_msgs/msg/JointTrajectory",
-                "/final_depth": "std_msgs/msg/Float64",
-                "/impact_speed": "std_msgs/msg/Float64",
-                "/diagnostics": "diagnostic_msgs/msg/DiagnosticArray"}
-_LATCHED = bags.qos(reliable=True, transient_local=True, depth=1)
-OUTPUT_QOS = {"/profile": _LATCHED, "/final_depth": _LATCHED, "/impact_speed": _LATCHED,
-              "/diagnostics": bags.qos(reliable=True, depth=10)}
-# As node.py fills them: the joint name, and the status name and hardware id of a node
-# named anchor_predictor in the root namespace.
-JOINT_NAME = "anchor_tip"
-STATUS_NAME = f"{NODE_NAME}: prediction"
-HARDWARE_ID = f"/{NODE_NAME}"
+# The node's outputs under the root namespace and their QoS (outputs.OUTPUTS), recorded
+# in OUT so that `ros2 bag play OUT` offers them the way the node does.
+OUTPUT_TYPES = {_absolute(topic): msgtype
+                for topic, (msgtype, _) in outputs.OUTPUTS.items()}
+OUTPUT_QOS = {_absolute(topic): bags.qos(reliable=spec.reliable,
+                                         transient_local=spec.transient_local,
+                                         depth=spec.depth)
+              for topic, (_, spec) in outputs.OUTPUTS.items()}
 # How many individual problems the summary lists before it only counts.
 LIST_LIMIT = 12
 
@@ -104,10 +103,6 @@ def load_config(path: str | Path | None) -> tuple[Parameters, Settings, Path]:
     return make_parameters(model_values(flat)), Settings.from_values(flat), sources[-1]
 
 
-def _absolute(name: str) -> str:
-    return name if name.startswith("/") else "/" + name
-
-
 def parse_remaps(items: Iterable[str]) -> dict[str, str]:
     """``FROM:=TO`` strings to {recorded name: name replayed as} (absolute names)."""
     remaps: dict[str, str] = {}
@@ -132,14 +127,11 @@ def _stamp(header) -> int:
 
 
 def profile_cdr(request: Request, prediction: Prediction, frame_id: str) -> bytes:
-    """/profile as node.py fills it (header stamp = newest measurement used, frame_id,
-    one joint; per point tip depth, downward speed and acceleration, time_from_start
-    rounded to the ns), serialized."""
-    profile = prediction.profile
-    times_ns = np.round(profile.time * NS_PER_S).astype(np.int64)
-    return bags.joint_trajectory_cdr(request.stamp_ns, frame_id, [JOINT_NAME],
-                                     profile.depth, profile.speed, profile.acceleration,
-                                     times_ns)
+    """/profile with the contents node.py publishes (outputs.profile_contents),
+    serialized."""
+    c = outputs.profile_contents(request, prediction, frame_id)
+    return bags.joint_trajectory_cdr(c.stamp_ns, c.frame_id, c.joint_names, c.depth,
+                                     c.speed, c.acceleration, c.time_from_start_ns)
 
 
 def float64_cdr(value: float) -> bytes:
@@ -149,15 +141,17 @@ def float64_cdr(value: float) -> bytes:
 
 
 def diagnostics_cdr(status: Status, now_ns: int) -> bytes:
-    """/diagnostics as node.py fills it: one status, stamped with the node clock."""
+    """/diagnostics with the contents node.py publishes (outputs.status_fields) for a
+    node named anchor_predictor in the root namespace, stamped with the node clock."""
     types = bags.typestore().types
+    fields = outputs.status_fields(status, NODE_NAME)
     array = types["diagnostic_msgs/msg/DiagnosticArray"](
-        header=bags.header_message(max(now_ns, 0), ""),
+        header=bags.header_message(outputs.diagnostics_stamp_ns(now_ns), ""),
         status=[types["diagnostic_msgs/msg/DiagnosticStatus"](
-            level=status.level, name=STATUS_NAME, message=status.message,
-            hardware_id=HARDWARE_ID,
+            level=fields.level, name=fields.name, message=fields.message,
+            hardware_id=fields.hardware_id,
             values=[types["diagnostic_msgs/msg/KeyValue"](key=k, value=v)
-                    for k, v in status.values])])
+                    for k, v in fields.values])])
     return bags.serialize(array, "diagnostic_msgs/msg/DiagnosticArray")
 
 
@@ -236,12 +230,11 @@ class OutputBag:
 
     def prediction(self, bag_time_ns: int, request: Request, prediction: Prediction,
                    frame_id: str) -> None:
+        final_depth, impact_speed = outputs.scalar_results(prediction)
         self.writer.write_raw("/profile", bag_time_ns,
                               profile_cdr(request, prediction, frame_id))
-        self.writer.write_raw("/final_depth", bag_time_ns,
-                              float64_cdr(prediction.final_depth))
-        self.writer.write_raw("/impact_speed", bag_time_ns,
-                              float64_cdr(prediction.impact_speed))
+        self.writer.write_raw("/final_depth", bag_time_ns, float64_cdr(final_depth))
+        self.writer.write_raw("/impact_speed", bag_time_ns, float64_cdr(impact_speed))
 
     def status(self, now_ns: int, status: Status) -> None:
         self.writer.write_raw("/diagnostics", now_ns, diagnostics_cdr(status, now_ns))

@@ -1,0 +1,113 @@
+"""What the node publishes, as plain values: the one description of its outputs.
+
+No rclpy and no rosbags here. The node (``anchor_predictor.node``) wraps these contents
+into rclpy messages and publishes them; the offline replay (``anchor_predictor.replay``)
+wraps the same contents into rosbags messages and writes them to a bag. Topic names,
+types and QoS, the profile's points, the scalar results and the diagnostic status are
+all decided here, so that the two cannot drift apart.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+
+from .parameters import NODE_NAME
+from .prediction import Prediction
+from .tracking import NS_PER_S, Request, Status
+
+# The profile's one joint: the anchor tip, its position the depth below the mudline.
+JOINT_NAME = "anchor_tip"
+# The diagnostic status is named "<node name>: prediction".
+STATUS_SUFFIX = ": prediction"
+
+
+@dataclass(frozen=True)
+class QosSpec:
+    """A publisher's QoS (keep-last history)."""
+
+    reliable: bool
+    transient_local: bool
+    depth: int
+
+
+# Results: the latest one, kept for late subscribers.
+LATCHED = QosSpec(reliable=True, transient_local=True, depth=1)
+DIAGNOSTICS = QosSpec(reliable=True, transient_local=False, depth=10)
+
+# Topic names as the node creates them (relative, except /diagnostics).
+PROFILE_TOPIC = "profile"
+FINAL_DEPTH_TOPIC = "final_depth"
+IMPACT_SPEED_TOPIC = "impact_speed"
+DIAGNOSTICS_TOPIC = "/diagnostics"
+# Every output: topic -> (type, QoS), in the order the node creates the publishers.
+OUTPUTS: dict[str, tuple[str, QosSpec]] = {
+    PROFILE_TOPIC: ("trajectory_msgs/msg/JointTrajectory", LATCHED),
+    FINAL_DEPTH_TOPIC: ("std_msgs/msg/Float64", LATCHED),
+    IMPACT_SPEED_TOPIC: ("std_msgs/msg/Float64", LATCHED),
+    DIAGNOSTICS_TOPIC: ("diagnostic_msgs/msg/DiagnosticArray", DIAGNOSTICS),
+}
+
+
+class ProfileContents(NamedTuple):
+    """The fields of the ``profile`` JointTrajectory: header stamp (ns, the newest
+    measurement used) and frame_id, the joint names, and per point the tip depth below
+    the mudline (m), the downward speed (m/s) and acceleration (m/s^2) and
+    time_from_start (integer ns, rounded), as arrays."""
+
+    stamp_ns: int
+    frame_id: str
+    joint_names: list[str]
+    depth: np.ndarray
+    speed: np.ndarray
+    acceleration: np.ndarray
+    time_from_start_ns: np.ndarray
+
+    def points(self) -> list[tuple[float, float, float, int]]:
+        """Per point (depth, speed, acceleration, time_from_start_ns), Python numbers."""
+        return list(zip(self.depth.tolist(), self.speed.tolist(),
+                        self.acceleration.tolist(), self.time_from_start_ns.tolist()))
+
+
+def profile_contents(request: Request, prediction: Prediction,
+                     frame_id: str) -> ProfileContents:
+    """What ``profile`` carries for a prediction made from ``request``."""
+    profile = prediction.profile
+    return ProfileContents(
+        request.stamp_ns, frame_id, [JOINT_NAME], profile.depth, profile.speed,
+        profile.acceleration, np.round(profile.time * NS_PER_S).astype(np.int64))
+
+
+def scalar_results(prediction: Prediction) -> tuple[float, float]:
+    """(``final_depth`` m, ``impact_speed`` m/s): the two Float64 outputs."""
+    return float(prediction.final_depth), float(prediction.impact_speed)
+
+
+class StatusFields(NamedTuple):
+    """The fields of the one DiagnosticStatus in ``/diagnostics``."""
+
+    level: int                          # OK, WARN, ERROR (0, 1, 2)
+    name: str
+    message: str
+    hardware_id: str
+    values: list[tuple[str, str]]       # key, value
+
+
+def status_name(node_name: str = NODE_NAME) -> str:
+    return node_name + STATUS_SUFFIX
+
+
+def status_fields(status: Status, node_name: str = NODE_NAME,
+                  hardware_id: str | None = None) -> StatusFields:
+    """The status of a node named ``node_name`` whose full name is ``hardware_id``
+    (default: ``node_name`` in the root namespace)."""
+    return StatusFields(status.level, status_name(node_name), status.message,
+                        "/" + node_name if hardware_id is None else hardware_id,
+                        list(status.values))
+
+
+def diagnostics_stamp_ns(now_ns: int) -> int:
+    """The DiagnosticArray header stamp: the node clock (0 before it runs)."""
+    return max(now_ns, 0)

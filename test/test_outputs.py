@@ -1,0 +1,55 @@
+"""The contents of the node's outputs (outputs.py), shared by the node and the replay."""
+
+import subprocess
+import sys
+
+import pytest
+
+from anchor_predictor import outputs
+from anchor_predictor.model import load_parameters, predict
+from anchor_predictor.parameters import default_params_path
+from anchor_predictor.tracking import WARN, Request, Status
+
+
+def test_no_rclpy_or_rosbags_import():
+    code = ("import sys, anchor_predictor.outputs; print(sorted(m for m in sys.modules "
+            "if m.split('.')[0] in ('rclpy', 'rosbags')))")
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                            timeout=60)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.strip() == "[]"
+
+
+def test_profile_contents_are_the_prediction_with_times_rounded_to_the_ns():
+    params = load_parameters(default_params_path())
+    prediction = predict(params, drop_height=10.0, speed=3.0)
+    request = Request(1, params, 10.0, 3.0, 123_456_789, 123_456_789, None, "drop_height")
+    contents = outputs.profile_contents(request, prediction, "mudline")
+    assert (contents.stamp_ns, contents.frame_id, contents.joint_names) == \
+        (123_456_789, "mudline", ["anchor_tip"])
+    ref = prediction.profile
+    assert contents.points() == [(d, u, a, round(t * 1_000_000_000)) for d, u, a, t in zip(
+        ref.depth.tolist(), ref.speed.tolist(), ref.acceleration.tolist(),
+        ref.time.tolist())]
+    assert all(type(v) in (float, int) for v in contents.points()[0])
+    assert outputs.scalar_results(prediction) == (prediction.final_depth,
+                                                  prediction.impact_speed)
+
+
+@pytest.mark.parametrize("name,full,hardware_id", [
+    ("anchor_predictor", None, "/anchor_predictor"),
+    ("anchor_predictor", "/vessel/anchor_predictor", "/vessel/anchor_predictor"),
+])
+def test_status_fields(name, full, hardware_id):
+    status = Status(WARN, "waiting for drop_height", (("resets", "0"),))
+    fields = outputs.status_fields(status, name, full)
+    assert fields == (WARN, "anchor_predictor: prediction", "waiting for drop_height",
+                      hardware_id, [("resets", "0")])
+    assert outputs.diagnostics_stamp_ns(-5) == 0
+
+
+def test_output_topics_and_qos():
+    assert list(outputs.OUTPUTS) == ["profile", "final_depth", "impact_speed",
+                                     "/diagnostics"]
+    assert all(spec == outputs.LATCHED for _, spec in list(outputs.OUTPUTS.values())[:3])
+    assert outputs.OUTPUTS["/diagnostics"][1] == outputs.QosSpec(True, False, 10)
