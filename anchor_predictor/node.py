@@ -54,14 +54,13 @@ from std_msgs.msg import Float64, String
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 from . import outputs
-from .parameters import (NODE_NAME, SCHEMA, SPECS, ParameterError, default_params_path,
-                         make_parameters, model_values, parameters_from_yaml_text)
+from .parameters import (NODE_NAME, SCHEMA, SPECS, ParameterError, make_parameters,
+                         model_values)
 from .prediction import PredictionError
 from .ros_parameters import declarations
-from .tracking import (ERROR, FRAME_ID_DEFAULT, FRAME_ID_NAME, HEIGHT, NS_PER_S, OK,
-                       PARAMETER, SETTING_SPECS, SETTING_SPECS_BY_NAME, SOIL, SPEED,
-                       InputRejected, Outcome, Request, Settings, Tracker, WARN,
-                       predict_request)
+from .tracking import (ERROR, FRAME_ID_NAME, NS_PER_S, OK, PARAMETER,
+                       SETTING_SPECS_BY_NAME, SOIL, InputRejected, Outcome, Request,
+                       Settings, Tracker, WARN, bundled_defaults, predict_request)
 
 # Subscriptions: best effort matches both reliable and best-effort (sensor data)
 # publishers; the newest sample is what counts, so a short queue is enough.
@@ -107,20 +106,6 @@ def time_msg(ns: int) -> TimeMsg:
 def duration_msg(ns: int) -> DurationMsg:
     """builtin_interfaces/Duration of integer ns."""
     return DurationMsg(sec=ns // NS_PER_S, nanosec=ns % NS_PER_S)
-
-
-def bundled_defaults() -> dict[str, Any]:
-    """Declared defaults: schema defaults overlaid with the bundled config/params.yaml
-    (so the node runs without --params-file on the Figure 3 anchor in Kaolin clay)."""
-    values: dict[str, Any] = {s.name: s.default for s in SCHEMA + SETTING_SPECS}
-    values[FRAME_ID_NAME] = FRAME_ID_DEFAULT
-    try:
-        path = default_params_path()
-        flat = parameters_from_yaml_text(path.read_text(encoding="utf-8"), str(path))
-    except (ParameterError, OSError):
-        return values
-    values.update({k: v for k, v in flat.items() if k in values})
-    return values
 
 
 class PredictorNode(Node):

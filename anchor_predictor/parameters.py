@@ -300,19 +300,24 @@ def model_values(flat: Mapping[str, Any]) -> dict[str, Any]:
     return {k: v for k, v in flat.items() if not k.startswith(ROS_ONLY_PREFIXES)}
 
 
+def read_parameter_file(path: str | Path) -> dict[str, Any]:
+    """The flat ``ros__parameters`` of a ROS 2 parameter YAML file (not yet validated);
+    ParameterError (one line) if it cannot be read or parsed."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise ParameterError(f"{path}: cannot read parameter file ({exc.strerror})") from None
+    return parameters_from_yaml_text(text, source=str(path))
+
+
 def load_parameters(path: str | Path) -> Parameters:
     """Read a ROS 2 parameter YAML file into a validated :class:`Parameters`.
 
     Raises ParameterError (one line, naming the parameter, the bad value and what is
     allowed) for unreadable files, unknown or missing names and bad values.
     """
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise ParameterError(f"{path}: cannot read parameter file ({exc.strerror})") from None
-    flat = parameters_from_yaml_text(text, source=str(path))
-    return make_parameters(model_values(flat))
+    return make_parameters(model_values(read_parameter_file(path)))
 
 
 def default_params_path() -> Path:

@@ -46,11 +46,11 @@ import numpy as np
 
 from . import bags, outputs
 from .bags import BagError, BagReader, RawMessage
-from .parameters import (NODE_NAME, ParameterError, Parameters, default_params_path,
-                         make_parameters, model_values, parameters_from_yaml_text)
+from .parameters import NODE_NAME, ParameterError, Parameters
 from .prediction import Prediction
+# load_config: the node's start configuration, shared with it (tracking.py).
 from .tracking import (HEIGHT, NS_PER_S, SOIL, SPEED, Outcome, Request, Settings,
-                       Status, Tracker)
+                       Status, Tracker, load_config)
 
 PROG = "anchor-replay"
 
@@ -79,28 +79,6 @@ class ReplayError(RuntimeError):
 
 
 # -- configuration ------------------------------------------------------------------
-
-
-def load_config(path: str | Path | None) -> tuple[Parameters, Settings, Path]:
-    """Model parameters and node settings (``node.*``) as the node starts with them: the
-    bundled ``config/params.yaml`` overlaid with the file at ``path`` (if given)."""
-    flat: dict = {}
-    sources = []
-    try:
-        sources.append(default_params_path())
-    except ParameterError:
-        if path is None:
-            raise
-    if path is not None:
-        sources.append(Path(path))
-    for source in sources:
-        try:
-            text = source.read_text(encoding="utf-8")
-        except OSError as exc:
-            raise ParameterError(f"{source}: cannot read parameter file "
-                                 f"({exc.strerror})") from None
-        flat.update(parameters_from_yaml_text(text, source=str(source)))
-    return make_parameters(model_values(flat)), Settings.from_values(flat), sources[-1]
 
 
 def parse_remaps(items: Iterable[str]) -> dict[str, str]:

@@ -37,11 +37,14 @@ import math
 import threading
 from collections import OrderedDict, deque
 from dataclasses import dataclass, fields, replace
+from pathlib import Path
 from typing import Any, Mapping
 
 import yaml
 
-from .parameters import SPECS, ParameterError, Parameters, ParameterSpec, make_parameters
+from .parameters import (SCHEMA, SPECS, ParameterError, Parameters, ParameterSpec,
+                         default_params_path, make_parameters, model_values,
+                         read_parameter_file)
 from .prediction import Prediction, PredictionError, predict
 
 NS_PER_S = 1_000_000_000
@@ -135,6 +138,40 @@ class Settings:
     def from_values(cls, values: Mapping[str, Any]) -> "Settings":
         """Settings from a flat params mapping; entries not named ``node.*`` are ignored."""
         return cls().updated({k: v for k, v in values.items() if k.startswith("node.")})
+
+
+def bundled_defaults() -> dict[str, Any]:
+    """The node's declared defaults: every model parameter and node setting with its
+    schema default (None: the schema has none), overlaid with the bundled
+    ``config/params.yaml`` (names it does not declare are ignored), so that the node runs
+    without --params-file on the Figure 3 anchor in Kaolin clay. Without a readable
+    bundled file, the schema defaults alone."""
+    values: dict[str, Any] = {s.name: s.default for s in SCHEMA + SETTING_SPECS}
+    values[FRAME_ID_NAME] = FRAME_ID_DEFAULT
+    try:
+        flat = read_parameter_file(default_params_path())
+    except ParameterError:
+        return values
+    values.update({k: v for k, v in flat.items() if k in values})
+    return values
+
+
+def load_config(path: str | Path | None) -> tuple[Parameters, Settings, Path]:
+    """Model parameters and node settings (``node.*``) as the node starts with them on
+    ``--params-file path``: the bundled ``config/params.yaml`` overlaid with the file at
+    ``path`` (if given); also the last file read. Raises ParameterError (one line)."""
+    flat: dict = {}
+    sources = []
+    try:
+        sources.append(default_params_path())
+    except ParameterError:
+        if path is None:
+            raise
+    if path is not None:
+        sources.append(Path(path))
+    for source in sources:
+        flat.update(read_parameter_file(source))
+    return make_parameters(model_values(flat)), Settings.from_values(flat), sources[-1]
 
 
 @dataclass(frozen=True)

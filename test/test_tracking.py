@@ -246,3 +246,16 @@ def test_settings_from_params_file_values():
     assert (settings.input_timeout, settings.frame_id) == (3.0, "seabed")
     with pytest.raises(ValueError, match="unknown node setting"):
         Settings.from_values({"node.colour": 1.0})
+
+
+def test_node_defaults_and_replay_config_are_the_bundled_file(params):
+    from anchor_predictor.parameters import make_parameters, model_values
+    from anchor_predictor.tracking import bundled_defaults, load_config
+
+    defaults = bundled_defaults()
+    assert None not in defaults.values()
+    assert defaults["node.frame_id"] == "mudline" and "use_sim_time" not in defaults
+    loaded, settings, path = load_config(None)
+    assert path == default_params_path()
+    assert loaded == params == make_parameters(model_values(defaults))
+    assert settings == Settings.from_values(defaults) == Settings()
