@@ -60,7 +60,7 @@ from .prediction import PredictionError
 from .ros_parameters import declarations
 from .tracking import (ERROR, FRAME_ID_NAME, NS_PER_S, OK, PARAMETER,
                        SETTING_SPECS_BY_NAME, SOIL, InputRejected, Outcome, Request,
-                       Settings, Tracker, WARN, bundled_defaults, predict_request)
+                       Settings, Tracker, WARN, bundled_defaults, timed_prediction)
 
 # Subscriptions: best effort matches both reliable and best-effort (sensor data)
 # publishers; the newest sample is what counts, so a short queue is enough.
@@ -302,9 +302,8 @@ class PredictorNode(Node):
             request = self.tracker.take()
             if request is None:
                 return
-            started = time.perf_counter()
             try:
-                prediction = predict_request(request)
+                prediction, compute_s = timed_prediction(request)
             except PredictionError as exc:
                 self.tracker.done(request, error=str(exc))
                 self._worker_log(f"prediction failed: {exc}")
@@ -315,7 +314,6 @@ class PredictorNode(Node):
                 self._worker_log(f"prediction failed: {type(exc).__name__}: {exc}")
                 self._publish_status()
                 continue
-            compute_s = time.perf_counter() - started
             try:
                 self._publish_prediction(request, prediction)
             except Exception as exc:  # context shut down under us while stopping

@@ -35,6 +35,7 @@ from __future__ import annotations
 import json
 import math
 import threading
+import time
 from collections import OrderedDict, deque
 from dataclasses import dataclass, fields, replace
 from pathlib import Path
@@ -236,6 +237,15 @@ class Status:
 def predict_request(request: Request) -> Prediction:
     """The library prediction for a request (raises PredictionError)."""
     return predict(request.params, drop_height=request.drop_height, speed=request.speed)
+
+
+def timed_prediction(request: Request) -> tuple[Prediction, float]:
+    """The library prediction for a request and the seconds the model call took (the
+    diagnostics' compute_time; a measurement, not a decision, hence perf_counter).
+    Raises as :func:`predict_request`."""
+    started = time.perf_counter()
+    prediction = predict_request(request)
+    return prediction, time.perf_counter() - started
 
 
 def _finite(kind: str, what: str, value: Any, unit: str) -> float:
@@ -520,11 +530,11 @@ class Tracker:
         if request is None:
             return None
         try:
-            prediction = predict_request(request)
+            prediction, compute_s = timed_prediction(request)
         except PredictionError as exc:
             self.done(request, error=str(exc))
             return request, None, str(exc)
-        self.done(request, prediction)
+        self.done(request, prediction, compute_s=compute_s)
         return request, prediction, ""
 
     def stop(self) -> None:

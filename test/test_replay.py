@@ -207,6 +207,7 @@ def test_every_input_state_gets_exactly_the_library_prediction(storage, replayed
     values = {kv.key: kv.value for kv in diags[-1][1].status[0].values}
     assert int(values["predictions_made"]) == len(profiles)
     assert values["requests_coalesced"] == "0"
+    assert float(values["compute_time (ms)"]) > 0    # timed, as in the node
 
 
 def test_replay_api_records_match_the_output_bag(replayed, params):

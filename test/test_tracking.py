@@ -182,6 +182,8 @@ def test_run_pending_matches_library_and_reports_ok(tracker, params):
     assert status.level == OK and status.message == "predicting"
     values = dict(status.values)
     assert values["predictions_made"] == "1"
+    # The model call is timed, as in the node.
+    assert tracker.last_result.compute_s > 0 and float(values["compute_time (ms)"]) > 0
     assert float(values["final_depth (m)"]) == pytest.approx(prediction.final_depth,
                                                              abs=1e-4)
 
