@@ -13,33 +13,23 @@ simulator's logs go to files (``--log-dir``); the monitor prints to the console.
 from __future__ import annotations
 
 import argparse
-import fcntl
 import os
 import signal
 import subprocess
 import sys
-import tempfile
 import time
 from pathlib import Path
 
+from . import ros_domain
 from .parameters import ParameterError, default_params_path, load_parameters
 
-DOMAIN_LOCK_DIR = Path(tempfile.gettempdir()) / "anchor_predictor_test_domains"
 STOP_TIMEOUT_S = 5.0
 
 
 def claim_domain(first: int = 101, last: int = 200):
-    """(domain id, open lock file): the first id in [first, last] no other run holds."""
-    DOMAIN_LOCK_DIR.mkdir(exist_ok=True)
-    for domain in range(first, last + 1):
-        handle = open(DOMAIN_LOCK_DIR / f"{domain}.lock", "w")
-        try:
-            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except OSError:
-            handle.close()
-            continue
-        return domain, handle
-    raise RuntimeError("no free ROS_DOMAIN_ID")
+    """(domain id, open lock file): the first id in [first, last] no other run holds
+    (see ros_domain)."""
+    return ros_domain.claim_domain(range(first, last + 1))
 
 
 def _stop(process: subprocess.Popen) -> int:

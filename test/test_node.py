@@ -9,13 +9,11 @@ have matched is lost.
 
 from __future__ import annotations
 
-import fcntl
 import math
 import os
 import signal
 import subprocess
 import sys
-import tempfile
 import time
 from pathlib import Path
 
@@ -37,6 +35,7 @@ from std_msgs.msg import Float64, String
 from trajectory_msgs.msg import JointTrajectory
 
 from anchor_predictor.model import load_parameters, predict
+from anchor_predictor.ros_domain import claim_domain, domain_rotation
 
 REPO = Path(__file__).resolve().parent.parent
 PARAMS_FILE = REPO / "config" / "params.yaml"
@@ -50,19 +49,10 @@ TEST_TIMEOUT_S = 30.0
 
 
 def claim_other_domain() -> tuple[int, object]:
-    """Another ROS_DOMAIN_ID, locked in conftest.py's lock folder for this process."""
-    lock_dir = Path(tempfile.gettempdir()) / "anchor_predictor_test_domains"
+    """Another ROS_DOMAIN_ID, locked like conftest.py's for this process: the others in
+    1..200 tried in strides of 37 from this process's own."""
     mine = int(os.environ["ROS_DOMAIN_ID"])
-    for offset in range(1, 200):
-        domain = 1 + (mine - 1 + offset * 37) % 200
-        handle = open(lock_dir / f"{domain}.lock", "w")
-        try:
-            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except OSError:
-            handle.close()
-            continue
-        return domain, handle
-    raise RuntimeError("no second free ROS_DOMAIN_ID")
+    return claim_domain(domain_rotation(mine, step=37)[1:])
 
 
 class NodeProcess:
