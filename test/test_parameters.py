@@ -133,3 +133,17 @@ def test_schema_is_complete_and_documented():
             assert spec.validate(spec.default) == spec.default
     assert SPECS["anchor.mass"].unit == "kg" and SPECS["soil.strength_gradient"].unit == "Pa/m"
     assert math.isclose(SPECS["soil.reference_strain_rate"].default, 0.17)
+
+
+def test_physics_library_imports_without_ros():
+    """The model is a pure library: importing it (and using it) loads no rclpy."""
+    import subprocess
+    import sys
+    code = ("import sys; from anchor_predictor.model import load_parameters, predict; "
+            "import anchor_predictor.water, anchor_predictor.cli, anchor_predictor.tracking; "
+            f"predict(load_parameters({str(PARAMS_FILE)!r}), drop_height=5.0); "
+            "bad = [m for m in sys.modules if m.split('.')[0] in ('rclpy', 'rosbags')]; "
+            "print(bad); sys.exit(1 if bad else 0)")
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         timeout=60)
+    assert run.returncode == 0, run.stdout + run.stderr
