@@ -2,9 +2,10 @@
 profile, final depth and impact speed out, computed in one worker thread.
 
 A thin shell around :class:`anchor_predictor.tracking.Tracker` (validation, pairing,
-time jumps, coalescing) and :func:`anchor_predictor.model.predict`. Subscription and
-parameter callbacks only validate and store; the worker thread predicts from the newest
-state and publishes. The interface is documented in the README, section "ROS 2 node".
+time jumps, coalescing, dead reckoning below the mudline) and
+:func:`anchor_predictor.model.predict`. Subscription and parameter callbacks only
+validate and store; the worker thread predicts from the newest state (paired height and
+speed, or in the soil the dead-reckoned tip depth and speed) and publishes. The interface is documented in the README, section "ROS 2 node".
 
 Run: ``anchor_predictor_node --ros-args --params-file config/params.yaml``.
 """
@@ -345,7 +346,8 @@ class PredictorNode(Node):
         final_depth, impact_speed = outputs.scalar_results(prediction)
         self._profile_pub.publish(trajectory)
         self._depth_pub.publish(Float64(data=final_depth))
-        self._impact_pub.publish(Float64(data=impact_speed))
+        if impact_speed is not None:   # None from a state in the soil: latched one stays
+            self._impact_pub.publish(Float64(data=impact_speed))
 
     # -- diagnostics -------------------------------------------------------------
 

@@ -55,7 +55,8 @@ class ProfileContents(NamedTuple):
     """The fields of the ``profile`` JointTrajectory: header stamp (ns, the newest
     measurement used) and frame_id, the joint names, and per point the tip depth below
     the mudline (m), the downward speed (m/s) and acceleration (m/s^2) and
-    time_from_start (integer ns, rounded), as arrays."""
+    time_from_start (integer ns, rounded, from the measured state), as arrays. From a
+    state in the soil the profile starts at the dead-reckoned tip depth (> 0)."""
 
     stamp_ns: int
     frame_id: str
@@ -80,9 +81,12 @@ def profile_contents(request: Request, prediction: Prediction,
         profile.acceleration, np.round(profile.time * NS_PER_S).astype(np.int64))
 
 
-def scalar_results(prediction: Prediction) -> tuple[float, float]:
-    """(``final_depth`` m, ``impact_speed`` m/s): the two Float64 outputs."""
-    return float(prediction.final_depth), float(prediction.impact_speed)
+def scalar_results(prediction: Prediction) -> tuple[float, float | None]:
+    """(``final_depth`` m, ``impact_speed`` m/s): the two Float64 outputs. The impact
+    speed is None for a prediction from a state in the soil (the impact is past):
+    nothing is published on ``impact_speed`` then, and the latched last one stays."""
+    impact = prediction.impact_speed
+    return float(prediction.final_depth), None if impact is None else float(impact)
 
 
 class StatusFields(NamedTuple):

@@ -212,7 +212,8 @@ class OutputBag:
         self.writer.write_raw("/profile", bag_time_ns,
                               profile_cdr(request, prediction, frame_id))
         self.writer.write_raw("/final_depth", bag_time_ns, float64_cdr(final_depth))
-        self.writer.write_raw("/impact_speed", bag_time_ns, float64_cdr(impact_speed))
+        if impact_speed is not None:   # as the node: none from a state in the soil
+            self.writer.write_raw("/impact_speed", bag_time_ns, float64_cdr(impact_speed))
 
     def status(self, now_ns: int, status: Status) -> None:
         self.writer.write_raw("/diagnostics", now_ns, diagnostics_cdr(status, now_ns))
@@ -424,7 +425,8 @@ def soil_series(run: ReplayRun) -> SoilSeries | None:
     last = first + (stopped[0] if stopped.size else u.size - first - 1)
     if last - first < 1:
         return None
-    made_above = [r for r in run.predictions if r.request.drop_height > 0.0]
+    made_above = [r for r in run.predictions
+                  if r.request.drop_height is not None and r.request.drop_height > 0.0]
     if not made_above:
         return None
     pred = made_above[-1]
@@ -444,13 +446,19 @@ def soil_series(run: ReplayRun) -> SoilSeries | None:
 # -- CSV and figure ---------------------------------------------------------------------
 
 
-PREDICTION_COLUMNS = ("bag_time_s", "bag_time_ns", "stamp_ns", "trigger", "drop_height_m",
-                      "speed_m_s", "final_depth_m", "impact_speed_m_s", "time_to_impact_s",
-                      "time_to_rest_s", "error")
+PREDICTION_COLUMNS = ("bag_time_s", "bag_time_ns", "stamp_ns", "trigger", "source",
+                      "drop_height_m", "tip_depth_m", "speed_m_s", "final_depth_m",
+                      "impact_speed_m_s", "time_to_impact_s", "time_to_rest_s", "error")
+
+
+def _cell(value) -> str:
+    return "" if value is None else repr(value)
 
 
 def write_csv(path: str | Path, run: ReplayRun) -> list[Path]:
-    """One row per prediction (``PREDICTION_COLUMNS``; bag time from the bag's start);
+    """One row per prediction (``PREDICTION_COLUMNS``; bag time from the bag's start;
+    ``source`` altimeter or dead reckoning; a state in the soil has ``tip_depth_m`` and
+    no ``drop_height_m``, and its prediction no impact speed or time to impact);
     where the recording measured speed after impact, also ``<stem>_speed_depth.csv``
     (depth, measured and predicted downward speed). Returns the files written."""
     path = Path(path)
@@ -461,11 +469,11 @@ def write_csv(path: str | Path, run: ReplayRun) -> list[Path]:
         for r in run.records:
             p, q = r.prediction, r.request
             out.writerow([f"{(r.bag_time_ns - run.start_ns) / NS_PER_S:.6f}", r.bag_time_ns,
-                          q.stamp_ns, q.trigger, repr(q.drop_height), repr(q.speed),
-                          repr(p.final_depth) if p else "",
-                          repr(p.impact_speed) if p else "",
-                          repr(p.time_to_impact) if p else "",
-                          repr(p.time_to_rest) if p else "", r.error])
+                          q.stamp_ns, q.trigger, q.source, _cell(q.drop_height),
+                          _cell(q.tip_depth), repr(q.speed),
+                          _cell(p and p.final_depth), _cell(p and p.impact_speed),
+                          _cell(p and p.time_to_impact), _cell(p and p.time_to_rest),
+                          r.error])
     written = [path]
     series = soil_series(run)
     if series is not None:
@@ -506,18 +514,22 @@ def write_plot(path: str | Path, run: ReplayRun) -> Path:
     good = run.predictions
     t_pred = seconds([r.bag_time_ns for r in good])
     finals = np.array([r.prediction.final_depth for r in good])
-    impacts = np.array([r.prediction.impact_speed for r in good])
+    # Predictions from a state in the soil have no impact speed: the one published
+    # before them stays (the node's latched topic), so the step holds.
+    with_impact = [r for r in good if r.prediction.impact_speed is not None]
+    t_impact = seconds([r.bag_time_ns for r in with_impact])
+    impacts = np.array([r.prediction.impact_speed for r in with_impact])
     t_heights = seconds([s for s, _ in run.heights])
     heights = np.array([h for _, h in run.heights])
     t_speeds = seconds([s for s, _ in run.speeds])
     speeds = -np.array([v for _, v in run.speeds])
 
     # Predictions hold until the next one: steps, with a dot where each was made.
-    for ax, values, colour, label in ((ax_d, finals, "tab:red", "predicted final tip depth"),
-                                      (ax_i, impacts, "tab:orange",
-                                       "predicted impact speed")):
-        ax.step(t_pred, values, where="post", color=colour, lw=1.5, label=label)
-        ax.plot(t_pred, values, ".", color=colour, ms=3)
+    for ax, times, values, colour, label in (
+            (ax_d, t_pred, finals, "tab:red", "predicted final tip depth"),
+            (ax_i, t_impact, impacts, "tab:orange", "predicted impact speed")):
+        ax.step(times, values, where="post", color=colour, lw=1.5, label=label)
+        ax.plot(times, values, ".", color=colour, ms=3)
         ax.margins(y=0.25)
     ax_d.set_ylabel("final tip depth (m)")
     ax_d.invert_yaxis()
@@ -528,7 +540,8 @@ def write_plot(path: str | Path, run: ReplayRun) -> Path:
         ax_d.annotate(f"last: {finals[-1]:.2f} m", (t_pred[-1], finals[-1]),
                       xytext=(6, 0), textcoords="offset points", va="center",
                       fontsize=8, color="tab:red")
-        ax_i.annotate(f"last: {impacts[-1]:.2f} m/s", (t_pred[-1], impacts[-1]),
+    if with_impact:
+        ax_i.annotate(f"last: {impacts[-1]:.2f} m/s", (t_impact[-1], impacts[-1]),
                       xytext=(6, 0), textcoords="offset points", va="center",
                       fontsize=8, color="tab:orange")
     if series is not None:
@@ -585,6 +598,14 @@ def write_plot(path: str | Path, run: ReplayRun) -> Path:
         ax_c.annotate(f"{pred.prediction.final_depth:.2f} m",
                       (0.0, pred.prediction.final_depth), xytext=(6, -10),
                       textcoords="offset points", fontsize=8, color="tab:red")
+        soil_states = [r for r in good if r.request.in_soil]
+        if soil_states:   # the in-soil predictions: each state's own profile start
+            ax_c.plot([r.request.speed for r in soil_states],
+                      [r.request.tip_depth for r in soil_states], "+", ms=4,
+                      color="tab:purple", label="dead-reckoned states predicted from")
+            last = soil_states[-1].prediction.final_depth
+            ax_c.plot(0.0, last, "D", ms=5, color="tab:purple", clip_on=False,
+                      label=f"last prediction in the soil: {last:.2f} m")
         ax_c.set_xlabel("downward speed u (m/s)")
         ax_c.set_ylabel("tip depth below the mudline d (m)")
         ax_c.set_xlim(left=0.0)
@@ -621,6 +642,21 @@ def _list(title: str, problems: Sequence[Problem], stream: TextIO) -> None:
         stream.write(f"  ... and {len(problems) - LIST_LIMIT} more\n")
 
 
+def _write_prediction(title: str, record: Record, run: ReplayRun, out: TextIO) -> None:
+    p, q = record.prediction, record.request
+    if q.in_soil:
+        state = f"tip {q.tip_depth:.3f} m below the mudline by dead reckoning"
+        result = f"rest in {p.time_to_rest:.3f} s"
+    else:
+        state = f"height {q.drop_height:.3f} m"
+        result = (f"impact speed {p.impact_speed:.3f} m/s, impact in "
+                  f"{p.time_to_impact:.3f} s, rest in {p.time_to_rest:.3f} s")
+    out.write(f"{title} (from the state stamped "
+              f"{(q.stamp_ns - run.start_ns) / NS_PER_S:.3f} s into the bag: {state}, "
+              f"downward speed {q.speed:.3f} m/s):\n"
+              f"  final tip depth {p.final_depth:.3f} m, {result}\n")
+
+
 def print_summary(run: ReplayRun, out: TextIO, params_path: Path) -> None:
     read = ", ".join(f"{t} {n}" for t, n in run.inputs_read.items())
     duration = max(run.end_ns - run.start_ns, 0) / NS_PER_S
@@ -643,13 +679,11 @@ def print_summary(run: ReplayRun, out: TextIO, params_path: Path) -> None:
     if final is None:
         out.write("final prediction: none\n")
         return
-    p, q = final.prediction, final.request
-    out.write(f"final prediction (from the state stamped "
-              f"{(q.stamp_ns - run.start_ns) / NS_PER_S:.3f} s into the bag: height "
-              f"{q.drop_height:.3f} m, downward speed {q.speed:.3f} m/s):\n"
-              f"  final tip depth {p.final_depth:.3f} m, impact speed "
-              f"{p.impact_speed:.3f} m/s, impact in {p.time_to_impact:.3f} s, rest in "
-              f"{p.time_to_rest:.3f} s\n")
+    _write_prediction("final prediction", final, run, out)
+    if final.request.in_soil:
+        above = [r for r in run.predictions if not r.request.in_soil]
+        if above:
+            _write_prediction("last prediction above the mudline", above[-1], run, out)
     series = soil_series(run)
     if series is not None:
         out.write(f"measured after impact: {series.depth_m.size} speed samples in the "

@@ -24,6 +24,31 @@ Pairing rules (also in the README):
 * ``now_ns`` of 0 or None means "clock not running yet" (sim time before the first
   /clock): age checks are skipped, nothing falls back to the wall clock.
 
+Dead reckoning below the mudline (the altimeter has no echo there, the IMU goes on):
+
+* from the newest accepted height H (stamp t_H) the tip depth is d = -H + the integral
+  of the downward speed u from t_H, by the trapezoidal rule over the stamps of the
+  accepted speed samples newer than t_H (older ones were the pairing's and do not
+  count); the speed at t_H itself is interpolated linearly between the newest sample at
+  or before t_H and the first one after it (none before: the first one after);
+* when no height newer than the newest speed sample has arrived and d > 0, the state
+  predicted from is the soil state ``predict(params, tip_depth=d, speed=u)``, stamped
+  with that speed sample's stamp, u being the sample's own speed; while d <= 0 the
+  pairing rule above applies as before;
+* a new height restarts the dead reckoning from it (re-integrating the kept speed
+  samples newer than it); a reset forgets it; a gap between two integrated instants
+  (t_H included) longer than ``node.input_timeout`` stops it until the next height;
+* a range of exactly 0 means "at or below the mudline" (an altimeter that saturates at
+  the seabed): while a dead reckoning runs (a speed sample newer than the height it
+  starts from has been integrated, no gap) such a reading is accepted but changes
+  neither the dead reckoning nor the state, because the integral from the last
+  reading knows where below the mudline the tip is and a restart at 0 would lose the
+  depth gained since the impact; otherwise it is the height 0 (a mudline state), from
+  which the dead reckoning takes over once the integral is positive;
+* the integral accumulates the IMU's velocity error (noise and drift, see
+  ``drop_simulation``): about drift * T**1.5 / sqrt(3) m after T s (1 sigma), so the
+  longer the horizon from the last height, the less the depth is worth.
+
 Heights are of the anchor tip above the mudline (m, >= 0). Vertical velocity is z up
 (REP 103), so a falling anchor has negative ``vz``; the model's speed is downward,
 ``u = -vz``. Upward velocity up to ``node.upward_speed_tolerance`` (heave of a hanging
@@ -190,12 +215,18 @@ class Request:
 
     seq: int
     params: Parameters
-    drop_height: float          # m, tip above the mudline
+    drop_height: float | None   # m, tip above the mudline; None for a state in the soil
     speed: float                # m/s, downward
     stamp_ns: int               # newest measurement used
-    height_stamp_ns: int
+    height_stamp_ns: int        # the height paired, or dead reckoned from
     speed_stamp_ns: int | None  # None: no speed yet, hanging at rest assumed
     trigger: str                # the input that caused it: drop_height, speed, parameters
+    tip_depth: float | None = None  # m below the mudline (> 0): dead-reckoned soil state
+    source: str = "altimeter"   # "altimeter" (paired height) or "dead reckoning"
+
+    @property
+    def in_soil(self) -> bool:
+        return self.tip_depth is not None
 
 
 @dataclass(frozen=True)
@@ -217,9 +248,9 @@ class Result:
 
     request: Request
     final_depth: float
-    impact_speed: float
+    impact_speed: float | None      # None: predicted from a state in the soil
     time_to_rest: float
-    time_to_impact: float
+    time_to_impact: float | None    # None: predicted from a state in the soil
     max_speed: float
     compute_s: float
 
@@ -236,6 +267,8 @@ class Status:
 
 def predict_request(request: Request) -> Prediction:
     """The library prediction for a request (raises PredictionError)."""
+    if request.tip_depth is not None:
+        return predict(request.params, tip_depth=request.tip_depth, speed=request.speed)
     return predict(request.params, drop_height=request.drop_height, speed=request.speed)
 
 
@@ -345,6 +378,14 @@ class Tracker:
         self._stopped = False
         self._busy = False
         self._problem = ""            # why the current state gives no new prediction
+        # Dead reckoning from the height _height (see the module doc): depth _dr_depth at
+        # the last integrated speed sample _dr_sample (None: none after the height yet);
+        # _dr_stopped says why it stopped (a gap), until the next height.
+        self._dr_depth = 0.0
+        self._dr_sample: Sample | None = None
+        self._dr_stopped = ""
+        self._height_order_ns: int | None = None   # newest accepted height stamp
+        self.last_impact_speed: float | None = None  # the last one predicted (latched)
         self._prediction_error = ""   # the last prediction failed (cleared by a success)
         self._rejections: OrderedDict[str, tuple[str, int | None]] = OrderedDict()
         self.last_result: Result | None = None
@@ -380,12 +421,17 @@ class Tracker:
                 reset = self._check_time(HEIGHT, stamp_ns, now_ns)
             except InputRejected as exc:
                 return self._reject_locked(exc, now_ns)
-            if self._height is not None and stamp_ns < self._height.stamp_ns:
+            if self._height_order_ns is not None and stamp_ns < self._height_order_ns:
                 self.out_of_order += 1
                 return Outcome(False, HEIGHT, "older than the newest drop_height: ignored",
                                reset=reset, ignored=True)
-            self._height = Sample(stamp_ns, value)
+            self._height_order_ns = stamp_ns
             self._accepted_locked(HEIGHT, stamp_ns)
+            if value == 0.0 and self._dead_reckoning_locked():
+                # "At or below the mudline": nothing the dead reckoning does not know.
+                return Outcome(True, HEIGHT, reset=reset)
+            self._height = Sample(stamp_ns, value)
+            self._restart_dead_reckoning_locked()
             return Outcome(True, HEIGHT, requested=self._schedule_locked(HEIGHT, now_ns),
                            reset=reset)
 
@@ -409,6 +455,7 @@ class Tracker:
             # Heave within the tolerance is a hanging anchor: the model's speed is >= 0.
             self._speeds.append(Sample(stamp_ns, max(-value, 0.0)))
             self._accepted_locked(SPEED, stamp_ns)
+            self._dead_reckon_locked(len(self._speeds) - 1)
             return Outcome(True, SPEED, requested=self._schedule_locked(SPEED, now_ns),
                            reset=reset)
 
@@ -516,10 +563,14 @@ class Tracker:
                 return None
             self._prediction_error = ""
             self.predictions_made += 1
-            self.last_result = Result(request, prediction.final_depth,
-                                      float(prediction.impact_speed),
+            impact = (None if prediction.impact_speed is None
+                      else float(prediction.impact_speed))
+            if impact is not None:
+                self.last_impact_speed = impact
+            self.last_result = Result(request, prediction.final_depth, impact,
                                       prediction.time_to_rest,
-                                      float(prediction.time_to_impact),
+                                      None if prediction.time_to_impact is None
+                                      else float(prediction.time_to_impact),
                                       prediction.max_speed, compute_s)
             return self.last_result
 
@@ -583,17 +634,23 @@ class Tracker:
                 level, message = WARN, self._problem
             elif self.last_result is None:
                 level, message = OK, "waiting for the first prediction"
+            elif self.last_result.request.in_soil:
+                level, message = OK, ("predicting in the soil (dead reckoning from the "
+                                      "last altimeter reading)")
             else:
                 level, message = OK, "predicting"
             r = self.last_result
             values = (
                 ("final_depth (m)", _fmt(r and r.final_depth)),
-                ("impact_speed (m/s)", _fmt(r and r.impact_speed)),
+                # The latched topic's value: a soil state predicts no impact speed.
+                ("impact_speed (m/s)", _fmt(self.last_impact_speed)),
                 ("time_to_rest (s)", _fmt(r and r.time_to_rest)),
                 ("max_speed (m/s)", _fmt(r and r.max_speed)),
                 ("compute_time (ms)", _fmt(r and r.compute_s * 1e3, 3)),
                 ("input_age (s)", _fmt(age, 3)),
+                ("state source", r.request.source if r else ""),
                 ("state drop_height (m)", _fmt(r and r.request.drop_height)),
+                ("state tip_depth (m)", _fmt(r and r.request.tip_depth)),
                 ("state speed (m/s)", _fmt(r and r.request.speed)),
                 ("state stamp (ns)", str(r.request.stamp_ns) if r else ""),
                 ("predictions_made", str(self.predictions_made)),
@@ -627,6 +684,8 @@ class Tracker:
         self._height = None
         self._speeds.clear()
         self._newest_stamp_ns = None
+        self._height_order_ns = None
+        self._restart_dead_reckoning_locked()
         self._pending = None
         self._last_key = None
         self._problem = ""
@@ -671,10 +730,75 @@ class Tracker:
                                           "use_sim_time mismatch?)")
         return reason
 
+    def _dead_reckoning_locked(self) -> bool:
+        """A dead reckoning runs: from a height, over at least one later speed sample,
+        not stopped by a gap."""
+        return (self._height is not None and self._dr_sample is not None
+                and not self._dr_stopped)
+
+    def _in_soil_locked(self) -> bool:
+        """The dead reckoning runs and puts the tip below the mudline."""
+        return self._dead_reckoning_locked() and self._dr_depth > 0.0
+
+    def _restart_dead_reckoning_locked(self) -> None:
+        """Dead reckoning from the current height (none: forgotten), over the kept speed
+        samples newer than it."""
+        self._dr_depth = 0.0 if self._height is None else -self._height.value
+        self._dr_sample = None
+        self._dr_stopped = ""
+        if self._height is None:
+            return
+        for i, sample in enumerate(self._speeds):
+            if sample.stamp_ns > self._height.stamp_ns:
+                self._dead_reckon_locked(i)
+
+    def _dead_reckon_locked(self, i: int) -> None:
+        """Integrate up to the speed sample ``self._speeds[i]`` (trapezoidal rule)."""
+        height, sample = self._height, self._speeds[i]
+        if height is None or self._dr_stopped or sample.stamp_ns <= height.stamp_ns:
+            return
+        if self._dr_sample is not None:
+            t0, u0 = self._dr_sample.stamp_ns, self._dr_sample.value
+        else:
+            # The first sample after the height: the speed at the height's instant is
+            # interpolated from the newest sample at or before it (if any).
+            t0, u0 = height.stamp_ns, sample.value
+            if i > 0 and self._speeds[i - 1].stamp_ns <= height.stamp_ns:
+                before = self._speeds[i - 1]
+                w = (height.stamp_ns - before.stamp_ns) / (sample.stamp_ns - before.stamp_ns)
+                u0 = before.value + w * (sample.value - before.value)
+        gap = (sample.stamp_ns - t0) / NS_PER_S
+        if gap > self.settings.input_timeout:
+            self._dr_stopped = (f"no fresh drop_height and dead reckoning stopped (speed "
+                                f"gap of {gap:.3f} s > node.input_timeout): last "
+                                "prediction kept")
+            return
+        self._dr_depth += 0.5 * (u0 + sample.value) * gap
+        self._dr_sample = sample
+
     def _schedule_locked(self, trigger: str, now_ns: int | None) -> bool:
-        """Make the current paired state the pending request, if there is one."""
+        """Make the current state the pending request, if there is one: the dead-
+        reckoned soil state when the tip is below the mudline and no height is newer
+        than the newest speed sample, else the paired height and speed."""
         height = self._height
         if height is None or self._stopped:
+            return False
+        newest = self._speeds[-1] if self._speeds else None
+        if (self._in_soil_locked() and newest is self._dr_sample):
+            sample, depth = self._dr_sample, self._dr_depth
+            if now_ns and (now_ns - sample.stamp_ns) / NS_PER_S > self.settings.input_timeout:
+                self._problem = ("inputs stale (older than node.input_timeout); "
+                                 "last prediction kept")
+                return False
+            self._problem = ""
+            return self._request_locked(("soil", height, sample, depth, self.params),
+                                        None, sample.value, sample.stamp_ns, height,
+                                        sample, trigger, tip_depth=depth,
+                                        source="dead reckoning")
+        if self._dr_stopped and newest is not None and newest.stamp_ns > height.stamp_ns \
+                and now_ns and (now_ns - height.stamp_ns) / NS_PER_S \
+                > self.settings.input_timeout:
+            self._problem = self._dr_stopped
             return False
         speed = None
         if self._speeds:
@@ -690,16 +814,21 @@ class Tracker:
                              "last prediction kept")
             return False
         self._problem = ""
-        key = (height, speed, self.params)
+        return self._request_locked((height, speed, self.params), height.value,
+                                    0.0 if speed is None else speed.value, stamp, height,
+                                    speed, trigger)
+
+    def _request_locked(self, key: tuple, drop_height: float | None, speed_value: float,
+                        stamp: int, height: Sample, speed: Sample | None, trigger: str,
+                        **kind) -> bool:
         if key == self._last_key:
             return False
         self._last_key = key
         if self._pending is not None:
             self.requests_coalesced += 1
         self._seq += 1
-        self._pending = Request(self._seq, self.params, height.value,
-                                0.0 if speed is None else speed.value, stamp,
+        self._pending = Request(self._seq, self.params, drop_height, speed_value, stamp,
                                 height.stamp_ns, None if speed is None else speed.stamp_ns,
-                                trigger)
+                                trigger, **kind)
         self._cv.notify()
         return True

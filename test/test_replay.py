@@ -151,46 +151,88 @@ def test_sample_recording_is_what_the_script_writes(tmp_path):
 # -- library equality for every state --------------------------------------------------
 
 
+def expected_states(inputs):
+    """The states the README's rules give, input after input, derived here on their own
+    (not through the tracker): the newest height paired with the speed nearest to it in
+    stamp (none yet: hanging at rest), and, once a speed sample is newer than the newest
+    height and the tip depth dead-reckoned from that height is below the mudline, the
+    soil state (tip depth, the newest sample's speed). The dead reckoning: the
+    trapezoidal rule over the stamps of the samples newer than the height, from the
+    speed interpolated at the height's stamp. Nothing is coalesced offline: each new
+    state is one prediction. The sample has no gap and no zero range."""
+    states, height, got, soil = [], None, [], False
+    for raw, m in inputs:
+        if raw.topic == "/drop_height":
+            height = (stamp(m.header), float(m.range))
+        elif raw.topic == "/speed":
+            got.append((stamp(m.header), max(-m.twist.linear.z, 0.0)))
+        else:
+            soil = True
+        if height is None:
+            continue
+        t_h, h = height
+        later = [(t, u) for t, u in got if t > t_h]
+        state = None
+        if later:
+            before = [(t, u) for t, u in got if t <= t_h]
+            (t1, u1) = later[0]
+            if before:
+                (tb, ub) = before[-1]
+                u_h = ub + (t_h - tb) / (t1 - tb) * (u1 - ub)
+            else:
+                u_h = u1
+            depth, t0, u0 = -h, t_h, u_h
+            for t, u in later:
+                depth += 0.5 * (u0 + u) * ((t - t0) / 1e9)
+                t0, u0 = t, u
+            if depth > 0.0:
+                state = ("soil", t_h, later[-1][0], depth, later[-1][1], soil)
+        if state is None:
+            near = min(got, key=lambda s: abs(s[0] - t_h)) if got else None
+            state = ("altimeter", t_h, near and near[0], h, near[1] if near else 0.0, soil)
+        if not states or states[-1] != state:
+            states.append(state)
+    return states
+
+
 @pytest.mark.parametrize("storage", STORAGES)
 def test_every_input_state_gets_exactly_the_library_prediction(storage, replayed, params,
                                                               sample_soil):
     inputs = read_all(SAMPLE / storage)
-    heights = {stamp(m.header): m for raw, m in inputs if raw.topic == "/drop_height"}
-    speeds = {stamp(m.header): m for raw, m in inputs if raw.topic == "/speed"}
+    heights = {stamp(m.header) for raw, m in inputs if raw.topic == "/drop_height"}
     soil_time = next(raw.timestamp for raw, _ in inputs if raw.topic == "/soil")
     site = params.updated(sample_soil)
     outputs = read_all(replayed[storage])
     by_topic = {t: [(raw, m) for raw, m in outputs if raw.topic == t] for t in OUTPUT_TOPICS}
     profiles = by_topic["/profile"]
-    assert len(profiles) == len(by_topic["/final_depth"]) == len(by_topic["/impact_speed"])
-    # The states the README's pairing rule gives, input after input: the newest height
-    # with the speed nearest to it in stamp (none yet: hanging at rest), and the soil.
-    # Nothing is coalesced offline: each new state is one prediction.
-    states, height, got, soil = [], None, [], False
-    for raw, m in inputs:
-        if raw.topic == "/drop_height":
-            height = stamp(m.header)
-        elif raw.topic == "/speed":
-            got.append(stamp(m.header))
-        else:
-            soil = True
-        if height is not None:
-            near = min(got, key=lambda s: abs(s - height)) if got else None
-            if not states or states[-1] != (height, near, soil):
-                states.append((height, near, soil))
-    assert len(profiles) == len(states)
+    states = expected_states(inputs)
+    assert len(profiles) == len(by_topic["/final_depth"]) == len(states)
+    # Every state in the soil is predicted: from the first below the mudline to the end.
+    in_soil = [s for s in states if s[0] == "soil"]
+    assert len(in_soil) > 40 and all(s[0] == "soil" for s in states[states.index(
+        in_soil[0]):])
+    # A prediction from the soil has no impact speed: nothing is published then.
+    assert len(by_topic["/impact_speed"]) == len(states) - len(in_soil)
+    impacts = iter(by_topic["/impact_speed"])
     input_times = {raw.timestamp for raw, _ in inputs}
     used_heights = set()
-    for (raw, traj), (_, depth), (_, impact), (h_stamp, s_stamp, soiled) in zip(
-            profiles, by_topic["/final_depth"], by_topic["/impact_speed"], states):
+    for (raw, traj), (_, depth), (kind, h_stamp, s_stamp, start, u, soiled) in zip(
+            profiles, by_topic["/final_depth"], states):
         assert raw.timestamp in input_times          # written when its input came in
         assert soiled == (raw.timestamp >= soil_time)
-        # Stamped with the newest measurement used.
-        assert stamp(traj.header) == max(h_stamp, s_stamp or 0)
         used_heights.add(h_stamp)
-        u = 0.0 if s_stamp is None else max(-speeds[s_stamp].twist.linear.z, 0.0)
-        expected = predict(site if soiled else params,
-                           drop_height=float(heights[h_stamp].range), speed=u)
+        if kind == "soil":
+            # Stamped with the speed sample's stamp; the profile starts in the soil.
+            assert stamp(traj.header) == s_stamp
+            expected = predict(site if soiled else params, tip_depth=start, speed=u)
+            assert traj.points[0].positions[0] == start > 0.0
+        else:
+            # Stamped with the newest measurement used.
+            assert stamp(traj.header) == max(h_stamp, s_stamp or 0)
+            expected = predict(site if soiled else params, drop_height=start, speed=u)
+            impact_raw, impact = next(impacts)
+            assert impact_raw.timestamp == raw.timestamp
+            assert impact.data == expected.impact_speed
         prof = expected.profile
         assert [p.positions[0] for p in traj.points] == prof.depth.tolist()
         assert [p.velocities[0] for p in traj.points] == prof.speed.tolist()
@@ -199,15 +241,24 @@ def test_every_input_state_gets_exactly_the_library_prediction(storage, replayed
                 for p in traj.points] == [round(t * 1e9) for t in prof.time.tolist()]
         assert traj.joint_names == ["anchor_tip"] and traj.header.frame_id == "mudline"
         assert depth.data == expected.final_depth
-        assert impact.data == expected.impact_speed
-    assert used_heights == set(heights)
-    # Statuses, stamped in bag time: the last one counts every prediction.
+    assert next(impacts, None) is None
+    assert used_heights == heights
+    # Statuses, stamped in bag time: the last one counts every prediction and, the
+    # altimeter silent in the clay, says it predicts from dead reckoning.
     diags = by_topic["/diagnostics"]
     assert diags and all(raw.timestamp == stamp(m.header) for raw, m in diags)
-    values = {kv.key: kv.value for kv in diags[-1][1].status[0].values}
-    assert int(values["predictions_made"]) == len(profiles)
+    last_raw, last_msg = diags[-1]
+    last = last_msg.status[0]
+    values = {kv.key: kv.value for kv in last.values}
+    # (The last predictions may come after the last status: no change, no period due.)
+    assert int(values["predictions_made"]) == sum(
+        raw.timestamp <= last_raw.timestamp for raw, _ in profiles) > len(profiles) - 25
     assert values["requests_coalesced"] == "0"
     assert float(values["compute_time (ms)"]) > 0    # timed, as in the node
+    assert last.level == 0 and last.message == ("predicting in the soil (dead reckoning "
+                                                "from the last altimeter reading)")
+    assert values["state source"] == "dead reckoning"
+    assert values["impact_speed (m/s)"] == f"{by_topic['/impact_speed'][-1][1].data:.4f}"
 
 
 def test_replay_api_records_match_the_output_bag(replayed, params):
@@ -217,7 +268,16 @@ def test_replay_api_records_match_the_output_bag(replayed, params):
     assert not run.rejected and not run.skipped and not run.broken
     profiles = [m for raw, m in read_all(replayed["mcap"]) if raw.topic == "/profile"]
     assert [stamp(m.header) for m in profiles] == [r.request.stamp_ns for r in run.records]
-    assert run.final.prediction.final_depth == pytest.approx(39.3, abs=0.2)
+    # The last prediction is from the tip at rest in the clay, dead-reckoned over the
+    # 2.4 s of penetration and 2 s at rest: near the simulated truth (the IMU's noise
+    # and drift integrated, and the resting noise rectified by the heave rule).
+    with bags.BagReader(SAMPLE / "mcap") as reader:
+        truth = float(reader.custom_data["truth_final_depth_m"])
+    final = run.final
+    assert final.request.in_soil and final.prediction.impact_speed is None
+    assert final.prediction.final_depth == pytest.approx(final.request.tip_depth,
+                                                         abs=1e-3)
+    assert final.prediction.final_depth == pytest.approx(truth, abs=0.15)
 
 
 # -- the output bag ---------------------------------------------------------------------
@@ -290,21 +350,28 @@ def test_outputs_are_filled_exactly_as_the_node_fills_them(replayed, params):
                            _last_diag=None, get_name=lambda: "anchor_predictor",
                            get_fully_qualified_name=lambda: "/anchor_predictor",
                            _now_ns=lambda: run.end_ns)
-    record = run.records[-1]
-    node.PredictorNode._publish_prediction(fake, record.request, record.prediction)
+    above = [r for r in run.records if not r.request.in_soil][-1]
+    for record, points in ((above, 302), (run.records[-1], 201)):
+        published.clear()
+        node.PredictorNode._publish_prediction(fake, record.request, record.prediction)
+        # rclpy's generated __eq__ compares every field (its CDR leaves padding undefined).
+        assert published[0] == deserialize_message(
+            replay.profile_cdr(record.request, record.prediction, settings.frame_id),
+            JointTrajectory)
+        assert published[1] == deserialize_message(
+            replay.float64_cdr(record.prediction.final_depth), Float64)
+        assert len(published[0].points) == points
+        if record.request.in_soil:   # no impact speed from the soil: none published
+            assert len(published) == 2
+        else:
+            assert published[2:] == [deserialize_message(
+                replay.float64_cdr(record.prediction.impact_speed), Float64)]
+    published.clear()
     node.PredictorNode._publish_status(fake, force=True)
-    profile, depth, impact, status = published
-    # rclpy's generated __eq__ compares every field (its CDR leaves padding undefined).
-    assert profile == deserialize_message(
-        replay.profile_cdr(record.request, record.prediction, settings.frame_id),
-        JointTrajectory)
-    assert depth == deserialize_message(
-        replay.float64_cdr(record.prediction.final_depth), Float64)
-    assert impact == deserialize_message(
-        replay.float64_cdr(record.prediction.impact_speed), Float64)
+    (status,) = published
     assert status == deserialize_message(
         replay.diagnostics_cdr(run.tracker.status(run.end_ns), run.end_ns), DiagnosticArray)
-    assert len(profile.points) == 302 and len(status.status[0].values) > 10
+    assert len(status.status[0].values) > 10
 
 
 # -- summary, CSV, plot, the console script ----------------------------------------------
@@ -315,12 +382,25 @@ def test_summary_csv_and_plot(tmp_path, capsys):
                                "--plot", tmp_path / "p.png")
     assert status == 0
     assert "inputs read: 320 (/drop_height 78, /speed 241, /soil 1)" in out
-    assert "predictions made: 80" in out
-    assert "final prediction" in out and "final tip depth 39.3" in out
+    assert "predictions made: 166" in out
+    # The last state is dead-reckoned in the clay; the last one above the mudline too.
+    assert "final prediction (from the state stamped 12.045 s into the bag: tip 39.466 m " \
+           "below the mudline by dead reckoning, downward speed 0.000 m/s):\n" \
+           "  final tip depth 39.466 m, rest in 0.000 s\n" in out
+    assert "last prediction above the mudline (from the state stamped 7.698 s into the " \
+           "bag: height 1.443 m, downward speed 20.256 m/s):\n  final tip depth 39.325 m, " \
+           "impact speed 20.708 m/s" in out
     assert "measured after impact" in out
     rows = (tmp_path / "p.csv").read_text().splitlines()
     assert rows[0].split(",") == list(replay.PREDICTION_COLUMNS)
-    assert len(rows) == 1 + 80
+    assert len(rows) == 1 + 166
+    table = [dict(zip(replay.PREDICTION_COLUMNS, row.split(","))) for row in rows[1:]]
+    soil_rows = [r for r in table if r["source"] == "dead reckoning"]
+    assert len(soil_rows) == 86 and soil_rows == table[-86:]
+    assert all(r["drop_height_m"] == r["impact_speed_m_s"] == r["time_to_impact_s"] == ""
+               and float(r["tip_depth_m"]) > 0 for r in soil_rows)
+    assert all(r["tip_depth_m"] == "" and float(r["impact_speed_m_s"]) > 0
+               for r in table[:-86])
     soil = (tmp_path / "p_speed_depth.csv").read_text().splitlines()
     assert soil[0] == "bag_time_s,depth_m,measured_speed_m_s,predicted_speed_m_s"
     table = np.array([[float(v) for v in line.split(",")] for line in soil[1:]])
@@ -337,7 +417,7 @@ def test_console_script_runs(tmp_path):
     result = subprocess.run([str(script), str(SAMPLE / "sqlite3"), "--out",
                              str(tmp_path / "o")], capture_output=True, text=True, timeout=120)
     assert result.returncode == 0, result.stderr
-    assert "predictions written: 80" in result.stdout
+    assert "predictions written: 166" in result.stdout
     assert (tmp_path / "o" / "metadata.yaml").is_file()
 
 

@@ -261,3 +261,165 @@ def test_node_defaults_and_replay_config_are_the_bundled_file(params):
     assert path == default_params_path()
     assert loaded == params == make_parameters(model_values(defaults))
     assert settings == Settings.from_values(defaults) == Settings()
+
+
+# -- dead reckoning below the mudline ------------------------------------------------------
+
+MS = 1_000_000
+
+
+def trapezoid(h0, t_h, samples):
+    """Tip depth after ``samples`` [(stamp ns, downward speed)] newer than a height h0 at
+    t_h, by the README's rule, computed here on its own (no earlier sample: the speed
+    at t_h is the first sample's)."""
+    depth, (t0, u0) = -h0, (t_h, samples[0][1])
+    for t, u in samples:
+        depth += 0.5 * (u0 + u) * (t - t0) / S
+        t0, u0 = t, u
+    return depth
+
+
+def feed_speeds(tracker, samples, now_offset=0):
+    requests = []
+    for t, u in samples:
+        assert tracker.speed(t, -u, now_ns=t + now_offset).accepted
+        request = tracker.take(timeout=0)
+        if request is not None:
+            requests.append(request)
+    return requests
+
+
+def test_dead_reckoning_predicts_from_the_soil_state_once_below_the_mudline(tracker, params):
+    tracker.height(T0, 1.0, now_ns=T0)
+    first = take(tracker)
+    assert first.source == "altimeter" and first.tip_depth is None
+    samples = [(T0 + k * 50 * MS, 20.0 - k) for k in range(1, 6)]
+    requests = feed_speeds(tracker, samples)
+    # 50 ms at ~20 m/s: still 0.05 m above after the first sample, which the pairing
+    # takes (50 ms = node.max_skew from the height); in the soil from the second on.
+    assert trapezoid(1.0, T0, samples[:1]) < 0 < trapezoid(1.0, T0, samples[:2])
+    assert len(requests) == 5
+    assert (requests[0].source, requests[0].drop_height, requests[0].speed) == (
+        "altimeter", 1.0, 19.0)
+    for n, request in enumerate(requests[1:], start=2):
+        t, u = samples[n - 1]
+        assert request.source == "dead reckoning" and request.drop_height is None
+        assert request.tip_depth == pytest.approx(trapezoid(1.0, T0, samples[:n]),
+                                                  abs=1e-12)
+        assert (request.speed, request.stamp_ns, request.speed_stamp_ns) == (u, t, t)
+        assert request.height_stamp_ns == T0
+    # A parameter change re-runs from the soil state.
+    changed = params.updated({"soil.strength_gradient": 1800.0})
+    assert tracker.apply(changed, now_ns=samples[-1][0])
+    again = take(tracker)
+    assert (again.trigger, again.tip_depth) == ("parameters", requests[-1].tip_depth)
+
+
+def test_soil_prediction_is_the_library_one_and_keeps_the_impact_speed(params):
+    samples = [(T0 + k * 50 * MS, 20.0 - k) for k in range(1, 3)]
+    tracker2 = Tracker(params, Settings(input_timeout=2.0))
+    tracker2.height(T0, 1.0, now_ns=T0)
+    tracker2.run_pending()
+    impact = tracker2.last_result.impact_speed
+    assert impact is not None
+    feed_speeds(tracker2, samples[:1])
+    tracker2.speed(samples[1][0], -samples[1][1], now_ns=samples[1][0])
+    request, prediction, error = tracker2.run_pending()
+    assert error == "" and request.in_soil
+    expected = predict(params, tip_depth=request.tip_depth, speed=request.speed)
+    assert prediction.final_depth == expected.final_depth
+    assert prediction.impact_speed is None and prediction.profile.depth[0] > 0
+    assert tracker2.last_result.impact_speed is None
+    status = tracker2.status(samples[1][0])
+    values = dict(status.values)
+    assert status.level == OK and status.message == (
+        "predicting in the soil (dead reckoning from the last altimeter reading)")
+    assert values["impact_speed (m/s)"] == f"{impact:.4f}"     # the latched one
+    assert values["state source"] == "dead reckoning"
+    assert values["state tip_depth (m)"] == f"{request.tip_depth:.4f}"
+    assert values["state drop_height (m)"] == ""
+
+
+def test_speed_at_the_height_instant_is_interpolated_and_older_samples_do_not_count(
+        tracker):
+    tracker.speed(T0 - 400 * MS, -1.0, now_ns=T0)     # long before: no area
+    tracker.speed(T0 - 20 * MS, -10.0, now_ns=T0)     # paired with the height
+    tracker.height(T0, 0.2, now_ns=T0)
+    assert take(tracker).speed == 10.0
+    tracker.speed(T0 + 30 * MS, -15.0, now_ns=T0 + 30 * MS)
+    request = take(tracker)
+    u_h = 10.0 + (15.0 - 10.0) * 20 / 50           # linear between -20 ms and +30 ms
+    assert request.tip_depth == pytest.approx(-0.2 + 0.5 * (u_h + 15.0) * 0.030, abs=1e-12)
+
+
+def test_fresh_heights_keep_the_paired_state_and_a_new_height_restarts(tracker):
+    samples = [(T0 + k * 50 * MS, 20.0) for k in range(1, 4)]
+    tracker.height(T0, 10.0, now_ns=T0)
+    take(tracker)
+    for request in feed_speeds(tracker, samples):   # 3 m of 10: above the mudline
+        assert request.source == "altimeter" and request.drop_height == 10.0
+    # A height older than the newest speed: the kept samples newer than it count.
+    t_h = T0 + 120 * MS
+    tracker.height(t_h, 0.5, now_ns=t_h)
+    request = take(tracker)
+    assert request.source == "dead reckoning"
+    assert request.tip_depth == pytest.approx(-0.5 + 20.0 * 0.030, abs=1e-12)
+    assert request.height_stamp_ns == t_h and request.stamp_ns == samples[-1][0]
+    # A height newer than every speed sample: the pairing's state again.
+    tracker.height(T0 + 200 * MS, 3.0, now_ns=T0 + 200 * MS)
+    request = take(tracker)
+    assert (request.source, request.drop_height, request.tip_depth) == ("altimeter", 3.0,
+                                                                        None)
+
+
+def test_speed_gap_longer_than_the_input_timeout_stops_dead_reckoning(tracker):
+    tracker.height(T0, 0.1, now_ns=T0)
+    take(tracker)
+    feed_speeds(tracker, [(T0 + 50 * MS, 20.0)])
+    late = T0 + 50 * MS + 2100 * MS               # 2.1 s later (input_timeout 2 s)
+    assert tracker.speed(late, -0.5, now_ns=late).accepted
+    assert tracker.take(timeout=0) is None
+    status = tracker.status(late)
+    assert status.level == WARN and "dead reckoning stopped" in status.message
+    assert tracker.speed(late + 50 * MS, -0.5, now_ns=late + 50 * MS).accepted
+    assert tracker.take(timeout=0) is None        # until the next height
+    tracker.height(late + 60 * MS, 0.2, now_ns=late + 60 * MS)
+    assert take(tracker).source == "altimeter"
+    tracker.speed(late + 100 * MS, -20.0, now_ns=late + 100 * MS)
+    u_h = 0.5 + (20.0 - 0.5) * 10 / 50            # interpolated at the height's stamp
+    assert take(tracker).tip_depth == pytest.approx(-0.2 + 0.5 * (u_h + 20.0) * 0.040,
+                                                    abs=1e-12)
+
+
+def test_reset_forgets_the_dead_reckoning(tracker):
+    tracker.height(T0 + 100 * S, 0.1, now_ns=T0 + 100 * S)
+    take(tracker)
+    assert feed_speeds(tracker, [(T0 + 100 * S + 50 * MS, 20.0)])[-1].in_soil
+    # The bag looped: a speed from the start again resets; no height, no state.
+    outcome = tracker.speed(T0 + 1 * S, -20.0, now_ns=T0 + 1 * S)
+    assert "jumped back" in outcome.reset
+    assert tracker.take(timeout=0) is None
+    assert tracker.status(T0 + 1 * S).message == "waiting for drop_height"
+    tracker.height(T0 + 1 * S + 10 * MS, 5.0, now_ns=T0 + 1 * S + 10 * MS)
+    assert take(tracker).drop_height == 5.0
+
+
+def test_zero_range_is_at_or_below_the_mudline(tracker):
+    tracker.height(T0, 0.5, now_ns=T0)
+    take(tracker)
+    samples = [(T0 + k * 50 * MS, 20.0) for k in range(1, 5)]
+    feed_speeds(tracker, samples[:1])             # -0.5 + 1.0 = +0.5 m
+    # A 0 reading while dead reckoning runs says nothing new: no restart, no state.
+    outcome = tracker.height(T0 + 60 * MS, 0.0, now_ns=T0 + 60 * MS)
+    assert outcome.accepted and not outcome.requested
+    request = feed_speeds(tracker, samples[1:2])[-1]
+    assert request.tip_depth == pytest.approx(trapezoid(0.5, T0, samples[:2]), abs=1e-12)
+    # Without a dead reckoning (here: since a reset) a 0 reading is the mudline state,
+    # and the dead reckoning takes over from it as soon as the integral is positive.
+    tracker.reset("test")
+    t1 = T0 + 300 * MS
+    tracker.height(t1, 0.0, now_ns=t1)
+    first = take(tracker)
+    assert (first.source, first.drop_height) == ("altimeter", 0.0)
+    request = feed_speeds(tracker, [(t1 + 50 * MS, 4.0)])[-1]
+    assert request.tip_depth == pytest.approx(4.0 * 0.050, abs=1e-12)
