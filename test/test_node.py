@@ -19,6 +19,7 @@ from pathlib import Path
 
 import pytest
 import rclpy
+from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import TwistStamped
 from rcl_interfaces.msg import ParameterType
@@ -285,6 +286,59 @@ def test_best_effort_and_reliable_publishers_both_accepted(side, params):
         expected = predict(params, drop_height=height, speed=0.0)
         assert side.wait_depth(expected.final_depth, every=lambda: send(
             height, best_effort)), (height, best_effort)
+
+
+def test_dead_reckoning_in_the_soil_once_the_altimeter_is_silent(side, params):
+    """Heights, then only speeds, as in a penetration: the node predicts from the tip
+    depth dead-reckoned from the last height (the test's own trapezoid), publishes no
+    impact speed for those states and keeps the latched one."""
+    ns = 1_000_000_000
+    t0 = side.node.get_clock().now().nanoseconds
+    t0_msg = Time(sec=t0 // ns, nanosec=t0 % ns)
+    height, u0 = 0.25, 20.0   # exact in Range.range's float32
+    above = predict(params, drop_height=height, speed=u0)
+    # The last altimeter state: speed and height with the same stamp (the same
+    # message again is the same state, so re-publishing while waiting is harmless).
+    assert side.wait_depth(above.final_depth,
+                           every=lambda: side.publish_state(height, -u0, t0_msg))
+    assert side.spin_until(lambda: side.impacts and side.impacts[-1]
+                           == above.impact_speed, 5.0)
+    impacts_before = len(side.impacts)
+    depth, t_prev, u_prev = -height, t0, u0
+    for k in range(1, 7):
+        t, u = t0 + k * 50_000_000, u0 + 0.5 * k
+        depth += 0.5 * (u_prev + u) * ((t - t_prev) / 1e9)
+        t_prev, u_prev = t, u
+        assert depth > 0.0
+        expected = predict(params, tip_depth=depth, speed=u)
+        stamp = Time(sec=t // ns, nanosec=t % ns)
+        assert side.wait_depth(expected.final_depth,
+                               every=lambda: side.publish_speed(-u, stamp)), k
+        assert side.spin_until(lambda: side.profiles and side.profiles[-1].header.stamp
+                               == stamp, 5.0), k
+        profile = side.profiles[-1]
+        assert len(profile.points) == len(expected.profile.time) == 201
+        first = profile.points[0]
+        assert (first.positions[0], first.velocities[0]) == (depth, u)
+        assert (first.time_from_start.sec, first.time_from_start.nanosec) == (0, 0)
+        assert [p.positions[0] for p in profile.points] == expected.profile.depth.tolist()
+    side.spin_for(0.3)
+    assert len(side.impacts) == impacts_before   # none from a state in the soil
+    status = side.wait_status("predicting in the soil (dead reckoning from the last "
+                              "altimeter reading)", check=lambda s: values_of(s)[
+                                  "state tip_depth (m)"] == f"{depth:.4f}")
+    assert status is not None and status.level == b"\x00"
+    values = values_of(status)
+    assert values["state source"] == "dead reckoning"
+    assert values["state drop_height (m)"] == ""
+    assert values["impact_speed (m/s)"] == f"{above.impact_speed:.4f}"
+    late = Side("anchor_predictor_late_soil")
+    try:
+        assert late.spin_until(lambda: late.depths and late.impacts and late.profiles, 10.0)
+        assert late.depths == [expected.final_depth]
+        assert late.impacts == [above.impact_speed]     # latched from above the mudline
+    finally:
+        late.close()
 
 
 def test_parameter_change_reruns_prediction_and_bad_values_refused(side, node_proc,
