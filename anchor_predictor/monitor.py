@@ -5,7 +5,11 @@ Subscribes (relative names) to ``profile``, ``final_depth`` and ``impact_speed``
 predictor (reliable, transient local), ``/diagnostics`` for the predictor's counters and
 ``drop_simulator/truth`` (the simulator's JSON truth, with the recording's end stamp).
 It prints one line per prediction, at most one per ``print_period`` s of measurement
-time (the first, and every change of phase, always), and the summary once the node
+time (the first, and every change of phase, always): the state predicted from (tip
+depth below the mudline, negative above it; in the soil the node's dead-reckoned one),
+its speed, the predicted final depth and impact speed (a prediction from the soil has
+none: the one predicted last from above the mudline stays, as on the latched topic)
+and the simulated phase at the state's stamp (hanging, falling, in soil), and the summary once the node
 clock passes the recording's end by ``settle_time`` s; without a simulator, after
 ``max_duration`` s. Exit status 0 if a prediction was received, 1 otherwise.
 """
@@ -61,7 +65,7 @@ class Monitor(Node):
         self.create_subscription(DiagnosticArray, "/diagnostics", self._on_diag, 10)
         self.create_subscription(String, "drop_simulator/truth", self._on_truth, LATCHED)
         self.create_timer(0.1, self._check_end)
-        self._print(f"{'time [s]':>9} {'height [m]':>11} {'speed [m/s]':>12} "
+        self._print(f"{'time [s]':>9} {'tip depth [m]':>14} {'speed [m/s]':>12} "
                     f"{'final depth [m]':>16} {'impact [m/s]':>13}  phase")
 
     def _print(self, text: str) -> None:
@@ -88,7 +92,7 @@ class Monitor(Node):
             return "hanging"
         if stamp_ns < self.truth["impact_ns"]:
             return "falling"
-        return "in the soil"
+        return "in soil"
 
     def _on_profile(self, msg: JointTrajectory) -> None:
         if not msg.points:
@@ -96,10 +100,13 @@ class Monitor(Node):
         self.received += 1
         first, last = msg.points[0], msg.points[-1]
         stamp = _stamp_ns(msg.header.stamp)
-        # Impact speed: the speed where the profile crosses the mudline.
-        impact = next((p.velocities[0] for p in msg.points if p.positions[0] >= 0.0),
-                      first.velocities[0])
-        self.last = (stamp, -first.positions[0], first.velocities[0], last.positions[0],
+        # Impact speed: the speed where the profile crosses the mudline; a profile from a
+        # state in the soil has no impact ahead: the last one predicted stays.
+        if first.positions[0] > 0.0:
+            impact = self.last[4] if self.last is not None else None
+        else:
+            impact = next(p.velocities[0] for p in msg.points if p.positions[0] >= 0.0)
+        self.last = (stamp, first.positions[0], first.velocities[0], last.positions[0],
                      impact)
         phase = self._phase(stamp)
         due = (self.printed_ns is None or phase != self.printed_phase
@@ -108,10 +115,11 @@ class Monitor(Node):
             self._print_line(phase)
 
     def _print_line(self, phase: str) -> None:
-        stamp, height, speed, depth, impact = self.last
+        stamp, tip, speed, depth, impact = self.last
         origin = self.truth["release_ns"] if self.truth else self.started_ns
-        self._print(f"{(stamp - origin) / NS:+9.2f} {height:11.2f} {speed:12.2f} "
-                    f"{depth:16.2f} {impact:13.2f}  {phase}")
+        impact_text = "" if impact is None else f"{impact:.2f}"
+        self._print(f"{(stamp - origin) / NS:+9.2f} {tip:14.2f} {speed:12.2f} "
+                    f"{depth:16.2f} {impact_text:>13}  {phase}")
         self.printed_ns, self.printed_phase = stamp, phase
 
     def _check_end(self) -> None:
@@ -134,18 +142,22 @@ class Monitor(Node):
         values = {kv.key: kv.value for kv in self.status.values} if self.status else {}
         counts = ", ".join(f"{values.get(k, '?')} {k.replace('_', ' ')}" for k in (
             "predictions_made", "requests_coalesced", "inputs_rejected"))
-        _, height, speed, depth, impact = self.last
+        _, tip, speed, depth, impact = self.last
         self._print(f"summary: {self.received} predictions received (node: {counts})")
-        self._print(f"  last measured state: tip {height:.2f} m above the mudline, "
-                    f"{speed:.2f} m/s down")
+        where = (f"{tip:.2f} m below the mudline ({values.get('state source', '?')})"
+                 if tip > 0.0 else f"{-tip:.2f} m above the mudline")
+        self._print(f"  last state predicted from: tip {where}, {speed:.2f} m/s down")
         if self.truth is not None:
             true_depth, true_impact = self.truth["final_depth"], self.truth["impact_speed"]
             self._print(f"  final depth:  predicted {depth:7.2f} m, simulated "
                         f"{true_depth:7.2f} m (error {depth - true_depth:+.2f} m)")
-            self._print(f"  impact speed: predicted {impact:7.2f} m/s, simulated "
-                        f"{true_impact:7.2f} m/s (error {impact - true_impact:+.2f} m/s)")
+            if impact is not None:
+                self._print(f"  impact speed: predicted {impact:7.2f} m/s, simulated "
+                            f"{true_impact:7.2f} m/s (error {impact - true_impact:+.2f} "
+                            "m/s; last predicted above the mudline)")
         else:
-            self._print(f"  final depth {depth:.2f} m, impact speed {impact:.2f} m/s")
+            self._print(f"  final depth {depth:.2f} m"
+                        + ("" if impact is None else f", impact speed {impact:.2f} m/s"))
         if self.status is not None:
             level = {b"\x00": "OK", b"\x01": "WARN", b"\x02": "ERROR"}.get(
                 self.status.level, "?")

@@ -13,12 +13,15 @@ def test_demo_converges_and_exits_cleanly(tmp_path):
                           "--timeout", "60"], capture_output=True, text=True, timeout=120)
     assert run.returncode == 0, run.stdout + run.stderr
     out = run.stdout
-    assert "hanging" in out and "falling" in out
+    assert "hanging" in out and "falling" in out and "in soil" in out
     assert "all processes exited cleanly" in out
     summary = out[out.index("summary:"):]
     line = next(ln for ln in summary.splitlines() if "final depth:" in ln)
     error = float(line.split("error")[1].split("m")[0])
     assert abs(error) < 0.5, line  # noisy last state vs. the simulated truth
+    # The altimeter is silent in the clay: the last state is the dead-reckoned one.
+    assert "last state predicted from: tip" in summary and "(dead reckoning)" in summary
+    assert "node status: OK: predicting in the soil" in summary
     assert "Traceback" not in run.stderr
     for log in ("node.log", "simulator.log"):
         assert "Traceback" not in (tmp_path / log).read_text()
