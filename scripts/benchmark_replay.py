@@ -99,8 +99,10 @@ def main(argv=None) -> int:
             print(f"  target >= {TARGET_REALTIME:g}x real time with OUT: "
                   f"{'met' if met else 'MISSED'}")
             final = run.final
-            expected = predict(final.request.params, drop_height=final.request.drop_height,
-                               speed=final.request.speed).final_depth
+            q = final.request
+            start = ({"tip_depth": q.tip_depth} if q.in_soil   # dead-reckoned, in the clay
+                     else {"drop_height": q.drop_height})
+            expected = predict(q.params, speed=q.speed, **start).final_depth
             if final.prediction.final_depth != expected:
                 print(f"  FAIL: final depth {final.prediction.final_depth!r} != library "
                       f"{expected!r}")
