@@ -46,8 +46,10 @@ Dead reckoning below the mudline (the altimeter has no echo there, the IMU goes 
   depth gained since the impact; otherwise it is the height 0 (a mudline state), from
   which the dead reckoning takes over once the integral is positive;
 * the integral accumulates the IMU's velocity error (noise and drift, see
-  ``drop_simulation``): about drift * T**1.5 / sqrt(3) m after T s (1 sigma), so the
-  longer the horizon from the last height, the less the depth is worth.
+  ``drop_simulation``): the error b it has at the last height gives b * T after T s,
+  a random walk of intensity q from there on about q * T**1.5 / sqrt(3) (1 sigma), and
+  at rest the heave rule rectifies the noise (about 0.4 sigma_u m per s): the longer
+  the horizon from the last height, the less the depth is worth.
 
 Heights are of the anchor tip above the mudline (m, >= 0). Vertical velocity is z up
 (REP 103), so a falling anchor has negative ``vz``; the model's speed is downward,

@@ -2,6 +2,7 @@
 
 import threading
 
+import numpy as np
 import pytest
 
 from anchor_predictor.model import load_parameters, predict
@@ -423,3 +424,46 @@ def test_zero_range_is_at_or_below_the_mudline(tracker):
     assert (first.source, first.drop_height) == ("altimeter", 0.0)
     request = feed_speeds(tracker, [(t1 + 50 * MS, 4.0)])[-1]
     assert request.tip_depth == pytest.approx(4.0 * 0.050, abs=1e-12)
+
+
+def test_simulated_drop_dead_reckons_alike_with_a_silent_or_a_zero_altimeter(params):
+    """The simulator's two altimeters below the mudline (same seed, so the same IMU
+    readings and the same heights above): silent, or 0 at its normal rate. The 0
+    readings change nothing, so both give the same soil states, and the last one, at
+    rest, is near the simulated final depth."""
+    from anchor_predictor import drop_simulation
+
+    soil_states = {}
+    for after in ("silent", "zero"):
+        drop = drop_simulation.simulate_drop(params, 20.0, seed=4, after_impact=after,
+                                             start_ns=T0)
+        tracker = Tracker(params)
+        states = []
+        for event in drop.events():
+            now = event.stamp_ns
+            if event.topic == "drop_height":
+                tracker.height(now, event.value, now)
+            elif event.topic == "speed":
+                tracker.speed(now, event.value, now)
+            else:
+                tracker.soil(event.value, now)
+            done = tracker.run_pending()
+            if done is not None and done[0].in_soil:
+                states.append((done[0].stamp_ns, done[0].tip_depth, done[0].speed))
+                assert done[1].impact_speed is None
+        soil_states[after] = states
+        # From one of the first IMU samples below the mudline on, every one is a soil
+        # state (the first ones may still dead-reckon above it: noise).
+        first = states[0][0]
+        assert drop.impact_ns < first < drop.impact_ns + 150_000_000
+        assert [s for s, _, _ in states] == [int(t) for t in drop.speed_stamps_ns
+                                             if t >= first]
+        # The dead-reckoned depth follows the truth within the IMU's error: its drift
+        # since the start of the recording (~0.03 m/s after 7 s) over the ~4.5 s from
+        # the last height to the end, plus noise.
+        errors = [d - drop.true_depths_at_speed[np.searchsorted(drop.speed_stamps_ns, s)]
+                  for s, d, _ in states]
+        assert max(abs(e) for e in errors) < 0.3
+        assert tracker.last_result.final_depth == pytest.approx(states[-1][1], abs=1e-3)
+        assert tracker.status(drop.end_ns).message.startswith("predicting in the soil")
+    assert soil_states["zero"] == soil_states["silent"] and len(soil_states["zero"]) > 40
