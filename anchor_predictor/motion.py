@@ -24,6 +24,7 @@ _B = [float(b) for b in RK45.B]
 _E = [float(e) for e in RK45.E]
 _P = np.asarray(RK45.P, float)
 _PL = _P.tolist()
+_POWERS = np.arange(1, 5)
 assert not any(_PL[1]), "_dense_coefficients relies on stage 2 having no dense weight"
 _SAFETY, _MIN_FACTOR, _MAX_FACTOR = 0.9, 0.2, 10.0
 _ERR_EXP = -1.0 / 5.0
@@ -38,7 +39,8 @@ class Trajectory:
     """Accepted steps of one integration and the event that ended it.
 
     ``t``, ``d``, ``u``, ``a`` hold the step boundaries (the last one is the event);
-    ``stages`` holds each step's 7 stage derivatives and ``h`` its full length: the
+    ``stages`` holds each step's 7 stage derivatives of (d, u), flat, and ``h`` its full
+    length: the
     dense output of step i is valid on [t[i], t[i] + h[i]], and the last step is cut
     short at the event.
     """
@@ -80,23 +82,22 @@ class Trajectory:
     def sample(self, times_s):
         """Dense output (d, u) at times within [t[0], t[-1]] (arrays, m and m/s)."""
         times = np.asarray(times_s, float)
-        t = np.asarray(self.t)
-        if len(t) == 1:
+        if len(self.t) == 1:
             return np.full_like(times, self.d[0]), np.full_like(times, self.u[0])
-        idx = np.clip(np.searchsorted(t, times, side="right") - 1, 0, len(t) - 2)
-        h = np.asarray(self.h)[idx]
+        t = np.array(self.t)
+        idx = np.searchsorted(t, times, side="right") - 1
+        np.clip(idx, 0, len(t) - 2, out=idx)
+        h = np.array(self.h)[idx]
         x = (times - t[idx]) / h
-        k = np.asarray(self.stages)  # (steps, 7, 2)
-        q = np.einsum("skc,kj->scj", k, _P)  # (steps, 2, 4)
-        powers = np.stack([x, x * x, x ** 3, x ** 4], axis=-1)  # (n, 4)
-        inc = np.einsum("ncj,nj->nc", q[idx], powers) * h[:, None]
-        return np.asarray(self.d)[idx] + inc[:, 0], np.asarray(self.u)[idx] + inc[:, 1]
+        q = np.array(self.stages).reshape(-1, 7, 2).transpose(0, 2, 1) @ _P  # (steps, 2, 4)
+        inc = (q[idx] @ (x[:, None] ** _POWERS)[:, :, None])[:, :, 0] * h[:, None]
+        return np.array(self.d)[idx] + inc[:, 0], np.array(self.u)[idx] + inc[:, 1]
 
 
 def _dense_coefficients(stages, comp):
     """Q_j = sum_i k_i P_ij, j = 0..3: the dense output is y0 + h sum_j Q_j x^(j+1).
     (Row 1 of P is zero, as stage 2 has no weight in the solution.)"""
-    k1, _, k3, k4, k5, k6, k7 = (st[comp] for st in stages)
+    k1, _, k3, k4, k5, k6, k7 = stages[comp::2]
     p1, _, p3, p4, p5, p6, p7 = _PL
     return [k1 * p1[j] + k3 * p3[j] + k4 * p4[j] + k5 * p5[j] + k6 * p6[j] + k7 * p7[j]
             for j in range(4)]
@@ -177,8 +178,8 @@ def integrate(acceleration: Callable[[float, float], float], d0: float, u0: floa
             h *= max(_MIN_FACTOR, _SAFETY * err ** _ERR_EXP)
             traj.steps_rejected += 1
             rejected = True
-        stages = ((k1d, k1u), (k2d, k2u), (k3d, k3u), (k4d, k4u), (k5d, k5u),
-                  (k6d, k6u), (un, an))
+        # Flat (k1d, k1u, ..., k7d, k7u): a flat tuple converts to an array cheaply.
+        stages = (k1d, k1u, k2d, k2u, k3d, k3u, k4d, k4u, k5d, k5u, k6d, k6u, un, an)
         # The earliest crossing within the step ends it.
         index, x = -1, 2.0
         for i, ev in enumerate(events):

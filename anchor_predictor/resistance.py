@@ -132,8 +132,9 @@ class PenetrationResistance:
         coeffs = self._combine(self.table.values, h)
         # C2 cubic splines in s: a merely continuous interpolant (linear) puts a kink
         # in the right-hand side at every node, and the step control then crawls.
-        self._splines = ResistanceCoefficients(*(
-            CubicSpline(s, getattr(coeffs, f)) for f in _FIELDS))
+        # One vector-valued spline: the five coefficients share their knots, so one
+        # evaluation serves all of them.
+        self._spline = CubicSpline(s, np.stack([getattr(coeffs, f) for f in _FIELDS], -1))
         # While the anchor enters, the upper limit is h itself; afterwards it is the tail
         # and every integral is constant, so the coefficients are affine in h.
         self._full = self.table.full
@@ -156,11 +157,13 @@ class PenetrationResistance:
         """Coefficients at tip depths d >= 0 (m), vectorised."""
         d = np.maximum(np.asarray(tip_depth_m, float), 0.0)
         entering = d < self.length
-        s = np.sqrt(np.minimum(d, self.length))
+        inside = self._spline(np.sqrt(np.minimum(d, self.length)))
+        if np.all(entering):
+            return ResistanceCoefficients(*np.moveaxis(inside, -1, 0))
         beyond = self._combine(self._full, d - self.half_radius)
         return ResistanceCoefficients(*(
-            np.where(entering, getattr(self._splines, f)(s), getattr(beyond, f))
-            for f in _FIELDS))
+            np.where(entering, inside[..., i], getattr(beyond, f))
+            for i, f in enumerate(_FIELDS)))
 
     def rate_factor(self, speed_m_s):
         """R_f (2.11) at downward speeds u (m/s)."""
@@ -187,11 +190,16 @@ class PenetrationResistance:
         four Horner polynomials); every lookup is bound to a local, since this runs
         several hundred times per prediction.
         """
-        sp = self._splines
-        # Per interval i: (c0, c1, c2, c3) with value = ((c0 t + c1) t + c2) t + c3.
-        lith, inertia, added = (list(zip(*getattr(sp, f).c.tolist()))
+        c = self._spline.c  # (4, intervals, field)
+        column = {f: i for i, f in enumerate(_FIELDS)}
+
+        def per_interval(poly):
+            """Interval i -> (c0, c1, c2, c3), value = ((c0 t + c1) t + c2) t + c3."""
+            return list(zip(*poly.tolist()))
+
+        lith, inertia, added = (per_interval(c[:, :, column[f]])
                                 for f in ("lithostatic", "inertia", "added_mass"))
-        total = list(zip(*(sp.strength_normal.c + sp.friction.c).tolist()))
+        total = per_interval(c[:, :, column["strength_normal"]] + c[:, :, column["friction"]])
         panels = self.table.panels
         ds = self.table.s_grid[-1] / panels
         inv_ds = 1.0 / ds
