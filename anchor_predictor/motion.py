@@ -89,8 +89,9 @@ class Trajectory:
         np.clip(idx, 0, len(t) - 2, out=idx)
         h = np.array(self.h)[idx]
         x = (times - t[idx]) / h
-        q = np.array(self.stages).reshape(-1, 7, 2).transpose(0, 2, 1) @ _P  # (steps, 2, 4)
-        inc = (q[idx] @ (x[:, None] ** _POWERS)[:, :, None])[:, :, 0] * h[:, None]
+        # einsum, not matmul: plain loops, no BLAS kernel choice in the last bits.
+        q = np.einsum("skc,kj->scj", np.array(self.stages).reshape(-1, 7, 2), _P)
+        inc = np.einsum("ncj,nj->nc", q[idx], x[:, None] ** _POWERS) * h[:, None]
         return np.array(self.d)[idx] + inc[:, 0], np.array(self.u)[idx] + inc[:, 1]
 
 
