@@ -12,11 +12,13 @@ Run: ``anchor_predictor_node --ros-args --params-file config/params.yaml``.
 
 from __future__ import annotations
 
+import functools
 import gc
 import signal
 import sys
 import threading
 import time
+import traceback
 from pathlib import Path
 from typing import Any
 
@@ -59,8 +61,8 @@ from .parameters import (NODE_NAME, SCHEMA, SPECS, ParameterError, make_paramete
                          model_values)
 from .prediction import PredictionError
 from .ros_parameters import declarations
-from .tracking import (ERROR, FRAME_ID_NAME, NS_PER_S, OK, PARAMETER,
-                       SETTING_SPECS_BY_NAME, SOIL, InputRejected, Outcome, Request,
+from .tracking import (ERROR, FRAME_ID_NAME, HEIGHT, NS_PER_S, OK, PARAMETER,
+                       SETTING_SPECS_BY_NAME, SOIL, SPEED, InputRejected, Outcome, Request,
                        Settings, Tracker, WARN, bundled_defaults, timed_prediction)
 
 # Subscriptions: best effort matches both reliable and best-effort (sensor data)
@@ -89,6 +91,22 @@ _LEVEL_BYTES = {OK: DiagnosticStatus.OK, WARN: DiagnosticStatus.WARN,
 LOG_REPEAT_S = 2.0
 _OUR_NAMES = set(SPECS) | set(SETTING_SPECS_BY_NAME) | {FRAME_ID_NAME}
 _FLOAT_NAMES = {s.name for s in SCHEMA if not s.is_text} | set(SETTING_SPECS_BY_NAME)
+
+
+def _guarded(kind: str | None, fallback=lambda self, *args: None):
+    """A callback that never raises into the executor: an unexpected exception is
+    logged and, for an input (``kind``; PARAMETER: the kind being set), counted as a
+    rejected input; the callback then returns ``fallback(self, *args)``."""
+    def wrap(method):
+        @functools.wraps(method)
+        def guarded(self, *args):
+            try:
+                return method(self, *args)
+            except Exception as exc:  # noqa: BLE001 -- the node must outlive any input
+                self._unexpected(kind, method.__name__, exc)
+                return fallback(self, *args)
+        return guarded
+    return wrap
 
 
 class StartupError(RuntimeError):
@@ -188,14 +206,32 @@ class PredictorNode(Node):
     def _now_ns(self) -> int:
         return self.get_clock().now().nanoseconds
 
+    def _unexpected(self, kind: str | None, where: str, exc: Exception) -> None:
+        """An exception a callback did not expect: logged with its traceback, counted
+        as a rejected input of ``kind`` (None: no input), the status published."""
+        reason = f"unexpected {type(exc).__name__} in {where}: {exc}"
+        try:
+            if kind == PARAMETER:
+                kind = self._setting_kind
+            if kind is not None:
+                self.tracker.reject(kind, reason, self._now_ns())
+            self.get_logger().error(reason + "\n" + "".join(
+                traceback.format_exception(type(exc), exc, exc.__traceback__)))
+            self._publish_status()
+        except Exception:  # noqa: BLE001 -- stopping (context gone): nothing to tell
+            pass
+
+    @_guarded(HEIGHT)
     def _on_height(self, msg: Range) -> None:
         self._after_input(self.tracker.height(stamp_ns(msg.header.stamp), msg.range,
                                               self._now_ns(), msg.min_range, msg.max_range))
 
+    @_guarded(SPEED)
     def _on_speed(self, msg: TwistStamped) -> None:
         self._after_input(self.tracker.speed(stamp_ns(msg.header.stamp),
                                              msg.twist.linear.z, self._now_ns()))
 
+    @_guarded(SOIL)
     def _on_soil(self, msg: String) -> None:
         now = self._now_ns()
         try:
@@ -241,6 +277,7 @@ class PredictorNode(Node):
             self._logged[kind] = (reason, now)
             self.get_logger().warning(f"{kind} rejected: {reason}")
 
+    @_guarded(None)
     def _on_clock_jump(self, jump) -> None:
         reason = self.tracker.clock(self._now_ns())
         if reason:
@@ -253,6 +290,7 @@ class PredictorNode(Node):
     def _changes(parameters: list[Parameter]) -> dict[str, Any]:
         return {p.name: p.value for p in parameters if p.name in _OUR_NAMES}
 
+    @_guarded(PARAMETER, fallback=lambda self, parameters: parameters)
     def _pre_set(self, parameters: list[Parameter]) -> list[Parameter]:
         """Integers become doubles; a change that will be refused is counted and logged
         here, before rclpy's own range check could refuse it unseen."""
@@ -269,6 +307,8 @@ class PredictorNode(Node):
                 self._publish_status()
         return out
 
+    @_guarded(PARAMETER, fallback=lambda self, parameters: SetParametersResult(
+        successful=False, reason="internal error checking the change (see the log)"))
     def _on_set(self, parameters: list[Parameter]) -> SetParametersResult:
         changes = self._changes(parameters)
         if changes:
@@ -278,6 +318,7 @@ class PredictorNode(Node):
                 return SetParametersResult(successful=False, reason=exc.reason)
         return SetParametersResult(successful=True)
 
+    @_guarded(PARAMETER)
     def _post_set(self, parameters: list[Parameter]) -> None:
         changes = self._changes(parameters)
         if not changes:
@@ -351,6 +392,7 @@ class PredictorNode(Node):
 
     # -- diagnostics -------------------------------------------------------------
 
+    @_guarded(None)
     def _periodic_status(self) -> None:
         self._publish_status(force=True)
 

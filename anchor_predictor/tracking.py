@@ -307,6 +307,23 @@ def _flatten_soil(tree: Mapping, prefix: str, depth: int, out: dict[str, Any]) -
             raise InputRejected(SOIL, f"more than {SOIL_MAX_ENTRIES} entries")
 
 
+def _load_document(text: str) -> Any:
+    """The JSON or YAML document of a soil message; InputRejected for a syntax error.
+    Other parser exceptions (RecursionError on deep nesting, ...) pass through."""
+    try:
+        # JSON first: YAML 1.1 would read the JSON number 2e3 as a string.
+        return json.loads(text)
+    except ValueError:
+        pass
+    try:
+        return yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" (line {mark.line + 1})" if mark is not None else ""
+        raise InputRejected(SOIL, "not valid JSON or YAML: "
+                            f"{getattr(exc, 'problem', None) or exc}{where}") from None
+
+
 def parse_soil(text: Any) -> dict[str, float]:
     """The ``soil.*`` changes in a soil message (JSON or YAML mapping, nested
     ``{soil: {density: ...}}`` or dotted ``{soil.density: ...}``), each value checked
@@ -321,16 +338,15 @@ def parse_soil(text: Any) -> dict[str, float]:
         raise InputRejected(SOIL, "empty message (expected a mapping of soil.* names "
                                   "to values)")
     try:
-        # JSON first: YAML 1.1 would read the JSON number 2e3 as a string.
-        document = json.loads(text)
-    except ValueError:
-        try:
-            document = yaml.safe_load(text)
-        except yaml.YAMLError as exc:
-            mark = getattr(exc, "problem_mark", None)
-            where = f" (line {mark.line + 1})" if mark is not None else ""
-            raise InputRejected(SOIL, "not valid JSON or YAML: "
-                                f"{getattr(exc, 'problem', None) or exc}{where}") from None
+        document = _load_document(text)
+    except InputRejected:
+        raise
+    except RecursionError:
+        raise InputRejected(SOIL, f"nested too deeply to parse (at most "
+                                  f"{SOIL_MAX_DEPTH} levels of mappings)") from None
+    except Exception as exc:  # a parser failing in any other way refuses the message
+        raise InputRejected(SOIL, f"not valid JSON or YAML: {type(exc).__name__}: "
+                                  f"{exc}") from None
     if not isinstance(document, Mapping):
         raise InputRejected(SOIL, "expected a mapping of soil.* names to values, got "
                                   f"{type(document).__name__}")

@@ -398,6 +398,7 @@ def test_soil_message_changes_prediction_and_shows_in_parameters(side, params):
     ('{"soil.density": "heavy"}', "not str"),
     ('{"anchor.mass": 5.0}', "only soil.* parameters"),
     ('{"soil.porosity": 0.5}', "unknown soil parameter"),
+    ("[" * 5000, "nested too deeply"),      # a RecursionError in the parser once killed it
 ])
 def test_bad_soil_message_rejected_and_changes_nothing(side, params, text, words):
     side.soil_pub.publish(String(data=text))
@@ -442,6 +443,37 @@ def test_bad_measurement_rejected_and_node_keeps_answering(side, node_proc, para
     assert words.split(":")[0] in node_proc.output()  # the log line
     other = predict(params, drop_height=16.5, speed=2.5)
     assert side.wait_depth(other.final_depth, every=lambda: side.publish_state(16.5, -2.5))
+
+
+def test_unexpected_exception_in_a_callback_is_counted_not_raised():
+    """In process: a callback whose tracker raises something unforeseen logs it, counts
+    a rejected input of that kind, and returns (the executor would otherwise die)."""
+    from anchor_predictor.node import PredictorNode
+    context = Context()
+    rclpy.init(context=context, signal_handler_options=SignalHandlerOptions.NO)
+    node = PredictorNode(context=context)
+    try:
+        def broken(*args, **kwargs):
+            raise RuntimeError("boom")
+        node.tracker.height = broken
+        node.tracker.check_soil = broken
+        node.tracker.check_parameters = broken
+        msg = Range()
+        msg.header.stamp = node.get_clock().now().to_msg()
+        msg.range = 10.0
+        node._on_height(msg)
+        node._on_soil(String(data="soil.density: 1900"))
+        result = node.set_parameters([Parameter("soil.density", Parameter.Type.DOUBLE,
+                                                1900.0)])[0]
+        assert not result.successful and "internal error" in result.reason
+        assert node.tracker.rejected_by_kind["drop_height"] == 1
+        assert node.tracker.rejected_by_kind["soil"] == 1
+        assert node.tracker.rejected_by_kind["parameter"] >= 1
+        assert "unexpected RuntimeError" in node.tracker.last_error
+        assert node._worker.is_alive()
+    finally:
+        node.close()
+        rclpy.try_shutdown(context=context)
 
 
 def test_heave_of_hanging_anchor_is_no_error(side, params):

@@ -467,3 +467,23 @@ def test_simulated_drop_dead_reckons_alike_with_a_silent_or_a_zero_altimeter(par
         assert tracker.last_result.final_depth == pytest.approx(states[-1][1], abs=1e-3)
         assert tracker.status(drop.end_ns).message.startswith("predicting in the soil")
     assert soil_states["zero"] == soil_states["silent"] and len(soil_states["zero"]) > 40
+
+
+@pytest.mark.parametrize("text", ["[" * 5000, "{" * 5000, "- " * 5000 + "1",
+                                  "soil: " + "[" * 3000])
+def test_deeply_nested_soil_message_is_refused_not_raised(tracker, text):
+    with pytest.raises(InputRejected, match="nested too deeply"):
+        parse_soil(text)
+    outcome = tracker.soil(text)
+    assert not outcome.accepted and "nested too deeply" in outcome.reason
+    assert tracker.rejected_by_kind["soil"] == 1
+
+
+def test_any_parser_failure_is_a_soil_rejection(monkeypatch):
+    import anchor_predictor.tracking as tracking
+
+    def broken(text):
+        raise MemoryError("parser gave up")
+    monkeypatch.setattr(tracking.yaml, "safe_load", broken)
+    with pytest.raises(InputRejected, match="not valid JSON or YAML: MemoryError"):
+        parse_soil("soil.density: 1900")
