@@ -305,12 +305,10 @@ def replay(bag_path: str | Path, params: Parameters, settings: Settings | None =
                 msg = _decode(raw, INPUT_TYPES[topic], run)
                 if msg is None:
                     continue
-                resets = tracker.resets
                 outcome = _feed(tracker, kind, msg, now)
-                # Counted, not taken from the outcome: a reset also happens before a
-                # refusal (a stale stamp after the jump).
-                if tracker.resets != resets:
-                    run.resets.append(Problem(raw.where, now, tracker.last_reset))
+                # Also on a refused input: the node clock can have jumped back first.
+                if outcome.reset:
+                    run.resets.append(Problem(raw.where, now, outcome.reset))
                 _note(run, raw, kind, msg, outcome)
                 diagnostics.publish(now)
                 done = tracker.run_pending()

@@ -18,8 +18,10 @@ Pairing rules (also in the README):
 * an input whose stamp is more than ``node.input_timeout`` older (or newer) than the
   node clock is refused as stale; a state older than that is never predicted from, even
   when a parameter changes (WARN "inputs stale"); the last good prediction stays;
-* a stamp older than the newest input by more than ``node.time_jump_threshold`` (a
-  looped bag), or the node clock going back by more than that, resets the inputs;
+* the node clock going back by more than ``node.time_jump_threshold`` resets the
+  inputs; then a stamp is checked for its age (above: a stale one is refused and
+  changes nothing); a fresh stamp (or any, with no clock running) older than the newest
+  input by more than ``node.time_jump_threshold`` (a looped bag) resets them;
   a slightly older stamp on the same input (reordering) is ignored and counted;
 * ``now_ns`` of 0 or None means "clock not running yet" (sim time before the first
   /clock): age checks are skipped, nothing falls back to the wall clock.
@@ -425,6 +427,7 @@ class Tracker:
         sensor declares a span (``max_range`` > ``min_range``), readings outside it are
         refused as REP 117 says."""
         with self._cv:
+            reset = self._clock_locked(now_ns)
             try:
                 value = _finite(HEIGHT, "range", range_m, "m")
                 if value < 0.0:
@@ -436,9 +439,9 @@ class Tracker:
                         and not (min_range <= value <= max_range)):
                     raise InputRejected(HEIGHT, f"range = {value!r} m: outside the sensor's "
                                                 f"span [{min_range:g}, {max_range:g}] m")
-                reset = self._check_time(HEIGHT, stamp_ns, now_ns)
+                reset = self._check_time(HEIGHT, stamp_ns, now_ns) or reset
             except InputRejected as exc:
-                return self._reject_locked(exc, now_ns)
+                return self._reject_locked(exc, now_ns, reset)
             if self._height_order_ns is not None and stamp_ns < self._height_order_ns:
                 self.out_of_order += 1
                 return Outcome(False, HEIGHT, "older than the newest drop_height: ignored",
@@ -456,6 +459,7 @@ class Tracker:
     def speed(self, stamp_ns: int, vz: Any, now_ns: int | None = None) -> Outcome:
         """A vertical velocity (m/s, z up: ``twist.linear.z``)."""
         with self._cv:
+            reset = self._clock_locked(now_ns)
             try:
                 value = _finite(SPEED, "twist.linear.z", vz, "m/s")
                 tolerance = self.settings.upward_speed_tolerance
@@ -463,9 +467,9 @@ class Tracker:
                     raise InputRejected(SPEED, f"twist.linear.z = {value!r} m/s: upward "
                                                f"faster than node.upward_speed_tolerance "
                                                f"= {tolerance:g} m/s (z is up, REP 103)")
-                reset = self._check_time(SPEED, stamp_ns, now_ns)
+                reset = self._check_time(SPEED, stamp_ns, now_ns) or reset
             except InputRejected as exc:
-                return self._reject_locked(exc, now_ns)
+                return self._reject_locked(exc, now_ns, reset)
             if self._speeds and stamp_ns < self._speeds[-1].stamp_ns:
                 self.out_of_order += 1
                 return Outcome(False, SPEED, "older than the newest speed: ignored",
@@ -685,13 +689,14 @@ class Tracker:
 
     # -- internals (lock held) -----------------------------------------------------
 
-    def _reject_locked(self, exc: InputRejected, now_ns: int | None) -> Outcome:
+    def _reject_locked(self, exc: InputRejected, now_ns: int | None,
+                       reset: str = "") -> Outcome:
         self.inputs_rejected += 1
         self.rejected_by_kind[exc.kind] = self.rejected_by_kind.get(exc.kind, 0) + 1
         self._rejections.pop(exc.kind, None)
         self._rejections[exc.kind] = (exc.reason, now_ns or None)
         self.last_error = str(exc)
-        return Outcome(False, exc.kind, exc.reason)
+        return Outcome(False, exc.kind, exc.reason, reset=reset)
 
     def _accepted_locked(self, kind: str, stamp_ns: int) -> None:
         self._rejections.pop(kind, None)
@@ -723,19 +728,17 @@ class Tracker:
         return reason
 
     def _check_time(self, kind: str, stamp_ns: Any, now_ns: int | None) -> str:
+        """Refuse a bad, stale or future stamp; then, for a stamp that passed (or with
+        no clock running), reset the inputs if it is older than the newest input by more
+        than node.time_jump_threshold. Returns the reset reason ("" if none). The age
+        comes first: a stale sample is refused without wiping the state. (The node
+        clock going back is :meth:`_clock_locked`'s.)"""
         if isinstance(stamp_ns, bool) or not isinstance(stamp_ns, int) or stamp_ns < 0:
             raise InputRejected(kind, f"header.stamp = {stamp_ns!r}: must be a time "
                                       "(integer ns >= 0)")
         if stamp_ns == 0:
             raise InputRejected(kind, "header.stamp is 0 (unstamped message): stamp it "
                                       "with the measurement time")
-        reason = self._clock_locked(now_ns)
-        threshold_ns = self.settings.time_jump_threshold * NS_PER_S
-        newest = self._newest_stamp_ns
-        if newest is not None and stamp_ns < newest - threshold_ns:
-            reason = (f"{kind} stamp {(newest - stamp_ns) / NS_PER_S:.3f} s older than "
-                      "the newest input (time jumped back)")
-            self._reset_locked(reason)
         if now_ns:
             age = (now_ns - stamp_ns) / NS_PER_S
             timeout = self.settings.input_timeout
@@ -746,7 +749,14 @@ class Tracker:
                 raise InputRejected(kind, f"stamp {-age:.3f} s ahead of the node clock "
                                           f"(node.input_timeout = {timeout:g} s; "
                                           "use_sim_time mismatch?)")
-        return reason
+        threshold_ns = self.settings.time_jump_threshold * NS_PER_S
+        newest = self._newest_stamp_ns
+        if newest is not None and stamp_ns < newest - threshold_ns:
+            reason = (f"{kind} stamp {(newest - stamp_ns) / NS_PER_S:.3f} s older than "
+                      "the newest input (time jumped back)")
+            self._reset_locked(reason)
+            return reason
+        return ""
 
     def _dead_reckoning_locked(self) -> bool:
         """A dead reckoning runs: from a height, over at least one later speed sample,

@@ -427,6 +427,7 @@ def test_bad_measurement_rejected_and_node_keeps_answering(side, node_proc, para
     good = predict(params, drop_height=19.0, speed=2.5)
     assert side.wait_depth(good.final_depth, every=lambda: side.publish_state(19.0, -2.5))
     count = len(side.depths)
+    resets = values_of(side.diagnostics[-1][1])["resets"]
 
     def send_bad():
         if kind == "height":
@@ -441,6 +442,8 @@ def test_bad_measurement_rejected_and_node_keeps_answering(side, node_proc, para
     assert status is not None and status.level == b"\x01", words
     assert len(side.depths) == count, "a rejected input produced a prediction"
     assert words.split(":")[0] in node_proc.output()  # the log line
+    # A refused sample changes nothing: a stale one once reset all inputs first.
+    assert values_of(status)["resets"] == resets
     other = predict(params, drop_height=16.5, speed=2.5)
     assert side.wait_depth(other.final_depth, every=lambda: side.publish_state(16.5, -2.5))
 

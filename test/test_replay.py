@@ -674,9 +674,11 @@ def test_rewound_stamps_reset_the_inputs(params, tmp_path, capsys):
     finals = [m.data for raw, m in read_all(tmp_path / "o") if raw.topic == "/final_depth"]
     half = len(finals) // 2
     assert len(finals) % 2 == 0 and finals[:half] == finals[half:]
+    # Strict: the second pass's stamps are refused as stale, and a refused sample
+    # changes nothing, so no reset (it once reset the inputs before refusing).
     status, out, err = run_cli(capsys, bag, "--out", tmp_path / "strict")
     assert status == 0
-    assert "input resets: 1" in out and "stale: stamp" in out
+    assert "input resets" not in out and "stale: stamp" in out
 
 
 def test_play_of_an_unreadable_bag_is_a_clear_error(tmp_path, capsys):

@@ -1,5 +1,6 @@
 """The pure tracker: validation, pairing, time jumps, coalescing, soil messages, health."""
 
+import math
 import threading
 
 import numpy as np
@@ -487,3 +488,29 @@ def test_any_parser_failure_is_a_soil_rejection(monkeypatch):
     monkeypatch.setattr(tracking.yaml, "safe_load", broken)
     with pytest.raises(InputRejected, match="not valid JSON or YAML: MemoryError"):
         parse_soil("soil.density: 1900")
+
+
+def test_a_stale_sample_is_refused_without_resetting_the_inputs(params):
+    settings = Settings(input_timeout=1.0, time_jump_threshold=0.5)
+    tracker = Tracker(params, settings)
+    assert tracker.height(T0, 10.0, T0).accepted
+    assert tracker.speed(T0, -2.0, T0).accepted
+    stale = T0 - 5 * S
+    for outcome in (tracker.height(stale, 12.0, T0), tracker.speed(stale, -1.0, T0)):
+        assert not outcome.accepted and "stale" in outcome.reason and not outcome.reset
+    assert tracker.resets == 0
+    assert tracker.status(T0).message != "waiting for drop_height"
+    # A fresh stamp older than the newest input by more than the threshold resets.
+    newer = T0 + int(0.9 * S)
+    assert tracker.speed(newer, -2.0, newer).accepted
+    outcome = tracker.height(T0 + int(0.2 * S), 9.0, newer)
+    assert outcome.accepted and "time jumped back" in outcome.reset
+    assert tracker.resets == 1
+
+
+def test_a_clock_reset_is_reported_also_by_a_refused_input(params):
+    tracker = Tracker(params, Settings(time_jump_threshold=0.5))
+    assert tracker.height(T0, 10.0, T0).accepted
+    outcome = tracker.height(T0 - 3 * S, math.nan, T0 - 3 * S)
+    assert not outcome.accepted and "node clock jumped back" in outcome.reset
+    assert tracker.resets == 1
