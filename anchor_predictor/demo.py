@@ -26,7 +26,7 @@ from .parameters import ParameterError, default_params_path, load_parameters
 STOP_TIMEOUT_S = 5.0
 
 
-def claim_domain(first: int = 101, last: int = 200):
+def claim_domain(first: int = ros_domain.DEMO_FIRST, last: int = ros_domain.DEMO_LAST):
     """(domain id, open lock file): the first id in [first, last] no other run holds
     (see ros_domain)."""
     return ros_domain.claim_domain(range(first, last + 1))

@@ -15,8 +15,17 @@ from pathlib import Path
 from typing import Iterable, TextIO
 
 LOCK_DIR = Path(tempfile.gettempdir()) / "anchor_predictor_test_domains"
-# The ids handed out: the tests use all of them, the demo 101..200.
-FIRST, LAST = 1, 200
+# Only 1..101: DDS (RTPS) puts domain d on UDP ports from 7400 + 250 d on (participant
+# p's unicast ports at +10 + 2p and +11 + 2p), so d = 101 starts at 32650 (room for 54
+# participants below 32768), and d >= 102 from 32900 on, inside the Linux ephemeral
+# range (net.ipv4.ip_local_port_range, 32768..60999 by default), where a port can
+# already be taken by any client socket: participants then fail to start or to meet.
+# (The ROS 2 "Domain ID" concept page gives 0..101 as the safe range on Linux.)
+# Domain 0 is everyone's default, so never handed out. The tests take theirs from
+# 1..80 (conftest.py; a test's second domain from the same pool), the demo from 81..101.
+SAFE_FIRST, SAFE_LAST = 1, 101
+FIRST, LAST = 1, 80               # tests
+DEMO_FIRST, DEMO_LAST = 81, 101   # the demo
 
 
 def domain_rotation(start: int, step: int = 1, first: int = FIRST,

@@ -5,13 +5,15 @@ folder. Set before anything imports rclpy; child processes inherit it."""
 import os
 import tempfile
 
-from anchor_predictor.ros_domain import claim_domain, domain_rotation  # no rclpy import
+from anchor_predictor.ros_domain import (FIRST, LAST, claim_domain,  # no rclpy import
+                                         domain_rotation)
 
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 os.environ.pop("ROS_STATIC_PEERS", None)
 os.environ["ROS_LOG_DIR"] = tempfile.mkdtemp(prefix="anchor_predictor_roslog_")
 
-# The first free domain id in 1..200, from a start that depends on the pid, locked for
+# The first free domain id in FIRST..LAST (1..80: below the ids whose DDS ports fall in
+# the ephemeral range, see ros_domain), from a start that depends on the pid, locked for
 # the life of this process (the open lock file is kept in _held).
-_domain, _held = claim_domain(domain_rotation(1 + os.getpid() % 200))
+_domain, _held = claim_domain(domain_rotation(FIRST + os.getpid() % (LAST - FIRST + 1)))
 os.environ["ROS_DOMAIN_ID"] = str(_domain)

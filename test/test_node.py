@@ -51,7 +51,7 @@ TEST_TIMEOUT_S = 30.0
 
 def claim_other_domain() -> tuple[int, object]:
     """Another ROS_DOMAIN_ID, locked like conftest.py's for this process: the others in
-    1..200 tried in strides of 37 from this process's own."""
+    its pool (ros_domain.FIRST..LAST) tried in strides of 37 from this process's own."""
     mine = int(os.environ["ROS_DOMAIN_ID"])
     return claim_domain(domain_rotation(mine, step=37)[1:])
 

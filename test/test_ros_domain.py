@@ -6,17 +6,39 @@ import sys
 
 import pytest
 
-from anchor_predictor.ros_domain import claim_domain, domain_rotation
+from anchor_predictor.ros_domain import (DEMO_FIRST, DEMO_LAST, FIRST, LAST, SAFE_LAST,
+                                         claim_domain, domain_rotation)
 
 
 def test_rotation_visits_every_id_once():
-    start = 1 + os.getpid() % 200
-    assert domain_rotation(start) == [1 + (start - 1 + k) % 200 for k in range(200)]
-    assert domain_rotation(57, step=37)[1:] == [1 + (56 + k * 37) % 200
-                                               for k in range(1, 200)]
+    count = LAST - FIRST + 1
+    start = FIRST + os.getpid() % count
+    assert domain_rotation(start) == [FIRST + (start - FIRST + k) % count
+                                      for k in range(count)]
+    assert domain_rotation(57, step=37)[1:] == [FIRST + (57 - FIRST + k * 37) % count
+                                               for k in range(1, count)]
     for args in ((start,), (57, 37)):
-        assert sorted(domain_rotation(*args)) == list(range(1, 201))
-    assert domain_rotation(101, first=101, last=200) == list(range(101, 201))
+        assert sorted(domain_rotation(*args)) == list(range(FIRST, LAST + 1))
+    assert domain_rotation(DEMO_FIRST, first=DEMO_FIRST, last=DEMO_LAST) == list(
+        range(DEMO_FIRST, DEMO_LAST + 1))
+
+
+def test_domains_handed_out_avoid_the_ephemeral_port_range():
+    """DDS uses UDP ports from 7400 + 250 * domain; ids above 101 reach the Linux
+    ephemeral range (32768..). Tests and demo each have their own pool within 1..101."""
+    tests, demo = set(range(FIRST, LAST + 1)), set(range(DEMO_FIRST, DEMO_LAST + 1))
+    assert not tests & demo and 0 not in tests | demo
+    assert max(tests | demo) <= SAFE_LAST == 101
+    assert 7400 + 250 * SAFE_LAST < 32768 <= 7400 + 250 * (SAFE_LAST + 1)
+    mine = int(os.environ["ROS_DOMAIN_ID"])     # conftest.py's
+    assert mine in tests
+    domain, handle = claim_domain(domain_rotation(mine, step=37)[1:])   # test_node's
+    handle.close()
+    assert domain in tests
+    from anchor_predictor import demo as demo_module
+    domain, handle = demo_module.claim_domain()
+    handle.close()
+    assert domain in demo
 
 
 def test_a_claimed_domain_is_not_claimed_again():
