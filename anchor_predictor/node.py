@@ -400,9 +400,11 @@ class PredictorNode(Node):
         """Publish the status if forced (period) or its level or message changed."""
         if self.tracker.stopped:
             return
-        now = self._now_ns()
-        status = self.tracker.status(now)
+        # Status computed and published under one lock: from the executor and the worker
+        # thread alike, an older status can never be published after a newer one.
         with self._diag_lock:
+            now = self._now_ns()
+            status = self.tracker.status(now)
             key = (status.level, status.message)
             if not force and key == self._last_diag:
                 return

@@ -567,3 +567,24 @@ def test_two_runs_in_two_domains_do_not_see_each_other(tmp_path, side, params):
         other.close()
         proc.stop()
         lock.close()
+
+
+def test_diagnostics_status_is_computed_under_the_publishing_lock():
+    """The status is taken and published in one critical section: else the worker and
+    the executor can publish an older status after a newer one."""
+    from anchor_predictor.node import PredictorNode
+    context = Context()
+    rclpy.init(context=context, signal_handler_options=SignalHandlerOptions.NO)
+    node = PredictorNode(context=context)
+    try:
+        status, held = node.tracker.status, []
+
+        def checked(now):
+            held.append(node._diag_lock.locked())
+            return status(now)
+        node.tracker.status = checked
+        node._publish_status(force=True)
+        assert held == [True]
+    finally:
+        node.close()
+        rclpy.try_shutdown(context=context)
