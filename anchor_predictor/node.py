@@ -345,24 +345,36 @@ class PredictorNode(Node):
             if request is None:
                 return
             try:
-                prediction, compute_s = timed_prediction(request)
-            except PredictionError as exc:
-                self.tracker.done(request, error=str(exc))
-                self._worker_log(f"prediction failed: {exc}")
-                self._publish_status()
-                continue
-            except Exception as exc:  # the worker must outlive any model failure
-                self.tracker.done(request, error=f"{type(exc).__name__}: {exc}")
-                self._worker_log(f"prediction failed: {type(exc).__name__}: {exc}")
-                self._publish_status()
-                continue
-            try:
-                self._publish_prediction(request, prediction)
-            except Exception as exc:  # context shut down under us while stopping
-                if not self.tracker.stopped:
-                    self._worker_log(f"publishing failed: {exc}")
-            self.tracker.done(request, prediction, compute_s=compute_s)
+                self._serve(request)
+            except Exception as exc:  # noqa: BLE001 -- the worker lives as long as the node
+                try:
+                    self._worker_log(f"worker: unexpected {type(exc).__name__}: {exc}\n"
+                                     + "".join(traceback.format_exception(
+                                         type(exc), exc, exc.__traceback__)))
+                except Exception:  # noqa: BLE001 -- not even logging: still serve on
+                    pass
+
+    def _serve(self, request: Request) -> None:
+        """Predict from one request, publish and record it (worker thread)."""
+        try:
+            prediction, compute_s = timed_prediction(request)
+        except PredictionError as exc:
+            self.tracker.done(request, error=str(exc))
+            self._worker_log(f"prediction failed: {exc}")
             self._publish_status()
+            return
+        except Exception as exc:  # the worker must outlive any model failure
+            self.tracker.done(request, error=f"{type(exc).__name__}: {exc}")
+            self._worker_log(f"prediction failed: {type(exc).__name__}: {exc}")
+            self._publish_status()
+            return
+        try:
+            self._publish_prediction(request, prediction)
+        except Exception as exc:  # context shut down under us while stopping
+            if not self.tracker.stopped:
+                self._worker_log(f"publishing failed: {exc}")
+        self.tracker.done(request, prediction, compute_s=compute_s)
+        self._publish_status()
 
     def _worker_log(self, text: str) -> None:
         if not self.tracker.stopped:

@@ -588,3 +588,28 @@ def test_diagnostics_status_is_computed_under_the_publishing_lock():
     finally:
         node.close()
         rclpy.try_shutdown(context=context)
+
+
+def test_worker_survives_a_failing_status_publish():
+    """In process: /diagnostics publishing raises (not while stopping); the worker logs
+    it and serves the next request instead of dying silently."""
+    from anchor_predictor.node import PredictorNode
+    context = Context()
+    rclpy.init(context=context, signal_handler_options=SignalHandlerOptions.NO)
+    node = PredictorNode(context=context)
+    try:
+        def broken(msg):
+            raise RuntimeError("publish failed")
+        node._diag_pub.publish = broken
+        for n, height in enumerate((20.0, 18.0), start=1):
+            now = node.get_clock().now().nanoseconds
+            assert node.tracker.height(now, height, now).requested
+            deadline = time.monotonic() + 10.0
+            while node.tracker.predictions_made < n and time.monotonic() < deadline:
+                time.sleep(0.01)
+            assert node.tracker.predictions_made == n
+        time.sleep(0.1)
+        assert node._worker.is_alive()
+    finally:
+        node.close()
+        rclpy.try_shutdown(context=context)
