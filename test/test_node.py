@@ -448,35 +448,47 @@ def test_bad_measurement_rejected_and_node_keeps_answering(side, node_proc, para
     assert side.wait_depth(other.final_depth, every=lambda: side.publish_state(16.5, -2.5))
 
 
-def test_unexpected_exception_in_a_callback_is_counted_not_raised():
-    """In process: a callback whose tracker raises something unforeseen logs it, counts
-    a rejected input of that kind, and returns (the executor would otherwise die)."""
+@pytest.fixture
+def in_process_node():
+    """A PredictorNode in this process, in a domain of its own (its outputs must not
+    reach the node process's tests)."""
     from anchor_predictor.node import PredictorNode
+    domain, lock = claim_other_domain()
     context = Context()
-    rclpy.init(context=context, signal_handler_options=SignalHandlerOptions.NO)
+    rclpy.init(context=context, domain_id=domain,
+               signal_handler_options=SignalHandlerOptions.NO)
     node = PredictorNode(context=context)
     try:
-        def broken(*args, **kwargs):
-            raise RuntimeError("boom")
-        node.tracker.height = broken
-        node.tracker.check_soil = broken
-        node.tracker.check_parameters = broken
-        msg = Range()
-        msg.header.stamp = node.get_clock().now().to_msg()
-        msg.range = 10.0
-        node._on_height(msg)
-        node._on_soil(String(data="soil.density: 1900"))
-        result = node.set_parameters([Parameter("soil.density", Parameter.Type.DOUBLE,
-                                                1900.0)])[0]
-        assert not result.successful and "internal error" in result.reason
-        assert node.tracker.rejected_by_kind["drop_height"] == 1
-        assert node.tracker.rejected_by_kind["soil"] == 1
-        assert node.tracker.rejected_by_kind["parameter"] >= 1
-        assert "unexpected RuntimeError" in node.tracker.last_error
-        assert node._worker.is_alive()
+        yield node
     finally:
         node.close()
         rclpy.try_shutdown(context=context)
+        lock.close()
+
+
+def test_unexpected_exception_in_a_callback_is_counted_not_raised(in_process_node):
+    """In process: a callback whose tracker raises something unforeseen logs it, counts
+    a rejected input of that kind, and returns (the executor would otherwise die)."""
+    node = in_process_node
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("boom")
+    node.tracker.height = broken
+    node.tracker.check_soil = broken
+    node.tracker.check_parameters = broken
+    msg = Range()
+    msg.header.stamp = node.get_clock().now().to_msg()
+    msg.range = 10.0
+    node._on_height(msg)
+    node._on_soil(String(data="soil.density: 1900"))
+    result = node.set_parameters([Parameter("soil.density", Parameter.Type.DOUBLE,
+                                            1900.0)])[0]
+    assert not result.successful and "internal error" in result.reason
+    assert node.tracker.rejected_by_kind["drop_height"] == 1
+    assert node.tracker.rejected_by_kind["soil"] == 1
+    assert node.tracker.rejected_by_kind["parameter"] >= 1
+    assert "unexpected RuntimeError" in node.tracker.last_error
+    assert node._worker.is_alive()
 
 
 def test_heave_of_hanging_anchor_is_no_error(side, params):
@@ -569,47 +581,35 @@ def test_two_runs_in_two_domains_do_not_see_each_other(tmp_path, side, params):
         lock.close()
 
 
-def test_diagnostics_status_is_computed_under_the_publishing_lock():
+def test_diagnostics_status_is_computed_under_the_publishing_lock(in_process_node):
     """The status is taken and published in one critical section: else the worker and
     the executor can publish an older status after a newer one."""
-    from anchor_predictor.node import PredictorNode
-    context = Context()
-    rclpy.init(context=context, signal_handler_options=SignalHandlerOptions.NO)
-    node = PredictorNode(context=context)
-    try:
-        status, held = node.tracker.status, []
+    node = in_process_node
 
-        def checked(now):
-            held.append(node._diag_lock.locked())
-            return status(now)
-        node.tracker.status = checked
-        node._publish_status(force=True)
-        assert held == [True]
-    finally:
-        node.close()
-        rclpy.try_shutdown(context=context)
+    status, held = node.tracker.status, []
+
+    def checked(now):
+        held.append(node._diag_lock.locked())
+        return status(now)
+    node.tracker.status = checked
+    node._publish_status(force=True)
+    assert held == [True]
 
 
-def test_worker_survives_a_failing_status_publish():
+def test_worker_survives_a_failing_status_publish(in_process_node):
     """In process: /diagnostics publishing raises (not while stopping); the worker logs
     it and serves the next request instead of dying silently."""
-    from anchor_predictor.node import PredictorNode
-    context = Context()
-    rclpy.init(context=context, signal_handler_options=SignalHandlerOptions.NO)
-    node = PredictorNode(context=context)
-    try:
-        def broken(msg):
-            raise RuntimeError("publish failed")
-        node._diag_pub.publish = broken
-        for n, height in enumerate((20.0, 18.0), start=1):
-            now = node.get_clock().now().nanoseconds
-            assert node.tracker.height(now, height, now).requested
-            deadline = time.monotonic() + 10.0
-            while node.tracker.predictions_made < n and time.monotonic() < deadline:
-                time.sleep(0.01)
-            assert node.tracker.predictions_made == n
-        time.sleep(0.1)
-        assert node._worker.is_alive()
-    finally:
-        node.close()
-        rclpy.try_shutdown(context=context)
+    node = in_process_node
+
+    def broken(msg):
+        raise RuntimeError("publish failed")
+    node._diag_pub.publish = broken
+    for n, height in enumerate((20.0, 18.0), start=1):
+        now = node.get_clock().now().nanoseconds
+        assert node.tracker.height(now, height, now).requested
+        deadline = time.monotonic() + 10.0
+        while node.tracker.predictions_made < n and time.monotonic() < deadline:
+            time.sleep(0.01)
+        assert node.tracker.predictions_made == n
+    time.sleep(0.1)
+    assert node._worker.is_alive()
