@@ -22,9 +22,10 @@ import traceback
 from pathlib import Path
 from typing import Any
 
-# Set by SIGINT/SIGTERM. Started as the console script, the node catches them from its
-# first line on, so that one arriving while rclpy, numpy and scipy load (~0.5 s) also
-# ends it with status 0 and no traceback.
+# Set by SIGINT/SIGTERM. Started as the console script or as ``python -m
+# anchor_predictor.node`` (the demo), the node catches them from its first line on, so
+# that one arriving while rclpy, numpy and scipy load (~0.5 s) also ends it with status
+# 0 and no traceback. Imported as a library, it leaves the handlers alone.
 _STOP = threading.Event()
 
 
@@ -32,7 +33,7 @@ def _on_stop_signal(signum, frame):
     _STOP.set()
 
 
-if Path(sys.argv[0]).name == "anchor_predictor_node":
+if __name__ == "__main__" or Path(sys.argv[0]).name == "anchor_predictor_node":
     signal.signal(signal.SIGINT, _on_stop_signal)
     signal.signal(signal.SIGTERM, _on_stop_signal)
 

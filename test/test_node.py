@@ -61,9 +61,10 @@ class NodeProcess:
 
     def __init__(self, log_path: Path, *ros_args: str, script: Path = NODE_SCRIPT,
                  env: dict | None = None, params_file: Path | None = PARAMS_FILE,
-                 input_timeout: float | None = TEST_TIMEOUT_S):
+                 input_timeout: float | None = TEST_TIMEOUT_S,
+                 command: list[str] | None = None):
         assert script.exists(), f"{script} missing: run .venv/bin/pip install --no-deps -e ."
-        args = [str(script), "--ros-args"]
+        args = (command or [str(script)]) + ["--ros-args"]
         if params_file is not None:
             args += ["--params-file", str(params_file)]
         if input_timeout is not None:
@@ -519,9 +520,13 @@ def test_sigint_and_sigterm_exit_clean_within_a_second(tmp_path, side):
         assert "Traceback" not in output, output
 
 
-def test_signal_during_startup_exits_clean(tmp_path):
-    proc = NodeProcess(tmp_path / "node_early.log", "-r", "__ns:=/early")
-    time.sleep(0.6)  # the signal should land while rclpy, numpy and scipy still load
+@pytest.mark.parametrize("command,delay", [
+    (None, 0.6),                                              # the console script
+    ([sys.executable, "-m", "anchor_predictor.node"], 0.3),   # as the demo runs it
+])
+def test_signal_during_startup_exits_clean(tmp_path, command, delay):
+    proc = NodeProcess(tmp_path / "node_early.log", "-r", "__ns:=/early", command=command)
+    time.sleep(delay)  # the signal should land while rclpy, numpy and scipy still load
     code, seconds = proc.stop(signal.SIGINT)
     assert code == 0 and seconds < 1.0, proc.output()
     assert "Traceback" not in proc.output()
