@@ -37,6 +37,11 @@ class BagError(RuntimeError):
     """A bag that cannot be read or written (the message is one line, for the user)."""
 
 
+class BagWriteError(BagError):
+    """A bag being written that cannot be created, written to or finished (disk full,
+    permissions, storage errors): an output not written."""
+
+
 @functools.lru_cache(maxsize=1)
 def typestore():
     """The ROS 2 Jazzy message types of rosbags (built once)."""
@@ -267,7 +272,8 @@ class BagWriter:
             self._writer.open()
         except Exception as exc:
             self._discard()
-            raise BagError(f"{self.path}: cannot create the bag ({_describe(exc)})") from None
+            raise BagWriteError(f"{self.path}: cannot create the bag "
+                                f"({_describe(exc)})") from None
         return self
 
     def add_topic(self, topic: str, msgtype: str, offered_qos: Iterable[Qos] = ()) -> None:
@@ -283,8 +289,13 @@ class BagWriter:
         self.write_raw(topic, timestamp, serialize(message, conn.msgtype))
 
     def write_raw(self, topic: str, timestamp: int, data: bytes) -> None:
-        """Write already serialized CDR bytes at bag time ``timestamp`` (ns)."""
-        self._writer.write(self._connections[topic], int(timestamp), data)
+        """Write already serialized CDR bytes at bag time ``timestamp`` (ns); raises
+        BagWriteError when the storage refuses (disk full, ...)."""
+        try:
+            self._writer.write(self._connections[topic], int(timestamp), data)
+        except Exception as exc:
+            raise BagWriteError(f"{self.path}: cannot write {topic} "
+                                f"({_describe(exc)})") from None
         self.counts[topic] += 1
 
     def __exit__(self, exc_type, exc, tb) -> None:
@@ -298,12 +309,13 @@ class BagWriter:
                 self._check_target()  # it may have appeared while we were writing
                 shutil.rmtree(self.path)
             (self._tmp / self.path.name).replace(self.path)
-        except BagError:
+        except BagError as exc:   # OUT appeared meanwhile: the output is not written
             self._discard()
-            raise
+            raise BagWriteError(str(exc)) from None
         except Exception as exc:
             self._discard()
-            raise BagError(f"{self.path}: cannot finish the bag ({_describe(exc)})") from None
+            raise BagWriteError(f"{self.path}: cannot finish the bag "
+                                f"({_describe(exc)})") from None
         self._discard()
 
     def _discard(self) -> None:

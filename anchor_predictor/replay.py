@@ -45,7 +45,7 @@ from typing import Iterable, Sequence, TextIO
 import numpy as np
 
 from . import bags, outputs
-from .bags import BagError, BagReader, RawMessage
+from .bags import BagError, BagReader, BagWriteError, RawMessage
 from .parameters import NODE_NAME, ParameterError, Parameters
 from .prediction import Prediction
 # load_config: the node's start configuration, shared with it (tracking.py).
@@ -319,6 +319,8 @@ def replay(bag_path: str | Path, params: Parameters, settings: Settings | None =
                 if prediction is not None and sink is not None:
                     sink.prediction(now, request, prediction, tracker.settings.frame_id)
                 diagnostics.publish(now)
+        except BagWriteError:
+            raise               # the output failed, not the input bag
         except BagError as exc:
             run.broken = str(exc)
     if sink is not None:
@@ -912,6 +914,9 @@ def main(argv: Sequence[str] | None = None) -> int:
                 run = replay(args.bag, params, settings, remaps, sink)
         else:
             run = replay(args.bag, params, settings, remaps)
+    except BagWriteError as exc:   # an output not written (disk full, ...)
+        _error(sys.stderr, exc)
+        return 1
     except (ParameterError, ReplayError, BagError) as exc:
         _error(sys.stderr, exc)
         return 2

@@ -712,3 +712,34 @@ def test_partial_params_file_overlays_the_bundled_one(tmp_path, capsys, params):
     loaded, settings, _ = replay.load_config(partial)
     assert loaded == params.updated({"soil.strength_gradient": 2500.0})
     assert settings.frame_id == "seabed"
+
+
+def test_a_write_failure_is_an_output_not_written(tmp_path, capsys, monkeypatch):
+    """Disk full while writing OUT: one error line naming the bag, no traceback, exit 1
+    (an output not written), nothing left behind."""
+    from rosbags.rosbag2 import Writer
+
+    calls = []
+
+    def full(self, connection, timestamp, data):
+        calls.append(timestamp)
+        if len(calls) > 5:
+            raise OSError(28, "No space left on device")
+    monkeypatch.setattr(Writer, "write", full)
+    status, out, err = run_cli(capsys, SAMPLE / "sqlite3", "--out", tmp_path / "o")
+    assert status == 1
+    assert "cannot write /" in err and "No space left on device" in err
+    assert "Traceback" not in err
+    assert not (tmp_path / "o").exists() and list(tmp_path.iterdir()) == []
+
+
+def test_a_failure_to_finish_out_is_an_output_not_written(tmp_path, capsys, monkeypatch):
+    from rosbags.rosbag2 import Writer
+
+    def broken(self):
+        raise OSError(28, "No space left on device")
+    monkeypatch.setattr(Writer, "close", broken)
+    status, out, err = run_cli(capsys, SAMPLE / "sqlite3", "--out", tmp_path / "o")
+    assert status == 1
+    assert "cannot finish the bag" in err and "No space left on device" in err
+    assert not (tmp_path / "o").exists()
