@@ -828,6 +828,13 @@ class Tracker:
                 > self.settings.input_timeout:
             self._problem = self._dr_stopped
             return False
+        stale_height = ("no fresh drop_height (older than node.input_timeout): "
+                        "last prediction kept")
+        # The height's age first: once it is stale, the speed history (0.5 s at 200 Hz)
+        # may no longer reach back to it, and "not paired" would hide the real cause.
+        if now_ns and (now_ns - height.stamp_ns) / NS_PER_S > self.settings.input_timeout:
+            self._problem = stale_height
+            return False
         speed = None
         if self._speeds:
             speed = min(self._speeds, key=lambda s: abs(s.stamp_ns - height.stamp_ns))
@@ -836,11 +843,8 @@ class Tracker:
                 self._problem = (f"drop_height and speed not paired: stamps more than "
                                  f"node.max_skew = {self.settings.max_skew:g} s apart")
                 return False
+        # Not older than the height, so fresh too.
         stamp = height.stamp_ns if speed is None else max(height.stamp_ns, speed.stamp_ns)
-        if now_ns and (now_ns - stamp) / NS_PER_S > self.settings.input_timeout:
-            self._problem = ("no fresh drop_height (older than node.input_timeout): "
-                             "last prediction kept")
-            return False
         self._problem = ""
         return self._request_locked((height, speed, self.params), height.value,
                                     0.0 if speed is None else speed.value, stamp, height,

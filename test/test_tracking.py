@@ -514,3 +514,18 @@ def test_a_clock_reset_is_reported_also_by_a_refused_input(params):
     outcome = tracker.height(T0 - 3 * S, math.nan, T0 - 3 * S)
     assert not outcome.accepted and "node clock jumped back" in outcome.reset
     assert tracker.resets == 1
+
+
+@pytest.mark.parametrize("rate_hz", [20, 100, 200])
+def test_silent_altimeter_warns_no_fresh_height_at_any_imu_rate(params, rate_hz):
+    """The README's WARN for a silent altimeter while the speeds come on: at 100 Hz and
+    more the kept speed history no longer reaches back to the height's stamp, which
+    once showed as "not paired" instead."""
+    tracker = Tracker(params, Settings(input_timeout=1.0))
+    assert tracker.height(T0, 20.0, T0).requested
+    step = S // rate_hz
+    for k in range(3 * rate_hz):                  # 3 s of a hanging anchor, no height
+        stamp = T0 + k * step
+        tracker.speed(stamp, 0.0, stamp)
+    assert tracker.status(stamp).message == ("no fresh drop_height (older than "
+                                             "node.input_timeout): last prediction kept")
