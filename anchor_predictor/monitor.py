@@ -1,8 +1,8 @@
 """ROS 2 node ``anchor_monitor``: prints the prediction as it converges during a drop,
 then a summary, then exits.
 
-Subscribes (relative names) to ``profile``, ``final_depth`` and ``impact_speed`` of the
-predictor (reliable, transient local), ``/diagnostics`` for the predictor's counters and
+Subscribes (relative names) to ``profile`` of the predictor (reliable, transient local;
+it carries the final depth and the impact speed too), ``/diagnostics`` for the predictor's counters and
 ``drop_simulator/truth`` (the simulator's JSON truth, with the recording's end stamp).
 It prints one line per prediction, at most one per ``print_period`` s of measurement
 time (the first, and every change of phase, always): the state predicted from (tip
@@ -24,7 +24,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-from std_msgs.msg import Float64, String
+from std_msgs.msg import String
 from trajectory_msgs.msg import JointTrajectory
 
 from .node import init_with_stop_signals, spin_until
@@ -53,15 +53,11 @@ class Monitor(Node):
         self.status = None
         self.received = 0
         self.last: tuple | None = None      # (stamp_ns, height, speed, depth, impact)
-        self.impact: float | None = None
-        self.depth: float | None = None
         self.printed_ns: int | None = None
         self.printed_phase = ""
         self.done = False
         self.started_ns = self.get_clock().now().nanoseconds
         self.create_subscription(JointTrajectory, "profile", self._on_profile, LATCHED)
-        self.create_subscription(Float64, "final_depth", self._on_depth, LATCHED)
-        self.create_subscription(Float64, "impact_speed", self._on_impact, LATCHED)
         self.create_subscription(DiagnosticArray, "/diagnostics", self._on_diag, 10)
         self.create_subscription(String, "drop_simulator/truth", self._on_truth, LATCHED)
         self.create_timer(0.1, self._check_end)
@@ -78,12 +74,6 @@ class Monitor(Node):
         for status in msg.status:
             if status.name == self.predictor:
                 self.status = status
-
-    def _on_depth(self, msg: Float64) -> None:
-        self.depth = msg.data
-
-    def _on_impact(self, msg: Float64) -> None:
-        self.impact = msg.data
 
     def _phase(self, stamp_ns: int) -> str:
         if self.truth is None:

@@ -396,7 +396,6 @@ class Tracker:
         self._last_key: tuple | None = None
         self._seq = 0
         self._stopped = False
-        self._busy = False
         self._problem = ""            # why the current state gives no new prediction
         # Dead reckoning from the height _height (see the module doc): depth _dr_depth at
         # the last integrated speed sample _dr_sample (None: none after the height yet);
@@ -561,7 +560,7 @@ class Tracker:
     # -- the worker's side ---------------------------------------------------------
 
     def take(self, timeout: float | None = None) -> Request | None:
-        """The pending request (and mark the worker busy), waiting up to ``timeout`` s
+        """The pending request (taken: no longer pending), waiting up to ``timeout`` s
         (None: until one comes or :meth:`stop`); None if there is none or stopped."""
         with self._cv:
             if not self._cv.wait_for(lambda: self._pending is not None or self._stopped,
@@ -570,14 +569,12 @@ class Tracker:
             if self._stopped:
                 return None
             request, self._pending = self._pending, None
-            self._busy = True
             return request
 
     def done(self, request: Request, prediction: Prediction | None = None,
              error: str = "", compute_s: float = 0.0) -> Result | None:
         """Record the outcome of a taken request: a prediction, or the error text."""
         with self._cv:
-            self._busy = False
             if prediction is None:
                 self.prediction_errors += 1
                 self._prediction_error = error or "prediction failed"
@@ -620,19 +617,7 @@ class Tracker:
     def stopped(self) -> bool:
         return self._stopped
 
-    @property
-    def pending(self) -> bool:
-        with self._cv:
-            return self._pending is not None
-
     # -- health --------------------------------------------------------------------
-
-    def input_age(self, now_ns: int | None) -> float | None:
-        """s since the newest accepted measurement stamp (None: no input or no clock)."""
-        with self._cv:
-            if self._newest_stamp_ns is None or not now_ns:
-                return None
-            return (now_ns - self._newest_stamp_ns) / NS_PER_S
 
     def status(self, now_ns: int | None = None) -> Status:
         """Level, message and key values for /diagnostics at node time ``now_ns``."""
