@@ -505,12 +505,16 @@ class Tracker:
     def check_soil(self, text: Any) -> dict[str, float]:
         """The changes of a soil message, validated against the current set exactly as a
         parameter change is; raises InputRejected (kind soil)."""
+        return self._checked_soil(text)[0]
+
+    def _checked_soil(self, text: Any) -> tuple[dict[str, float], Parameters]:
+        """The changes of a soil message and the parameter set they give."""
         changes = parse_soil(text)
         try:
-            self.check_parameters(changes)
+            params, _ = self.check_parameters(changes)
         except InputRejected as exc:
             raise InputRejected(SOIL, exc.reason) from None
-        return changes
+        return changes, params
 
     def apply(self, params: Parameters | None = None, settings: Settings | None = None,
               now_ns: int | None = None, kind: str = PARAMETER) -> bool:
@@ -531,8 +535,7 @@ class Tracker:
         node goes through its parameter interface instead, so the change shows in its
         parameters)."""
         try:
-            changes = self.check_soil(text)
-            params, _ = self.check_parameters(changes)
+            _, params = self._checked_soil(text)
         except InputRejected as exc:
             with self._cv:
                 return self._reject_locked(exc, now_ns)
