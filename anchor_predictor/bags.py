@@ -28,6 +28,8 @@ from rosbags.interfaces import (Qos, QosDurability, QosHistory, QosLiveliness,
 from rosbags.rosbag2 import Reader, StoragePlugin, Writer
 from rosbags.typesys import Stores, get_typestore
 
+from .stamps import NS_PER_S, split_ns
+
 STORAGES = {"sqlite3": StoragePlugin.SQLITE3, "mcap": StoragePlugin.MCAP}
 BAG_VERSION = 9  # what rosbag2 on Jazzy writes
 _STORAGE_SUFFIXES = (".db3", ".mcap")
@@ -332,7 +334,7 @@ class BagWriter:
 
 def time_message(stamp_ns: int):
     """builtin_interfaces/msg/Time of an integer-ns stamp (rosbags type)."""
-    sec, nanosec = divmod(int(stamp_ns), 1_000_000_000)
+    sec, nanosec = split_ns(stamp_ns)
     return typestore().types["builtin_interfaces/msg/Time"](sec=sec, nanosec=nanosec)
 
 
@@ -449,7 +451,7 @@ def joint_trajectory_cdr(stamp_ns: int, frame_id: str, joint_names: list[str],
         align(4)
         body.extend(struct.pack("<I", len(raw)) + raw)
 
-    sec, nanosec = divmod(int(stamp_ns), 1_000_000_000)
+    sec, nanosec = split_ns(stamp_ns)
     body.extend(struct.pack("<iI", sec, nanosec))
     put_string(frame_id)
     align(4)
@@ -477,7 +479,7 @@ def joint_trajectory_cdr(stamp_ns: int, frame_id: str, joint_names: list[str],
             if joints:
                 cols = (base + start // 4)[:, None] + np.arange(2 * joints)
                 words[cols] = array[rows].view("<u4").reshape(-1, 2 * joints)
-        sec_ns, nsec_ns = np.divmod(times[rows], 1_000_000_000)
+        sec_ns, nsec_ns = np.divmod(times[rows], NS_PER_S)   # split_ns, vectorized
         words[base + duration // 4] = sec_ns.astype("<i4").view("<u4")
         words[base + duration // 4 + 1] = nsec_ns.astype("<u4")
     return b"\x00\x01\x00\x00" + words.tobytes()

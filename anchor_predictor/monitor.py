@@ -28,14 +28,11 @@ from std_msgs.msg import String
 from trajectory_msgs.msg import JointTrajectory
 
 from .node import init_with_stop_signals, spin_until
+from .stamps import NS_PER_S, to_ns
 
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
-NS = 1_000_000_000
-
-
-def _stamp_ns(stamp) -> int:
-    return stamp.sec * NS + stamp.nanosec
+NS = NS_PER_S
 
 
 class Monitor(Node):
@@ -89,7 +86,7 @@ class Monitor(Node):
             return
         self.received += 1
         first, last = msg.points[0], msg.points[-1]
-        stamp = _stamp_ns(msg.header.stamp)
+        stamp = to_ns(msg.header.stamp)
         # Impact speed: the speed where the profile crosses the mudline; a profile from a
         # state in the soil has no impact ahead: the last one predicted stays.
         if first.positions[0] > 0.0:

@@ -62,7 +62,8 @@ from .parameters import (NODE_NAME, SCHEMA, SPECS, ParameterError, make_paramete
                          model_values)
 from .prediction import PredictionError
 from .ros_parameters import declarations
-from .tracking import (ERROR, FRAME_ID_NAME, HEIGHT, NS_PER_S, OK, PARAMETER,
+from .stamps import split_ns, to_ns
+from .tracking import (ERROR, FRAME_ID_NAME, HEIGHT, OK, PARAMETER,
                        SETTING_SPECS_BY_NAME, SOIL, SPEED, InputRejected, Outcome, Request,
                        Settings, Tracker, WARN, bundled_defaults, timed_prediction)
 
@@ -114,18 +115,16 @@ class StartupError(RuntimeError):
     """The node cannot start on the parameters it was given (message is one line)."""
 
 
-def stamp_ns(stamp: TimeMsg) -> int:
-    """builtin_interfaces/Time as integer ns."""
-    return int(stamp.sec) * NS_PER_S + int(stamp.nanosec)
-
-
 def time_msg(ns: int) -> TimeMsg:
-    return TimeMsg(sec=ns // NS_PER_S, nanosec=ns % NS_PER_S)
+    """builtin_interfaces/Time of integer ns."""
+    sec, nanosec = split_ns(ns)
+    return TimeMsg(sec=sec, nanosec=nanosec)
 
 
 def duration_msg(ns: int) -> DurationMsg:
     """builtin_interfaces/Duration of integer ns."""
-    return DurationMsg(sec=ns // NS_PER_S, nanosec=ns % NS_PER_S)
+    sec, nanosec = split_ns(ns)
+    return DurationMsg(sec=sec, nanosec=nanosec)
 
 
 class PredictorNode(Node):
@@ -224,12 +223,12 @@ class PredictorNode(Node):
 
     @_guarded(HEIGHT)
     def _on_height(self, msg: Range) -> None:
-        self._after_input(self.tracker.height(stamp_ns(msg.header.stamp), msg.range,
+        self._after_input(self.tracker.height(to_ns(msg.header.stamp), msg.range,
                                               self._now_ns(), msg.min_range, msg.max_range))
 
     @_guarded(SPEED)
     def _on_speed(self, msg: TwistStamped) -> None:
-        self._after_input(self.tracker.speed(stamp_ns(msg.header.stamp),
+        self._after_input(self.tracker.speed(to_ns(msg.header.stamp),
                                              msg.twist.linear.z, self._now_ns()))
 
     @_guarded(SOIL)

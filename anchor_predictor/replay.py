@@ -46,6 +46,7 @@ import numpy as np
 
 from . import bags, outputs
 from .bags import BagError, BagReader, BagWriteError, RawMessage
+from .stamps import split_ns, to_ns
 from .parameters import NODE_NAME, ParameterError, Parameters
 from .prediction import Prediction
 # load_config: the node's start configuration, shared with it (tracking.py).
@@ -98,7 +99,7 @@ def parse_remaps(items: Iterable[str]) -> dict[str, str]:
 
 
 def _stamp(header) -> int:
-    return int(header.stamp.sec) * NS_PER_S + int(header.stamp.nanosec)
+    return to_ns(header.stamp)
 
 
 # -- output messages ------------------------------------------------------------------
@@ -761,7 +762,7 @@ def _play(node, reader: BagReader, stop: threading.Event, rate: float, loops: in
 
     def publish_clock(ns: int) -> None:
         msg = Clock()
-        msg.clock.sec, msg.clock.nanosec = divmod(int(ns), NS_PER_S)
+        msg.clock.sec, msg.clock.nanosec = split_ns(ns)
         clock_pub.publish(msg)
 
     start_ns = reader.start_time

@@ -77,7 +77,7 @@ from .parameters import (SCHEMA, SPECS, ParameterError, Parameters, ParameterSpe
                          read_parameter_file)
 from .prediction import Prediction, PredictionError, predict
 
-NS_PER_S = 1_000_000_000
+from .stamps import NS_PER_S  # noqa: F401 -- re-exported: stamps in ns throughout
 
 # Diagnostic levels, as diagnostic_msgs/DiagnosticStatus.
 OK, WARN, ERROR = 0, 1, 2

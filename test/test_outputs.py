@@ -53,3 +53,13 @@ def test_output_topics_and_qos():
                                      "/diagnostics"]
     assert all(spec == outputs.LATCHED for _, spec in list(outputs.OUTPUTS.values())[:3])
     assert outputs.OUTPUTS["/diagnostics"][1] == outputs.QosSpec(True, False, 10)
+
+
+def test_stamp_conversions_round_trip():
+    from types import SimpleNamespace
+
+    from anchor_predictor.stamps import split_ns, to_ns
+    for ns in (0, 1, 999_999_999, 1_000_000_000, 1_700_000_000_123_456_789, -1):
+        sec, nanosec = split_ns(ns)
+        assert 0 <= nanosec < 1_000_000_000
+        assert to_ns(SimpleNamespace(sec=sec, nanosec=nanosec)) == ns
