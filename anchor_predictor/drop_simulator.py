@@ -34,18 +34,16 @@ import rclpy
 from geometry_msgs.msg import TwistStamped
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
-from rclpy.qos import (DurabilityPolicy, QoSProfile, ReliabilityPolicy,
-                       qos_profile_sensor_data)
+from rclpy.qos import qos_profile_sensor_data
 from sensor_msgs.msg import Range
 from std_msgs.msg import String
 
 from . import drop_simulation as sim
+from .node import LATCHED_QOS as LATCHED
 from .node import init_with_stop_signals, spin_until
 from .parameters import ParameterError, default_params_path, load_parameters
 from .tracking import InputRejected, parse_soil
 
-LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
 # The simulated site: stiffer than the params file's Kaolin, with some mudline strength.
 DEFAULT_SOIL = "soil.strength_gradient: 1800.0\nsoil.mudline_strength: 1000.0\n"
 TICK_S = 0.005

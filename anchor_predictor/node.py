@@ -72,18 +72,22 @@ from .tracking import (ERROR, FRAME_ID_NAME, HEIGHT, OK, PARAMETER,
 INPUT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
                        reliability=ReliabilityPolicy.BEST_EFFORT,
                        durability=DurabilityPolicy.VOLATILE)
-SOIL_LATCHED_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
-                              reliability=ReliabilityPolicy.RELIABLE,
-                              durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
 def qos_profile(spec: outputs.QosSpec) -> QoSProfile:
-    """The rclpy QoSProfile of an output's QoS."""
+    """The rclpy QoSProfile of a QosSpec (outputs.py: what the node, the replay, the
+    simulator and the monitor agree on)."""
     return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=spec.depth,
                       reliability=ReliabilityPolicy.RELIABLE if spec.reliable
                       else ReliabilityPolicy.BEST_EFFORT,
                       durability=DurabilityPolicy.TRANSIENT_LOCAL if spec.transient_local
                       else DurabilityPolicy.VOLATILE)
+
+
+# Reliable, transient local, depth 1: the node's results, the latched soil message and
+# the simulator's truth.
+LATCHED_QOS = qos_profile(outputs.LATCHED)
+SOIL_LATCHED_QOS = LATCHED_QOS
 
 
 _LEVEL_BYTES = {OK: DiagnosticStatus.OK, WARN: DiagnosticStatus.WARN,
