@@ -50,8 +50,8 @@ from .stamps import split_ns, to_ns
 from .parameters import NODE_NAME, ParameterError, Parameters
 from .prediction import Prediction
 # load_config: the node's start configuration, shared with it (tracking.py).
-from .tracking import (HEIGHT, NS_PER_S, SOIL, SPEED, Outcome, Request, Settings,
-                       Status, Tracker, load_config)
+from .tracking import (HEIGHT, NS_PER_S, SOIL, SPEED, Outcome, Request, Sample,
+                       Settings, Status, Tracker, dead_reckon, load_config)
 
 PROG = "anchor-replay"
 
@@ -389,7 +389,7 @@ class SoilSeries:
 
     The tip depth is not measured in the soil: it is the integral of the measured
     downward speed from the last altimeter reading above the mudline, where the depth
-    is minus that height. The series runs from the first sample at or below the mudline
+    is minus that height, by the tracker's rule (tracking.dead_reckon). The series runs from the first sample at or below the mudline
     to the first one at rest (downward speed <= 0)."""
 
     time_s: np.ndarray            # since the bag's start
@@ -406,18 +406,17 @@ def soil_series(run: ReplayRun) -> SoilSeries | None:
     if not above or len(run.speeds) < 2:
         return None
     t_h, height = above[-1]
-    stamps = np.array([s for s, _ in run.speeds], dtype=np.int64)
-    speed = -np.array([v for _, v in run.speeds])
-    later = stamps > t_h
-    if later.sum() < 2:
+    # The tracker's own dead reckoning (heave rule, interpolation at the height's
+    # instant, trapezoids, a gap stops it), from the last reading above the mudline.
+    settings = run.tracker.settings if run.tracker is not None else Settings()
+    points, _ = dead_reckon(Sample(t_h, height),
+                            [Sample(s, max(-v, 0.0)) for s, v in run.speeds],
+                            settings.input_timeout)
+    if len(points) < 2:
         return None
-    # Integrate from the altimeter's last instant: the speed there is interpolated.
-    u0 = float(np.interp(t_h, stamps, speed))
-    t = np.concatenate([[t_h], stamps[later]]).astype(np.float64)
-    u = np.concatenate([[u0], speed[later]])
-    depth = -height + np.concatenate([[0.0], np.cumsum(0.5 * (u[1:] + u[:-1])
-                                                       * np.diff(t) / NS_PER_S)])
-    t, u, depth = t[1:], u[1:], depth[1:]
+    t = np.array([p[0] for p in points], dtype=np.float64)
+    depth = np.array([p[1] for p in points])
+    u = np.array([p[2] for p in points])
     in_soil = np.flatnonzero(depth >= 0.0)
     if in_soil.size == 0:
         return None

@@ -68,7 +68,7 @@ import time
 from collections import OrderedDict, deque
 from dataclasses import dataclass, fields, replace
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any, Mapping, Sequence
 
 import yaml
 
@@ -370,6 +370,43 @@ def parse_soil(text: Any) -> dict[str, float]:
         except ParameterError as exc:
             raise InputRejected(SOIL, str(exc)) from None
     return changes
+
+
+def _dr_increment(height: Sample, last: Sample | None, before: Sample | None,
+                  sample: Sample) -> tuple[float, float]:
+    """(depth gained in m, gap in s) from the last integrated instant to ``sample`` by
+    the trapezoidal rule: from ``last`` (the last integrated sample), or for the first
+    sample after the height from the height's instant, the speed there interpolated
+    from ``before`` (the newest sample at or before it; None: ``sample``'s own)."""
+    if last is not None:
+        t0, u0 = last.stamp_ns, last.value
+    else:
+        t0, u0 = height.stamp_ns, sample.value
+        if before is not None:
+            w = (height.stamp_ns - before.stamp_ns) / (sample.stamp_ns - before.stamp_ns)
+            u0 = before.value + w * (sample.value - before.value)
+    gap = (sample.stamp_ns - t0) / NS_PER_S
+    return 0.5 * (u0 + sample.value) * gap, gap
+
+
+def dead_reckon(height: Sample, speeds: Sequence[Sample],
+                gap_limit_s: float) -> tuple[list[tuple[int, float, float]], bool]:
+    """The tracker's dead reckoning (module doc) from ``height`` over ``speeds``
+    (accepted samples in stamp order, downward speeds after the heave rule) as a pure
+    function: ([(stamp ns, tip depth m, speed m/s) at each sample newer than the
+    height], stopped by a gap longer than ``gap_limit_s``)."""
+    depth, last, before, points = -height.value, None, None, []
+    for sample in speeds:
+        if sample.stamp_ns <= height.stamp_ns:
+            before = sample
+            continue
+        increment, gap = _dr_increment(height, last, before, sample)
+        if gap > gap_limit_s:
+            return points, True
+        depth += increment
+        last = sample
+        points.append((sample.stamp_ns, depth, sample.value))
+    return points, False
 
 
 def _fmt(value: float | None, digits: int = 4) -> str:
@@ -773,23 +810,17 @@ class Tracker:
         height, sample = self._height, self._speeds[i]
         if height is None or self._dr_stopped or sample.stamp_ns <= height.stamp_ns:
             return
-        if self._dr_sample is not None:
-            t0, u0 = self._dr_sample.stamp_ns, self._dr_sample.value
-        else:
-            # The first sample after the height: the speed at the height's instant is
-            # interpolated from the newest sample at or before it (if any).
-            t0, u0 = height.stamp_ns, sample.value
-            if i > 0 and self._speeds[i - 1].stamp_ns <= height.stamp_ns:
-                before = self._speeds[i - 1]
-                w = (height.stamp_ns - before.stamp_ns) / (sample.stamp_ns - before.stamp_ns)
-                u0 = before.value + w * (sample.value - before.value)
-        gap = (sample.stamp_ns - t0) / NS_PER_S
+        # The first sample after the height: the speed at the height's instant is
+        # interpolated from the newest sample at or before it (if any).
+        before = (self._speeds[i - 1] if i > 0
+                  and self._speeds[i - 1].stamp_ns <= height.stamp_ns else None)
+        increment, gap = _dr_increment(height, self._dr_sample, before, sample)
         if gap > self.settings.input_timeout:
             self._dr_stopped = (f"no fresh drop_height and dead reckoning stopped (speed "
                                 f"gap of {gap:.3f} s > node.input_timeout): last "
                                 "prediction kept")
             return
-        self._dr_depth += 0.5 * (u0 + sample.value) * gap
+        self._dr_depth += increment
         self._dr_sample = sample
 
     def _schedule_locked(self, trigger: str, now_ns: int | None) -> bool:

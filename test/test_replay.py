@@ -743,3 +743,18 @@ def test_a_failure_to_finish_out_is_an_output_not_written(tmp_path, capsys, monk
     assert status == 1
     assert "cannot finish the bag" in err and "No space left on device" in err
     assert not (tmp_path / "o").exists()
+
+
+def test_speed_depth_series_is_the_trackers_dead_reckoning():
+    """The replay's measured speed against depth is integrated by the tracker's own rule
+    (tracking.dead_reckon): its depths in the clay are the in-soil states predicted
+    from, exactly, up to the rest."""
+    params, settings, _ = replay.load_config(None)
+    run = replay.replay(SAMPLE / "mcap", params, settings)
+    series = replay.soil_series(run)
+    soil = [r.request for r in run.records if r.request.in_soil]
+    depths = [d for d in series.depth_m if d > 0.0]
+    assert len(depths) > 30
+    assert depths == [r.tip_depth for r in soil[:len(depths)]]
+    assert list(series.measured_speed_m_s[-len(depths):]) == [r.speed for r in
+                                                              soil[:len(depths)]]

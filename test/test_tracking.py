@@ -529,3 +529,24 @@ def test_silent_altimeter_warns_no_fresh_height_at_any_imu_rate(params, rate_hz)
         tracker.speed(stamp, 0.0, stamp)
     assert tracker.status(stamp).message == ("no fresh drop_height (older than "
                                              "node.input_timeout): last prediction kept")
+
+
+def test_dead_reckon_is_the_trackers_dead_reckoning(params):
+    """The pure function the replay's speed-depth series uses gives the tracker's soil
+    states: heave rule, interpolation at the height, trapezoids, a gap stops it."""
+    from anchor_predictor.tracking import Sample, dead_reckon
+    tracker = Tracker(params, Settings(input_timeout=1.0, max_skew=0.05))
+    speeds = [(-0.05, 0.3), (0.02, 1.0), (0.07, 3.0), (0.12, 4.5), (0.17, 0.2),
+              (0.22, -0.1), (1.5, 2.0), (1.55, 2.5)]   # 0.2 m/s heave up; a 1.28 s gap
+    assert tracker.height(T0, 0.05, T0).accepted
+    states, accepted = [], []
+    for t, down in speeds:
+        stamp = T0 + round(t * S)
+        if tracker.speed(stamp, -down, stamp).accepted:
+            accepted.append(Sample(stamp, max(down, 0.0)))
+            request = tracker.take(timeout=0)
+            if request is not None and request.in_soil:
+                states.append((request.stamp_ns, request.tip_depth, request.speed))
+    points, stopped = dead_reckon(Sample(T0, 0.05), accepted, 1.0)
+    assert stopped and len(points) == 5 and len(states) >= 3
+    assert states == [p for p in points if p[1] > 0.0]
