@@ -25,9 +25,9 @@ def rate_factor(speed_m_s, radius_m: float, rate_parameter: float,
     """R_f = 1 + lambda max(ln(gamma_dot / gamma_dot_ref), 0), equation (2.11).
 
     Natural logarithm; rate effects only above the reference rate (NOTES item 7). A
-    speed of zero or below gives R_f = 1.
+    speed of zero or below gives R_f = 1 (the solver's scalar path agrees).
     """
-    rate = np.abs(strain_rate(speed_m_s, radius_m)) / reference_strain_rate_1_s
+    rate = np.maximum(strain_rate(speed_m_s, radius_m), 0.0) / reference_strain_rate_1_s
     with np.errstate(divide="ignore"):
         log_rate = np.log(np.where(rate > 0.0, rate, 1.0))
     return 1.0 + rate_parameter * np.maximum(log_rate, 0.0)

@@ -4,7 +4,7 @@ The method is the Dormand-Prince 5(4) pair with its 4th-order dense output, i.e.
 tableau and step control of scipy's ``RK45`` (whose coefficients are read from scipy, not
 copied). It is written out for this two-state system in plain Python floats because
 ``solve_ivp`` spends tens of microseconds of array bookkeeping per step, more than the
-whole right-hand side costs here; ``test_motion`` checks both give the same solution.
+whole right-hand side costs here; ``test_prediction`` checks both give the same solution.
 
 Units: d in m (positive down), u in m/s, t in s.
 """
@@ -28,6 +28,9 @@ _POWERS = np.arange(1, 5)
 assert not any(_PL[1]), "_dense_coefficients relies on stage 2 having no dense weight"
 _SAFETY, _MIN_FACTOR, _MAX_FACTOR = 0.9, 0.2, 10.0
 _ERR_EXP = -1.0 / 5.0
+# A prediction takes tens of steps; this many means the solution is not one the model
+# describes (or the step size has collapsed), and the caller is told so.
+MAX_STEPS = 100_000
 
 
 class NoStopError(RuntimeError):
@@ -146,10 +149,15 @@ def integrate(acceleration: Callable[[float, float], float], d0: float, u0: floa
 
     h = first_step if first_step else _initial_step(a_fun, d, u, a, rtol, atol_d, atol_u)
     rejected = False
+    steps = 0
     while True:
         if t > t_max or d > d_max:
             raise NoStopError(f"no stop within t = {t_max:g} s, d = {d_max:g} m "
                               f"(reached t = {t:.3g} s, d = {d:.4g} m, u = {u:.4g} m/s)")
+        steps += 1
+        if steps > MAX_STEPS or h < 10.0 * (math.nextafter(abs(t), math.inf) - abs(t)):
+            raise NoStopError(f"the integration stalled (step {h:.3g} s after {steps - 1} "
+                              f"steps at t = {t:.4g} s, d = {d:.4g} m, u = {u:.4g} m/s)")
         while True:
             k1d, k1u = u, a
             d2, u2 = d + h * a21 * k1d, u + h * a21 * k1u
@@ -176,6 +184,9 @@ def integrate(acceleration: Callable[[float, float], float], d0: float, u0: floa
             err = sqrt(((ed / sd) ** 2 + (eu / su) ** 2) / 2)
             if err < 1.0:
                 break
+            if not math.isfinite(err):
+                raise NoStopError(f"the model's acceleration is not finite near t = {t:.4g} s,"
+                                  f" d = {d:.4g} m, u = {u:.4g} m/s")
             h *= max(_MIN_FACTOR, _SAFETY * err ** _ERR_EXP)
             traj.steps_rejected += 1
             rejected = True

@@ -90,16 +90,18 @@ def _spec(name, unit, description, default=None, **limits) -> ParameterSpec:
 
 
 SCHEMA: tuple[ParameterSpec, ...] = (
+    # Upper (and some lower) bounds are far outside any installation, and keep the
+    # arithmetic finite: an anchor of 1e300 m overflows the volume formula.
     _spec("anchor.mass", "kg", "Anchor mass m (dry, in air).",
-          minimum=0.0, minimum_inclusive=False),
+          minimum=0.0, minimum_inclusive=False, maximum=1e7),
     _spec("anchor.radius", "m", "Shank radius R of the Rankine-ovoid body (2.8).",
-          minimum=0.0, minimum_inclusive=False),
+          minimum=1e-3, maximum=10.0),
     _spec("anchor.length", "m", "Overall length, tip to tail (NOTES item 2: the paper's "
           "L is this minus R/2). Must exceed anchor.radius.",
-          minimum=0.0, minimum_inclusive=False),
+          minimum=0.0, minimum_inclusive=False, maximum=500.0),
     _spec("anchor.volume", "m^3", "Displaced volume for buoyancy and added mass in the "
           "water; 0 = volume of the Rankine-ovoid body from tip to tail.",
-          default=0.0, minimum=0.0),
+          default=0.0, minimum=0.0, maximum=1e5),
     _spec("anchor.drag_coefficient", "", "Axial drag coefficient C_D in water, on the "
           "frontal area pi R^2. Calibrate for a given anchor.",
           default=0.7, minimum=0.0, maximum=10.0),
@@ -109,15 +111,15 @@ SCHEMA: tuple[ParameterSpec, ...] = (
     _spec("soil.density", "kg/m^3", "Bulk density rho_s of the seabed clay.",
           minimum=0.0, minimum_inclusive=False, maximum=5000.0),
     _spec("soil.strength_gradient", "Pa/m", "Shear strength gradient k with depth (2.10).",
-          minimum=0.0),
+          minimum=0.0, maximum=1e6),
     _spec("soil.mudline_strength", "Pa", "Undrained shear strength s_u0 at the mudline "
-          "(NOTES item 9: K = R_f (s_u0 + k d)).", default=0.0, minimum=0.0),
+          "(NOTES item 9: K = R_f (s_u0 + k d)).", default=0.0, minimum=0.0, maximum=1e7),
     _spec("soil.adhesion_factor", "", "Adhesion factor alpha, tau = alpha K (2.13).",
           minimum=0.0, maximum=1.0),
     _spec("soil.rate_parameter", "", "Rate parameter lambda, strength increase per "
           "natural-log cycle of strain rate (2.11).", minimum=0.0, maximum=5.0),
     _spec("soil.reference_strain_rate", "1/s", "Reference strain rate of the rate law "
-          "(2.11).", default=0.17, minimum=0.0, minimum_inclusive=False),
+          "(2.11).", default=0.17, minimum=1e-6, maximum=1e3),
     _spec("soil.plastic_radius_ratio", "", "Plastic radius r_p / R where (2.17) is "
           "integrated to (the paper sets 4).", default=4.0, minimum=1.0,
           minimum_inclusive=False, maximum=100.0),
@@ -158,6 +160,14 @@ class Parameters:
     model_traction_integral: str = "paper"
     gravity: float = 9.81
 
+    def __post_init__(self):
+        # Validated however it is built (make_parameters, updated, or directly), so a
+        # Parameters object is always one the schema accepts; values in canonical type.
+        for spec in SCHEMA:
+            name = _field(spec.name)
+            object.__setattr__(self, name, spec.validate(getattr(self, name)))
+        check_consistency(self)
+
     def __getitem__(self, name: str) -> float | str:
         if name not in SPECS:
             raise KeyError(name)
@@ -179,44 +189,36 @@ assert _SCHEMA_FIELDS == {f.name for f in dataclasses.fields(Parameters)}, \
     "Parameters fields and SCHEMA disagree"
 
 
-def validate_value(name: str, value: Any) -> float | str:
-    """Validate one value by dotted name (raises ParameterError for unknown names too)."""
-    spec = SPECS.get(name)
-    if spec is None:
-        raise ParameterError(f"{name}: unknown parameter (known: {', '.join(SPECS)})")
-    return spec.validate(value)
-
-
-def check_consistency(values: Mapping[str, float | str]) -> None:
+def check_consistency(params: "Parameters") -> None:
     """Rules that involve more than one parameter."""
-    from .shape import ovoid_volume
-    radius, length = values["anchor.radius"], values["anchor.length"]
+    from .water import displaced_volume
+    radius, length = params.anchor_radius, params.anchor_length
     if length <= radius:
         raise ParameterError(
             f"anchor.length = {length:g}: must exceed anchor.radius = {radius:g} m "
             "(the model is for slender bodies)")
-    volume = values["anchor.volume"] or ovoid_volume(radius, length)
-    displaced = values["water.density"] * volume
-    if values["anchor.mass"] <= displaced:
+    volume = displaced_volume(params)
+    displaced = params.water_density * volume
+    if params.anchor_mass <= displaced:
         raise ParameterError(
-            f"anchor.mass = {values['anchor.mass']:g}: must exceed the mass of water it "
+            f"anchor.mass = {params.anchor_mass:g}: must exceed the mass of water it "
             f"displaces, {displaced:.6g} kg (water.density x volume {volume:.4g} m^3), "
             "or the anchor does not sink")
 
 
 def make_parameters(values: Mapping[str, Any]) -> Parameters:
-    """Validate a flat mapping of dotted names; fill defaults; refuse unknown or missing."""
-    checked: dict[str, float | str] = {}
-    for name, value in values.items():
-        checked[name] = validate_value(name, value)
+    """Validate a flat mapping of dotted names; fill defaults; refuse unknown or missing.
+
+    Values are checked by Parameters itself (each against its spec, then the rules
+    across parameters)."""
+    unknown = [name for name in values if name not in SPECS]
+    if unknown:
+        raise ParameterError(f"{unknown[0]}: unknown parameter (known: {', '.join(SPECS)})")
     for spec in SCHEMA:
-        if spec.name not in checked:
-            if spec.default is None:
-                raise ParameterError(f"{spec.name}: required parameter is missing "
-                                     f"(must be {spec.allowed()})")
-            checked[spec.name] = spec.default
-    check_consistency(checked)
-    return Parameters(**{_field(name): value for name, value in checked.items()})
+        if spec.name not in values and spec.default is None:
+            raise ParameterError(f"{spec.name}: required parameter is missing "
+                                 f"(must be {spec.allowed()})")
+    return Parameters(**{_field(name): value for name, value in values.items()})
 
 
 def flatten(tree: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:

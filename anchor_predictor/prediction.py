@@ -34,8 +34,12 @@ from .water import WaterColumn
 RTOL = 1e-8
 ATOL = (1e-6, 1e-6)
 # A prediction that has not come to rest by then describes no real installation.
-MAX_DEPTH_M = 1000.0
+MAX_DEPTH_M = 1000.0   # of soil below the start
 MAX_TIME_S = 3600.0
+# Start states beyond these are no installation (and would overflow the arithmetic).
+MAX_SPEED_M_S = 500.0
+MAX_HEIGHT_M = 12000.0
+MAX_TIP_DEPTH_M = 10000.0
 
 
 class PredictionError(ValueError):
@@ -93,9 +97,13 @@ class Prediction:
         return max(-self.start_depth, 0.0)
 
 
-def _finite(name: str, value) -> float:
+def _finite(name: str, value, unit: str, limit: float) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
         raise PredictionError(f"{name} = {value!r}: must be a finite number")
+    if value < 0.0:
+        raise PredictionError(f"{name} = {value!r} {unit}: must be >= 0")
+    if value > limit:
+        raise PredictionError(f"{name} = {value!r} {unit}: must be <= {limit:g}")
     return float(value)
 
 
@@ -128,26 +136,20 @@ class Predictor:
             if speed is not None:
                 raise PredictionError("speed goes with drop_height or tip_depth, "
                                       "not with impact_speed")
-            start_depth, start_speed = 0.0, _finite("impact_speed", impact_speed)
-            label = "impact_speed"
+            start_depth = 0.0
+            start_speed = _finite("impact_speed", impact_speed, "m/s", MAX_SPEED_M_S)
         else:
-            start_speed = 0.0 if speed is None else _finite("speed", speed)
-            label = "speed"
+            start_speed = (0.0 if speed is None
+                           else _finite("speed", speed, "m/s", MAX_SPEED_M_S))
             if drop_height is not None:
-                height = _finite("drop_height", drop_height)
-                if height < 0.0:
-                    raise PredictionError(f"drop_height = {drop_height!r} m: must be >= 0 "
-                                          "(height of the tip above the mudline)")
+                height = _finite("drop_height", drop_height, "m", MAX_HEIGHT_M)
                 start_depth = 0.0 - height  # never -0.0
             else:
-                start_depth = _finite("tip_depth", tip_depth)
-                if start_depth < 0.0:
-                    raise PredictionError(f"tip_depth = {tip_depth!r} m: must be >= 0 "
-                                          "(use drop_height above the mudline)")
-        if start_speed < 0.0:
-            raise PredictionError(f"{label} = {start_speed!r} m/s: must be >= 0 "
-                                  "(downward speed)")
-        return self._run(start_depth, start_speed, samples, water_samples)
+                start_depth = _finite("tip_depth", tip_depth, "m", MAX_TIP_DEPTH_M)
+        try:
+            return self._run(start_depth, start_speed, samples, water_samples)
+        except ArithmeticError as exc:
+            raise PredictionError(f"the model overflowed from this state ({exc})") from None
 
     def _run(self, d0: float, u0: float, samples: int, water_samples: int) -> Prediction:
         water = None
@@ -169,9 +171,7 @@ class Predictor:
             steps=len(soil.h) + (len(water.h) if water else 0))
 
     def _water_phase(self, d0: float, u0: float) -> motion.Trajectory:
-        if self.water.submerged_weight_n <= 0.0 and u0 == 0.0:
-            raise PredictionError("the anchor is not heavier than the water it displaces; "
-                                  "released at rest it never reaches the mudline")
+        # Parameters guarantee a sinking anchor, so the mudline is always reached.
         try:
             traj, _ = motion.integrate(self._water_acceleration, d0, u0,
                                        [Crossing(0, 0.0, +1)], t_max=MAX_TIME_S,
@@ -188,7 +188,7 @@ class Predictor:
         try:
             return motion.integrate_piecewise(
                 acc, d0, u0, Crossing(1, 0.0, -1), self._soil_breakpoints,
-                t_max=t0 + MAX_TIME_S, rtol=RTOL, atol=ATOL, d_max=MAX_DEPTH_M, t0=t0)
+                t_max=t0 + MAX_TIME_S, rtol=RTOL, atol=ATOL, d_max=d0 + MAX_DEPTH_M, t0=t0)
         except motion.NoStopError as exc:
             raise PredictionError(f"the anchor does not come to rest within "
                                   f"{MAX_DEPTH_M:g} m of soil (soil too weak for this "
@@ -204,7 +204,9 @@ class Predictor:
             # Resting from the start: the soil carries exactly the weight, shared in
             # proportion to the static normal and shear resistances at that depth.
             weight = self.params.anchor_mass * self.params.gravity
-            a0, n0, s0 = (float(v) for v in self.resistance.forces(soil.d[0], 0.0))
+            c = self.resistance.coefficients(soil.d[0])
+            n0 = float(c.lithostatic + c.strength_normal)  # static: u = 0, R_f = 1
+            s0 = float(c.friction)
             total = n0 + s0
             a_soil = np.zeros_like(t_soil)
             normal = np.full_like(t_soil, weight * n0 / total)
@@ -244,7 +246,13 @@ def _refine_maximum(traj: motion.Trajectory, j: int, acc) -> tuple[float, float]
     def accel(x):
         return acc(*traj.state_in_step(j, x))
 
-    x = brentq(accel, 0.0, traj.step_fraction_end(j), xtol=1e-13)
+    x_end = traj.step_fraction_end(j)
+    if accel(0.0) <= 0.0 or accel(x_end) > 0.0:
+        # The step-end accelerations bracketed a root, the dense states' do not
+        # (rounding): the maximum is at whichever end is higher.
+        x = 0.0 if traj.u[j] >= traj.u[j + 1] else x_end
+    else:
+        x = brentq(accel, 0.0, x_end, xtol=1e-13)
     d, u = traj.state_in_step(j, x)
     return u, d
 

@@ -78,7 +78,7 @@ class GeometryTable:
 
 @functools.lru_cache(maxsize=32)
 def geometry_table(radius_m: float, length_m: float, plastic_radius_ratio: float,
-                   area_weighted: bool, panels: int = 2048, gauss_points: int = 6
+                   area_weighted: bool, panels: int, gauss_points: int = 6
                    ) -> GeometryTable:
     """Build (and cache) the cumulative integrals for one anchor geometry."""
     z_s = shape.tip_position(radius_m)
@@ -119,9 +119,13 @@ class PenetrationResistance:
     h = d - R/2 in the source frame (NOTES item 3).
     """
 
-    def __init__(self, params: Parameters, panels: int = 256):
+    def __init__(self, params: Parameters, panels: int | None = None):
         self.params = params
         radius, length = params.anchor_radius, params.anchor_length
+        if panels is None:
+            # Panels are uniform in s = sqrt(tip depth); the nose spans s < ~sqrt(R), so
+            # a slender anchor needs more of them to put ~16 across its nose.
+            panels = max(256, math.ceil(16.0 * math.sqrt(length / radius)))
         self.half_radius = 0.5 * radius
         self.length = length
         self.table = geometry_table(radius, length, params.soil_plastic_radius_ratio,

@@ -35,6 +35,20 @@ def test_final_depth_and_time_to_rest_agree_with_predict(base, form, impact_spee
     assert direct.depth[-1] == direct.final_depth
 
 
+@pytest.mark.parametrize("changes", [
+    {"soil.mudline_strength": 5000.0},
+    {"anchor.radius": 0.178, "anchor.length": 3.649, "anchor.mass": 2789.37,
+     "soil.density": 1400.0, "soil.adhesion_factor": 0.22, "soil.rate_parameter": 0.23},
+])
+def test_agreement_with_mudline_strength_and_another_geometry(base, changes):
+    """s_u0 > 0 (NOTES item 9) and the Tyro 86 geometry, one impact speed each."""
+    params = base.updated(changes)
+    direct = direct_solver.solve(params, 15.0)
+    fast = predict(params, impact_speed=15.0)
+    assert direct.final_depth == pytest.approx(fast.final_depth, rel=1e-4)
+    assert direct.time_to_rest == pytest.approx(fast.time_to_rest, rel=1e-4)
+
+
 @pytest.mark.parametrize("form", FORMS)
 @pytest.mark.parametrize("depth, speed", [(0.05, 2.0), (0.3, 5.0), (2.0, 10.0),
                                           (10.0, 20.0), (15.3, 3.0), (25.0, 0.1)])

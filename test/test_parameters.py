@@ -63,20 +63,26 @@ def test_integers_are_numbers_but_booleans_are_not():
     flat = parameters_from_yaml_text(GOOD)
     assert make_parameters({**flat, "anchor.mass": 100000}).anchor_mass == 1e5
     with pytest.raises(ParameterError, match=r"^anchor.mass = True: must be a finite number "
-                                             r"> 0 \(kg\), not bool$"):
+                                             r"> 0 and <= 1e\+07 \(kg\), not bool$"):
         make_parameters({**flat, "anchor.mass": True})
 
 
 @pytest.mark.parametrize("name,value,message", [
-    ("anchor.mass", -5.0, "anchor.mass = -5.0: must be a finite number > 0 (kg)"),
-    ("anchor.mass", float("nan"), "anchor.mass = nan: must be a finite number > 0 (kg)"),
-    ("anchor.radius", 0.0, "anchor.radius = 0.0: must be a finite number > 0 (m)"),
+    ("anchor.mass", -5.0, "anchor.mass = -5.0: must be a finite number > 0 and <= 1e+07 (kg)"),
+    ("anchor.mass", float("nan"), "anchor.mass = nan: must be a finite number > 0 and "
+                                "<= 1e+07 (kg)"),
+    ("anchor.radius", 0.0, "anchor.radius = 0.0: must be a finite number >= 0.001 and "
+                         "<= 10 (m)"),
+    ("anchor.length", 1e300, "anchor.length = 1e+300: must be a finite number > 0 and "
+                             "<= 500 (m)"),
+    ("soil.reference_strain_rate", 1e-320, "soil.reference_strain_rate = 1e-320: must be "
+                                           "a finite number >= 1e-06 and <= 1000 (1/s)"),
     ("soil.density", "heavy", "soil.density = 'heavy': must be a finite number > 0 and "
                               "<= 5000 (kg/m^3), not str"),
     ("soil.adhesion_factor", 1.5, "soil.adhesion_factor = 1.5: must be a finite number "
                                   ">= 0 and <= 1"),
     ("soil.strength_gradient", float("inf"), "soil.strength_gradient = inf: must be a "
-                                             "finite number >= 0 (Pa/m)"),
+                                             "finite number >= 0 and <= 1e+06 (Pa/m)"),
     ("soil.plastic_radius_ratio", 1.0, "soil.plastic_radius_ratio = 1.0: must be a finite "
                                        "number > 1 and <= 100"),
     ("model.traction_integral", "exact", "model.traction_integral = 'exact': must be one "
@@ -103,7 +109,8 @@ def test_bad_values_give_one_line_messages(tmp_path, name, value, message):
                                                          "'anchor_predictor' or '/**'"),
     ("/**:\n  parameters: {}\n", "'/**' must contain 'ros__parameters'"),
     ("/**:\n  ros__parameters:\n    anchor: {mass: 1.0e5}\n",
-     "anchor.radius: required parameter is missing (must be a finite number > 0 (m))"),
+     "anchor.radius: required parameter is missing (must be a finite number >= 0.001 and "
+     "<= 10 (m))"),
 ])
 def test_bad_files_are_refused(tmp_path, text, message):
     with pytest.raises(ParameterError) as err:
@@ -147,3 +154,15 @@ def test_physics_library_imports_without_ros():
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          timeout=60)
     assert run.returncode == 0, run.stdout + run.stderr
+
+
+def test_parameters_built_directly_are_validated_too():
+    good = make_parameters(parameters_from_yaml_text(GOOD))
+    fields = {f: getattr(good, f) for f in Parameters.__dataclass_fields__}
+    with pytest.raises(ParameterError, match="soil.strength_gradient = -1500.0"):
+        Parameters(**{**fields, "soil_strength_gradient": -1500.0})
+    with pytest.raises(ParameterError, match="model.traction_integral = 'bogus'"):
+        Parameters(**{**fields, "model_traction_integral": "bogus"})
+    with pytest.raises(ParameterError, match="anchor.length = 0.5: must exceed"):
+        Parameters(**{**fields, "anchor_length": 0.5})
+    assert Parameters(**{**fields, "anchor_mass": 100000}).anchor_mass == 1e5

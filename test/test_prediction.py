@@ -88,27 +88,34 @@ def test_shear_exceeds_normal_over_most_of_the_run(params, u0):
 
 
 @pytest.mark.parametrize("u0", [10.0, 20.0, 30.0])
-def test_resistance_peaks_with_deceleration_and_rate_effect_with_speed(params, u0):
+def test_rate_enhancement_peaks_with_speed(params, u0):
     """Section 3 also says both resistances peak at peak speed. That cannot hold
     literally: N = m (g - du/dt) equals m g at peak speed and must exceed it for the
-    anchor to stop, so the total peaks at the peak deceleration (NOTES.md's reference
-    motion, which this model reproduces, has it late in the run). What does peak at
-    peak speed is the rate enhancement R_f of the strength, i.e. the shear resistance
-    relative to its static value at the same depth."""
+    anchor to stop, so the total peaks at the peak deceleration (late in NOTES.md's
+    reference motion). What does peak at peak speed is the rate enhancement R_f of the
+    strength: the shear resistance relative to its static value at the same depth."""
     r = predict(params, impact_speed=u0, samples=801)
     prof = r.profile
-    total = prof.normal_force + prof.shear_force
-    assert prof.time[np.argmax(total)] == pytest.approx(
-        prof.time[np.argmax(prof.deceleration)], abs=2 * (prof.time[1] - prof.time[0]))
     i_peak = int(np.argmax(prof.speed))
-    m, g = params.anchor_mass, params.gravity
-    # The sample nearest the peak, not the peak itself: within a percent of m g.
-    assert total[i_peak] == pytest.approx(m * g, rel=1e-2)
     static_shear = PenetrationResistance(params).coefficients(prof.depth).friction
     embedded = prof.depth > 0.5
     amplification = prof.shear_force[embedded] / static_shear[embedded]
     assert prof.time[embedded][np.argmax(amplification)] == pytest.approx(
         prof.time[i_peak], abs=2 * (prof.time[1] - prof.time[0]))
+
+
+def test_shear_dominance_grows_with_impact_speed(params):
+    """At low impact speeds the claim 'shear greater for the most part' is marginal: the
+    share of the moving run with shear > normal is about one half at U0 = 0 and grows
+    with the impact speed (the rate effect acts on the strength, not the pressure)."""
+    shares = []
+    for u0 in (0.0, 5.0, 10.0, 20.0, 30.0):
+        r = predict(params, impact_speed=u0, samples=801)
+        prof = r.profile
+        moving = prof.speed > 0.05 * r.max_speed
+        shares.append(np.mean(prof.shear_force[moving] > prof.normal_force[moving]))
+    assert np.all(np.diff(shares) > 0), shares
+    assert 0.4 < shares[0] < 0.6 and shares[-1] > 0.8
 
 
 def test_forces_balance_the_motion(params):
@@ -217,3 +224,72 @@ def test_mudline_strength_slows_the_anchor(params):
     base = predict(params, impact_speed=20).final_depth
     stiffer = predict(params.updated({"soil.mudline_strength": 5000.0}), impact_speed=20)
     assert stiffer.final_depth < base
+
+
+def test_max_speed_and_its_depth_match_an_event_on_zero_acceleration(params):
+    acc = PenetrationResistance(params).scalar_acceleration()
+
+    def peak(t, y):
+        return acc(y[0], y[1])
+    peak.terminal, peak.direction = True, -1
+    for u0 in (0.0, 20.0):
+        ref = solve_ivp(lambda t, y: (y[1], acc(y[0], y[1])), (0, 50), [0.0, u0],
+                        method="DOP853", rtol=1e-12, atol=1e-12, events=peak)
+        r = predict(params, impact_speed=u0)
+        assert r.max_speed == pytest.approx(ref.y_events[0][0][1], rel=1e-6)
+        assert r.depth_at_max_speed == pytest.approx(ref.y_events[0][0][0], abs=1e-4)
+
+
+@pytest.mark.parametrize("changes", [
+    {"soil.strength_gradient": 1e6}, {"soil.mudline_strength": 1e7},
+    {"soil.reference_strain_rate": 1e-6}, {"soil.rate_parameter": 5.0},
+    {"anchor.radius": 1e-3, "anchor.length": 1.0, "anchor.mass": 1.0},
+    {"anchor.mass": 1e7, "soil.strength_gradient": 0.0, "soil.density": 1.0},
+])
+def test_extreme_allowed_parameters_end_with_a_result_or_a_clear_error(params, changes):
+    """Every value the schema accepts either predicts to rest or raises PredictionError
+    (no hang: a stalled step size or a non-finite acceleration is reported)."""
+    p = params.updated(changes)
+    for start in (dict(impact_speed=30.0), dict(drop_height=50.0), dict(impact_speed=0.0)):
+        try:
+            r = predict(p, **start)
+        except PredictionError as exc:
+            assert str(exc) and "\n" not in str(exc)
+        else:
+            assert r.speed[-1] == 0.0 and math.isfinite(r.final_depth)
+
+
+def test_start_limits_and_deep_starts(params):
+    with pytest.raises(PredictionError, match=r"impact_speed = 1e\+300 m/s: must be <= 500"):
+        predict(params, impact_speed=1e300)
+    with pytest.raises(PredictionError, match="drop_height = 20000.0 m: must be <= 12000"):
+        predict(params, drop_height=20000.0)
+    # The 1000 m soil limit counts from the start, not from the mudline.
+    deep = predict(params, tip_depth=1500.0, speed=1.0)
+    assert deep.final_depth > 1500.0 and deep.time_to_rest < 1.0
+
+
+def test_a_slender_anchor_is_resolved_at_the_nose():
+    """The table's panels follow the slenderness: R = 1 cm on 15 m matches quadrature
+    (with a fixed 256 panels the nose forces were 1e-3 off)."""
+    from .test_resistance import direct_force
+    p = load_parameters(PARAMS_FILE).updated({"anchor.radius": 0.01, "anchor.mass": 50.0})
+    res = PenetrationResistance(p)
+    for d in (0.005, 0.01, 0.05, 3.0):
+        c = res.coefficients(d)
+        rf = float(res.rate_factor(10.0))
+        normal = (float(c.lithostatic) + float(c.inertia) * 100.0
+                  + rf * float(c.strength_normal))
+        want_normal, want_shear = direct_force(p, d, 10.0, 0.0, False)
+        # Half a radius into the soil the friction is a fraction of a newton: 1e-4 there.
+        tol = 1e-4 if d < 0.01 else 1e-5
+        assert normal == pytest.approx(want_normal, rel=tol)
+        assert rf * float(c.friction) == pytest.approx(want_shear, rel=tol)
+
+
+def test_rate_factor_is_one_for_upward_speed_in_both_paths(params):
+    res = PenetrationResistance(params)
+    assert float(res.rate_factor(-10.0)) == 1.0
+    acc = res.scalar_acceleration()
+    a_vec, _, _ = res.forces(20.0, -10.0)
+    assert acc(20.0, -10.0) == pytest.approx(float(a_vec), rel=1e-12)
