@@ -54,8 +54,6 @@ class Trajectory:
     a: list
     stages: list
     h: list
-    steps_rejected: int = 0
-    last_step: float = 0.0
 
     @property
     def t_end(self) -> float:
@@ -69,8 +67,6 @@ class Trajectory:
         self.a += other.a[1:]
         self.stages += other.stages
         self.h += other.h
-        self.steps_rejected += other.steps_rejected
-        self.last_step = other.last_step
 
     def state_in_step(self, j: int, x: float) -> tuple[float, float]:
         """Dense output (d, u) at fraction x of step j, in plain floats."""
@@ -188,7 +184,6 @@ def integrate(acceleration: Callable[[float, float], float], d0: float, u0: floa
                 raise NoStopError(f"the model's acceleration is not finite near t = {t:.4g} s,"
                                   f" d = {d:.4g} m, u = {u:.4g} m/s")
             h *= max(_MIN_FACTOR, _SAFETY * err ** _ERR_EXP)
-            traj.steps_rejected += 1
             rejected = True
         # Flat (k1d, k1u, ..., k7d, k7u): a flat tuple converts to an array cheaply.
         stages = (k1d, k1u, k2d, k2u, k3d, k3u, k4d, k4u, k5d, k5u, k6d, k6u, un, an)
@@ -212,7 +207,6 @@ def integrate(acceleration: Callable[[float, float], float], d0: float, u0: floa
             traj.d.append(dx)
             traj.u.append(ux)
             traj.a.append(a_fun(dx, ux))
-            traj.last_step = h
             return traj, index
         traj.stages.append(stages)
         traj.h.append(h)
@@ -275,6 +269,6 @@ def integrate_piecewise(acceleration, d0: float, u0: float, stop: Crossing,
     traj, index = integrate(acceleration, d0, u0, events, t0=t0, **options)
     while index != 0:
         piece, index = integrate(acceleration, traj.d[-1], traj.u[-1], events,
-                                 t0=traj.t[-1], first_step=traj.last_step, **options)
+                                 t0=traj.t[-1], first_step=traj.h[-1], **options)
         traj.extend(piece)
     return traj

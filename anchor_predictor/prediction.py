@@ -77,7 +77,6 @@ class Prediction:
     start_depth: float           # m, tip depth of the start state (negative above)
     start_speed: float           # m/s
     profile: Profile = field(repr=False)
-    steps: int = 0               # accepted integration steps (diagnostics)
 
     @property
     def time(self) -> np.ndarray:
@@ -167,8 +166,7 @@ class Predictor:
             depth_at_max_speed=depth_at_max,
             impact_speed=None if in_soil else u_impact,
             time_to_impact=None if in_soil else t_impact,
-            start_depth=d0, start_speed=u0, profile=profile,
-            steps=len(soil.h) + (len(water.h) if water else 0))
+            start_depth=d0, start_speed=u0, profile=profile)
 
     def _water_phase(self, d0: float, u0: float) -> motion.Trajectory:
         # Parameters guarantee a sinking anchor, so the mudline is always reached.
@@ -199,8 +197,9 @@ class Predictor:
         d_soil, u_soil = soil.sample(t_soil)
         # The ends are exact states of the solution, not interpolated ones.
         d_soil[0], u_soil[0], d_soil[-1], u_soil[-1] = soil.d[0], soil.u[0], soil.d[-1], 0.0
-        a_soil, normal, shear = self.resistance.forces(d_soil, u_soil)
-        if soil.t[-1] == soil.t[0]:
+        if soil.t[-1] != soil.t[0]:
+            a_soil, normal, shear = self.resistance.forces(d_soil, u_soil)
+        else:
             # Resting from the start: the soil carries exactly the weight, shared in
             # proportion to the static normal and shear resistances at that depth.
             weight = self.params.anchor_mass * self.params.gravity

@@ -64,8 +64,6 @@ class GeometryTable:
     i = 0..panels, and the last node is the tail (s^2 = overall length).
     """
 
-    radius_m: float
-    length_m: float
     panels: int
     s_grid: np.ndarray
     values: dict
@@ -95,7 +93,7 @@ def geometry_table(radius_m: float, length_m: float, plastic_radius_ratio: float
     for name in _BASIS:
         per_panel = np.sum(integrands[name] * jac, axis=1)
         values[name] = np.concatenate(([0.0], np.cumsum(per_panel)))
-    return GeometryTable(radius_m, length_m, panels, edges, values)
+    return GeometryTable(panels, edges, values)
 
 
 @dataclass(frozen=True)
