@@ -28,12 +28,12 @@ setup(
     tests_require=["pytest"],
     entry_points={
         "console_scripts": [
-            "anchor-predict = anchor_predictor.cli:main",
-            "anchor-replay = anchor_predictor.replay:main",
-            "anchor_predictor_node = anchor_predictor.node:main",
-            "drop_simulator = anchor_predictor.drop_simulator:main",
-            "anchor_monitor = anchor_predictor.monitor:main",
-            "anchor_predictor_demo = anchor_predictor.demo:main",
+            "anchor-predict = anchor_predictor.cli.predict:main",
+            "anchor-replay = anchor_predictor.replay.cli:main",
+            "anchor_predictor_node = anchor_predictor.ros.node:main",
+            "drop_simulator = anchor_predictor.ros.drop_simulator:main",
+            "anchor_monitor = anchor_predictor.ros.monitor:main",
+            "anchor_predictor_demo = anchor_predictor.ros.demo:main",
         ],
     },
 )

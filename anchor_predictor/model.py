@@ -15,9 +15,9 @@ fixes it; see the modules shape, flow, clay, resistance (the physics), motion (t
 solver), water (the free fall) and prediction (the driver).
 """
 
-from .parameters import (SCHEMA, ParameterError, Parameters, load_parameters,
+from anchor_predictor.physics.parameters import (SCHEMA, ParameterError, Parameters, load_parameters,
                          make_parameters)
-from .prediction import Prediction, PredictionError, Predictor, Profile, predict
+from anchor_predictor.physics.prediction import Prediction, PredictionError, Predictor, Profile, predict
 
 __all__ = ["SCHEMA", "ParameterError", "Parameters", "Prediction", "PredictionError",
            "Predictor", "Profile", "load_parameters", "make_parameters", "predict"]

@@ -6,7 +6,7 @@ Times, on the bundled config/params.yaml anchor (Sharma 2019 Figure 3):
 * the table build (``Predictor(params)``: geometry integrals and splines), once, cold;
 * a full prediction from the mudline, ``predict(params, impact_speed=20.0)``, with the
   tables already built (median of many repetitions after a warm-up);
-* the same prediction by ``anchor_predictor.direct_solver`` (per-point quadrature at
+* the same prediction by ``anchor_predictor.physics.reference_solver`` (per-point quadrature at
   every right-hand-side call, scipy's solve_ivp), median of a few repetitions;
 * a prediction from release, ``predict(params, drop_height=30.0)`` (fall plus
   penetration), and its ratio to the mudline start.
@@ -30,10 +30,12 @@ import statistics
 import sys
 import time
 
-from anchor_predictor import direct_solver, resistance
+from anchor_predictor.physics import reference_solver as direct_solver
+
+from anchor_predictor.physics import resistance
 from anchor_predictor.model import load_parameters, predict
-from anchor_predictor.parameters import default_params_path
-from anchor_predictor.prediction import Predictor, predictor
+from anchor_predictor.physics.parameters import default_params_path
+from anchor_predictor.physics.prediction import Predictor, predictor
 
 IMPACT_SPEED = 20.0      # m/s
 DROP_HEIGHT = 30.0       # m, released at rest

@@ -31,7 +31,7 @@ os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 os.environ.pop("ROS_STATIC_PEERS", None)
 os.environ.setdefault("ROS_LOG_DIR", tempfile.mkdtemp(prefix="anchor_bench_roslog_"))
 sys.path.insert(0, str(REPO))
-from anchor_predictor.demo import claim_domain  # noqa: E402
+from anchor_predictor.ros.demo import claim_domain  # noqa: E402
 
 _LOCK = None
 if not os.environ.get("ROS_DOMAIN_ID"):

@@ -2,7 +2,7 @@
 """Write the bundled sample installation recording, data/sample_installation/.
 
 A synthetic installation from the project's drop simulator
-(``anchor_predictor.drop_simulation``), recorded as ``ros2 bag record`` would record the
+(``anchor_predictor.sim.drop``), recorded as ``ros2 bag record`` would record the
 node's inputs, in both storages: ``sqlite3/`` and ``mcap/`` (the same messages), plus
 the ``README.md`` beside them, which states the settings and the truth. The bag
 metadata labels it synthetic (``custom_data``). Deterministic: the same seed gives the
@@ -27,8 +27,10 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from anchor_predictor import bags, drop_simulation  # noqa: E402
-from anchor_predictor.parameters import default_params_path, load_parameters  # noqa: E402
+from anchor_predictor.bags import io as bags
+
+from anchor_predictor.sim import drop as drop_simulation  # noqa: E402
+from anchor_predictor.physics.parameters import default_params_path, load_parameters  # noqa: E402
 
 # The site's seabed: stiffer and a little less adhesive than the bundled Kaolin.
 SITE_SOIL = {"soil.strength_gradient": 1800.0, "soil.adhesion_factor": 0.35,
@@ -45,7 +47,7 @@ README = """\
 # Sample installation recording (synthetic)
 
 **Synthetic data.** Not a field recording: produced by the project's drop simulator
-(`anchor_predictor.drop_simulation`) with `scripts/make_sample_bag.py`, which also wrote
+(`anchor_predictor.sim.drop`) with `scripts/make_sample_bag.py`, which also wrote
 this file. The bag metadata says so too (`custom_data: synthetic: 'true'`).
 
 The same {count} messages in both rosbag2 storages (metadata version 9, as Jazzy
@@ -94,7 +96,7 @@ def main(argv=None) -> int:
     custom = {"synthetic": "true",
               "description": "Synthetic anchor installation from anchor_predictor's drop "
                              "simulator (scripts/make_sample_bag.py); not a field record.",
-              "generator": "anchor_predictor.drop_simulation.simulate_drop",
+              "generator": "anchor_predictor.sim.drop.simulate_drop",
               "simulation": json.dumps(SETTINGS, sort_keys=True),
               "truth_soil": soil_text.strip(), **truth}
     args.out.mkdir(parents=True, exist_ok=True)

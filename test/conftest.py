@@ -5,7 +5,7 @@ folder. Set before anything imports rclpy; child processes inherit it."""
 import os
 import tempfile
 
-from anchor_predictor.ros_domain import (FIRST, LAST, claim_domain,  # no rclpy import
+from anchor_predictor.ros.domain import (FIRST, LAST, claim_domain,  # no rclpy import
                                          domain_rotation)
 
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"

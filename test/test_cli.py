@@ -14,12 +14,12 @@ import numpy as np
 import pytest
 
 from anchor_predictor.model import load_parameters, predict
-from anchor_predictor.parameters import SCHEMA
+from anchor_predictor.physics.parameters import SCHEMA
 
 from .helpers import PARAMS_FILE, REPO
 
 SCRIPT = Path(sys.executable).parent / "anchor-predict"
-COMMAND = [str(SCRIPT)] if SCRIPT.exists() else [sys.executable, "-m", "anchor_predictor.cli"]
+COMMAND = [str(SCRIPT)] if SCRIPT.exists() else [sys.executable, "-m", "anchor_predictor.cli.predict"]
 
 SUMMARY_KEYS = {"impact_speed_m_s", "final_depth_m", "time_to_rest_s", "max_speed_m_s",
                 "depth_at_max_speed_m", "profile"}
@@ -139,7 +139,7 @@ def test_json_stdout_is_exactly_one_value_even_with_files(tmp_path):
 def test_module_form_gives_the_same_output():
     script = run("--impact-speed", 3, "--json")
     module = run("--impact-speed", 3, "--json",
-                 command=[sys.executable, "-m", "anchor_predictor.cli"])
+                 command=[sys.executable, "-m", "anchor_predictor.cli.predict"])
     assert module.returncode == 0 and module.stdout == script.stdout
 
 
@@ -254,7 +254,7 @@ def test_plot_of_several_drop_heights_adds_the_final_depth_panel(tmp_path):
 
 def test_matplotlib_is_imported_only_for_a_plot(tmp_path):
     code = ("import sys, contextlib, io\n"
-            "from anchor_predictor import cli\n"
+            "from anchor_predictor.cli import predict as cli\n"
             "with contextlib.redirect_stdout(io.StringIO()):\n"
             "    assert cli.main(['--impact-speed', '5', '--json']) == 0\n"
             "print('matplotlib' in sys.modules)\n")

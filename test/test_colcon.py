@@ -29,7 +29,7 @@ def test_colcon_build_installs_a_node_that_answers(tmp_path):
     script = prefix / "lib" / "anchor_predictor" / "anchor_predictor_node"
     site = prefix / "lib" / f"python{sys.version_info[0]}.{sys.version_info[1]}" / \
         "site-packages"
-    assert script.is_file() and (site / "anchor_predictor" / "node.py").is_file()
+    assert script.is_file() and (site / "anchor_predictor" / "ros" / "node.py").is_file()
     assert (prefix / "share" / "anchor_predictor" / "config" / "params.yaml").is_file()
     assert (prefix / "share" / "ament_index" / "resource_index" / "packages"
             / "anchor_predictor").is_file()
@@ -40,8 +40,8 @@ def test_colcon_build_installs_a_node_that_answers(tmp_path):
                                                       os.environ.get("PYTHONPATH")]))
     env["AMENT_PREFIX_PATH"] = os.pathsep.join(
         filter(None, [str(prefix), os.environ.get("AMENT_PREFIX_PATH")]))
-    where = subprocess.run([sys.executable, "-c", "import anchor_predictor.node as n; "
-                            "from anchor_predictor.parameters import default_params_path "
+    where = subprocess.run([sys.executable, "-c", "import anchor_predictor.ros.node as n; "
+                            "from anchor_predictor.physics.parameters import default_params_path "
                             "as d; print(n.__file__); print(d())"],
                            env=env, cwd=tmp_path, capture_output=True, text=True,
                            timeout=60)

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 import yaml
 
-from anchor_predictor import drop_simulation as ds
+from anchor_predictor.sim import drop as ds
 from anchor_predictor.model import predict
-from anchor_predictor.parameters import default_params_path, load_parameters
+from anchor_predictor.physics.parameters import default_params_path, load_parameters
 
 
 @pytest.fixture(scope="module")

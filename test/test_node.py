@@ -36,7 +36,7 @@ from std_msgs.msg import Float64, String
 from trajectory_msgs.msg import JointTrajectory
 
 from anchor_predictor.model import load_parameters, predict
-from anchor_predictor.ros_domain import claim_domain, domain_rotation
+from anchor_predictor.ros.domain import claim_domain, domain_rotation
 
 REPO = Path(__file__).resolve().parent.parent
 PARAMS_FILE = REPO / "config" / "params.yaml"
@@ -453,7 +453,7 @@ def test_bad_measurement_rejected_and_node_keeps_answering(side, node_proc, para
 def in_process_node():
     """A PredictorNode in this process, in a domain of its own (its outputs must not
     reach the node process's tests)."""
-    from anchor_predictor.node import PredictorNode
+    from anchor_predictor.ros.node import PredictorNode
     domain, lock = claim_other_domain()
     context = Context()
     rclpy.init(context=context, domain_id=domain,
@@ -522,7 +522,7 @@ def test_sigint_and_sigterm_exit_clean_within_a_second(tmp_path, side):
 
 @pytest.mark.parametrize("command,delay", [
     (None, 0.6),                                              # the console script
-    ([sys.executable, "-m", "anchor_predictor.node"], 0.3),   # as the demo runs it
+    ([sys.executable, "-m", "anchor_predictor.ros.node"], 0.3),   # as the demo runs it
 ])
 def test_signal_during_startup_exits_clean(tmp_path, command, delay):
     proc = NodeProcess(tmp_path / "node_early.log", "-r", "__ns:=/early", command=command)

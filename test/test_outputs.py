@@ -5,14 +5,14 @@ import sys
 
 import pytest
 
-from anchor_predictor import outputs
+from anchor_predictor.tracking import outputs
 from anchor_predictor.model import load_parameters, predict
-from anchor_predictor.parameters import default_params_path
-from anchor_predictor.tracking import WARN, Request, Status
+from anchor_predictor.physics.parameters import default_params_path
+from anchor_predictor.tracking.tracker import WARN, Request, Status
 
 
 def test_no_rclpy_or_rosbags_import():
-    code = ("import sys, anchor_predictor.outputs; print(sorted(m for m in sys.modules "
+    code = ("import sys, anchor_predictor.tracking.outputs; print(sorted(m for m in sys.modules "
             "if m.split('.')[0] in ('rclpy', 'rosbags')))")
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                             timeout=60)

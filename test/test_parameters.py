@@ -5,7 +5,7 @@ import textwrap
 
 import pytest
 
-from anchor_predictor.parameters import (SCHEMA, SPECS, ParameterError, Parameters,
+from anchor_predictor.physics.parameters import (SCHEMA, SPECS, ParameterError, Parameters,
                                          default_params_path, load_parameters,
                                          make_parameters, parameters_from_yaml_text)
 
@@ -147,7 +147,7 @@ def test_physics_library_imports_without_ros():
     import subprocess
     import sys
     code = ("import sys; from anchor_predictor.model import load_parameters, predict; "
-            "import anchor_predictor.water, anchor_predictor.cli, anchor_predictor.tracking; "
+            "import anchor_predictor.physics.water, anchor_predictor.cli.predict, anchor_predictor.tracking.tracker; "
             f"predict(load_parameters({str(PARAMS_FILE)!r}), drop_height=5.0); "
             "bad = [m for m in sys.modules if m.split('.')[0] in ('rclpy', 'rosbags')]; "
             "print(bad); sys.exit(1 if bad else 0)")

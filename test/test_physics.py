@@ -7,7 +7,11 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from anchor_predictor import clay, flow, shape
+from anchor_predictor.physics import clay
+
+from anchor_predictor.physics import flow
+
+from anchor_predictor.physics import shape
 
 R = 0.6
 

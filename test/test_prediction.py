@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from anchor_predictor import motion
+from anchor_predictor.physics import motion
 from anchor_predictor.model import PredictionError, load_parameters, predict
-from anchor_predictor.resistance import PenetrationResistance
+from anchor_predictor.physics.resistance import PenetrationResistance
 
 from .helpers import PARAMS_FILE
 

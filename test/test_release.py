@@ -6,9 +6,9 @@ import math
 import numpy as np
 import pytest
 
-from anchor_predictor import motion, water
+from anchor_predictor.physics import motion, shape, water
 from anchor_predictor.model import PredictionError, load_parameters, predict
-from anchor_predictor.water import WaterColumn
+from anchor_predictor.physics.water import WaterColumn
 
 from .helpers import PARAMS_FILE
 
@@ -20,13 +20,13 @@ def params():
 
 def test_water_coefficients_from_parameters(params):
     col = WaterColumn.from_parameters(params)
-    volume = water.displaced_volume(params)
+    volume = shape.displaced_volume(params.anchor_radius, params.anchor_length, params.anchor_volume)
     assert volume == pytest.approx(16.745, rel=1e-3)  # Rankine ovoid, R = 0.6, 15.3 m
     assert col.submerged_weight_n == pytest.approx((1e5 - 1025 * volume) * 9.81)
     assert col.effective_mass_kg == pytest.approx(1e5 + 0.02 * 1025 * volume)
     assert col.drag_factor_kg_m == pytest.approx(0.5 * 1025 * 0.7 * math.pi * 0.36)
     explicit = params.updated({"anchor.volume": 12.0})
-    assert water.displaced_volume(explicit) == 12.0
+    assert shape.displaced_volume(explicit.anchor_radius, explicit.anchor_length, explicit.anchor_volume) == 12.0
 
 
 @pytest.mark.parametrize("height", [0.5, 10.0, 40.0, 150.0])
@@ -124,7 +124,7 @@ def test_repredicting_from_any_sample_agrees(params, start):
 
 
 def test_anchor_lighter_than_water_is_refused_before_predicting(params):
-    from anchor_predictor.parameters import ParameterError
+    from anchor_predictor.physics.parameters import ParameterError
     with pytest.raises(ParameterError, match="does not sink"):
         params.updated({"anchor.mass": 15000.0})
 

@@ -18,9 +18,13 @@ import numpy as np
 import pytest
 import yaml
 
-from anchor_predictor import bags, drop_simulation, replay
+from anchor_predictor.bags import io as bags
+
+from anchor_predictor.sim import drop as drop_simulation
+
+from anchor_predictor.replay import cli as replay
 from anchor_predictor.model import predict
-from anchor_predictor.parameters import load_parameters
+from anchor_predictor.physics.parameters import load_parameters
 
 REPO = Path(__file__).resolve().parent.parent
 SAMPLE = REPO / "data" / "sample_installation"
@@ -337,7 +341,7 @@ def test_outputs_are_filled_exactly_as_the_node_fills_them(replayed, params):
     from std_msgs.msg import Float64
     from trajectory_msgs.msg import JointTrajectory
 
-    from anchor_predictor import node
+    from anchor_predictor.ros import node
 
     loaded, settings, _ = replay.load_config(None)
     run = replay.replay(SAMPLE / "sqlite3", loaded, settings)

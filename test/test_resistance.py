@@ -6,9 +6,11 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from anchor_predictor import clay, shape
+from anchor_predictor.physics import clay
+
+from anchor_predictor.physics import shape
 from anchor_predictor.model import load_parameters
-from anchor_predictor.resistance import PenetrationResistance, geometry_table
+from anchor_predictor.physics.resistance import PenetrationResistance, geometry_table
 
 from .helpers import PARAMS_FILE
 
@@ -78,7 +80,7 @@ def test_geometry_quadrature_converges(area_weighted):
     rough = [geometry_table(radius, length, 4.0, area_weighted, panels=n, gauss_points=2).full
              for n in (2, 8, 32)]
     fine = geometry_table(radius, length, 4.0, area_weighted, panels=256).full
-    from anchor_predictor.resistance import surface_integrands
+    from anchor_predictor.physics.resistance import surface_integrands
     for name in ("p", "p_log", "n", "s", "added"):
         exact, _ = quad(lambda s: float(surface_integrands(-radius / 2 + s * s, radius,
                                                             4 * radius, area_weighted)[name])

@@ -6,7 +6,7 @@ import sys
 
 import pytest
 
-from anchor_predictor.ros_domain import (DEMO_FIRST, DEMO_LAST, FIRST, LAST, SAFE_LAST,
+from anchor_predictor.ros.domain import (DEMO_FIRST, DEMO_LAST, FIRST, LAST, SAFE_LAST,
                                          claim_domain, domain_rotation)
 
 
@@ -35,7 +35,7 @@ def test_domains_handed_out_avoid_the_ephemeral_port_range():
     domain, handle = claim_domain(domain_rotation(mine, step=37)[1:])   # test_node's
     handle.close()
     assert domain in tests
-    from anchor_predictor import demo as demo_module
+    from anchor_predictor.ros import demo as demo_module
     domain, handle = demo_module.claim_domain()
     handle.close()
     assert domain in demo
@@ -55,7 +55,7 @@ def test_a_claimed_domain_is_not_claimed_again():
 
 
 def test_importable_before_rclpy():
-    code = ("import sys, anchor_predictor.ros_domain; "
+    code = ("import sys, anchor_predictor.ros.domain; "
             "print([m for m in sys.modules if m.split('.')[0] == 'rclpy'])")
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                             timeout=60)

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from anchor_predictor.model import load_parameters, predict
-from anchor_predictor.shape import ovoid_volume
+from anchor_predictor.physics.shape import ovoid_volume
 
 SCENARIOS = Path(__file__).resolve().parent.parent / "config" / "scenarios"
 NAMES = ("figure3", "figure4_tyro86", "figure5_centrifuge")

@@ -4,7 +4,7 @@ rosbag2_bagfile_information:
   custom_data:
     description: Synthetic anchor installation from anchor_predictor's drop 
       simulator (scripts/make_sample_bag.py); not a field record.
-    generator: anchor_predictor.drop_simulation.simulate_drop
+    generator: anchor_predictor.sim.drop.simulate_drop
     simulation: '{"after_impact": "silent", "altimeter_noise": 0.05, "altimeter_rate":
       10.0, "drop_height": 30.0, "hang_time": 5.0, "heave_amplitude": 0.15, "heave_period":
       8.0, "imu_offset": 0.047, "imu_rate": 20.0, "rest_time": 2.0, "seed": 2025,

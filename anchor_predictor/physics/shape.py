@@ -55,3 +55,11 @@ def ovoid_volume(radius_m: float, length_m: float) -> float:
                       + (z * z + 2.0 * radius_m ** 2) ** 1.5 / 3.0)
 
     return float(np.pi * (antiderivative(z_l) - antiderivative(z_s)))
+
+
+def displaced_volume(radius_m: float, length_m: float, volume_m3: float = 0.0) -> float:
+    """Displaced volume V (m^3): ``volume_m3`` when it is > 0 (``anchor.volume``), else
+    the Rankine-ovoid volume tip to tail."""
+    if volume_m3 > 0.0:
+        return volume_m3
+    return ovoid_volume(radius_m, length_m)

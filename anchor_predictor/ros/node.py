@@ -1,7 +1,7 @@
 """ROS 2 node ``anchor_predictor``: measured drop height, speed and soil in; predicted
 profile, final depth and impact speed out, computed in one worker thread.
 
-A thin shell around :class:`anchor_predictor.tracking.Tracker` (validation, pairing,
+A thin shell around :class:`anchor_predictor.tracking.tracker.Tracker` (validation, pairing,
 time jumps, coalescing, dead reckoning below the mudline) and
 :func:`anchor_predictor.model.predict`. Subscription and parameter callbacks only
 validate and store; the worker thread predicts from the newest state (paired height and
@@ -23,7 +23,7 @@ from pathlib import Path
 from typing import Any
 
 # Set by SIGINT/SIGTERM. Started as the console script or as ``python -m
-# anchor_predictor.node`` (the demo), the node catches them from its first line on, so
+# anchor_predictor.ros.node`` (the demo), the node catches them from its first line on, so
 # that one arriving while rclpy, numpy and scipy load (~0.5 s) also ends it with status
 # 0 and no traceback. Imported as a library, it leaves the handlers alone.
 _STOP = threading.Event()
@@ -57,13 +57,13 @@ from sensor_msgs.msg import Range
 from std_msgs.msg import Float64, String
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
-from . import outputs
-from .parameters import (NODE_NAME, SCHEMA, SPECS, ParameterError, make_parameters,
+from anchor_predictor.tracking import outputs
+from anchor_predictor.physics.parameters import (NODE_NAME, SCHEMA, SPECS, ParameterError, make_parameters,
                          model_values)
-from .prediction import PredictionError
-from .ros_parameters import declarations
-from .stamps import split_ns, to_ns
-from .tracking import (ERROR, FRAME_ID_NAME, HEIGHT, OK, PARAMETER,
+from anchor_predictor.physics.prediction import PredictionError
+from anchor_predictor.ros.descriptors import declarations
+from anchor_predictor.stamps import split_ns, to_ns
+from anchor_predictor.tracking.tracker import (ERROR, FRAME_ID_NAME, HEIGHT, OK, PARAMETER,
                        SETTING_SPECS_BY_NAME, SOIL, SPEED, InputRejected, Outcome, Request,
                        Settings, Tracker, WARN, bundled_defaults, timed_prediction)
 

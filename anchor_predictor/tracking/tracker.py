@@ -1,6 +1,6 @@
 """Measured state in, prediction requests out: the pure core of the ROS node.
 
-No rclpy here. The node (``anchor_predictor.node``) and the bag replay feed the same
+No rclpy here. The node (``anchor_predictor.ros.node``) and the bag replay feed the same
 :class:`Tracker` with plain values: stamps in integer nanoseconds (ROS or bag time),
 heights and speeds as floats, soil updates as text. The tracker validates every input,
 pairs height with speed, notices backward time jumps, keeps the one newest prediction
@@ -72,12 +72,12 @@ from typing import Any, Mapping, Sequence
 
 import yaml
 
-from .parameters import (SCHEMA, SPECS, ParameterError, Parameters, ParameterSpec,
+from anchor_predictor.physics.parameters import (SCHEMA, SPECS, ParameterError, Parameters, ParameterSpec,
                          default_params_path, make_parameters, model_values,
                          read_parameter_file)
-from .prediction import Prediction, PredictionError, predict
+from anchor_predictor.physics.prediction import Prediction, PredictionError, predict
 
-from .stamps import NS_PER_S  # noqa: F401 -- re-exported: stamps in ns throughout
+from anchor_predictor.stamps import NS_PER_S  # noqa: F401 -- re-exported: stamps in ns throughout
 
 # Diagnostic levels, as diagnostic_msgs/DiagnosticStatus.
 OK, WARN, ERROR = 0, 1, 2

@@ -20,8 +20,8 @@ import sys
 import time
 from pathlib import Path
 
-from . import ros_domain
-from .parameters import ParameterError, default_params_path, load_parameters
+from anchor_predictor.ros import domain as ros_domain
+from anchor_predictor.physics.parameters import ParameterError, default_params_path, load_parameters
 
 STOP_TIMEOUT_S = 5.0
 
@@ -73,8 +73,8 @@ def main(argv: list[str] | None = None) -> int:
     python = [sys.executable, "-m"]
     ros = ["--ros-args", "--params-file", str(params_file)]
     commands = {
-        "node": python + ["anchor_predictor.node"] + ros,
-        "simulator": python + ["anchor_predictor.drop_simulator", "--ros-args",
+        "node": python + ["anchor_predictor.ros.node"] + ros,
+        "simulator": python + ["anchor_predictor.ros.drop_simulator", "--ros-args",
                                "-p", f"params_file:={params_file}",
                                "-p", f"drop_height:={args.drop_height!r}",
                                "-p", "wait_for_monitor:=true"],
@@ -91,7 +91,7 @@ def main(argv: list[str] | None = None) -> int:
             logs.append(log)
             processes[name] = subprocess.Popen(command, env=env, stdout=log,
                                                stderr=subprocess.STDOUT)
-        monitor = subprocess.Popen(python + ["anchor_predictor.monitor", "--ros-args", "-p",
+        monitor = subprocess.Popen(python + ["anchor_predictor.ros.monitor", "--ros-args", "-p",
                                              f"max_duration:={args.timeout!r}"], env=env)
         processes["monitor"] = monitor
         deadline = time.monotonic() + args.timeout + 10.0

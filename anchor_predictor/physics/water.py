@@ -33,13 +33,6 @@ from . import shape
 from .parameters import Parameters
 
 
-def displaced_volume(params: Parameters) -> float:
-    """V (m^3): ``anchor.volume`` or, when it is 0, the Rankine-ovoid volume tip to tail."""
-    if params.anchor_volume > 0.0:
-        return params.anchor_volume
-    return shape.ovoid_volume(params.anchor_radius, params.anchor_length)
-
-
 @dataclass(frozen=True)
 class WaterColumn:
     """Constant coefficients of the free-fall equation for one parameter set (SI)."""
@@ -50,7 +43,8 @@ class WaterColumn:
 
     @classmethod
     def from_parameters(cls, params: Parameters) -> "WaterColumn":
-        volume = displaced_volume(params)
+        volume = shape.displaced_volume(params.anchor_radius, params.anchor_length,
+                                        params.anchor_volume)
         rho_w = params.water_density
         area = math.pi * params.anchor_radius ** 2
         return cls((params.anchor_mass - rho_w * volume) * params.gravity,

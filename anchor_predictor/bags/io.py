@@ -28,7 +28,7 @@ from rosbags.interfaces import (Qos, QosDurability, QosHistory, QosLiveliness,
 from rosbags.rosbag2 import Reader, StoragePlugin, Writer
 from rosbags.typesys import Stores, get_typestore
 
-from .stamps import NS_PER_S, split_ns
+from anchor_predictor.stamps import NS_PER_S, split_ns
 
 STORAGES = {"sqlite3": StoragePlugin.SQLITE3, "mcap": StoragePlugin.MCAP}
 BAG_VERSION = 9  # what rosbag2 on Jazzy writes
@@ -359,7 +359,7 @@ def write_simulated_drop(drop, path: str | Path, *, storage: str = "sqlite3",
                          seed: int = 0, custom_data: Mapping[str, str] | None = None,
                          height_frame: str = "anchor_altimeter",
                          speed_frame: str = "anchor_imu") -> dict[str, int]:
-    """Record a :class:`~anchor_predictor.drop_simulation.SimulatedDrop` as a bag.
+    """Record a :class:`~anchor_predictor.sim.drop.SimulatedDrop` as a bag.
 
     Each reading is written as ``ros2 bag record`` would receive it: bag time = the
     reading's stamp plus a transport latency drawn uniformly from ``latency_ns`` (ns),
@@ -370,7 +370,7 @@ def write_simulated_drop(drop, path: str | Path, *, storage: str = "sqlite3",
     """
     import numpy as np
 
-    from . import drop_simulation as ds
+    from anchor_predictor.sim import drop as ds
 
     types = typestore().types
     Range, TwistStamped = types["sensor_msgs/msg/Range"], types["geometry_msgs/msg/TwistStamped"]

@@ -1,7 +1,7 @@
 """ROS 2 node ``drop_simulator``: publishes the sensor readings of one simulated
 installation in real time, as the vessel's sensors would, then exits.
 
-The readings come from :func:`anchor_predictor.drop_simulation.simulate_drop` (hanging
+The readings come from :func:`anchor_predictor.sim.drop.simulate_drop` (hanging
 with heave, release, free fall, penetration; noisy altimeter and IMU velocity; one soil
 message). The truth is the library's prediction on ``params_file`` with the ``soil``
 changes applied, so the predictor node, started on the params file alone, converges on
@@ -38,11 +38,11 @@ from rclpy.qos import qos_profile_sensor_data
 from sensor_msgs.msg import Range
 from std_msgs.msg import String
 
-from . import drop_simulation as sim
-from .node import LATCHED_QOS as LATCHED
-from .node import init_with_stop_signals, spin_until
-from .parameters import ParameterError, default_params_path, load_parameters
-from .tracking import InputRejected, parse_soil
+from anchor_predictor.sim import drop as sim
+from anchor_predictor.ros.node import LATCHED_QOS as LATCHED
+from anchor_predictor.ros.node import init_with_stop_signals, spin_until
+from anchor_predictor.physics.parameters import ParameterError, default_params_path, load_parameters
+from anchor_predictor.tracking.tracker import InputRejected, parse_soil
 
 # The simulated site: stiffer than the params file's Kaolin, with some mudline strength.
 DEFAULT_SOIL = "soil.strength_gradient: 1800.0\nsoil.mudline_strength: 1000.0\n"
@@ -51,7 +51,7 @@ LINGER_S = 1.0  # after the last reading, so that reliable subscribers get the t
 
 
 class DropSimulator(Node):
-    """Publishes one :class:`~anchor_predictor.drop_simulation.SimulatedDrop`."""
+    """Publishes one :class:`~anchor_predictor.sim.drop.SimulatedDrop`."""
 
     def __init__(self, **kwargs):
         super().__init__("drop_simulator", **kwargs)

@@ -23,9 +23,9 @@ from typing import Sequence, TextIO
 
 import numpy as np
 
-from .model import load_parameters, predict
-from .parameters import SCHEMA, ParameterError, Parameters, default_params_path
-from .prediction import Prediction, PredictionError
+from anchor_predictor.model import load_parameters, predict
+from anchor_predictor.physics.parameters import SCHEMA, ParameterError, Parameters, default_params_path
+from anchor_predictor.physics.prediction import Prediction, PredictionError
 
 PROG = "anchor-predict"
 
@@ -298,7 +298,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             write_csv(args.csv, kind, values, results)
             print(f"{PROG}: wrote {args.csv}", file=sys.stderr)
         if args.plot is not None:
-            from . import plots  # matplotlib only when a plot is asked for
+            from anchor_predictor.plots import prediction as plots  # matplotlib only when a plot is asked for
             plots.write_figure3(args.plot, kind, values, results, params,
                                 start_speed=args.speed)
             print(f"{PROG}: wrote {args.plot}", file=sys.stderr)

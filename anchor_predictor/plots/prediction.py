@@ -18,8 +18,8 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from .parameters import Parameters
-from .prediction import Prediction
+from anchor_predictor.physics.parameters import Parameters
+from anchor_predictor.physics.prediction import Prediction
 
 DPI = 130
 

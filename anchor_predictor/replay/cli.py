@@ -6,7 +6,7 @@
 
 Offline (no ROS graph, no rclpy): the recorded ``/drop_height`` (sensor_msgs/Range),
 ``/speed`` (geometry_msgs/TwistStamped) and ``/soil`` (std_msgs/String) go in bag-time
-order through the node's own :class:`~anchor_predictor.tracking.Tracker` (validation,
+order through the node's own :class:`~anchor_predictor.tracking.tracker.Tracker` (validation,
 pairing, time-jump resets, soil updates) with the node clock set to the bag time of
 each message, as under ``use_sim_time`` with ``ros2 bag play --clock``. After every
 input the pending request is computed at once with the tracker's own prediction call,
@@ -44,13 +44,15 @@ from typing import Iterable, Sequence, TextIO
 
 import numpy as np
 
-from . import bags, outputs
-from .bags import BagError, BagReader, BagWriteError, RawMessage
-from .stamps import split_ns, to_ns
-from .parameters import NODE_NAME, ParameterError, Parameters
-from .prediction import Prediction
+from anchor_predictor.bags import io as bags
+
+from anchor_predictor.tracking import outputs
+from anchor_predictor.bags.io import BagError, BagReader, BagWriteError, RawMessage
+from anchor_predictor.stamps import split_ns, to_ns
+from anchor_predictor.physics.parameters import NODE_NAME, ParameterError, Parameters
+from anchor_predictor.physics.prediction import Prediction
 # load_config: the node's start configuration, shared with it (tracking.py).
-from .tracking import (HEIGHT, NS_PER_S, SOIL, SPEED, Outcome, Request, Sample,
+from anchor_predictor.tracking.tracker import (HEIGHT, NS_PER_S, SOIL, SPEED, Outcome, Request, Sample,
                        Settings, Status, Tracker, dead_reckon, load_config)
 
 PROG = "anchor-replay"

@@ -26,6 +26,8 @@ from typing import Any, Iterable, Mapping
 
 import yaml
 
+from .shape import displaced_volume
+
 NODE_NAME = "anchor_predictor"
 
 
@@ -191,13 +193,13 @@ assert _SCHEMA_FIELDS == {f.name for f in dataclasses.fields(Parameters)}, \
 
 def check_consistency(params: "Parameters") -> None:
     """Rules that involve more than one parameter."""
-    from .water import displaced_volume
     radius, length = params.anchor_radius, params.anchor_length
     if length <= radius:
         raise ParameterError(
             f"anchor.length = {length:g}: must exceed anchor.radius = {radius:g} m "
             "(the model is for slender bodies)")
-    volume = displaced_volume(params)
+    volume = displaced_volume(params.anchor_radius, params.anchor_length,
+                              params.anchor_volume)
     displaced = params.water_density * volume
     if params.anchor_mass <= displaced:
         raise ParameterError(
@@ -332,7 +334,7 @@ def default_params_path() -> Path:
     except Exception:  # ament index absent or package not registered: try the others
         pass
     candidates.append(Path(sys.prefix) / "share" / NODE_NAME / "config")
-    candidates.append(Path(__file__).resolve().parent.parent / "config")
+    candidates.append(Path(__file__).resolve().parents[2] / "config")
     for folder in candidates:
         if (folder / "params.yaml").is_file():
             return folder / "params.yaml"

@@ -1,6 +1,6 @@
 """A deliberately straightforward reference solver for the soil phase of the model.
 
-Same model as :mod:`anchor_predictor.prediction` (Sharma 2019 read as NOTES.md), computed
+Same model as :mod:`anchor_predictor.physics.prediction` (Sharma 2019 read as NOTES.md), computed
 the slow, obvious way so that the fast path (tabulated integrals in ``resistance.py``, a
 hand-written DOPRI5 in ``motion.py``) can be checked against it:
 

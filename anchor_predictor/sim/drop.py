@@ -44,7 +44,7 @@ height and speed stamps are close but never equal, as with real hardware.
 
 Example (what the simulator node does, with its own clock and publishers)::
 
-    from anchor_predictor.drop_simulation import simulate_drop
+    from anchor_predictor.sim.drop import simulate_drop
     drop = simulate_drop(params, drop_height=30.0, seed=1)
     for event in drop.events():            # time-ordered
         wait_until(event.stamp_ns)
@@ -61,8 +61,8 @@ import numpy as np
 import yaml
 from scipy.interpolate import CubicHermiteSpline
 
-from .parameters import SCHEMA, Parameters
-from .prediction import predict
+from anchor_predictor.physics.parameters import SCHEMA, Parameters
+from anchor_predictor.physics.prediction import predict
 
 # sensor_msgs/Range metadata of the simulated altimeter (what the simulator node and the
 # sample bag put in min_range, max_range, field_of_view, radiation_type).
