@@ -10,7 +10,7 @@
     predict(params, drop_height=12.0, speed=18.0)  # a measured state during the fall
     predict(params, tip_depth=5.0, speed=21.0)     # a measured state in the soil
 
-The model is Sharma (2019), J. Fluid Mech. Rapids, read as ../shared/model/NOTES.md
+The model is Sharma (2019), J. Fluid Mech. Rapids, read as docs/model.md
 fixes it; see the modules shape, flow, clay, resistance (the physics), motion (the ODE
 solver), water (the free fall) and prediction (the driver).
 """

@@ -6,13 +6,13 @@
     anchor:
       mass: 100000.0          # kg, "m = 100 metric tons" (Figure 3 caption)
       radius: 0.6             # m, shank radius R (Figure 3)
-      length: 15.3            # m, overall tip-to-tail = caption's L = 15 m + R/2 (NOTES item 2)
+      length: 15.3            # m, overall tip-to-tail = caption's L = 15 m + R/2 (docs/model.md C2)
       volume: 0.0             # m^3, 0 = Rankine-ovoid volume (16.75 m^3 here)
       drag_coefficient: 0.7   # C_D in water, typical of finned torpedo anchors; calibrate
       added_mass_coefficient: 0.02  # C_a in water, slender-body axial value; calibrate
     soil:
       density: 2000.0         # kg/m^3 (Figure 3)
-      strength_gradient: 1500.0  # Pa/m; caption's "1500 kPa/m" is a misprint (NOTES item 1)
+      strength_gradient: 1500.0  # Pa/m; caption's "1500 kPa/m" is a misprint (docs/model.md C1)
       mudline_strength: 0.0   # Pa (the paper's K = 0 at the mudline)
       adhesion_factor: 0.4    # alpha, Kaolin (O'Loughlin et al. 2013 via the paper)
       rate_parameter: 0.2     # lambda per natural-log cycle (Figure 3)
@@ -21,7 +21,7 @@
     water:
       density: 1025.0         # kg/m^3, sea water
     model:
-      traction_integral: paper  # 'paper' or 'area_weighted' (NOTES item 5)
+      traction_integral: paper  # 'paper' or 'area_weighted' (docs/model.md C5)
     gravity: 9.81             # m/s^2
     # The ROS node's own settings (anchor_predictor_node; the model ignores node.*).
     node:

@@ -41,7 +41,7 @@ def test_final_depth_and_time_to_rest_agree_with_predict(base, form, impact_spee
      "soil.density": 1400.0, "soil.adhesion_factor": 0.22, "soil.rate_parameter": 0.23},
 ])
 def test_agreement_with_mudline_strength_and_another_geometry(base, changes):
-    """s_u0 > 0 (NOTES item 9) and the Tyro 86 geometry, one impact speed each."""
+    """s_u0 > 0 (docs/model.md C9) and the Tyro 86 geometry, one impact speed each."""
     params = base.updated(changes)
     direct = direct_solver.solve(params, 15.0)
     fast = predict(params, impact_speed=15.0)

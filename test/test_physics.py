@@ -101,7 +101,7 @@ SOIL = dict(radius_m=R, soil_density_kg_m3=2000.0, factor=1.37,
 
 @pytest.mark.parametrize("z", [-0.25, -0.1, 0.0, 0.4, 2.0, 8.0])
 def test_closed_form_pressure_equals_integral_of_the_radial_gradient(z):
-    """(2.18) with s_u0 (NOTES item 9) = lithostatic at r_p minus the integral of (2.17)."""
+    """(2.18) with s_u0 (docs/model.md C9) = lithostatic at r_p minus the integral of (2.17)."""
     h, u, dudt, rp = 10.0, 18.0, -7.5, 4 * R
     f = float(shape.ovoid_radius(z, R))
     integral, _ = quad(lambda r: clay.radial_pressure_gradient(r, z, h, u, dudt, **SOIL),

@@ -1,4 +1,4 @@
-"""Predictions from the mudline: NOTES.md's reference table, the paper's section-3 claims,
+"""Predictions from the mudline: docs/model.md's reference table, the paper's section-3 claims,
 the solver against scipy, and the API's contract."""
 
 import math
@@ -13,7 +13,7 @@ from anchor_predictor.physics.resistance import PenetrationResistance
 
 from .helpers import PARAMS_FILE
 
-# NOTES.md, "Reference values": U0 -> (depth, time, max speed) paper; (depth, time) area.
+# docs/model.md, "Reference values": U0 -> (depth, time, max speed) paper; (depth, time) area.
 REFERENCE = {
     0: ((30.41, 3.716, 13.63), (27.42, 3.562)),
     10: ((33.56, 2.857, 16.91), (30.48, 2.707)),
@@ -91,7 +91,7 @@ def test_shear_exceeds_normal_over_most_of_the_run(params, u0):
 def test_rate_enhancement_peaks_with_speed(params, u0):
     """Section 3 also says both resistances peak at peak speed. That cannot hold
     literally: N = m (g - du/dt) equals m g at peak speed and must exceed it for the
-    anchor to stop, so the total peaks at the peak deceleration (late in NOTES.md's
+    anchor to stop, so the total peaks at the peak deceleration (late in docs/model.md's
     reference motion). What does peak at peak speed is the rate enhancement R_f of the
     strength: the shear resistance relative to its static value at the same depth."""
     r = predict(params, impact_speed=u0, samples=801)
@@ -214,7 +214,7 @@ def test_bad_start_states_are_refused_clearly(params, kwargs, match):
 
 
 def test_soil_too_weak_to_stop_the_anchor_is_an_error(params):
-    # Without strength only the lithostatic pressure on the nose resists (NOTES item 6).
+    # Without strength only the lithostatic pressure on the nose resists (docs/model.md C6).
     weak = params.updated({"soil.strength_gradient": 0.0, "soil.density": 10.0})
     with pytest.raises(PredictionError, match="does not come to rest within 1000 m"):
         predict(weak, impact_speed=20)

@@ -1,5 +1,5 @@
 """The bundled scenarios of config/scenarios: they load, they predict, and Figure 3
-reproduces the reference table of ../shared/model/NOTES.md."""
+reproduces the reference table of docs/model.md."""
 
 from pathlib import Path
 
@@ -13,7 +13,7 @@ SCENARIOS = Path(__file__).resolve().parent.parent / "config" / "scenarios"
 NAMES = ("figure3", "figure4_tyro86", "figure5_centrifuge")
 SPEEDS = (0.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0)
 
-# NOTES.md, "Reference values": U0 -> (final tip depth m, time to rest s, max speed m/s)
+# docs/model.md, "Reference values": U0 -> (final tip depth m, time to rest s, max speed m/s)
 # with the paper's surface form, and (final tip depth, time to rest) area-weighted.
 PAPER = {0.0: (30.41, 3.716, 13.63), 10.0: (33.56, 2.857, 16.91),
          20.0: (40.71, 2.392, 24.29), 30.0: (49.39, 2.154, 33.16)}

@@ -1,9 +1,9 @@
 """Rate-dependent clay on the anchor: Sharma (2019) equations (2.9)-(2.14), (2.17), (2.18).
 
-Conventions (NOTES.md): z is the position along the anchor in the source frame (m), h the
+Conventions (docs/model.md): z is the position along the anchor in the source frame (m), h the
 position of the mudline in that frame (m), so a point at z lies at depth d = h - z below
 the mudline. u > 0 is the downward speed (m/s). Stresses and pressures are in Pa, tension
-positive. The strength is generalised to K = R_f (s_u0 + k d) (NOTES item 9).
+positive. The strength is generalised to K = R_f (s_u0 + k d) (docs/model.md C9).
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ def rate_factor(speed_m_s, radius_m: float, rate_parameter: float,
                 reference_strain_rate_1_s: float):
     """R_f = 1 + lambda max(ln(gamma_dot / gamma_dot_ref), 0), equation (2.11).
 
-    Natural logarithm; rate effects only above the reference rate (NOTES item 7). A
+    Natural logarithm; rate effects only above the reference rate (docs/model.md C7). A
     speed of zero or below gives R_f = 1 (the solver's scalar path agrees).
     """
     rate = np.maximum(strain_rate(speed_m_s, radius_m), 0.0) / reference_strain_rate_1_s
@@ -35,7 +35,7 @@ def rate_factor(speed_m_s, radius_m: float, rate_parameter: float,
 
 def shear_strength(depth_m, factor: float, strength_gradient_pa_m: float,
                    mudline_strength_pa: float = 0.0):
-    """Maximum shear strength K = R_f (s_u0 + k d) (Pa): (2.10) with NOTES item 9."""
+    """Maximum shear strength K = R_f (s_u0 + k d) (Pa): (2.10) with docs/model.md C9."""
     return factor * (mudline_strength_pa + strength_gradient_pa_m * np.asarray(depth_m, float))
 
 
@@ -100,7 +100,7 @@ def surface_pressure(z_m, h_m: float, speed_m_s: float, dudt_m_s2: float, radius
                      body_radius_m, plastic_radius_m: float, soil_density_kg_m3: float,
                      factor: float, strength_gradient_pa_m: float,
                      mudline_strength_pa: float = 0.0, gravity_m_s2: float = 9.81):
-    """Pressure p_a (Pa) on the anchor's surface r = F(z), equation (2.18) with NOTES item 9.
+    """Pressure p_a (Pa) on the anchor's surface r = F(z), equation (2.18) with docs/model.md C9.
 
     p_a = rho_s g (h - z) + [-rho_s R^2 u'/(4 r~) + rho_s (z R^2/(4 r~^3) + R^4/(32 r~^4)) u^2
           + sqrt(3) R_f (2 s_u0 + k (2h - 3z)) ln r~]_{r=F}^{r=r_p}

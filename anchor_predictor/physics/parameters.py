@@ -1,7 +1,7 @@
 """The one parameter schema of anchor_predictor, its validation and its file format.
 
 Every model input has a dotted name (``anchor.mass``), an SI unit, a physical range and,
-where the paper or NOTES.md fixes one, a default. The same schema serves the command line
+where the paper or docs/model.md fixes one, a default. The same schema serves the command line
 (parameter files), the ROS node (declared parameters with descriptors) and the soil topic,
 so a value is accepted or refused by exactly the same rule everywhere.
 
@@ -98,7 +98,7 @@ SCHEMA: tuple[ParameterSpec, ...] = (
           minimum=0.0, minimum_inclusive=False, maximum=1e7),
     _spec("anchor.radius", "m", "Shank radius R of the Rankine-ovoid body (2.8).",
           minimum=1e-3, maximum=10.0),
-    _spec("anchor.length", "m", "Overall length, tip to tail (NOTES item 2: the paper's "
+    _spec("anchor.length", "m", "Overall length, tip to tail (docs/model.md C2: the paper's "
           "L is this minus R/2). Must exceed anchor.radius.",
           minimum=0.0, minimum_inclusive=False, maximum=500.0),
     _spec("anchor.volume", "m^3", "Displaced volume for buoyancy and added mass in the "
@@ -115,7 +115,7 @@ SCHEMA: tuple[ParameterSpec, ...] = (
     _spec("soil.strength_gradient", "Pa/m", "Shear strength gradient k with depth (2.10).",
           minimum=0.0, maximum=1e6),
     _spec("soil.mudline_strength", "Pa", "Undrained shear strength s_u0 at the mudline "
-          "(NOTES item 9: K = R_f (s_u0 + k d)).", default=0.0, minimum=0.0, maximum=1e7),
+          "(docs/model.md C9: K = R_f (s_u0 + k d)).", default=0.0, minimum=0.0, maximum=1e7),
     _spec("soil.adhesion_factor", "", "Adhesion factor alpha, tau = alpha K (2.13).",
           minimum=0.0, maximum=1.0),
     _spec("soil.rate_parameter", "", "Rate parameter lambda, strength increase per "
@@ -128,7 +128,7 @@ SCHEMA: tuple[ParameterSpec, ...] = (
     _spec("water.density", "kg/m^3", "Sea water density rho_w for the free fall.",
           default=1025.0, minimum=0.0, maximum=1500.0),
     _spec("model.traction_integral", "", "Surface form of (2.15): 'paper' integrates "
-          "T F dz as the paper does; 'area_weighted' includes sqrt(1 + F'^2) (NOTES "
+          "T F dz as the paper does; 'area_weighted' includes sqrt(1 + F'^2) (docs/model.md "
           "item 5).", default="paper", choices=("paper", "area_weighted")),
     _spec("gravity", "m/s^2", "Gravitational acceleration g.", default=9.81,
           minimum=0.0, minimum_inclusive=False, maximum=100.0),

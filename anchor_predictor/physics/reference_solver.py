@@ -1,6 +1,6 @@
 """A deliberately straightforward reference solver for the soil phase of the model.
 
-Same model as :mod:`anchor_predictor.physics.prediction` (Sharma 2019 read as NOTES.md), computed
+Same model as :mod:`anchor_predictor.physics.prediction` (Sharma 2019 read as docs/model.md), computed
 the slow, obvious way so that the fast path (tabulated integrals in ``resistance.py``, a
 hand-written DOPRI5 in ``motion.py``) can be checked against it:
 
@@ -9,11 +9,11 @@ hand-written DOPRI5 in ``motion.py``) can be checked against it:
   from the per-point physics functions ``clay.vertical_traction``,
   ``clay.pressure_bracket_terms`` and ``shape.ovoid_radius`` / ``shape.ovoid_slope``;
   none of ``resistance.py`` is used;
-* the motion (m + M_a) du/dt = m g - N_0 (NOTES, "Force and motion") is integrated by
+* the motion (m + M_a) du/dt = m g - N_0 (docs/model.md, "Force and motion") is integrated by
   ``scipy.integrate.solve_ivp`` (RK45, rtol = atol = 1e-8) with a terminal event at u = 0
-  (NOTES item 8).
+  (docs/model.md C8).
 
-Choices, all as NOTES.md fixes them: the prediction starts with the tip at the mudline
+Choices, all as docs/model.md fixes them: the prediction starts with the tip at the mudline
 (d = 0, h = -R/2; item 3); soil acts on the embedded part z_s..min(L, h) with
 h = d - R/2 (item 4); the surface element is the paper's T F dz or the area-weighted
 T F sqrt(1 + F'^2) dz (item 5, ``model.traction_integral``); K = R_f (s_u0 + k d) (item 9).

@@ -2,8 +2,8 @@
 
 N = 2 pi * integral over the embedded surface z_s..min(L, h) of T F w dz, with T from
 (2.14), w = 1 in the paper's form and w = sqrt(1 + F'^2) in the area-weighted form
-(NOTES item 5). Because the pressure (2.18) is affine in du/dt, h and R_f and quadratic in
-u, the force splits as (NOTES, "Evaluating it fast")
+(docs/model.md C5). Because the pressure (2.18) is affine in du/dt, h and R_f and quadratic in
+u, the force splits as (docs/model.md, "Evaluating it fast")
 
     N = A(h) + B(h) u^2 + R_f(u) [C_n(h) + C_s(h)] + M_a(h) du/dt,
 
@@ -114,7 +114,7 @@ class PenetrationResistance:
     """Soil force model (2.15) for one parameter set, fast to evaluate at any (d, u).
 
     ``tip_depth`` d is the tip's depth below the mudline (m): the mudline sits at
-    h = d - R/2 in the source frame (NOTES item 3).
+    h = d - R/2 in the source frame (docs/model.md C3).
     """
 
     def __init__(self, params: Parameters, panels: int | None = None):

@@ -1,7 +1,7 @@
 """Geometry of the anchor: the Rankine ovoid of Sharma (2019), equation (2.8).
 
-Frame (NOTES.md): the point source sits at z = 0 and z grows towards the tail; the tip is
-the stagnation point z_s = -R/2; the tail is at z = L = length - R/2 (NOTES item 2).
+Frame (docs/model.md): the point source sits at z = 0 and z grows towards the tail; the tip is
+the stagnation point z_s = -R/2; the tail is at z = L = length - R/2 (docs/model.md C2).
 All lengths in metres.
 """
 
@@ -16,7 +16,7 @@ def tip_position(radius_m: float) -> float:
 
 
 def tail_position(radius_m: float, length_m: float) -> float:
-    """Tail position L = overall length - R/2 (m) in the source frame (NOTES item 2)."""
+    """Tail position L = overall length - R/2 (m) in the source frame (docs/model.md C2)."""
     return length_m - 0.5 * radius_m
 
 
