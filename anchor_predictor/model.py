@@ -10,6 +10,12 @@
     predict(params, drop_height=12.0, speed=18.0)  # a measured state during the fall
     predict(params, tip_depth=5.0, speed=21.0)     # a measured state in the soil
 
+    # With uncertainty.parameters / uncertainty.cov set (docs/uncertainty.md):
+    band = predict_band(params, drop_height=30.0)
+    band.final_depth_p10, band.final_depth_p50, band.final_depth_p90   # m
+    band.depth_grid, band.speed_p10, band.speed_p50, band.speed_p90     # speed band
+    band.tornado, band.failed                                           # sensitivity
+
 The model is Sharma (2019), J. Fluid Mech. Rapids, read as docs/model.md
 fixes it; see the modules shape, flow, clay, resistance (the physics), motion (the ODE
 solver), water (the free fall) and prediction (the driver).
@@ -18,6 +24,8 @@ solver), water (the free fall) and prediction (the driver).
 from anchor_predictor.physics.parameters import (SCHEMA, ParameterError, Parameters, load_parameters,
                          make_parameters)
 from anchor_predictor.physics.prediction import Prediction, PredictionError, Predictor, Profile, predict
+from anchor_predictor.physics.band import BandPrediction, Tornado, predict_band
 
-__all__ = ["SCHEMA", "ParameterError", "Parameters", "Prediction", "PredictionError",
-           "Predictor", "Profile", "load_parameters", "make_parameters", "predict"]
+__all__ = ["SCHEMA", "BandPrediction", "ParameterError", "Parameters", "Prediction", "PredictionError",
+           "Predictor", "Profile", "Tornado", "load_parameters", "make_parameters", "predict",
+           "predict_band"]

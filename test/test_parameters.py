@@ -5,7 +5,7 @@ import textwrap
 
 import pytest
 
-from anchor_predictor.physics.parameters import (SCHEMA, SPECS, ParameterError, Parameters,
+from anchor_predictor.physics.parameters import (SCHEMA, SPECS, UNCERTAINTY_SCHEMA, ParameterError, Parameters,
                                          default_params_path, load_parameters,
                                          make_parameters, parameters_from_yaml_text)
 
@@ -132,9 +132,9 @@ def test_updated_validates_and_keeps_the_original(tmp_path):
 
 
 def test_schema_is_complete_and_documented():
-    names = [s.name for s in SCHEMA]
+    names = [s.name for s in SCHEMA + UNCERTAINTY_SCHEMA]
     assert len(names) == len(set(names)) == len(Parameters.__dataclass_fields__)
-    for spec in SCHEMA:
+    for spec in SCHEMA + UNCERTAINTY_SCHEMA:
         assert spec.description and spec.allowed()
         if spec.default is not None:
             assert spec.validate(spec.default) == spec.default

@@ -137,6 +137,94 @@ SCHEMA: tuple[ParameterSpec, ...] = (
 SPECS: dict[str, ParameterSpec] = {spec.name: spec for spec in SCHEMA}
 
 
+# --- uncertainty.* (issue 11, docs/uncertainty.md): settings of the band, not model
+# inputs. They are Parameters fields (a file, the node and the API carry them with the
+# model), but kept out of SCHEMA, which lists the scalar model inputs that the node
+# declares as doubles/strings and the soil topic may change.
+UNCERTAINTY_VARIABLE = ("soil.strength_scale", "soil.strength_gradient",
+                        "soil.mudline_strength", "soil.adhesion_factor",
+                        "soil.rate_parameter", "soil.density", "anchor.drag_coefficient")
+
+
+@dataclass(frozen=True)
+class IntegerSpec(ParameterSpec):
+    """An integer setting (an integral float, as ROS may deliver it, is accepted)."""
+
+    def allowed(self) -> str:
+        return (f"an integer >= {self.minimum:g} and <= {self.maximum:g}"
+                + (f" ({self.unit})" if self.unit else ""))
+
+    def validate(self, value: Any) -> int:
+        if (isinstance(value, bool) or not isinstance(value, (int, float))
+                or not math.isfinite(value) or value != int(value)
+                or not self.minimum <= value <= self.maximum):
+            raise ParameterError(f"{self.name} = {value!r}: must be {self.allowed()}")
+        return int(value)
+
+
+@dataclass(frozen=True)
+class ArraySpec(ParameterSpec):
+    """An array setting: of text (``choices`` given) or of numbers > ``minimum``."""
+
+    def allowed(self) -> str:
+        if self.choices is not None:
+            return "a list of distinct names from " + ", ".join(self.choices)
+        return f"a list of finite numbers > {self.minimum:g} and <= {self.maximum:g}"
+
+    def validate(self, value: Any) -> tuple:
+        if isinstance(value, (str, bytes)) or not isinstance(value, (list, tuple)):
+            raise ParameterError(f"{self.name} = {value!r}: must be {self.allowed()}")
+        items = tuple(value)
+        for item in items:
+            if self.choices is not None:
+                ok = isinstance(item, str) and item in self.choices
+            else:
+                ok = (not isinstance(item, bool) and isinstance(item, (int, float))
+                      and math.isfinite(item) and self.minimum < item <= self.maximum)
+            if not ok:
+                raise ParameterError(f"{self.name}: {item!r} is refused: must be "
+                                     f"{self.allowed()}")
+        if self.choices is not None and len(set(items)) != len(items):
+            raise ParameterError(f"{self.name} = {list(items)!r}: a name is repeated")
+        return items if self.choices is not None else tuple(float(v) for v in items)
+
+
+def uncertainty_schema() -> tuple[ParameterSpec, ...]:
+    """The uncertainty.* entries; the variable names are those of SCHEMA that exist."""
+    variable = tuple(n for n in UNCERTAINTY_VARIABLE if n in SPECS)
+    return (
+        ArraySpec("uncertainty.parameters", "", "Model parameters varied for the "
+                  "P10/P50/P90 band (empty: no band); each is lognormal with its nominal "
+                  "value as median.", default=(), choices=variable),
+        ArraySpec("uncertainty.cov", "", "Coefficient of variation of each varied "
+                  "parameter, same length as uncertainty.parameters.", default=(),
+                  minimum=0.0, maximum=10.0),
+        IntegerSpec("uncertainty.samples", "", "Ensemble size (scrambled Sobol points).",
+                    default=16384, minimum=16, maximum=1 << 20),
+        IntegerSpec("uncertainty.seed", "", "Seed of the Sobol scrambling (the same seed "
+                    "gives the same points).", default=0, minimum=0, maximum=2 ** 32 - 1),
+    )
+
+
+UNCERTAINTY_SCHEMA = uncertainty_schema()
+ALL_SPECS: dict[str, ParameterSpec] = {**SPECS,
+                                       **{s.name: s for s in UNCERTAINTY_SCHEMA}}
+
+
+def check_uncertainty(params: "Parameters") -> None:
+    """Rules across the uncertainty.* entries and the model parameters they vary."""
+    names, cov = params.uncertainty_parameters, params.uncertainty_cov
+    if len(cov) != len(names):
+        raise ParameterError(f"uncertainty.cov has {len(cov)} values for {len(names)} "
+                             "uncertainty.parameters: give one coefficient of variation "
+                             "per varied parameter")
+    for name in names:
+        if not params[name] > 0.0:
+            raise ParameterError(f"uncertainty.parameters: {name} = {params[name]!r} "
+                                 "cannot be varied: a lognormal needs a nominal value > 0")
+# --- end of uncertainty.*
+
+
 def _field(name: str) -> str:
     return name.replace(".", "_")
 
@@ -161,23 +249,28 @@ class Parameters:
     water_density: float = 1025.0
     model_traction_integral: str = "paper"
     gravity: float = 9.81
+    uncertainty_parameters: tuple = ()
+    uncertainty_cov: tuple = ()
+    uncertainty_samples: int = 16384
+    uncertainty_seed: int = 0
 
     def __post_init__(self):
         # Validated however it is built (make_parameters, updated, or directly), so a
         # Parameters object is always one the schema accepts; values in canonical type.
-        for spec in SCHEMA:
+        for spec in ALL_SPECS.values():
             name = _field(spec.name)
             object.__setattr__(self, name, spec.validate(getattr(self, name)))
         check_consistency(self)
+        check_uncertainty(self)
 
     def __getitem__(self, name: str) -> float | str:
-        if name not in SPECS:
+        if name not in ALL_SPECS:
             raise KeyError(name)
         return getattr(self, _field(name))
 
     def as_dict(self) -> dict[str, float | str]:
-        """Flat mapping of dotted names to values, in schema order."""
-        return {spec.name: self[spec.name] for spec in SCHEMA}
+        """Flat mapping of dotted names to values, in schema order (uncertainty.* last)."""
+        return {name: self[name] for name in ALL_SPECS}
 
     def updated(self, changes: Mapping[str, Any]) -> "Parameters":
         """A new validated set with ``changes`` (dotted names) applied; self is unchanged."""
@@ -186,7 +279,7 @@ class Parameters:
         return make_parameters(values)
 
 
-_SCHEMA_FIELDS = {_field(s.name) for s in SCHEMA}
+_SCHEMA_FIELDS = {_field(name) for name in ALL_SPECS}
 assert _SCHEMA_FIELDS == {f.name for f in dataclasses.fields(Parameters)}, \
     "Parameters fields and SCHEMA disagree"
 
@@ -213,9 +306,10 @@ def make_parameters(values: Mapping[str, Any]) -> Parameters:
 
     Values are checked by Parameters itself (each against its spec, then the rules
     across parameters)."""
-    unknown = [name for name in values if name not in SPECS]
+    unknown = [name for name in values if name not in ALL_SPECS]
     if unknown:
-        raise ParameterError(f"{unknown[0]}: unknown parameter (known: {', '.join(SPECS)})")
+        raise ParameterError(f"{unknown[0]}: unknown parameter "
+                             f"(known: {', '.join(ALL_SPECS)})")
     for spec in SCHEMA:
         if spec.name not in values and spec.default is None:
             raise ParameterError(f"{spec.name}: required parameter is missing "

@@ -1,0 +1,299 @@
+"""The P10/P50/P90 band of a prediction under uncertain soil and water coefficients.
+
+Each parameter named in ``uncertainty.parameters`` is lognormal with its nominal value as
+median and the coefficient of variation of ``uncertainty.cov``: x = x_0 exp(sigma z),
+sigma^2 = ln(1 + cov^2), z standard normal. The z come from ``uncertainty.samples``
+scrambled Sobol points (scipy.stats.qmc, scrambled with ``uncertainty.seed``, so a seed
+fixes the points and every update of the band reuses them). A sample outside a
+parameter's schema range is clipped to it and counted. All samples are integrated at
+once by ``ensemble`` (docs/uncertainty.md); a sample that does not come to rest is counted
+as failed and excluded from the percentiles.
+
+Sensitivity (tornado): for each varied parameter, the final depth with it at its own P10
+and P90 and the others nominal. Units: m, s, m/s.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+import time
+import warnings
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.stats import norm, qmc
+
+from . import ensemble
+from .parameters import ALL_SPECS, Parameters
+from .prediction import (ATOL, MAX_DEPTH_M, MAX_HEIGHT_M, MAX_SPEED_M_S, MAX_TIME_S,
+                         MAX_TIP_DEPTH_M, RTOL, PredictionError, _finite)
+from .resistance import PenetrationResistance
+from .water import WaterColumn
+
+PERCENTILES = (10.0, 50.0, 90.0)
+GRID_POINTS = 101
+Z10, Z90 = float(norm.ppf(0.1)), float(norm.ppf(0.9))
+
+
+@dataclass(frozen=True)
+class Tornado:
+    """Final depth (m) with one parameter at its P10 / P90 value, the others nominal."""
+
+    parameter: str
+    low_value: float
+    high_value: float
+    depth_at_low: float
+    depth_at_high: float
+
+    @property
+    def swing(self) -> float:
+        """|depth at P90 - depth at P10| (m)."""
+        return abs(self.depth_at_high - self.depth_at_low)
+
+
+@dataclass(frozen=True)
+class BandPrediction:
+    """Result of :func:`predict_band` (SI units; percentiles over the samples that came
+    to rest; p10 <= p50 <= p90 of each quantity on its own)."""
+
+    final_depth: np.ndarray            # m, per sample (NaN for a failed one)
+    time_to_rest: np.ndarray           # s from the start state, per sample
+    impact_speed: np.ndarray | None    # m/s per sample; None for a start in the soil
+    final_depth_p10: float
+    final_depth_p50: float
+    final_depth_p90: float
+    time_to_rest_p10: float
+    time_to_rest_p50: float
+    time_to_rest_p90: float
+    impact_speed_p10: float | None
+    impact_speed_p50: float | None
+    impact_speed_p90: float | None
+    depth_grid: np.ndarray             # m, tip depth (negative above the mudline)
+    speed_p10: np.ndarray              # m/s at each grid depth (0 once at rest)
+    speed_p50: np.ndarray
+    speed_p90: np.ndarray
+    samples: int
+    failed: int
+    clipped: dict                      # parameter -> samples clipped to its range
+    nominal_final_depth: float         # m, every parameter at its nominal value
+    tornado: tuple                     # Tornado per varied parameter, largest swing first
+    compute_time: float = field(default=0.0, compare=False)  # s
+
+    @property
+    def spread(self) -> float:
+        """P90 - P10 of the final depth (m)."""
+        return self.final_depth_p90 - self.final_depth_p10
+
+    @property
+    def driver(self) -> str:
+        """The varied parameter with the largest tornado swing."""
+        return self.tornado[0].parameter
+
+
+def sobol_normals(dimensions: int, samples: int, seed: int) -> np.ndarray:
+    """(samples, dimensions) standard normal deviates from scrambled Sobol points."""
+    engine = qmc.Sobol(d=dimensions, scramble=True, rng=np.random.default_rng(seed))
+    with warnings.catch_warnings():
+        # Balance is exact for powers of two only; other sizes are still well spread.
+        warnings.simplefilter("ignore", UserWarning)
+        points = engine.random(samples)
+    return norm.ppf(points)
+
+
+def lognormal(nominal: float, cov: float, z):
+    """x_0 exp(sigma z), sigma^2 = ln(1 + cov^2): median x_0, coefficient of variation cov."""
+    return nominal * np.exp(math.sqrt(math.log1p(cov * cov)) * np.asarray(z, float))
+
+
+def _clip(name: str, values: np.ndarray) -> tuple[np.ndarray, int]:
+    spec = ALL_SPECS[name]
+    low = -np.inf if spec.minimum is None else spec.minimum
+    high = np.inf if spec.maximum is None else spec.maximum
+    out = np.clip(values, low, high)
+    if not spec.minimum_inclusive:
+        out = np.where(out <= low, np.nextafter(low, np.inf), out)
+    return out, int(np.count_nonzero(out != values))
+
+
+class Ensemble:
+    """Samples, shared tables and per-sample weights for one parameter set (cached)."""
+
+    def __init__(self, params: Parameters):
+        names, cov = params.uncertainty_parameters, params.uncertainty_cov
+        if not names:
+            raise PredictionError("uncertainty.parameters is empty: no parameter to vary "
+                                  "for a band")
+        self.params = params
+        n = params.uncertainty_samples
+        z = sobol_normals(len(names), n, params.uncertainty_seed)
+        values, self.clipped = {}, {}
+        for j, name in enumerate(names):
+            values[name], self.clipped[name] = _clip(name, lognormal(params[name], cov[j],
+                                                                     z[:, j]))
+        # Tornado rows: parameter j at its P10 and P90, the others nominal; then nominal.
+        m = len(names)
+        self.tornado_values = []
+        for j, name in enumerate(names):
+            low, high = (float(_clip(name, lognormal(params[name], cov[j],
+                                                     np.array([q])))[0][0])
+                         for q in (Z10, Z90))
+            self.tornado_values.append((name, low, high))
+        extra = {name: np.full(2 * m + 1, params[name]) for name in names}
+        for j, (name, low, high) in enumerate(self.tornado_values):
+            extra[name][2 * j], extra[name][2 * j + 1] = low, high
+        self.samples = n
+        all_values = {name: np.concatenate([values[name], extra[name]]) for name in names}
+        self.values = values
+        self._build(params, all_values, n + 2 * m + 1)
+
+    def _value(self, all_values, name, count):
+        return all_values.get(name, np.full(count, float(self.params[name])))
+
+    def _build(self, params: Parameters, v: dict, count: int) -> None:
+        p = params
+        nominal = PenetrationResistance(p)
+        rho = self._value(v, "soil.density", count)
+        su0 = self._value(v, "soil.mudline_strength", count)
+        k = self._value(v, "soil.strength_gradient", count)
+        alpha = self._value(v, "soil.adhesion_factor", count)
+        scale = (self._value(v, "soil.strength_scale", count)
+                 if "soil.strength_scale" in ALL_SPECS else np.ones(count))
+        # C = scale (su0 [(1 - alpha) Cn_su + alpha (Cn + Cs)_su] + k [same]_k).
+        unit = {}
+        for key, s0, kk in (("su", 1.0, 0.0), ("k", 0.0, 1.0)):
+            for a in (0.0, 1.0):
+                unit[key, a] = PenetrationResistance(p.updated({
+                    "soil.mudline_strength": s0, "soil.strength_gradient": kk,
+                    "soil.adhesion_factor": a, "uncertainty.parameters": [],
+                    "uncertainty.cov": []}))
+        bases = [unit["su", 0.0], unit["su", 1.0], unit["k", 0.0], unit["k", 1.0]]
+        w = np.stack([scale * su0 * (1 - alpha), scale * su0 * alpha,
+                      scale * k * (1 - alpha), scale * k * alpha], axis=1)
+        # Fewest tables: an orthogonal basis of the weights' column space (rank <= 4).
+        _, sv, vt = np.linalg.svd(w, full_matrices=False)
+        rank = int(np.count_nonzero(sv > 1e-12 * max(sv[0], 1e-300)))
+        vt = vt[:rank]
+        self.tables = ensemble.SoilTables(nominal, [])
+        strength = np.zeros((self.tables.table.shape[0], 4, rank))
+        full0, slope = np.zeros(rank), np.zeros(rank)
+        for b, res in enumerate(bases):
+            c, v0, s0 = ensemble._polys(res)
+            tot = c[:, :, 3] + c[:, :, 4]
+            strength += tot[:, :, None] * vt[:, b][None, None, :]
+            full0 += (v0[3] + v0[4]) * vt[:, b]
+            slope += (s0[3] + s0[4]) * vt[:, b]
+        t = self.tables
+        base = t.table.reshape(t.table.shape[0], 4, 3)
+        t.table = np.ascontiguousarray(np.concatenate([base, strength], axis=2)
+                                       .reshape(base.shape[0], -1))
+        t.fields = 3 + rank
+        t.full0 = np.concatenate([t.full0, full0])
+        t.full_slope = np.concatenate([t.full_slope, slope])
+        ratio = rho / p.soil_density
+        self.weights = np.concatenate([np.stack([ratio] * 3, axis=1), w @ vt.T], axis=1)
+        self.rate_parameter = self._value(v, "soil.rate_parameter", count)
+        water = WaterColumn.from_parameters(p)
+        self.submerged_weight = water.submerged_weight_n
+        self.effective_mass = water.effective_mass_kg
+        cd = self._value(v, "anchor.drag_coefficient", count)
+        # 1/2 rho_w C_D pi R^2, as water.WaterColumn.
+        self.drag_factor = 0.5 * p.water_density * cd * math.pi * p.anchor_radius ** 2
+
+
+@functools.lru_cache(maxsize=8)
+def ensemble_for(params: Parameters) -> Ensemble:
+    """The cached :class:`Ensemble` of a parameter set."""
+    return Ensemble(params)
+
+
+def _start_state(impact_speed, drop_height, tip_depth, speed) -> tuple[float, float]:
+    given = [n for n, v in (("impact_speed", impact_speed), ("drop_height", drop_height),
+                            ("tip_depth", tip_depth)) if v is not None]
+    if len(given) != 1:
+        raise PredictionError("give exactly one of impact_speed, drop_height, tip_depth"
+                              f" (got {', '.join(given) or 'none'})")
+    if impact_speed is not None:
+        if speed is not None:
+            raise PredictionError("speed goes with drop_height or tip_depth, "
+                                  "not with impact_speed")
+        return 0.0, _finite("impact_speed", impact_speed, "m/s", MAX_SPEED_M_S)
+    u0 = 0.0 if speed is None else _finite("speed", speed, "m/s", MAX_SPEED_M_S)
+    if drop_height is not None:
+        return 0.0 - _finite("drop_height", drop_height, "m", MAX_HEIGHT_M), u0
+    return _finite("tip_depth", tip_depth, "m", MAX_TIP_DEPTH_M), u0
+
+
+def run(ens: Ensemble, d0: float, u0: float):
+    """(final depth, time to rest, impact speed or None, soil run) of every row of the
+    ensemble (samples, then the tornado rows) from one start state."""
+    count = len(ens.rate_parameter)
+    impact = None
+    if d0 < 0.0:
+        impact, t_imp = ensemble.water_fall(-d0, u0, ens.submerged_weight,
+                                            ens.effective_mass, ens.drag_factor)
+        u_soil, d_soil = impact, np.zeros(count)
+    else:
+        t_imp = np.zeros(count)
+        u_soil, d_soil = np.full(count, u0), np.full(count, d0)
+        if d0 == 0.0:
+            impact = u_soil.copy()
+    soil = ensemble.integrate_soil(ens.tables, ens.weights, ens.rate_parameter, d_soil,
+                                   u_soil, t_imp, rtol=RTOL, atol=ATOL,
+                                   t_max=t_imp + MAX_TIME_S, d_max=d_soil + MAX_DEPTH_M)
+    return soil.final_depth, soil.time_to_rest, impact, soil
+
+
+def _pct(values: np.ndarray):
+    if len(values) == 0:
+        return (math.nan,) * 3
+    return tuple(float(x) for x in np.percentile(values, PERCENTILES))
+
+
+def predict_band(params: Parameters, *, impact_speed: float | None = None,
+                 drop_height: float | None = None, tip_depth: float | None = None,
+                 speed: float | None = None) -> BandPrediction:
+    """The P10/P50/P90 band from one start state (keywords as ``prediction.predict``).
+
+    Needs ``uncertainty.parameters`` non-empty; the samples and tables are built once
+    per parameter set and reused by later calls. Raises PredictionError for a bad state.
+    """
+    start = time.perf_counter()
+    d0, u0 = _start_state(impact_speed, drop_height, tip_depth, speed)
+    ens = ensemble_for(params)
+    n = ens.samples
+    with np.errstate(over="ignore", invalid="ignore"):
+        final, t_rest, impact, soil = run(ens, d0, u0)
+    ok = ~soil.failed[:n]
+    fd, tr = final[:n], t_rest[:n]
+    fd_ok = fd[ok]
+    p_d, p_t = _pct(fd_ok), _pct(tr[ok])
+    p_i = _pct(impact[:n][ok]) if impact is not None else (None,) * 3
+    # Depth grid from the start to beyond nearly every sample's rest.
+    top = d0
+    bottom = float(np.quantile(fd_ok, 0.995)) if len(fd_ok) else max(d0, 0.0) + 1.0
+    grid = np.linspace(top, max(bottom, top + 1e-3), GRID_POINTS)
+    ids, dd, uu, aa = soil.points
+    keep = ids < n
+    keep[keep] = ok[ids[keep]]
+    speeds = ensemble.speed_on_grid((ids[keep], dd[keep], uu[keep], aa[keep]), n, grid)
+    if d0 < 0.0:
+        above = grid < 0.0
+        water = ensemble.water_speed(grid[above][None, :] - d0, u0, ens.submerged_weight,
+                                     ens.effective_mass, ens.drag_factor[:n, None])
+        speeds[:, above] = water
+    band = np.percentile(speeds[ok], PERCENTILES, axis=0) if ok.any() else \
+        np.full((3, GRID_POINTS), np.nan)
+    rows = final[n:]
+    tornado = sorted((Tornado(name, low, high, float(rows[2 * j]), float(rows[2 * j + 1]))
+                      for j, (name, low, high) in enumerate(ens.tornado_values)),
+                     key=lambda t: -t.swing if math.isfinite(t.swing) else 0.0)
+    return BandPrediction(
+        final_depth=fd, time_to_rest=tr, impact_speed=None if impact is None else impact[:n],
+        final_depth_p10=p_d[0], final_depth_p50=p_d[1], final_depth_p90=p_d[2],
+        time_to_rest_p10=p_t[0], time_to_rest_p50=p_t[1], time_to_rest_p90=p_t[2],
+        impact_speed_p10=p_i[0], impact_speed_p50=p_i[1], impact_speed_p90=p_i[2],
+        depth_grid=grid, speed_p10=band[0], speed_p50=band[1], speed_p90=band[2],
+        samples=n, failed=int(np.count_nonzero(~ok)), clipped=dict(ens.clipped),
+        nominal_final_depth=float(rows[-1]), tornado=tuple(tornado),
+        compute_time=time.perf_counter() - start)

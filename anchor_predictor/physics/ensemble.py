@@ -1,0 +1,361 @@
+"""Vectorised ensemble integrator: many parameter samples of one anchor at once, in numpy.
+
+A second implementation of the physics of ``prediction`` (docs/model.md; Sharma 2019
+(2.1), (2.11), (2.15)) for samples that differ only in soil and water coefficients. The
+resistance coefficients of docs/model.md "Evaluating it fast" are linear in the soil
+coefficients: the lithostatic, inertia and added-mass parts are proportional to the
+density rho_s, and the strength parts C_n + C_s to the strength profile, per coefficient
+(s_u0, k) and with the friction part times alpha, the whole times the strength scale:
+
+    A_i = r_i A_0,  B_i = r_i B_0,  M_a,i = r_i M_a,0,   r_i = rho_i / rho_0,
+    C_i = sum_b w_ib T_b,
+
+the T_b being the tables of the nominal anchor with unit soil coefficients (built by
+``resistance.PenetrationResistance``, the very splines the scalar path evaluates) and the
+w_ib per-sample weights (``band`` computes them). Every right-hand side is then one
+gather of the shared tables at each sample's depth and a few multiply-adds.
+
+The soil phase is the scalar solver's Dormand-Prince 5(4) step, step control and events
+(stop at u = 0, restarts at full embedment and at the rate-law threshold), applied to all
+samples at once, each with its own step size. The water phase is the closed form of
+``water`` (drag varies per sample): u^2(s) = v_t^2 + (u_0^2 - v_t^2) exp(-2 k s) and the
+time t = (k s + ln((1 + u/v_t) / (1 + u_0/v_t))) / (k v_t), k = rho_w C_D A / (2 m_eff).
+
+Units: m, s, m/s, N, kg.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.integrate import RK45
+
+from .motion import MAX_STEPS
+from .resistance import PenetrationResistance
+
+_A = np.asarray(RK45.A, float)
+_B = np.asarray(RK45.B, float)
+_E = np.asarray(RK45.E, float)
+_P = np.asarray(RK45.P, float)
+_SAFETY, _MIN_FACTOR, _MAX_FACTOR, _ERR_EXP = 0.9, 0.2, 10.0, -0.2
+_FIELDS = ("lithostatic", "inertia", "added_mass", "strength_normal", "friction")
+
+
+def _polys(res: PenetrationResistance):
+    """(spline coefficients (intervals, 4, 5), value at h = 0, slope in h) of the five
+    coefficients of one resistance, the last two for the fully embedded anchor."""
+    column = {f: i for i, f in enumerate(("lithostatic", "inertia", "strength_normal",
+                                          "friction", "added_mass"))}
+    order = [column[f] for f in _FIELDS]
+    c = np.moveaxis(res._spline.c, 0, 1)[:, :, order]
+    at0, at1 = res._combine(res._full, 0.0), res._combine(res._full, 1.0)
+    v0 = np.array([float(getattr(at0, f)) for f in _FIELDS])
+    v1 = np.array([float(getattr(at1, f)) for f in _FIELDS])
+    return c, v0, v1 - v0
+
+
+class SoilTables:
+    """The shared coefficient tables: density-proportional A, B, M_a of the nominal soil
+    and strength tables T_b (the sum C_n + C_s of each unit-coefficient resistance).
+
+    ``strength`` is a list of PenetrationResistance whose C_n + C_s, weighted per sample,
+    make the sample's strength part; ``nominal`` gives A, B, M_a and the geometry.
+    """
+
+    def __init__(self, nominal: PenetrationResistance, strength: list):
+        c0, v0, s0 = _polys(nominal)
+        cols, vals, slopes = [c0[:, :, :3]], [v0[:3]], [s0[:3]]
+        for res in strength:
+            c, v, s = _polys(res)
+            cols.append(c[:, :, 3:4] + c[:, :, 4:5])
+            vals.append(v[3:4] + v[4:5])
+            slopes.append(s[3:4] + s[4:5])
+        table = np.concatenate(cols, axis=2)   # (intervals, 4, F)
+        self.fields = table.shape[2]
+        self.table = np.ascontiguousarray(table.reshape(table.shape[0], -1))
+        self.full0 = np.concatenate(vals)
+        self.full_slope = np.concatenate(slopes)
+        self.panels = nominal.table.panels
+        self.ds = nominal.table.s_grid[-1] / self.panels
+        self.length = nominal.length
+        self.half_radius = nominal.half_radius
+        self.reference_speed = nominal.reference_speed
+        p = nominal.params
+        self.mass, self.weight = p.anchor_mass, p.anchor_mass * p.gravity
+
+
+@dataclass
+class SoilRun:
+    """Result of :func:`integrate_soil`, per sample: final depth (m), time of rest (s),
+    failed (bool), and the accepted step ends (sample id, d, u, du/dt) in time order."""
+
+    final_depth: np.ndarray
+    time_to_rest: np.ndarray
+    failed: np.ndarray
+    points: tuple
+
+
+class _Rhs:
+    """du/dt (m/s^2) of the samples ``ids`` at (d, u): (2.1) as (m + M_a) du/dt = m g - N_0."""
+
+    def __init__(self, tables: SoilTables, weights: np.ndarray, rate_parameter: np.ndarray):
+        self.t = tables
+        # Per-sample weights of the F table columns: density ratio for A, B, M_a, then w_ib.
+        self.weights = np.ascontiguousarray(weights)
+        self.lam = np.asarray(rate_parameter, float)
+
+    def __call__(self, ids, d, u):
+        t = self.t
+        f = t.fields
+        w_all = self.weights[ids]
+        inside = d < t.length
+        vals = np.empty((len(d), f))
+        if inside.any():
+            s = np.sqrt(np.maximum(d[inside], 0.0))
+            i = np.minimum((s * (1.0 / t.ds)).astype(np.intp), t.panels - 1)
+            x = (s - i * t.ds)[:, None]
+            rows = np.take(t.table, i, axis=0)
+            v = ((rows[:, :f] * x + rows[:, f:2 * f]) * x + rows[:, 2 * f:3 * f]) * x \
+                + rows[:, 3 * f:]
+            v[d[inside] <= 0.0] = 0.0
+            vals[inside] = v
+        if not inside.all():
+            h = d[~inside] - t.half_radius
+            vals[~inside] = t.full0 + t.full_slope * h[:, None]
+        vals *= w_all
+        strength = vals[:, 3:].sum(axis=1)
+        u_ref = t.reference_speed
+        fast = u > u_ref
+        if fast.any():
+            strength[fast] *= 1.0 + self.lam[ids[fast]] * np.log(u[fast] / u_ref)
+        return (t.weight - vals[:, 0] - vals[:, 1] * u * u - strength) / (t.mass + vals[:, 2])
+
+
+def _dense_q(k, comp):
+    """Q (n, 4): dense output y0 + h sum_j Q_j x^(j+1) of component comp."""
+    return np.tensordot(k[:, :, comp], _P, axes=([0], [0]))
+
+
+def _poly(q, x):
+    return x * (q[:, 0] + x * (q[:, 1] + x * (q[:, 2] + x * q[:, 3])))
+
+
+def _locate(q, y_old, value, h):
+    """Fraction x in (0, 1] where y_old + h * poly(q, x) = value (safeguarded Newton)."""
+    n = len(y_old)
+    lo, hi = np.zeros(n), np.ones(n)
+    f_lo = y_old - value
+    x = np.full(n, 0.5)
+    for _ in range(40):
+        f = y_old + h * _poly(q, x) - value
+        same = (f < 0.0) == (f_lo < 0.0)
+        lo = np.where(same, x, lo)
+        f_lo = np.where(same, f, f_lo)
+        hi = np.where(same, hi, x)
+        slope = h * (q[:, 0] + x * (2.0 * q[:, 1] + x * (3.0 * q[:, 2] + x * 4.0 * q[:, 3])))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            x_new = x - f / slope
+        ok = (lo < x_new) & (x_new < hi)
+        x_next = np.where(ok, x_new, 0.5 * (lo + hi))
+        done = (np.abs(f) < 1e-14 * (1.0 + abs(value))) | (hi - lo < 1e-15)
+        x = np.where(done, x, x_next)
+        if done.all():
+            break
+    return x
+
+
+def integrate_soil(tables: SoilTables, weights, rate_parameter, d0, u0, t0, *,
+                   rtol: float, atol: tuple, t_max: float, d_max: float) -> SoilRun:
+    """Integrate every sample from (d0, u0) at t0 (arrays) to rest; see the module doc.
+
+    A sample that exceeds t_max or d_max (arrays, absolute), stalls or turns non-finite
+    is marked failed (its final values are NaN).
+    """
+    rhs = _Rhs(tables, weights, rate_parameter)
+    n = len(d0)
+    final_d, final_t = np.full(n, np.nan), np.full(n, np.nan)
+    failed = np.zeros(n, bool)
+    ids = np.arange(n)
+    t = np.asarray(t0, float).copy()
+    d = np.asarray(d0, float).copy()
+    u = np.asarray(u0, float).copy()
+    t_max, d_max = np.asarray(t_max, float), np.asarray(d_max, float)
+    a = rhs(ids, d, u)
+    rec = [(ids, d.copy(), u.copy(), a.copy())]
+    rest = (u == 0.0) & (a <= 0.0)
+    final_d[rest], final_t[rest] = d[rest], t[rest]
+    keep = ~rest
+    ids, t, d, u, a = ids[keep], t[keep], d[keep], u[keep], a[keep]
+    atol_d, atol_u = atol
+    h = _initial_step(rhs, ids, d, u, a, rtol, atol_d, atol_u)
+    rejected = np.zeros(len(ids), bool)
+    steps = np.zeros(len(ids), np.int64)
+    length, u_ref = tables.length, tables.reference_speed
+    # Events: (component, value, direction); index 0 ends the integration.
+    events = ((1, 0.0, -1), (0, length, +1), (1, u_ref, +1), (1, u_ref, -1))
+    A, B, E = _A, _B, _E
+    while len(ids):
+        steps += 1
+        tiny = 10.0 * (np.nextafter(np.abs(t), np.inf) - np.abs(t))
+        bad = (t > t_max[ids]) | (d > d_max[ids]) | (steps > MAX_STEPS) | (h < tiny)
+        k = np.empty((7, len(ids), 2))
+        k[0, :, 0], k[0, :, 1] = u, a
+        for s in range(1, 6):
+            dd = d + h * (A[s, :s] @ k[:s, :, 0])
+            uu = u + h * (A[s, :s] @ k[:s, :, 1])
+            k[s, :, 0], k[s, :, 1] = uu, rhs(ids, dd, uu)
+        dn = d + h * (B @ k[:6, :, 0])
+        un = u + h * (B @ k[:6, :, 1])
+        an = rhs(ids, dn, un)
+        k[6, :, 0], k[6, :, 1] = un, an
+        ed = h * (E @ k[:, :, 0])
+        eu = h * (E @ k[:, :, 1])
+        sd = atol_d + np.maximum(np.abs(d), np.abs(dn)) * rtol
+        su = atol_u + np.maximum(np.abs(u), np.abs(un)) * rtol
+        err = np.sqrt(((ed / sd) ** 2 + (eu / su) ** 2) / 2)
+        bad |= ~np.isfinite(err)
+        ok = (err < 1.0) & ~bad
+        with np.errstate(divide="ignore"):
+            factor = _SAFETY * err ** _ERR_EXP
+        rej = ~ok & ~bad
+        h = np.where(rej, h * np.maximum(_MIN_FACTOR, factor), h)
+        rejected |= rej
+        # Events within the accepted steps: the earliest ends the step.
+        xev = np.full(len(ids), 2.0)
+        which = np.full(len(ids), -1)
+        for e, (comp, value, sign) in enumerate(events):
+            y_old, y_new = (u, un) if comp else (d, dn)
+            hit = ok & (sign * (y_old - value) < 0.0) & (0.0 <= sign * (y_new - value))
+            if hit.any():
+                q = _dense_q(k[:, hit], comp)
+                x = _locate(q, y_old[hit], value, h[hit])
+                sel = np.flatnonzero(hit)
+                better = x < xev[sel]
+                xev[sel[better]] = x[better]
+                which[sel[better]] = e
+        evt = which >= 0
+        plain = ok & ~evt
+        # Plain accepted steps: the scalar's step-size update.
+        grow = np.where(err == 0.0, _MAX_FACTOR, np.minimum(_MAX_FACTOR, factor))
+        grow = np.where(rejected, np.minimum(grow, 1.0), grow)
+        t = np.where(plain, t + h, t)
+        d = np.where(plain, dn, d)
+        u = np.where(plain, un, u)
+        a = np.where(plain, an, a)
+        h_next = np.where(plain, h * grow, h)
+        if evt.any():
+            sel = np.flatnonzero(evt)
+            x = xev[sel]
+            ke = k[:, sel]
+            he = h[sel]
+            de = d[sel] + he * _poly(_dense_q(ke, 0), x)
+            ue = u[sel] + he * _poly(_dense_q(ke, 1), x)
+            for e, (comp, value, _) in enumerate(events):
+                m = which[sel] == e
+                if comp == 0:
+                    de[m] = value
+                else:
+                    ue[m] = value
+            t[sel] = t[sel] + x * he
+            d[sel], u[sel] = de, ue
+            a[sel] = rhs(ids[sel], de, ue)
+        rejected = np.where(ok, False, rejected)
+        h = h_next
+        acc = np.flatnonzero(ok)
+        rec.append((ids[acc], d[acc], u[acc], a[acc]))
+        stop = ok & (which == 0)
+        final_d[ids[stop]], final_t[ids[stop]] = d[stop], t[stop]
+        failed[ids[bad]] = True
+        keep = ~(stop | bad)
+        if not keep.all():
+            ids, t, d, u, a, h = ids[keep], t[keep], d[keep], u[keep], a[keep], h[keep]
+            rejected, steps = rejected[keep], steps[keep]
+    points = tuple(np.concatenate(col) for col in zip(*rec))
+    return SoilRun(final_d, final_t, failed, points)
+
+
+def _initial_step(rhs, ids, d, u, a, rtol, atol_d, atol_u):
+    """First step sizes (Hairer, Norsett & Wanner; motion._initial_step per sample)."""
+    sd, su = atol_d + np.abs(d) * rtol, atol_u + np.abs(u) * rtol
+    n0 = np.sqrt(((d / sd) ** 2 + (u / su) ** 2) / 2)
+    n1 = np.sqrt(((u / sd) ** 2 + (a / su) ** 2) / 2)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        h0 = np.where((n0 < 1e-5) | (n1 < 1e-5), 1e-6, 0.01 * n0 / n1)
+    a1 = rhs(ids, d + h0 * u, u + h0 * a)
+    n2 = np.sqrt((((u + h0 * a) - u) / sd) ** 2 / 2 + ((a1 - a) / su) ** 2 / 2) / h0
+    big = np.maximum(n1, n2)
+    with np.errstate(divide="ignore"):
+        h1 = np.where(big <= 1e-15, np.maximum(1e-6, h0 * 1e-3),
+                      (0.01 / np.maximum(big, 1e-300)) ** 0.2)
+    return np.minimum(100 * h0, h1)
+
+
+def water_fall(height_m: float, u0: float, submerged_weight_n: float,
+               effective_mass_kg: float, drag_factor_kg_m):
+    """Impact speed (m/s) and time (s) of a fall of ``height_m`` from downward speed u0,
+    per drag factor 1/2 rho_w C_D A (kg/m, array): the closed form of ``water``."""
+    c = np.asarray(drag_factor_kg_m, float)
+    g = submerged_weight_n / effective_mass_kg
+    k = c / effective_mass_kg
+    if height_m == 0.0:
+        return np.full(c.shape, float(u0)), np.zeros(c.shape)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        vt = np.sqrt(g / k)
+        x0 = u0 / vt
+        xi = np.sqrt(1.0 + (x0 * x0 - 1.0) * np.exp(-2.0 * k * height_m))
+        t = (k * height_m + np.log((1.0 + xi) / (1.0 + x0))) / (k * vt)
+    free_u = math.sqrt(u0 * u0 + 2.0 * g * height_m)
+    no_drag = c == 0.0
+    u_imp = np.where(no_drag, free_u, xi * vt)
+    t = np.where(no_drag, (free_u - u0) / g, t)
+    return u_imp, t
+
+
+def water_speed(distance_m, u0: float, submerged_weight_n: float,
+                effective_mass_kg: float, drag_factor_kg_m):
+    """Speed (m/s) after falling ``distance_m`` (array, broadcast against the drag factors)."""
+    s = np.asarray(distance_m, float)
+    c = np.asarray(drag_factor_kg_m, float)
+    g = submerged_weight_n / effective_mass_kg
+    k = c / effective_mass_kg
+    with np.errstate(divide="ignore", invalid="ignore"):
+        vt2 = g / k
+        u2 = vt2 + (u0 * u0 - vt2) * np.exp(-2.0 * k * s)
+    return np.sqrt(np.where(c == 0.0, u0 * u0 + 2.0 * g * s, u2))
+
+
+def speed_on_grid(points: tuple, n: int, grid_m: np.ndarray) -> np.ndarray:
+    """Speed (m/s) of each sample at each grid depth, (n, len(grid)), from the step ends
+    of the soil phase: u^2/2 is cubic-Hermite-interpolated in depth, its slope being
+    du/dt (d(u^2/2)/dd = du/dt). A sample at rest above a grid depth has speed 0 there;
+    a grid depth above a sample's first soil point is NaN (the caller fills the water)."""
+    ids, d, u, a = points
+    order = np.argsort(ids, kind="stable")
+    ids, d, u, a = ids[order], d[order], u[order], a[order]
+    lo = min(float(d.min()), float(grid_m.min()))
+    span = max(float(d.max()), float(grid_m.max())) - lo + 1.0
+    keys = ids * span + (d - lo)
+    queries = (np.arange(n)[:, None] * span + (grid_m[None, :] - lo)).ravel()
+    pos = np.searchsorted(keys, queries, side="right") - 1
+    sample = np.repeat(np.arange(n), len(grid_m))
+    g = np.tile(grid_m, n)
+    out = np.zeros(len(queries))
+    before = (pos < 0) | (ids[np.maximum(pos, 0)] != sample)
+    nxt = np.minimum(pos + 1, len(ids) - 1)
+    inside = ~before & (pos + 1 < len(ids)) & (ids[nxt] == sample)
+    j = pos[inside]
+    d0, d1 = d[j], d[j + 1]
+    width = d1 - d0
+    moving = width > 0.0
+    xx = np.where(moving, (g[inside] - d0) / np.where(moving, width, 1.0), 0.0)
+    e0, e1 = 0.5 * u[j] ** 2, 0.5 * u[j + 1] ** 2
+    h00 = (1 + 2 * xx) * (1 - xx) ** 2
+    h10 = xx * (1 - xx) ** 2
+    h01 = xx * xx * (3 - 2 * xx)
+    h11 = xx * xx * (xx - 1)
+    e = h00 * e0 + h10 * width * a[j] + h01 * e1 + h11 * width * a[j + 1]
+    out[inside] = np.sqrt(np.maximum(np.where(moving, e, e0), 0.0))
+    out[before] = np.nan
+    return out.reshape(n, len(grid_m))
