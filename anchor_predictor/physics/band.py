@@ -174,24 +174,12 @@ class Ensemble:
         _, sv, vt = np.linalg.svd(w, full_matrices=False)
         rank = int(np.count_nonzero(sv > 1e-12 * max(sv[0], 1e-300)))
         vt = vt[:rank]
-        self.tables = ensemble.SoilTables(nominal, [])
-        strength = np.zeros((self.tables.table.shape[0], 4, rank))
-        full0, slope = np.zeros(rank), np.zeros(rank)
-        for b, res in enumerate(bases):
-            c, v0, s0 = ensemble._polys(res)
-            tot = c[:, :, 3] + c[:, :, 4]
-            strength += tot[:, :, None] * vt[:, b][None, None, :]
-            full0 += (v0[3] + v0[4]) * vt[:, b]
-            slope += (s0[3] + s0[4]) * vt[:, b]
-        t = self.tables
-        base = t.table.reshape(t.table.shape[0], 4, 3)
-        t.table = np.ascontiguousarray(np.concatenate([base, strength], axis=2)
-                                       .reshape(base.shape[0], -1))
-        t.fields = 3 + rank
-        t.full0 = np.concatenate([t.full0, full0])
-        t.full_slope = np.concatenate([t.full_slope, slope])
-        ratio = rho / p.soil_density
-        self.weights = np.concatenate([np.stack([ratio] * 3, axis=1), w @ vt.T], axis=1)
+        polys = [ensemble.strength_polys(res) for res in bases]
+        strength = [tuple(sum(vt[j, b] * polys[b][part] for b in range(4))
+                          for part in range(3)) for j in range(rank)]
+        self.tables = ensemble.SoilTables(nominal, strength)
+        self.density_ratio = rho / p.soil_density
+        self.strength_weights = w @ vt.T
         self.rate_parameter = self._value(v, "soil.rate_parameter", count)
         water = WaterColumn.from_parameters(p)
         self.submerged_weight = water.submerged_weight_n
@@ -238,8 +226,8 @@ def run(ens: Ensemble, d0: float, u0: float):
         u_soil, d_soil = np.full(count, u0), np.full(count, d0)
         if d0 == 0.0:
             impact = u_soil.copy()
-    soil = ensemble.integrate_soil(ens.tables, ens.weights, ens.rate_parameter, d_soil,
-                                   u_soil, t_imp, rtol=RTOL, atol=ATOL,
+    soil = ensemble.integrate_soil(ens.tables, ens.density_ratio, ens.strength_weights,
+                                   ens.rate_parameter, d_soil, u_soil, t_imp, rtol=RTOL, atol=ATOL,
                                    t_max=t_imp + MAX_TIME_S, d_max=d_soil + MAX_DEPTH_M)
     return soil.final_depth, soil.time_to_rest, impact, soil
 

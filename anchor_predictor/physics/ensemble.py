@@ -56,31 +56,38 @@ def _polys(res: PenetrationResistance):
     return c, v0, v1 - v0
 
 
-class SoilTables:
-    """The shared coefficient tables: density-proportional A, B, M_a of the nominal soil
-    and strength tables T_b (the sum C_n + C_s of each unit-coefficient resistance).
+def strength_polys(res: PenetrationResistance):
+    """The (spline coefficients (intervals, 4), value at h = 0, slope) of C_n + C_s."""
+    c, v0, s0 = _polys(res)
+    return c[:, :, 3] + c[:, :, 4], v0[3] + v0[4], s0[3] + s0[4]
 
-    ``strength`` is a list of PenetrationResistance whose C_n + C_s, weighted per sample,
-    make the sample's strength part; ``nominal`` gives A, B, M_a and the geometry.
+
+class SoilTables:
+    """The shared coefficient tables: A, B, M_a of the nominal resistance (scaled per
+    sample by the density ratio) and strength tables T_b (C_n + C_s combinations, weighted
+    per sample), as cubics in s = sqrt(tip depth) on the nominal spline's intervals.
+
+    One more row holds the fully embedded anchor, where each coefficient is affine in
+    h = s^2 - R/2, i.e. the cubic 0 s^3 + slope s^2 + 0 s + (value - slope R/2) in s
+    itself: every sample then costs one gather and one Horner scheme.
     """
 
     def __init__(self, nominal: PenetrationResistance, strength: list):
         c0, v0, s0 = _polys(nominal)
-        cols, vals, slopes = [c0[:, :, :3]], [v0[:3]], [s0[:3]]
-        for res in strength:
-            c, v, s = _polys(res)
-            cols.append(c[:, :, 3:4] + c[:, :, 4:5])
-            vals.append(v[3:4] + v[4:5])
-            slopes.append(s[3:4] + s[4:5])
-        table = np.concatenate(cols, axis=2)   # (intervals, 4, F)
+        half = nominal.half_radius
+        cols = [c0[:, :, :3]] + [c[:, :, None] for c, _, _ in strength]
+        table = np.concatenate(cols, axis=2)                      # (intervals, 4, F)
+        full0 = np.concatenate([v0[:3], [v for _, v, _ in strength]])
+        slope = np.concatenate([s0[:3], [sl for _, _, sl in strength]])
+        beyond = np.stack([np.zeros_like(slope), slope, np.zeros_like(slope),
+                           full0 - slope * half])[None]
+        table = np.concatenate([table, beyond], axis=0)
         self.fields = table.shape[2]
-        self.table = np.ascontiguousarray(table.reshape(table.shape[0], -1))
-        self.full0 = np.concatenate(vals)
-        self.full_slope = np.concatenate(slopes)
+        # (power, field, interval): a gather per power gives contiguous (field, n) rows.
+        self.coef = [np.ascontiguousarray(table[:, k, :].T) for k in range(4)]
         self.panels = nominal.table.panels
         self.ds = nominal.table.s_grid[-1] / self.panels
         self.length = nominal.length
-        self.half_radius = nominal.half_radius
         self.reference_speed = nominal.reference_speed
         p = nominal.params
         self.mass, self.weight = p.anchor_mass, p.anchor_mass * p.gravity
@@ -97,45 +104,48 @@ class SoilRun:
     points: tuple
 
 
-class _Rhs:
-    """du/dt (m/s^2) of the samples ``ids`` at (d, u): (2.1) as (m + M_a) du/dt = m g - N_0."""
+def acceleration(tables: SoilTables, density_ratio, strength_weights, rate_parameter,
+                 d, u):
+    """du/dt (m/s^2) of samples at (d, u) (arrays; the weights are the samples' rows):
+    (2.1) as (m + M_a) du/dt = m g - N_0 with R_f of (2.11)."""
+    t = tables
+    s = np.sqrt(np.maximum(d, 0.0))
+    i = (s * (1.0 / t.ds)).astype(np.intp)
+    # The last row (index panels) is the fully embedded anchor, a cubic in s itself.
+    beyond = d >= t.length
+    i = np.where(beyond, t.panels, np.minimum(i, t.panels - 1))
+    x = np.where(beyond, s, s - i * t.ds)
+    c0, c1, c2, c3 = t.coef
+    # Horner in place: temporaries of (fields, n) cost more than the arithmetic.
+    v = c0.take(i, axis=1)
+    v *= x
+    v += c1.take(i, axis=1)
+    v *= x
+    v += c2.take(i, axis=1)
+    v *= x
+    v += c3.take(i, axis=1)
+    strength = np.einsum("fn,nf->n", v[3:], strength_weights)
+    u_ref = t.reference_speed
+    rf = np.maximum(u * (1.0 / u_ref), 1.0)
+    np.log(rf, out=rf)
+    rf *= rate_parameter
+    rf += 1.0
+    rf *= strength
+    num = v[1] * (u * u)
+    num += v[0]
+    num *= density_ratio
+    num += rf
+    den = v[2] * density_ratio
+    den += t.mass
+    num -= t.weight
+    num /= den
+    return -num
 
-    def __init__(self, tables: SoilTables, weights: np.ndarray, rate_parameter: np.ndarray):
-        self.t = tables
-        # Per-sample weights of the F table columns: density ratio for A, B, M_a, then w_ib.
-        self.weights = np.ascontiguousarray(weights)
-        self.lam = np.asarray(rate_parameter, float)
 
-    def __call__(self, ids, d, u):
-        t = self.t
-        f = t.fields
-        w_all = self.weights[ids]
-        inside = d < t.length
-        vals = np.empty((len(d), f))
-        if inside.any():
-            s = np.sqrt(np.maximum(d[inside], 0.0))
-            i = np.minimum((s * (1.0 / t.ds)).astype(np.intp), t.panels - 1)
-            x = (s - i * t.ds)[:, None]
-            rows = np.take(t.table, i, axis=0)
-            v = ((rows[:, :f] * x + rows[:, f:2 * f]) * x + rows[:, 2 * f:3 * f]) * x \
-                + rows[:, 3 * f:]
-            v[d[inside] <= 0.0] = 0.0
-            vals[inside] = v
-        if not inside.all():
-            h = d[~inside] - t.half_radius
-            vals[~inside] = t.full0 + t.full_slope * h[:, None]
-        vals *= w_all
-        strength = vals[:, 3:].sum(axis=1)
-        u_ref = t.reference_speed
-        fast = u > u_ref
-        if fast.any():
-            strength[fast] *= 1.0 + self.lam[ids[fast]] * np.log(u[fast] / u_ref)
-        return (t.weight - vals[:, 0] - vals[:, 1] * u * u - strength) / (t.mass + vals[:, 2])
-
-
-def _dense_q(k, comp):
-    """Q (n, 4): dense output y0 + h sum_j Q_j x^(j+1) of component comp."""
-    return np.tensordot(k[:, :, comp], _P, axes=([0], [0]))
+def _dense_q(k):
+    """Q (n, 4) from the stages k (7, n) of one component: the dense output of a step
+    is y0 + h sum_j Q_j x^(j+1)."""
+    return k.T @ _P
 
 
 def _poly(q, x):
@@ -166,124 +176,138 @@ def _locate(q, y_old, value, h):
     return x
 
 
-def integrate_soil(tables: SoilTables, weights, rate_parameter, d0, u0, t0, *,
-                   rtol: float, atol: tuple, t_max: float, d_max: float) -> SoilRun:
+def integrate_soil(tables: SoilTables, density_ratio, strength_weights, rate_parameter,
+                   d0, u0, t0, *, rtol: float, atol: tuple, t_max, d_max) -> SoilRun:
     """Integrate every sample from (d0, u0) at t0 (arrays) to rest; see the module doc.
 
-    A sample that exceeds t_max or d_max (arrays, absolute), stalls or turns non-finite
-    is marked failed (its final values are NaN).
+    Per sample: the density ratio, the weights of the strength tables (n, F - 3) and
+    lambda; t_max and d_max are absolute limits. A sample that exceeds one, stalls or
+    turns non-finite is marked failed (its final values are NaN).
     """
-    rhs = _Rhs(tables, weights, rate_parameter)
     n = len(d0)
     final_d, final_t = np.full(n, np.nan), np.full(n, np.nan)
     failed = np.zeros(n, bool)
     ids = np.arange(n)
-    t = np.asarray(t0, float).copy()
-    d = np.asarray(d0, float).copy()
-    u = np.asarray(u0, float).copy()
-    t_max, d_max = np.asarray(t_max, float), np.asarray(d_max, float)
-    a = rhs(ids, d, u)
+    t = np.array(t0, float)
+    d = np.array(d0, float)
+    u = np.array(u0, float)
+    wr = np.array(density_ratio, float)
+    ws = np.ascontiguousarray(strength_weights, float)
+    lam = np.array(rate_parameter, float)
+    t_max, d_max = np.array(t_max, float), np.array(d_max, float)
+
+    def rhs(dd, uu, sel=slice(None)):
+        return acceleration(tables, wr[sel], ws[sel], lam[sel], dd, uu)
+
+    a = rhs(d, u)
     rec = [(ids, d.copy(), u.copy(), a.copy())]
+    # At rest where the static resistance carries the weight: it stays there.
     rest = (u == 0.0) & (a <= 0.0)
     final_d[rest], final_t[rest] = d[rest], t[rest]
     keep = ~rest
-    ids, t, d, u, a = ids[keep], t[keep], d[keep], u[keep], a[keep]
+    ids, t, d, u, a, wr, ws, lam, t_max, d_max = (
+        x[keep] for x in (ids, t, d, u, a, wr, ws, lam, t_max, d_max))
     atol_d, atol_u = atol
-    h = _initial_step(rhs, ids, d, u, a, rtol, atol_d, atol_u)
+    h = _initial_step(rhs, d, u, a, rtol, atol_d, atol_u)
     rejected = np.zeros(len(ids), bool)
-    steps = np.zeros(len(ids), np.int64)
+    steps = 0
     length, u_ref = tables.length, tables.reference_speed
-    # Events: (component, value, direction); index 0 ends the integration.
+    # Events (component, value, direction), as prediction's: index 0 (rest) ends it; the
+    # others are the kinks where the scalar path restarts (full embedment, rate law).
     events = ((1, 0.0, -1), (0, length, +1), (1, u_ref, +1), (1, u_ref, -1))
     A, B, E = _A, _B, _E
+    kd = np.empty((7, len(ids)))
+    ku = np.empty((7, len(ids)))
     while len(ids):
         steps += 1
         tiny = 10.0 * (np.nextafter(np.abs(t), np.inf) - np.abs(t))
-        bad = (t > t_max[ids]) | (d > d_max[ids]) | (steps > MAX_STEPS) | (h < tiny)
-        k = np.empty((7, len(ids), 2))
-        k[0, :, 0], k[0, :, 1] = u, a
-        for s in range(1, 6):
-            dd = d + h * (A[s, :s] @ k[:s, :, 0])
-            uu = u + h * (A[s, :s] @ k[:s, :, 1])
-            k[s, :, 0], k[s, :, 1] = uu, rhs(ids, dd, uu)
-        dn = d + h * (B @ k[:6, :, 0])
-        un = u + h * (B @ k[:6, :, 1])
-        an = rhs(ids, dn, un)
-        k[6, :, 0], k[6, :, 1] = un, an
-        ed = h * (E @ k[:, :, 0])
-        eu = h * (E @ k[:, :, 1])
+        bad = (t > t_max) | (d > d_max) | (h < tiny)
+        if steps > MAX_STEPS:
+            bad[:] = True
+        kd, ku = kd[:, :len(ids)], ku[:, :len(ids)]
+        kd[0], ku[0] = u, a
+        for j in range(1, 6):
+            uu = u + h * (A[j, :j] @ ku[:j])
+            kd[j], ku[j] = uu, rhs(d + h * (A[j, :j] @ kd[:j]), uu)
+        dn = d + h * (B @ kd[:6])
+        un = u + h * (B @ ku[:6])
+        an = rhs(dn, un)
+        kd[6], ku[6] = un, an
         sd = atol_d + np.maximum(np.abs(d), np.abs(dn)) * rtol
         su = atol_u + np.maximum(np.abs(u), np.abs(un)) * rtol
-        err = np.sqrt(((ed / sd) ** 2 + (eu / su) ** 2) / 2)
+        err = np.sqrt(((h * (E @ kd) / sd) ** 2 + (h * (E @ ku) / su) ** 2) * 0.5)
         bad |= ~np.isfinite(err)
         ok = (err < 1.0) & ~bad
         with np.errstate(divide="ignore"):
             factor = _SAFETY * err ** _ERR_EXP
-        rej = ~ok & ~bad
-        h = np.where(rej, h * np.maximum(_MIN_FACTOR, factor), h)
-        rejected |= rej
-        # Events within the accepted steps: the earliest ends the step.
-        xev = np.full(len(ids), 2.0)
-        which = np.full(len(ids), -1)
+        # Rejected: shrink; accepted: grow, but not right after a rejection.
+        grow = np.where(err == 0.0, _MAX_FACTOR, np.minimum(_MAX_FACTOR, factor))
+        grow = np.where(rejected, np.minimum(grow, 1.0), grow)
+        h_next = np.where(ok, h * grow, h * np.maximum(_MIN_FACTOR, factor))
+        rejected = ~ok
+        # Events within the accepted steps: the earliest ends the step at the crossing.
+        xev, which = None, None
         for e, (comp, value, sign) in enumerate(events):
             y_old, y_new = (u, un) if comp else (d, dn)
             hit = ok & (sign * (y_old - value) < 0.0) & (0.0 <= sign * (y_new - value))
-            if hit.any():
-                q = _dense_q(k[:, hit], comp)
-                x = _locate(q, y_old[hit], value, h[hit])
-                sel = np.flatnonzero(hit)
-                better = x < xev[sel]
-                xev[sel[better]] = x[better]
-                which[sel[better]] = e
-        evt = which >= 0
-        plain = ok & ~evt
-        # Plain accepted steps: the scalar's step-size update.
-        grow = np.where(err == 0.0, _MAX_FACTOR, np.minimum(_MAX_FACTOR, factor))
-        grow = np.where(rejected, np.minimum(grow, 1.0), grow)
-        t = np.where(plain, t + h, t)
-        d = np.where(plain, dn, d)
-        u = np.where(plain, un, u)
-        a = np.where(plain, an, a)
-        h_next = np.where(plain, h * grow, h)
-        if evt.any():
-            sel = np.flatnonzero(evt)
-            x = xev[sel]
-            ke = k[:, sel]
-            he = h[sel]
-            de = d[sel] + he * _poly(_dense_q(ke, 0), x)
-            ue = u[sel] + he * _poly(_dense_q(ke, 1), x)
+            if not hit.any():
+                continue
+            if xev is None:
+                xev, which = np.full(len(ids), 2.0), np.full(len(ids), -1)
+            sel = np.flatnonzero(hit)
+            q = _dense_q(kd[:, sel] if comp == 0 else ku[:, sel])
+            x = _locate(q, y_old[sel], value, h[sel])
+            better = x < xev[sel]
+            xev[sel[better]] = x[better]
+            which[sel[better]] = e
+        crossing = None
+        if which is not None:
+            # The state at the crossing, on the step's dense output (from the old state).
+            sel = np.flatnonzero(which >= 0)
+            x, he, ev = xev[sel], h[sel], which[sel]
+            de = d[sel] + he * _poly(_dense_q(kd[:, sel]), x)
+            ue = u[sel] + he * _poly(_dense_q(ku[:, sel]), x)
             for e, (comp, value, _) in enumerate(events):
-                m = which[sel] == e
+                m = ev == e
                 if comp == 0:
                     de[m] = value
                 else:
                     ue[m] = value
-            t[sel] = t[sel] + x * he
-            d[sel], u[sel] = de, ue
-            a[sel] = rhs(ids[sel], de, ue)
-        rejected = np.where(ok, False, rejected)
+            crossing = (sel, t[sel] + x * he, de, ue, rhs(de, ue, sel), he, ev)
+        t = np.where(ok, t + h, t)
+        d = np.where(ok, dn, d)
+        u = np.where(ok, un, u)
+        a = np.where(ok, an, a)
+        stop = None
+        if crossing is not None:
+            sel, te, de, ue, ae, he, ev = crossing
+            t[sel], d[sel], u[sel], a[sel] = te, de, ue, ae
+            h_next[sel] = he  # the scalar path restarts with the full step
+            stop = np.zeros(len(ids), bool)
+            stop[sel[ev == 0]] = True
         h = h_next
         acc = np.flatnonzero(ok)
         rec.append((ids[acc], d[acc], u[acc], a[acc]))
-        stop = ok & (which == 0)
-        final_d[ids[stop]], final_t[ids[stop]] = d[stop], t[stop]
+        done = bad if stop is None else (stop | bad)
+        if stop is not None:
+            final_d[ids[stop]], final_t[ids[stop]] = d[stop], t[stop]
         failed[ids[bad]] = True
-        keep = ~(stop | bad)
-        if not keep.all():
-            ids, t, d, u, a, h = ids[keep], t[keep], d[keep], u[keep], a[keep], h[keep]
-            rejected, steps = rejected[keep], steps[keep]
+        if done.any():
+            keep = ~done
+            ids, t, d, u, a, h, rejected, wr, ws, lam, t_max, d_max = (
+                x[keep] for x in (ids, t, d, u, a, h, rejected, wr, ws, lam, t_max, d_max))
     points = tuple(np.concatenate(col) for col in zip(*rec))
     return SoilRun(final_d, final_t, failed, points)
 
 
-def _initial_step(rhs, ids, d, u, a, rtol, atol_d, atol_u):
+def _initial_step(rhs, d, u, a, rtol, atol_d, atol_u):
     """First step sizes (Hairer, Norsett & Wanner; motion._initial_step per sample)."""
     sd, su = atol_d + np.abs(d) * rtol, atol_u + np.abs(u) * rtol
     n0 = np.sqrt(((d / sd) ** 2 + (u / su) ** 2) / 2)
     n1 = np.sqrt(((u / sd) ** 2 + (a / su) ** 2) / 2)
     with np.errstate(divide="ignore", invalid="ignore"):
         h0 = np.where((n0 < 1e-5) | (n1 < 1e-5), 1e-6, 0.01 * n0 / n1)
-    a1 = rhs(ids, d + h0 * u, u + h0 * a)
+    a1 = rhs(d + h0 * u, u + h0 * a)
     n2 = np.sqrt((((u + h0 * a) - u) / sd) ** 2 / 2 + ((a1 - a) / su) ** 2 / 2) / h0
     big = np.maximum(n1, n2)
     with np.errstate(divide="ignore"):
