@@ -36,9 +36,9 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from anchor_predictor.bags import io as bags
+from anchor_predictor import bags
 
-from anchor_predictor.replay import cli as replay  # noqa: E402
+from anchor_predictor import replay  # noqa: E402
 from anchor_predictor.model import predict  # noqa: E402
 
 SAMPLE = ROOT / "data" / "sample_installation"

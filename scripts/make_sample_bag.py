@@ -27,7 +27,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from anchor_predictor.bags import io as bags
+from anchor_predictor import bags
 
 from anchor_predictor.sim import drop as drop_simulation  # noqa: E402
 from anchor_predictor.physics.parameters import default_params_path, load_parameters  # noqa: E402

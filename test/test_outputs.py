@@ -8,7 +8,7 @@ import pytest
 from anchor_predictor.tracking import outputs
 from anchor_predictor.model import load_parameters, predict
 from anchor_predictor.physics.parameters import default_params_path
-from anchor_predictor.tracking.tracker import WARN, Request, Status
+from anchor_predictor.tracking import WARN, Request, Status
 
 
 def test_no_rclpy_or_rosbags_import():

@@ -18,11 +18,11 @@ import numpy as np
 import pytest
 import yaml
 
-from anchor_predictor.bags import io as bags
+from anchor_predictor import bags
 
 from anchor_predictor.sim import drop as drop_simulation
 
-from anchor_predictor.replay import cli as replay
+from anchor_predictor import replay
 from anchor_predictor.model import predict
 from anchor_predictor.physics.parameters import load_parameters
 
@@ -342,6 +342,7 @@ def test_outputs_are_filled_exactly_as_the_node_fills_them(replayed, params):
     from trajectory_msgs.msg import JointTrajectory
 
     from anchor_predictor.ros import node
+    from anchor_predictor.tracking import StatusGate
 
     loaded, settings, _ = replay.load_config(None)
     run = replay.replay(SAMPLE / "sqlite3", loaded, settings)
@@ -351,7 +352,7 @@ def test_outputs_are_filled_exactly_as_the_node_fills_them(replayed, params):
                                                    status=run.tracker.status),
                            _profile_pub=sink, _depth_pub=sink, _impact_pub=sink,
                            _diag_pub=sink, _diag_lock=__import__("threading").Lock(),
-                           _last_diag=None, get_name=lambda: "anchor_predictor",
+                           _status_gate=StatusGate(), get_name=lambda: "anchor_predictor",
                            get_fully_qualified_name=lambda: "/anchor_predictor",
                            _now_ns=lambda: run.end_ns)
     above = [r for r in run.records if not r.request.in_soil][-1]

@@ -28,9 +28,9 @@ from rclpy.signals import SignalHandlerOptions
 from std_msgs.msg import Float64
 from trajectory_msgs.msg import JointTrajectory
 
-from anchor_predictor.bags import io as bags
+from anchor_predictor import bags
 
-from anchor_predictor.replay import cli as replay
+from anchor_predictor import replay
 
 REPO = Path(__file__).resolve().parent.parent
 SAMPLE = REPO / "data" / "sample_installation" / "mcap"

@@ -8,7 +8,7 @@ import pytest
 
 from anchor_predictor.model import load_parameters, predict
 from anchor_predictor.physics.parameters import default_params_path
-from anchor_predictor.tracking.tracker import (ERROR, OK, WARN, InputRejected, Settings, Tracker,
+from anchor_predictor.tracking import (ERROR, OK, WARN, InputRejected, Settings, Tracker,
                                        parse_soil)
 
 S = 1_000_000_000
@@ -254,7 +254,7 @@ def test_settings_from_params_file_values():
 
 def test_node_defaults_and_replay_config_are_the_bundled_file(params):
     from anchor_predictor.physics.parameters import make_parameters, model_values
-    from anchor_predictor.tracking.tracker import bundled_defaults, load_config
+    from anchor_predictor.tracking import bundled_defaults, load_config
 
     defaults = bundled_defaults()
     assert None not in defaults.values()
@@ -481,7 +481,7 @@ def test_deeply_nested_soil_message_is_refused_not_raised(tracker, text):
 
 
 def test_any_parser_failure_is_a_soil_rejection(monkeypatch):
-    import anchor_predictor.tracking.tracker as tracking
+    import anchor_predictor.tracking.soil_messages as tracking
 
     def broken(text):
         raise MemoryError("parser gave up")
@@ -534,7 +534,7 @@ def test_silent_altimeter_warns_no_fresh_height_at_any_imu_rate(params, rate_hz)
 def test_dead_reckon_is_the_trackers_dead_reckoning(params):
     """The pure function the replay's speed-depth series uses gives the tracker's soil
     states: heave rule, interpolation at the height, trapezoids, a gap stops it."""
-    from anchor_predictor.tracking.tracker import Sample, dead_reckon
+    from anchor_predictor.tracking import Sample, dead_reckon
     tracker = Tracker(params, Settings(input_timeout=1.0, max_skew=0.05))
     speeds = [(-0.05, 0.3), (0.02, 1.0), (0.07, 3.0), (0.12, 4.5), (0.17, 0.2),
               (0.22, -0.1), (1.5, 2.0), (1.55, 2.5)]   # 0.2 m/s heave up; a 1.28 s gap

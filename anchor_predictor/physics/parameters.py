@@ -18,7 +18,6 @@ No rclpy import here: this module is part of the pure library.
 from __future__ import annotations
 
 import dataclasses
-import math
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -26,6 +25,7 @@ from typing import Any, Iterable, Mapping
 
 import yaml
 
+from .numbers import finite_number
 from .shape import displaced_volume
 
 NODE_NAME = "anchor_predictor"
@@ -71,13 +71,14 @@ class ParameterSpec:
             if isinstance(value, str) and value in self.choices:
                 return value
             raise ParameterError(f"{self.name} = {value!r}: must be {self.allowed()}")
-        # bool is an int subclass; 'true' is never a mass.
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
+        try:
+            number = finite_number(value)
+        except TypeError:
             raise ParameterError(f"{self.name} = {value!r}: must be {self.allowed()}, "
-                                 f"not {type(value).__name__}")
-        number = float(value)
-        if not math.isfinite(number):
-            raise ParameterError(f"{self.name} = {value!r}: must be {self.allowed()}")
+                                 f"not {type(value).__name__}") from None
+        except ValueError:
+            raise ParameterError(f"{self.name} = {value!r}: must be {self.allowed()}") \
+                from None
         low_ok = (self.minimum is None or number > self.minimum
                   or (self.minimum_inclusive and number == self.minimum))
         high_ok = (self.maximum is None or number < self.maximum
@@ -141,6 +142,12 @@ def _field(name: str) -> str:
     return name.replace(".", "_")
 
 
+def _default(field_name: str) -> float | str:
+    """The schema's default of a Parameters field (stated once, in SCHEMA)."""
+    (spec,) = [s for s in SCHEMA if _field(s.name) == field_name]
+    return spec.default
+
+
 @dataclass(frozen=True)
 class Parameters:
     """A complete, validated parameter set (SI units; see SCHEMA for each meaning)."""
@@ -152,15 +159,15 @@ class Parameters:
     soil_strength_gradient: float
     soil_adhesion_factor: float
     soil_rate_parameter: float
-    anchor_volume: float = 0.0
-    anchor_drag_coefficient: float = 0.7
-    anchor_added_mass_coefficient: float = 0.02
-    soil_mudline_strength: float = 0.0
-    soil_reference_strain_rate: float = 0.17
-    soil_plastic_radius_ratio: float = 4.0
-    water_density: float = 1025.0
-    model_traction_integral: str = "paper"
-    gravity: float = 9.81
+    anchor_volume: float = _default("anchor_volume")
+    anchor_drag_coefficient: float = _default("anchor_drag_coefficient")
+    anchor_added_mass_coefficient: float = _default("anchor_added_mass_coefficient")
+    soil_mudline_strength: float = _default("soil_mudline_strength")
+    soil_reference_strain_rate: float = _default("soil_reference_strain_rate")
+    soil_plastic_radius_ratio: float = _default("soil_plastic_radius_ratio")
+    water_density: float = _default("water_density")
+    model_traction_integral: str = _default("model_traction_integral")
+    gravity: float = _default("gravity")
 
     def __post_init__(self):
         # Validated however it is built (make_parameters, updated, or directly), so a
@@ -223,17 +230,28 @@ def make_parameters(values: Mapping[str, Any]) -> Parameters:
     return Parameters(**{_field(name): value for name, value in values.items()})
 
 
-def flatten(tree: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
-    """Nested mapping {anchor: {mass: 1}} -> {'anchor.mass': 1}."""
+def flatten(tree: Mapping[str, Any], prefix: str = "", *, max_depth: int | None = None,
+            max_entries: int | None = None) -> dict[str, Any]:
+    """Nested mapping {anchor: {mass: 1}} -> {'anchor.mass': 1}; ParameterError for a
+    name that is not text, nesting deeper than ``max_depth`` levels below the top or more
+    than ``max_entries`` values (the bounds keep untrusted input cheap)."""
     flat: dict[str, Any] = {}
-    for key, value in tree.items():
-        if not isinstance(key, str):
-            raise ParameterError(f"{prefix}{key!r}: parameter names must be text")
-        name = prefix + key
-        if isinstance(value, Mapping):
-            flat.update(flatten(value, name + "."))
-        else:
-            flat[name] = value
+
+    def walk(node: Mapping, prefix: str, depth: int) -> None:
+        if max_depth is not None and depth > max_depth:
+            raise ParameterError(f"{prefix or 'message'}: nested too deeply")
+        for key, value in node.items():
+            if not isinstance(key, str):
+                raise ParameterError(f"{prefix}{key!r}: parameter names must be text")
+            name = prefix + key
+            if isinstance(value, Mapping):
+                walk(value, name + ".", depth + 1)
+            else:
+                flat[name] = value
+            if max_entries is not None and len(flat) > max_entries:
+                raise ParameterError(f"more than {max_entries} entries")
+
+    walk(tree, prefix, 0)
     return flat
 
 

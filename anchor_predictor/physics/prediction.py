@@ -17,7 +17,6 @@ excluded. Summary values come from the continuous solution, not from the samples
 from __future__ import annotations
 
 import functools
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -25,6 +24,7 @@ from scipy.optimize import brentq
 
 from . import motion
 from .motion import Crossing
+from .numbers import finite_number
 from .parameters import Parameters
 from .resistance import PenetrationResistance
 from .water import WaterColumn
@@ -97,8 +97,10 @@ class Prediction:
 
 
 def _finite(name: str, value, unit: str, limit: float) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise PredictionError(f"{name} = {value!r}: must be a finite number")
+    try:
+        value = finite_number(value)
+    except (TypeError, ValueError):
+        raise PredictionError(f"{name} = {value!r}: must be a finite number") from None
     if value < 0.0:
         raise PredictionError(f"{name} = {value!r} {unit}: must be >= 0")
     if value > limit:

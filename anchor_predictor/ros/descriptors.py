@@ -18,7 +18,7 @@ import math
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, ParameterType
 
 from anchor_predictor.physics.parameters import SCHEMA, ParameterSpec
-from anchor_predictor.tracking.tracker import (FRAME_ID_DEFAULT, FRAME_ID_DESCRIPTION, FRAME_ID_NAME, SETTING_SPECS)
+from anchor_predictor.tracking import (FRAME_ID_DEFAULT, FRAME_ID_DESCRIPTION, FRAME_ID_NAME, SETTING_SPECS)
 
 CROSS_FIELD_RULES = {
     "anchor.length": "must exceed anchor.radius",

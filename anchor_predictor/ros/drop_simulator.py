@@ -39,10 +39,10 @@ from sensor_msgs.msg import Range
 from std_msgs.msg import String
 
 from anchor_predictor.sim import drop as sim
-from anchor_predictor.ros.node import LATCHED_QOS as LATCHED
-from anchor_predictor.ros.node import init_with_stop_signals, spin_until
+from anchor_predictor.ros.qos import LATCHED_QOS as LATCHED
+from anchor_predictor.ros.runtime import init_with_stop_signals, spin_until
 from anchor_predictor.physics.parameters import ParameterError, default_params_path, load_parameters
-from anchor_predictor.tracking.tracker import InputRejected, parse_soil
+from anchor_predictor.tracking import InputRejected, parse_soil
 
 # The simulated site: stiffer than the params file's Kaolin, with some mudline strength.
 DEFAULT_SOIL = "soil.strength_gradient: 1800.0\nsoil.mudline_strength: 1000.0\n"

@@ -26,8 +26,8 @@ from rclpy.node import Node
 from std_msgs.msg import String
 from trajectory_msgs.msg import JointTrajectory
 
-from anchor_predictor.ros.node import LATCHED_QOS as LATCHED
-from anchor_predictor.ros.node import init_with_stop_signals, spin_until
+from anchor_predictor.ros.qos import LATCHED_QOS as LATCHED
+from anchor_predictor.ros.runtime import init_with_stop_signals, spin_until
 from anchor_predictor.stamps import NS_PER_S, to_ns
 
 NS = NS_PER_S

@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import functools
 import gc
-import signal
 import sys
 import threading
 import time
@@ -22,76 +21,42 @@ import traceback
 from pathlib import Path
 from typing import Any
 
-# Set by SIGINT/SIGTERM. Started as the console script or as ``python -m
-# anchor_predictor.ros.node`` (the demo), the node catches them from its first line on, so
-# that one arriving while rclpy, numpy and scipy load (~0.5 s) also ends it with status
-# 0 and no traceback. Imported as a library, it leaves the handlers alone.
-_STOP = threading.Event()
-
-
-def _on_stop_signal(signum, frame):
-    _STOP.set()
-
+from anchor_predictor.ros import runtime
 
 if __name__ == "__main__" or Path(sys.argv[0]).name == "anchor_predictor_node":
-    signal.signal(signal.SIGINT, _on_stop_signal)
-    signal.signal(signal.SIGTERM, _on_stop_signal)
+    # As the console script or as ``python -m anchor_predictor.ros.node`` (the demo):
+    # a signal while rclpy, numpy and scipy load also ends the node cleanly.
+    runtime.install_stop_handlers()
 
-import rclpy
-from builtin_interfaces.msg import Duration as DurationMsg
-from builtin_interfaces.msg import Time as TimeMsg
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import TwistStamped
-from rcl_interfaces.msg import SetParametersResult
-from rclpy.clock import JumpThreshold
-from rclpy.duration import Duration
-from rclpy.event_handler import SubscriptionEventCallbacks
-from rclpy.exceptions import ParameterException
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
-from rclpy.node import Node
-from rclpy.parameter import Parameter
-from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy)
-from rclpy.qos_overriding_options import QoSOverridingOptions
-from rclpy.signals import SignalHandlerOptions
-from sensor_msgs.msg import Range
-from std_msgs.msg import Float64, String
-from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+import rclpy  # noqa: E402 -- after the stop handlers, on purpose
+from geometry_msgs.msg import TwistStamped  # noqa: E402
+from rcl_interfaces.msg import SetParametersResult  # noqa: E402
+from rclpy.clock import JumpThreshold  # noqa: E402
+from rclpy.duration import Duration  # noqa: E402
+from rclpy.event_handler import SubscriptionEventCallbacks  # noqa: E402
+from rclpy.exceptions import ParameterException  # noqa: E402
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor  # noqa: E402
+from rclpy.node import Node  # noqa: E402
+from rclpy.parameter import Parameter  # noqa: E402
+from rclpy.qos_overriding_options import QoSOverridingOptions  # noqa: E402
+from sensor_msgs.msg import Range  # noqa: E402
+from std_msgs.msg import Float64, String  # noqa: E402
+from trajectory_msgs.msg import JointTrajectory  # noqa: E402
+from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
 
-from anchor_predictor.tracking import outputs
-from anchor_predictor.physics.parameters import (NODE_NAME, SCHEMA, SPECS, ParameterError, make_parameters,
-                         model_values)
-from anchor_predictor.physics.prediction import PredictionError
-from anchor_predictor.ros.descriptors import declarations
-from anchor_predictor.stamps import split_ns, to_ns
-from anchor_predictor.tracking.tracker import (ERROR, FRAME_ID_NAME, HEIGHT, OK, PARAMETER,
-                       SETTING_SPECS_BY_NAME, SOIL, SPEED, InputRejected, Outcome, Request,
-                       Settings, Tracker, WARN, bundled_defaults, timed_prediction)
+from anchor_predictor.physics.parameters import (NODE_NAME, SCHEMA, SPECS,  # noqa: E402
+                                                 ParameterError, make_parameters,
+                                                 model_values)
+from anchor_predictor.physics.prediction import PredictionError  # noqa: E402
+from anchor_predictor.ros.descriptors import declarations  # noqa: E402
+from anchor_predictor.ros.messages import diagnostic_array, joint_trajectory  # noqa: E402
+from anchor_predictor.ros.qos import INPUT_QOS, LATCHED_QOS, qos_profile  # noqa: E402
+from anchor_predictor.stamps import to_ns  # noqa: E402
+from anchor_predictor.tracking import (FRAME_ID_NAME, HEIGHT, PARAMETER,  # noqa: E402
+                                       SETTING_SPECS_BY_NAME, SOIL, SPEED, InputRejected,
+                                       Outcome, Request, Settings, StatusGate, Tracker,
+                                       bundled_defaults, outputs, timed_prediction)
 
-# Subscriptions: best effort matches both reliable and best-effort (sensor data)
-# publishers; the newest sample is what counts, so a short queue is enough.
-INPUT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
-                       reliability=ReliabilityPolicy.BEST_EFFORT,
-                       durability=DurabilityPolicy.VOLATILE)
-
-
-def qos_profile(spec: outputs.QosSpec) -> QoSProfile:
-    """The rclpy QoSProfile of a QosSpec (outputs.py: what the node, the replay, the
-    simulator and the monitor agree on)."""
-    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=spec.depth,
-                      reliability=ReliabilityPolicy.RELIABLE if spec.reliable
-                      else ReliabilityPolicy.BEST_EFFORT,
-                      durability=DurabilityPolicy.TRANSIENT_LOCAL if spec.transient_local
-                      else DurabilityPolicy.VOLATILE)
-
-
-# Reliable, transient local, depth 1: the node's results, the latched soil message and
-# the simulator's truth.
-LATCHED_QOS = qos_profile(outputs.LATCHED)
-SOIL_LATCHED_QOS = LATCHED_QOS
-
-
-_LEVEL_BYTES = {OK: DiagnosticStatus.OK, WARN: DiagnosticStatus.WARN,
-                ERROR: DiagnosticStatus.ERROR}
 # A repeated rejection of one kind is logged at most this often (s); a new reason at
 # once. Rate-limiting a log is no decision about the data, so it uses a monotonic clock.
 LOG_REPEAT_S = 2.0
@@ -117,18 +82,6 @@ def _guarded(kind: str | None, fallback=lambda self, *args: None):
 
 class StartupError(RuntimeError):
     """The node cannot start on the parameters it was given (message is one line)."""
-
-
-def time_msg(ns: int) -> TimeMsg:
-    """builtin_interfaces/Time of integer ns."""
-    sec, nanosec = split_ns(ns)
-    return TimeMsg(sec=sec, nanosec=nanosec)
-
-
-def duration_msg(ns: int) -> DurationMsg:
-    """builtin_interfaces/Duration of integer ns."""
-    sec, nanosec = split_ns(ns)
-    return DurationMsg(sec=sec, nanosec=nanosec)
 
 
 class PredictorNode(Node):
@@ -160,7 +113,7 @@ class PredictorNode(Node):
 
         self.tracker = Tracker(params, settings)
         self._diag_lock = threading.Lock()
-        self._last_diag: tuple[int, str] | None = None
+        self._status_gate = StatusGate()
         self._logged: dict[str, tuple[str, float]] = {}
         self._setting_kind = PARAMETER
         self.add_pre_set_parameters_callback(self._pre_set)
@@ -183,7 +136,7 @@ class PredictorNode(Node):
         # latched publisher that sent it before the node was up, and without loss; a
         # publisher matching both delivers twice, and the repeat is a no-op. It cannot
         # match volatile publishers (the first one serves those), hence no QoS warning.
-        self.create_subscription(String, "soil", self._on_soil, SOIL_LATCHED_QOS,
+        self.create_subscription(String, "soil", self._on_soil, LATCHED_QOS,
                                  event_callbacks=SubscriptionEventCallbacks(
                                      incompatible_qos=lambda event: None))
         # Any backward jump reaches the tracker, which applies node.time_jump_threshold.
@@ -387,19 +340,7 @@ class PredictorNode(Node):
     def _publish_prediction(self, request: Request, prediction) -> None:
         contents = outputs.profile_contents(request, prediction,
                                             self.tracker.settings.frame_id)
-        trajectory = JointTrajectory()
-        trajectory.header.stamp = time_msg(contents.stamp_ns)
-        trajectory.header.frame_id = contents.frame_id
-        trajectory.joint_names = contents.joint_names
-        points = []
-        for d, u, a, t_ns in contents.points():
-            point = JointTrajectoryPoint()
-            point.positions = [d]
-            point.velocities = [u]
-            point.accelerations = [a]
-            point.time_from_start = duration_msg(t_ns)
-            points.append(point)
-        trajectory.points = points
+        trajectory = joint_trajectory(contents)
         final_depth, impact_speed = outputs.scalar_results(prediction)
         self._profile_pub.publish(trajectory)
         self._depth_pub.publish(Float64(data=final_depth))
@@ -421,18 +362,10 @@ class PredictorNode(Node):
         with self._diag_lock:
             now = self._now_ns()
             status = self.tracker.status(now)
-            key = (status.level, status.message)
-            if not force and key == self._last_diag:
+            if not self._status_gate.admit(status, force):
                 return
-            self._last_diag = key
-            fields = outputs.status_fields(status, self.get_name(),
-                                           self.get_fully_qualified_name())
-            array = DiagnosticArray()
-            array.header.stamp = time_msg(outputs.diagnostics_stamp_ns(now))
-            array.status = [DiagnosticStatus(
-                level=_LEVEL_BYTES[fields.level], name=fields.name,
-                message=fields.message, hardware_id=fields.hardware_id,
-                values=[KeyValue(key=k, value=v) for k, v in fields.values])]
+            array = diagnostic_array(outputs.status_fields(
+                status, self.get_name(), self.get_fully_qualified_name()), now)
             try:
                 self._diag_pub.publish(array)
             except Exception:  # context already shut down while stopping
@@ -448,28 +381,9 @@ class PredictorNode(Node):
         self.destroy_node()
 
 
-def init_with_stop_signals(args: list[str] | None) -> threading.Event:
-    """rclpy.init without rclpy's signal handlers; SIGINT and SIGTERM set the returned
-    event instead. (A KeyboardInterrupt may land anywhere, even in a finalizer, and
-    print a traceback; a flag cannot.) Spin with :func:`spin_until`."""
-    signal.signal(signal.SIGINT, _on_stop_signal)
-    signal.signal(signal.SIGTERM, _on_stop_signal)
-    rclpy.init(args=sys.argv if args is None else args,
-               signal_handler_options=SignalHandlerOptions.NO)
-    return _STOP
-
-
-def spin_until(executor, stop: threading.Event, done=lambda: False,
-               period: float = 0.05) -> None:
-    """Spin until a stop signal, ``done()`` or an external shutdown; a signal is seen
-    within ``period`` s."""
-    while not stop.is_set() and not done() and executor.context.ok():
-        executor.spin_once(timeout_sec=period)
-
-
 def main(args: list[str] | None = None) -> int:
     """Console script ``anchor_predictor_node``; exit status 0 on SIGINT/SIGTERM."""
-    stop = init_with_stop_signals(args)
+    stop = runtime.init_with_stop_signals(args)
     # The executor and the worker share the GIL; at the default 5 ms switch interval a
     # waiting thread can stall that long, which is most of the latency budget.
     sys.setswitchinterval(0.0005)
@@ -483,7 +397,7 @@ def main(args: list[str] | None = None) -> int:
         # the process; kept out of the collector, a full collection takes microseconds
         # instead of the milliseconds that showed as latency spikes.
         gc.freeze()
-        spin_until(executor, stop)
+        runtime.spin_until(executor, stop)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except StartupError as exc:

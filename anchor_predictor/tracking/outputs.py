@@ -1,7 +1,7 @@
 """What the node publishes, as plain values: the one description of its outputs.
 
 No rclpy and no rosbags here. The node (``anchor_predictor.ros.node``) wraps these contents
-into rclpy messages and publishes them; the offline replay (``anchor_predictor.replay.cli``)
+into rclpy messages and publishes them; the offline replay (``anchor_predictor.replay``)
 wraps the same contents into rosbags messages and writes them to a bag. Topic names,
 types and QoS, the profile's points, the scalar results and the diagnostic status are
 all decided here, so that the two cannot drift apart.
@@ -16,7 +16,10 @@ import numpy as np
 
 from anchor_predictor.physics.parameters import NODE_NAME
 from anchor_predictor.physics.prediction import Prediction
-from anchor_predictor.tracking.tracker import NS_PER_S, Request, Status
+from anchor_predictor.stamps import NS_PER_S
+
+from .requests import Request
+from .status import Status
 
 # The profile's one joint: the anchor tip, its position the depth below the mudline.
 JOINT_NAME = "anchor_tip"

@@ -1,0 +1,217 @@
+"""Reading and writing rosbag2 recordings on the pure-Python ``rosbags`` library.
+
+No rclpy and no rosbag2 are needed: ``anchor-replay`` runs where ``ros2 bag`` is absent.
+Bags are rosbag2 directories (``metadata.yaml`` plus storage files) in ``sqlite3`` or
+``mcap`` storage, as ``ros2 bag record`` writes them on Jazzy (metadata version 9); a
+lone ``.db3`` or ``.mcap`` file is read too.
+
+Every failure surfaces as :class:`BagError` with a one-line message that names the bag
+and, where it applies, the topic and the message's index on that topic (0-based, in bag
+order), so a command-line tool can print it instead of a traceback.
+
+Messages are serialized with the rosbags typestore (``Stores.ROS2_JAZZY``): its CDR is
+what ``rosbags`` and ``rosbag2`` read back exactly, and ``rclpy.serialization`` reads
+it too.
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Iterable, Iterator, Mapping
+
+from rosbags.interfaces import Qos
+from rosbags.rosbag2 import Reader, StoragePlugin
+from rosbags.typesys import Stores, get_typestore
+
+STORAGES = {"sqlite3": StoragePlugin.SQLITE3, "mcap": StoragePlugin.MCAP}
+BAG_VERSION = 9  # what rosbag2 on Jazzy writes
+_STORAGE_SUFFIXES = (".db3", ".mcap")
+
+
+class BagError(RuntimeError):
+    """A bag that cannot be read or written (the message is one line, for the user)."""
+
+
+class BagWriteError(BagError):
+    """A bag being written that cannot be created, written to or finished (disk full,
+    permissions, storage errors): an output not written."""
+
+
+@functools.lru_cache(maxsize=1)
+def typestore():
+    """The ROS 2 Jazzy message types of rosbags (built once)."""
+    return get_typestore(Stores.ROS2_JAZZY)
+
+
+@dataclass(frozen=True)
+class RawMessage:
+    """One recorded message, still serialized.
+
+    ``timestamp`` is the bag time (ns, the recorder's receive time); ``index`` counts the
+    messages of this topic before it, in bag order.
+    """
+
+    topic: str
+    msgtype: str
+    timestamp: int
+    index: int
+    data: bytes
+
+    @property
+    def where(self) -> str:
+        """``/speed message #12``: how errors and warnings name it."""
+        return f"{self.topic} message #{self.index}"
+
+
+@dataclass(frozen=True)
+class TopicInfo:
+    """A topic of a bag: its type (the first recorded, if several publishers used
+    different ones: ``msgtypes`` lists all), message count and recorded QoS profiles."""
+
+    name: str
+    msgtype: str
+    count: int
+    offered_qos: tuple[Qos, ...]
+    msgtypes: tuple[str, ...] = ()
+
+
+class BagReader:
+    """An open bag; use as a context manager.
+
+    ``topics`` maps each recorded topic name to its :class:`TopicInfo`; ``storage`` is
+    ``sqlite3`` or ``mcap``; ``custom_data`` is the metadata's ``custom_data`` mapping;
+    ``start_time`` and ``end_time`` bound the bag time (ns); ``opened_file`` is the
+    storage file read directly when the directory has no ``metadata.yaml``.
+    """
+
+    def __init__(self, path: str | Path):
+        self.path = Path(path)
+        # A recorder killed before it closed the bag leaves no metadata.yaml: the one
+        # storage file still holds the messages (and, for sqlite3, all the index).
+        self.opened_file: Path | None = None
+        target = self.path
+        if self.path.is_dir() and not (self.path / "metadata.yaml").exists():
+            files = sorted(p for p in self.path.iterdir() if p.suffix in _STORAGE_SUFFIXES)
+            if len(files) != 1:
+                found = f"{len(files)} storage files" if files else "no storage file"
+                raise BagError(f"{self.path}: not a rosbag2 bag (metadata.yaml is missing "
+                               f"and there is {found}; `ros2 bag reindex` can rebuild it)")
+            target = self.opened_file = files[0]
+        try:
+            self._reader = Reader(target)
+            self._reader.open()
+        except FileNotFoundError:
+            raise BagError(f"{self.path}: no such bag") from None
+        except Exception as exc:  # rosbags raises several types for unreadable bags
+            hint = ""
+            if target.suffix == ".mcap" or any(self.path.glob("*.mcap")):
+                hint = "; an mcap file cut off before it was closed can be repaired " \
+                       "with `mcap recover`"
+            raise BagError(f"{self.path}: cannot open the bag ({_describe(exc)}){hint}") \
+                from None
+        self.topics: dict[str, TopicInfo] = {}
+        for conn in self._reader.connections:
+            qos_profiles = tuple(getattr(conn.ext, "offered_qos_profiles", ()) or ())
+            known = self.topics.get(conn.topic)
+            if known is None:
+                self.topics[conn.topic] = TopicInfo(conn.topic, conn.msgtype, conn.msgcount,
+                                                    qos_profiles, (conn.msgtype,))
+                continue
+            types = known.msgtypes + (() if conn.msgtype in known.msgtypes
+                                      else (conn.msgtype,))
+            if conn.msgtype == known.msgtype:
+                qos_profiles = known.offered_qos + qos_profiles
+            else:
+                qos_profiles = known.offered_qos
+            self.topics[conn.topic] = TopicInfo(conn.topic, known.msgtype,
+                                                known.count + conn.msgcount, qos_profiles,
+                                                types)
+        self.connections = list(self._reader.connections)
+        metadata = getattr(self._reader.storage, "metadata", None)
+        self.custom_data: Mapping[str, str] = dict(getattr(metadata, "custom", None) or {})
+        self.storage = _storage_name(self.path, self._reader)
+        self.start_time = self._reader.start_time if self._reader.message_count else 0
+        self.end_time = self._reader.end_time if self._reader.message_count else 0
+        self.message_count = self._reader.message_count
+
+    def __enter__(self) -> "BagReader":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def close(self) -> None:
+        if self._reader.is_open:
+            self._reader.close()
+
+    def messages(self, topics: Iterable[str] | None = None) -> Iterator[RawMessage]:
+        """The messages of ``topics`` (all when None) in bag-time order.
+
+        A storage that breaks off (truncated file, corrupt page or chunk) raises
+        BagError naming the last message read.
+        """
+        wanted = None if topics is None else set(topics)
+        conns = [c for c in self.connections if wanted is None or c.topic in wanted]
+        if not conns:
+            return
+        counts: dict[str, int] = {}
+        last: RawMessage | None = None
+        stream = self._reader.messages(connections=conns)
+        while True:
+            try:
+                item = next(stream)
+            except StopIteration:
+                return
+            except Exception as exc:  # any storage-level failure ends the stream
+                after = f"after {last.where} (bag time {last.timestamp} ns)" if last \
+                    else "before its first message"
+                raise BagError(f"{self.path}: the bag is truncated or corrupt {after}: "
+                               f"{_describe(exc)}") from None
+            conn, timestamp, data = item
+            index = counts.get(conn.topic, 0)
+            counts[conn.topic] = index + 1
+            last = RawMessage(conn.topic, conn.msgtype, timestamp, index, bytes(data))
+            yield last
+
+
+def deserialize(message: RawMessage):
+    """The rosbags message object of a :class:`RawMessage`; BagError names it if corrupt."""
+    try:
+        return typestore().deserialize_cdr(message.data, message.msgtype)
+    except Exception as exc:  # a corrupt payload can fail in many ways inside rosbags
+        raise BagError(f"{message.where} ({message.msgtype}) cannot be deserialized: "
+                       f"{_describe(exc)}") from None
+
+
+def serialize(message, msgtype: str) -> bytes:
+    """CDR bytes of a rosbags message object (what a bag stores)."""
+    return bytes(typestore().serialize_cdr(message, msgtype))
+
+
+def _describe(exc: BaseException) -> str:
+    text = str(exc).strip().splitlines()
+    return f"{type(exc).__name__}: {text[0]}" if text else type(exc).__name__
+
+
+def _storage_name(path: Path, reader: Reader) -> str:
+    if path.suffix == ".mcap":
+        return "mcap"
+    if path.suffix == ".db3":
+        return "sqlite3"
+    files = {p.suffix for p in path.iterdir()} if path.is_dir() else set()
+    return "mcap" if ".mcap" in files else "sqlite3"
+
+
+def is_bag_directory(path: Path) -> bool:
+    """True for a directory holding only what a rosbag2 writer puts there."""
+    if not path.is_dir():
+        return False
+    entries = list(path.iterdir())
+    return bool(entries) and all(
+        p.is_file() and (p.name == "metadata.yaml" or p.suffix in _STORAGE_SUFFIXES
+                         or p.name.endswith(tuple(s + "-journal" for s in _STORAGE_SUFFIXES)))
+        for p in entries)
+
+

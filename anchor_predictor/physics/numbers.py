@@ -1,0 +1,23 @@
+"""The one rule for "a number" in this package: a real int or float, never a bool, and
+where it matters finite. Each caller words its own refusal (parameter, state, input)."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+
+def real_number(value: Any) -> float:
+    """``value`` as a float; TypeError unless it is an int or float (bool is an int
+    subclass, but ``true`` is never a mass)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise TypeError(f"{type(value).__name__} is not a number")
+    return float(value)
+
+
+def finite_number(value: Any) -> float:
+    """:func:`real_number`, and ValueError if it is NaN or infinite."""
+    number = real_number(value)
+    if not math.isfinite(number):
+        raise ValueError(f"{number!r} is not finite")
+    return number

@@ -1,0 +1,76 @@
+"""What a recording measured after impact: downward speed against dead-reckoned tip depth,
+beside the prediction made from the last state above the mudline (the paper's Figure 4a
+view).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from anchor_predictor.stamps import NS_PER_S
+from anchor_predictor.tracking import Sample, Settings, dead_reckon
+
+from .offline import Record, ReplayRun
+
+
+@dataclass(frozen=True)
+class SoilSeries:
+    """Measured downward speed against tip depth after impact (Figure 4a of the paper),
+    with the prediction made from the last state above the mudline.
+
+    The tip depth is not measured in the soil: it is the integral of the measured
+    downward speed from the last altimeter reading above the mudline, where the depth
+    is minus that height, by the tracker's rule (tracking.dead_reckon). The series runs from the first sample at or below the mudline
+    to the first one at rest (downward speed <= 0)."""
+
+    time_s: np.ndarray            # since the bag's start
+    depth_m: np.ndarray
+    measured_speed_m_s: np.ndarray
+    predicted_speed_m_s: np.ndarray   # the prediction's speed at the same depths
+    prediction: Record                # made from the last state above the mudline
+    mudline_speed_m_s: float          # measured, interpolated where the depth is 0
+
+
+def soil_series(run: ReplayRun) -> SoilSeries | None:
+    """The measured speed after impact, or None when the recording holds none."""
+    above = [(s, h) for s, h in run.heights if h > 0.0]
+    if not above or len(run.speeds) < 2:
+        return None
+    t_h, height = above[-1]
+    # The tracker's own dead reckoning (heave rule, interpolation at the height's
+    # instant, trapezoids, a gap stops it), from the last reading above the mudline.
+    settings = run.tracker.settings if run.tracker is not None else Settings()
+    points, _ = dead_reckon(Sample(t_h, height),
+                            [Sample(s, max(-v, 0.0)) for s, v in run.speeds],
+                            settings.input_timeout)
+    if len(points) < 2:
+        return None
+    t = np.array([p[0] for p in points], dtype=np.float64)
+    depth = np.array([p[1] for p in points])
+    u = np.array([p[2] for p in points])
+    in_soil = np.flatnonzero(depth >= 0.0)
+    if in_soil.size == 0:
+        return None
+    first = in_soil[0]
+    stopped = np.flatnonzero(u[first:] <= 0.0)
+    last = first + (stopped[0] if stopped.size else u.size - first - 1)
+    if last - first < 1:
+        return None
+    made_above = [r for r in run.predictions
+                  if r.request.drop_height is not None and r.request.drop_height > 0.0]
+    if not made_above:
+        return None
+    pred = made_above[-1]
+    prof = pred.prediction.profile
+    soil = prof.depth >= 0.0
+    sel = slice(first, last + 1)
+    depths = depth[sel]
+    # Past the predicted rest the prediction's speed is 0.
+    predicted = np.interp(depths, prof.depth[soil], prof.speed[soil], right=0.0)
+    # The depth grows with time until rest, so it can be interpolated in.
+    at_mudline = float(np.interp(0.0, depth[: first + 1], u[: first + 1])) if first else \
+        float(u[first])
+    return SoilSeries((t[sel] - run.start_ns) / NS_PER_S, depths, u[sel], predicted, pred,
+                      at_mudline)

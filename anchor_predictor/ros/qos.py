@@ -1,0 +1,29 @@
+"""rclpy QoS profiles: the node's inputs, and :class:`~anchor_predictor.tracking.outputs.QosSpec`
+(the one description the node, the replay, the player, the simulator and the monitor
+share) as an rclpy ``QoSProfile``."""
+
+from __future__ import annotations
+
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+from anchor_predictor.tracking import outputs
+from anchor_predictor.tracking.outputs import QosSpec
+
+
+def qos_profile(spec: QosSpec) -> QoSProfile:
+    """The rclpy QoSProfile of a QosSpec (keep-last history)."""
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=spec.depth,
+                      reliability=ReliabilityPolicy.RELIABLE if spec.reliable
+                      else ReliabilityPolicy.BEST_EFFORT,
+                      durability=DurabilityPolicy.TRANSIENT_LOCAL if spec.transient_local
+                      else DurabilityPolicy.VOLATILE)
+
+
+# Subscriptions: best effort matches both reliable and best-effort (sensor data)
+# publishers; the newest sample is what counts, so a short queue is enough.
+INPUT_QOS = qos_profile(QosSpec(reliable=False, transient_local=False, depth=10))
+# Reliable, transient local, depth 1: the node's results, the latched soil message and
+# the simulator's truth.
+LATCHED_QOS = qos_profile(outputs.LATCHED)
+# /clock of the bag player: reliable, volatile, the newest only.
+CLOCK_QOS = qos_profile(QosSpec(reliable=True, transient_local=False, depth=1))

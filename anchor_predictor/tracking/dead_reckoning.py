@@ -1,0 +1,127 @@
+"""Dead reckoning below the mudline (the altimeter has no echo there, the IMU goes on):
+
+* from the newest accepted height H (stamp t_H) the tip depth is d = -H + the integral
+  of the downward speed u from t_H, by the trapezoidal rule over the stamps of the
+  accepted speed samples newer than t_H (older ones were the pairing's and do not
+  count); the speed at t_H itself is interpolated linearly between the newest sample at
+  or before t_H and the first one after it (none before: the first one after);
+* when no height newer than the newest speed sample has arrived and d > 0, the state
+  predicted from is the soil state ``predict(params, tip_depth=d, speed=u)``, stamped
+  with that speed sample's stamp, u being the sample's own speed; while d <= 0 the
+  pairing rule above applies as before;
+* a new height restarts the dead reckoning from it (re-integrating the kept speed
+  samples newer than it); a reset forgets it; a gap between two integrated instants
+  (t_H included) longer than ``node.input_timeout`` stops it until the next height;
+* a range of exactly 0 means "at or below the mudline" (an altimeter that saturates at
+  the seabed): while a dead reckoning runs (a speed sample newer than the height it
+  starts from has been integrated, no gap) such a reading is accepted but changes
+  neither the dead reckoning nor the state, because the integral from the last
+  reading knows where below the mudline the tip is and a restart at 0 would lose the
+  depth gained since the impact; otherwise it is the height 0 (a mudline state), from
+  which the dead reckoning takes over once the integral is positive;
+* the integral accumulates the IMU's velocity error (noise and drift, see
+  ``drop_simulation``): the error b it has at the last height gives b * T after T s,
+  a random walk of intensity q from there on about q * T**1.5 / sqrt(3) (1 sigma), and
+  at rest the heave rule rectifies the noise (about 0.4 sigma_u m per s): the longer
+  the horizon from the last height, the less the depth is worth.
+"""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+from anchor_predictor.stamps import NS_PER_S
+
+from .inputs import Sample
+
+
+def _dr_increment(height: Sample, last: Sample | None, before: Sample | None,
+                  sample: Sample) -> tuple[float, float]:
+    """(depth gained in m, gap in s) from the last integrated instant to ``sample`` by
+    the trapezoidal rule: from ``last`` (the last integrated sample), or for the first
+    sample after the height from the height's instant, the speed there interpolated
+    from ``before`` (the newest sample at or before it; None: ``sample``'s own)."""
+    if last is not None:
+        t0, u0 = last.stamp_ns, last.value
+    else:
+        t0, u0 = height.stamp_ns, sample.value
+        if before is not None:
+            w = (height.stamp_ns - before.stamp_ns) / (sample.stamp_ns - before.stamp_ns)
+            u0 = before.value + w * (sample.value - before.value)
+    gap = (sample.stamp_ns - t0) / NS_PER_S
+    return 0.5 * (u0 + sample.value) * gap, gap
+
+
+def dead_reckon(height: Sample, speeds: Sequence[Sample],
+                gap_limit_s: float) -> tuple[list[tuple[int, float, float]], bool]:
+    """The tracker's dead reckoning (module doc) from ``height`` over ``speeds``
+    (accepted samples in stamp order, downward speeds after the heave rule) as a pure
+    function: ([(stamp ns, tip depth m, speed m/s) at each sample newer than the
+    height], stopped by a gap longer than ``gap_limit_s``)."""
+    depth, last, before, points = -height.value, None, None, []
+    for sample in speeds:
+        if sample.stamp_ns <= height.stamp_ns:
+            before = sample
+            continue
+        increment, gap = _dr_increment(height, last, before, sample)
+        if gap > gap_limit_s:
+            return points, True
+        depth += increment
+        last = sample
+        points.append((sample.stamp_ns, depth, sample.value))
+    return points, False
+
+
+class DeadReckoning:
+    """The dead reckoning that runs from one height over the speed samples after it:
+    ``depth`` (m) at the last integrated sample ``sample`` (None: none after the height
+    yet); ``stopped`` says why it stopped (a gap), until the next height."""
+
+    def __init__(self):
+        self.height: Sample | None = None
+        self.depth = 0.0
+        self.sample: Sample | None = None
+        self.stopped = ""
+
+    @property
+    def running(self) -> bool:
+        """From a height, over at least one later speed sample, not stopped by a gap."""
+        return self.height is not None and self.sample is not None and not self.stopped
+
+    @property
+    def in_soil(self) -> bool:
+        """Running, with the tip below the mudline."""
+        return self.running and self.depth > 0.0
+
+    def restart(self, height: Sample | None, speeds: Sequence[Sample],
+                gap_limit_s: float) -> None:
+        """Start again from ``height`` (None: forgotten) over the kept ``speeds`` newer
+        than it."""
+        self.height = height
+        self.depth = 0.0 if height is None else -height.value
+        self.sample = None
+        self.stopped = ""
+        if height is None:
+            return
+        for i, sample in enumerate(speeds):
+            if sample.stamp_ns > height.stamp_ns:
+                self.advance(speeds, i, gap_limit_s)
+
+    def advance(self, speeds: Sequence[Sample], i: int, gap_limit_s: float) -> None:
+        """Integrate up to ``speeds[i]`` (trapezoidal rule); a gap longer than
+        ``gap_limit_s`` stops it."""
+        height, sample = self.height, speeds[i]
+        if height is None or self.stopped or sample.stamp_ns <= height.stamp_ns:
+            return
+        # The first sample after the height: the speed at the height's instant is
+        # interpolated from the newest sample at or before it (if any).
+        before = (speeds[i - 1] if i > 0 and speeds[i - 1].stamp_ns <= height.stamp_ns
+                  else None)
+        increment, gap = _dr_increment(height, self.sample, before, sample)
+        if gap > gap_limit_s:
+            self.stopped = (f"no fresh drop_height and dead reckoning stopped (speed "
+                            f"gap of {gap:.3f} s > node.input_timeout): last "
+                            "prediction kept")
+            return
+        self.depth += increment
+        self.sample = sample

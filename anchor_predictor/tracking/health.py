@@ -1,0 +1,99 @@
+"""The tracker's health: what happened to its inputs and predictions (counters, the
+problems shown on /diagnostics, the last error and reset), as diagnostic key values.
+
+:class:`Health` is the half of a :class:`~anchor_predictor.tracking.tracker.Tracker`
+that counts; the tracker is the half that measures. Methods ending in ``_locked`` run
+under the tracker's lock.
+"""
+
+from __future__ import annotations
+
+from collections import OrderedDict
+
+from anchor_predictor.stamps import NS_PER_S
+
+from .inputs import HEIGHT, PARAMETER, SOIL, SPEED, InputRejected, Outcome
+from .requests import Result
+from .status import ERROR, WARN, fmt
+
+# A rejection shows in the status this long (node time, s) unless an accepted input of
+# the same kind clears it sooner: long enough for an operator to see it.
+REJECTION_HOLD_S = 5.0
+
+
+class Health:
+    """Counters and shown problems (see the module doc)."""
+
+    def _init_health(self) -> None:
+        self.last_impact_speed: float | None = None  # the last one predicted (latched)
+        self._prediction_error = ""   # the last prediction failed (cleared by a success)
+        self._rejections: OrderedDict[str, tuple[str, int | None]] = OrderedDict()
+        self.last_result: Result | None = None
+        self.last_error = ""
+        self.last_reset = ""
+        self.predictions_made = 0
+        self.prediction_errors = 0
+        self.requests_coalesced = 0
+        self.inputs_rejected = 0
+        self.rejected_by_kind = {HEIGHT: 0, SPEED: 0, SOIL: 0, PARAMETER: 0}
+        self.out_of_order = 0
+        self.resets = 0
+
+    def _reject_locked(self, exc: InputRejected, now_ns: int | None,
+                       reset: str = "") -> Outcome:
+        self.inputs_rejected += 1
+        self.rejected_by_kind[exc.kind] = self.rejected_by_kind.get(exc.kind, 0) + 1
+        self._rejections.pop(exc.kind, None)
+        self._rejections[exc.kind] = (exc.reason, now_ns or None)
+        self.last_error = str(exc)
+        return Outcome(False, exc.kind, exc.reason, reset=reset)
+
+    def _count_reset_locked(self, reason: str) -> None:
+        self.resets += 1
+        self.last_reset = reason
+
+    def _prediction_failed_locked(self, error: str) -> None:
+        self.prediction_errors += 1
+        self._prediction_error = error
+        self.last_error = f"prediction: {error}"
+
+    def _expire_rejections_locked(self, now_ns: int | None) -> None:
+        for kind, (_, at_ns) in list(self._rejections.items()):
+            if now_ns and at_ns and now_ns - at_ns > REJECTION_HOLD_S * NS_PER_S:
+                del self._rejections[kind]
+
+    def _health_problem_locked(self) -> tuple[int, str] | None:
+        """(level, message) of a failed prediction or a shown rejection, else None."""
+        if self._prediction_error:
+            return ERROR, f"prediction failed: {self._prediction_error}"
+        if self._rejections:
+            kind, (reason, _) = next(reversed(self._rejections.items()))
+            return WARN, f"{kind} rejected: {reason}"
+        return None
+
+    def _health_values_locked(self, age: float | None) -> tuple[tuple[str, str], ...]:
+        """The diagnostic key values: the last result, the state it came from, counters."""
+        r = self.last_result
+        return (
+            ("final_depth (m)", fmt(r and r.final_depth)),
+            # The latched topic's value: a soil state predicts no impact speed.
+            ("impact_speed (m/s)", fmt(self.last_impact_speed)),
+            ("time_to_rest (s)", fmt(r and r.time_to_rest)),
+            ("max_speed (m/s)", fmt(r and r.max_speed)),
+            ("compute_time (ms)", fmt(r and r.compute_s * 1e3, 3)),
+            ("input_age (s)", fmt(age, 3)),
+            ("state source", r.request.source if r else ""),
+            ("state drop_height (m)", fmt(r and r.request.drop_height)),
+            ("state tip_depth (m)", fmt(r and r.request.tip_depth)),
+            ("state speed (m/s)", fmt(r and r.request.speed)),
+            ("state stamp (ns)", str(r.request.stamp_ns) if r else ""),
+            ("predictions_made", str(self.predictions_made)),
+            ("requests_coalesced", str(self.requests_coalesced)),
+            ("inputs_rejected", str(self.inputs_rejected)),
+            *((f"rejected {k}", str(n)) for k, n in self.rejected_by_kind.items()),
+            ("inputs_out_of_order", str(self.out_of_order)),
+            ("prediction_errors", str(self.prediction_errors)),
+            ("resets", str(self.resets)),
+            ("last_reset", self.last_reset),
+            ("last_error", self.last_error),
+        )

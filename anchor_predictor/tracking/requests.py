@@ -1,0 +1,58 @@
+"""Prediction requests (a state to predict from) and their results."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+from anchor_predictor.physics.parameters import Parameters
+from anchor_predictor.physics.prediction import Prediction, predict
+
+
+@dataclass(frozen=True)
+class Request:
+    """A state to predict from, with the parameter set to use."""
+
+    seq: int
+    params: Parameters
+    drop_height: float | None   # m, tip above the mudline; None for a state in the soil
+    speed: float                # m/s, downward
+    stamp_ns: int               # newest measurement used
+    height_stamp_ns: int        # the height paired, or dead reckoned from
+    speed_stamp_ns: int | None  # None: no speed yet, hanging at rest assumed
+    trigger: str                # the input that caused it: drop_height, speed, parameters
+    tip_depth: float | None = None  # m below the mudline (> 0): dead-reckoned soil state
+    source: str = "altimeter"   # "altimeter" (paired height) or "dead reckoning"
+
+    @property
+    def in_soil(self) -> bool:
+        return self.tip_depth is not None
+
+
+@dataclass(frozen=True)
+class Result:
+    """The last finished prediction (SI units) and what it was made from."""
+
+    request: Request
+    final_depth: float
+    impact_speed: float | None      # None: predicted from a state in the soil
+    time_to_rest: float
+    time_to_impact: float | None    # None: predicted from a state in the soil
+    max_speed: float
+    compute_s: float
+
+
+def predict_request(request: Request) -> Prediction:
+    """The library prediction for a request (raises PredictionError)."""
+    if request.tip_depth is not None:
+        return predict(request.params, tip_depth=request.tip_depth, speed=request.speed)
+    return predict(request.params, drop_height=request.drop_height, speed=request.speed)
+
+
+def timed_prediction(request: Request) -> tuple[Prediction, float]:
+    """The library prediction for a request and the seconds the model call took (the
+    diagnostics' compute_time; a measurement, not a decision, hence perf_counter).
+    Raises as :func:`predict_request`."""
+    started = time.perf_counter()
+    prediction = predict_request(request)
+    return prediction, time.perf_counter() - started

@@ -1,0 +1,123 @@
+"""The node's own settings (``node.*`` parameters) and the start configuration: the
+bundled ``config/params.yaml`` overlaid with the node's ``--params-file``."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields, replace
+from pathlib import Path
+from typing import Any, Mapping
+
+from anchor_predictor.physics.parameters import (SCHEMA, ParameterError, Parameters,
+                                                 ParameterSpec, default_params_path,
+                                                 make_parameters, model_values,
+                                                 read_parameter_file)
+
+
+SETTING_SPECS: tuple[ParameterSpec, ...] = (
+    ParameterSpec("node.input_timeout", "s", "Inputs whose stamp is further than this "
+                  "from the node clock are stale: refused on arrival, and a state this "
+                  "old is not predicted from.", 1.0, minimum=0.0,
+                  minimum_inclusive=False, maximum=3600.0),
+    ParameterSpec("node.max_skew", "s", "Largest difference between the stamps of the "
+                  "drop_height and speed samples paired into one state.", 0.05,
+                  minimum=0.0, maximum=10.0),
+    ParameterSpec("node.upward_speed_tolerance", "m/s", "Upward velocity (twist.linear.z "
+                  "> 0) up to this is heave of a hanging anchor and taken as speed 0; "
+                  "more is refused.", 1.5, minimum=0.0, maximum=20.0),
+    ParameterSpec("node.time_jump_threshold", "s", "A stamp older than the newest input, "
+                  "or a node clock going back, by more than this resets the inputs "
+                  "(looped bag).", 1.0, minimum=0.0, minimum_inclusive=False,
+                  maximum=86400.0),
+    ParameterSpec("node.diagnostic_period", "s", "Period of the /diagnostics status "
+                  "(it is also published on every change of level or message).", 1.0,
+                  minimum=0.01, maximum=60.0),
+)
+
+
+SETTING_SPECS_BY_NAME = {spec.name: spec for spec in SETTING_SPECS}
+
+
+FRAME_ID_NAME = "node.frame_id"
+
+
+FRAME_ID_DEFAULT = "mudline"
+
+
+FRAME_ID_DESCRIPTION = ("header.frame_id of the profile: the frame in which the tip "
+                        "depth is given (positive down from the mudline).")
+
+
+@dataclass(frozen=True)
+class Settings:
+    """The node's own settings (``node.*`` parameters; SI units, see SETTING_SPECS)."""
+
+    input_timeout: float = SETTING_SPECS_BY_NAME["node.input_timeout"].default
+    max_skew: float = SETTING_SPECS_BY_NAME["node.max_skew"].default
+    upward_speed_tolerance: float = SETTING_SPECS_BY_NAME["node.upward_speed_tolerance"].default
+    time_jump_threshold: float = SETTING_SPECS_BY_NAME["node.time_jump_threshold"].default
+    diagnostic_period: float = SETTING_SPECS_BY_NAME["node.diagnostic_period"].default
+    frame_id: str = FRAME_ID_DEFAULT
+
+    def as_dict(self) -> dict[str, Any]:
+        """Dotted ROS names to values."""
+        return {"node." + f.name: getattr(self, f.name) for f in fields(self)}
+
+    def updated(self, changes: Mapping[str, Any]) -> "Settings":
+        """A validated copy with ``changes`` (dotted ``node.*`` names) applied; raises
+        ParameterError naming the value and the rule."""
+        values = {}
+        for name, value in changes.items():
+            if name == FRAME_ID_NAME:
+                if not isinstance(value, str):
+                    raise ParameterError(f"{name} = {value!r}: must be text, "
+                                         f"not {type(value).__name__}")
+                values["frame_id"] = value
+            elif name in SETTING_SPECS_BY_NAME:
+                values[name[len("node."):]] = SETTING_SPECS_BY_NAME[name].validate(value)
+            else:
+                known = ", ".join(list(SETTING_SPECS_BY_NAME) + [FRAME_ID_NAME])
+                raise ParameterError(f"{name}: unknown node setting (known: {known})")
+        return replace(self, **values)
+
+    @classmethod
+    def from_values(cls, values: Mapping[str, Any]) -> "Settings":
+        """Settings from a flat params mapping; entries not named ``node.*`` are ignored."""
+        return cls().updated({k: v for k, v in values.items() if k.startswith("node.")})
+
+
+def bundled_defaults() -> dict[str, Any]:
+    """The node's declared defaults: every model parameter and node setting with its
+    schema default (None: the schema has none), overlaid with the bundled
+    ``config/params.yaml`` (names it does not declare are ignored), so that the node runs
+    without --params-file on the Figure 3 anchor in Kaolin clay. Without a readable
+    bundled file, the schema defaults alone."""
+    values: dict[str, Any] = {s.name: s.default for s in SCHEMA + SETTING_SPECS}
+    values[FRAME_ID_NAME] = FRAME_ID_DEFAULT
+    try:
+        flat = read_parameter_file(default_params_path())
+    except ParameterError:
+        return values
+    values.update({k: v for k, v in flat.items() if k in values})
+    return values
+
+
+def load_config(path: str | Path | None) -> tuple[Parameters, Settings, Path]:
+    """Model parameters and node settings (``node.*``) as the node starts with them on
+    ``--params-file path``: the bundled ``config/params.yaml`` overlaid with the file at
+    ``path`` (if given); also the last file read. Raises ParameterError (one line)."""
+    flat: dict = {}
+    sources = []
+    try:
+        sources.append(default_params_path())
+    except ParameterError:
+        if path is None:
+            raise
+    if path is not None:
+        sources.append(Path(path))
+    for source in sources:
+        flat.update(read_parameter_file(source))
+    return make_parameters(model_values(flat)), Settings.from_values(flat), sources[-1]
+
+
+assert {"node." + f.name for f in fields(Settings)} == set(SETTING_SPECS_BY_NAME) | {FRAME_ID_NAME}, \
+    "Settings fields and SETTING_SPECS disagree"

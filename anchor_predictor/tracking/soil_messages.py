@@ -1,0 +1,84 @@
+"""The ``soil`` topic's messages: a JSON or YAML mapping of ``soil.*`` parameters, parsed
+and checked against the one schema."""
+
+from __future__ import annotations
+
+import json
+from typing import Any, Mapping
+
+import yaml
+
+from anchor_predictor.physics.parameters import SPECS, ParameterError, flatten
+
+from .inputs import SOIL, InputRejected
+
+# Larger texts are refused unread; nesting and entry count are bounded so that YAML
+# aliases cannot blow up.
+SOIL_MAX_CHARS = 16384
+SOIL_MAX_ENTRIES = 64
+SOIL_MAX_DEPTH = 4
+
+
+def _load_document(text: str) -> Any:
+    """The JSON or YAML document of a soil message; InputRejected for a syntax error.
+    Other parser exceptions (RecursionError on deep nesting, ...) pass through."""
+    try:
+        # JSON first: YAML 1.1 would read the JSON number 2e3 as a string.
+        return json.loads(text)
+    except ValueError:
+        pass
+    try:
+        return yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" (line {mark.line + 1})" if mark is not None else ""
+        raise InputRejected(SOIL, "not valid JSON or YAML: "
+                            f"{getattr(exc, 'problem', None) or exc}{where}") from None
+
+
+def parse_soil(text: Any) -> dict[str, float]:
+    """The ``soil.*`` changes in a soil message (JSON or YAML mapping, nested
+    ``{soil: {density: ...}}`` or dotted ``{soil.density: ...}``), each value checked
+    against the schema; integers become floats. Raises InputRejected (kind soil).
+    Cross-field rules are checked when the changes are applied (check_parameters)."""
+    if not isinstance(text, str):
+        raise InputRejected(SOIL, f"message data must be text, not {type(text).__name__}")
+    if len(text) > SOIL_MAX_CHARS:
+        raise InputRejected(SOIL, f"message is {len(text)} characters long "
+                                  f"(at most {SOIL_MAX_CHARS})")
+    if not text.strip():
+        raise InputRejected(SOIL, "empty message (expected a mapping of soil.* names "
+                                  "to values)")
+    try:
+        document = _load_document(text)
+    except InputRejected:
+        raise
+    except RecursionError:
+        raise InputRejected(SOIL, f"nested too deeply to parse (at most "
+                                  f"{SOIL_MAX_DEPTH} levels of mappings)") from None
+    except Exception as exc:  # a parser failing in any other way refuses the message
+        raise InputRejected(SOIL, f"not valid JSON or YAML: {type(exc).__name__}: "
+                                  f"{exc}") from None
+    if not isinstance(document, Mapping):
+        raise InputRejected(SOIL, "expected a mapping of soil.* names to values, got "
+                                  f"{type(document).__name__}")
+    try:
+        flat = flatten(document, max_depth=SOIL_MAX_DEPTH, max_entries=SOIL_MAX_ENTRIES)
+    except ParameterError as exc:
+        raise InputRejected(SOIL, str(exc)) from None
+    if not flat:
+        raise InputRejected(SOIL, "no parameters in the message")
+    changes: dict[str, float] = {}
+    for name, value in flat.items():
+        if not name.startswith("soil."):
+            raise InputRejected(SOIL, f"{name}: only soil.* parameters can be set by "
+                                      "the soil message")
+        spec = SPECS.get(name)
+        if spec is None:
+            known = ", ".join(n for n in SPECS if n.startswith("soil."))
+            raise InputRejected(SOIL, f"{name}: unknown soil parameter (known: {known})")
+        try:
+            changes[name] = spec.validate(value)
+        except ParameterError as exc:
+            raise InputRejected(SOIL, str(exc)) from None
+    return changes

@@ -1,0 +1,39 @@
+"""Health in diagnostic_msgs terms, and the rule for when a status is published."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+# Diagnostic levels, as diagnostic_msgs/DiagnosticStatus.
+OK, WARN, ERROR = 0, 1, 2
+
+
+@dataclass(frozen=True)
+class Status:
+    """Health in diagnostic_msgs terms: level OK/WARN/ERROR, one-line message, key
+    values (strings)."""
+
+    level: int
+    message: str
+    values: tuple[tuple[str, str], ...]
+
+
+def fmt(value: float | None, digits: int = 4) -> str:
+    return "" if value is None else f"{value:.{digits}f}"
+
+
+class StatusGate:
+    """When a status goes out on /diagnostics (the node and the replay alike): when forced
+    (the ``node.diagnostic_period`` tick) or when its level or message differs from the
+    last one that went out."""
+
+    def __init__(self):
+        self._last: tuple[int, str] | None = None
+
+    def admit(self, status: Status, force: bool = False) -> bool:
+        """True if ``status`` is to be published now (and is then the last one)."""
+        key = (status.level, status.message)
+        if not force and key == self._last:
+            return False
+        self._last = key
+        return True
