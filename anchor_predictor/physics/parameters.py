@@ -116,6 +116,10 @@ SCHEMA: tuple[ParameterSpec, ...] = (
           minimum=0.0, maximum=1e6),
     _spec("soil.mudline_strength", "Pa", "Undrained shear strength s_u0 at the mudline "
           "(docs/model.md C9: K = R_f (s_u0 + k d)).", default=0.0, minimum=0.0, maximum=1e7),
+    _spec("soil.strength_scale", "", "Multiplier on the whole strength profile (linear "
+          "or tabulated): K = R_f x scale x s_u(d) (docs/model.md C11). 1 = the design "
+          "line; vary it for a site stronger or weaker than that.", default=1.0,
+          minimum=0.0, minimum_inclusive=False, maximum=100.0),
     _spec("soil.adhesion_factor", "", "Adhesion factor alpha, tau = alpha K (2.13).",
           minimum=0.0, maximum=1.0),
     _spec("soil.rate_parameter", "", "Rate parameter lambda, strength increase per "
@@ -156,6 +160,7 @@ class Parameters:
     anchor_drag_coefficient: float = 0.7
     anchor_added_mass_coefficient: float = 0.02
     soil_mudline_strength: float = 0.0
+    soil_strength_scale: float = 1.0
     soil_reference_strain_rate: float = 0.17
     soil_plastic_radius_ratio: float = 4.0
     water_density: float = 1025.0

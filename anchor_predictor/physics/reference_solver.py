@@ -93,9 +93,10 @@ class DirectModel:
         surface measure (N per unit s)."""
         p = self.params
         z, f, fp, measure = self._surface(s)
+        # soil.strength_scale multiplies K, like R_f (docs/model.md C11).
         normal, shear = clay.vertical_traction(
             z, h, u, 0.0, self.radius, f, fp, self.plastic_radius, p.soil_density,
-            rate_factor, p.soil_strength_gradient, p.soil_adhesion_factor,
+            rate_factor * p.soil_strength_scale, p.soil_strength_gradient, p.soil_adhesion_factor,
             p.soil_mudline_strength, p.gravity)
         return float(normal) * measure, float(shear) * measure
 

@@ -145,7 +145,9 @@ class PenetrationResistance:
     def _combine(self, integrals, h):
         p = self.params
         rho, g = p.soil_density, p.gravity
-        k, su0, alpha = p.soil_strength_gradient, p.soil_mudline_strength, p.soil_adhesion_factor
+        # soil.strength_scale multiplies K and nothing else (docs/model.md C11).
+        scale, alpha = p.soil_strength_scale, p.soil_adhesion_factor
+        k, su0 = scale * p.soil_strength_gradient, scale * p.soil_mudline_strength
         lith = rho * g * (h * integrals["p"] - integrals["pz"])
         inertia = rho * integrals["p_inertia"]
         strength = (clay.SQRT3 * ((2.0 * su0 + 2.0 * k * h) * integrals["p_log"]
