@@ -17,3 +17,68 @@ os.environ["ROS_LOG_DIR"] = tempfile.mkdtemp(prefix="anchor_predictor_roslog_")
 # the life of this process (the open lock file is kept in _held).
 _domain, _held = claim_domain(domain_rotation(FIRST + os.getpid() % (LAST - FIRST + 1)))
 os.environ["ROS_DOMAIN_ID"] = str(_domain)
+
+
+# -- the `ros` marker ------------------------------------------------------------------
+# Tests that start ROS (rclpy in-process, or node/simulator/monitor/colcon subprocesses)
+# or import rclpy carry the marker `ros`, applied here by module or test name so that test
+# files need no decorator. `pytest -m "not ros"` runs the pure tests; `make test` runs all.
+import sys  # noqa: E402
+
+import pytest  # noqa: E402
+
+# Whole modules: every test in them starts ROS (the first two import rclpy at the top).
+ROS_MODULES = frozenset({"test_node.py", "test_replay_live.py", "test_node_demo.py",
+                         "test_colcon.py"})
+# Single tests in otherwise pure modules that import rclpy (module::test name).
+ROS_TESTS = frozenset({
+    "test_replay.py::test_output_bag_is_read_by_rosbags_and_rclpy",
+    "test_replay.py::test_outputs_are_filled_exactly_as_the_node_fills_them",
+    "test_replay.py::test_play_of_an_unreadable_bag_is_a_clear_error",  # --play loads rclpy
+})
+
+
+def pytest_configure(config):
+    config.addinivalue_line("markers", "ros: starts ROS (rclpy in-process or node "
+                            "subprocesses) or imports rclpy; deselect with -m 'not ros'")
+
+
+def _ros_deselected(config) -> bool:
+    """True when the -m expression refuses a test whose only marker is `ros`."""
+    expression = config.getoption("markexpr", "") or ""
+    if "ros" not in expression:
+        return False
+    try:
+        from _pytest.mark.expression import Expression
+        return not Expression.compile(expression).evaluate(
+            lambda name, **kwargs: name == "ros")
+    except Exception:  # a pytest without this API: collect, deselect later
+        return False
+
+
+def pytest_ignore_collect(collection_path, config):
+    # Not even imported when deselected: test_node.py imports rclpy at the top.
+    if collection_path.name in ROS_MODULES and _ros_deselected(config):
+        return True
+    return None
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        module = item.path.name
+        name = item.originalname if hasattr(item, "originalname") else item.name
+        if module in ROS_MODULES or f"{module}::{name}" in ROS_TESTS:
+            item.add_marker(pytest.mark.ros)
+
+
+@pytest.hookimpl(wrapper=True)
+def pytest_runtest_call(item):
+    # A test that imports rclpy without the `ros` marker is an error (it would make
+    # `pytest -m "not ros"` load ROS); detectable only while rclpy is not yet loaded,
+    # i.e. in a `-m "not ros"` run, where the ROS modules are not even collected.
+    before = "rclpy" in sys.modules
+    result = yield  # re-raises the test's own failure
+    if not before and "rclpy" in sys.modules and item.get_closest_marker("ros") is None:
+        pytest.fail(f"{item.nodeid} imports rclpy but is not marked `ros`: add it to "
+                    "ROS_MODULES or ROS_TESTS in test/conftest.py", pytrace=False)
+    return result

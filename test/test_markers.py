@@ -1,0 +1,57 @@
+"""The `ros` marker (test/conftest.py): `pytest -m "not ros"` collects no ROS test module
+and loads no rclpy, and every test module that imports rclpy at its top is marked whole.
+
+At run time the conftest also fails any unmarked test that loads rclpy (checked in
+`-m "not ros"` runs, where rclpy is not loaded by collection)."""
+
+import ast
+import subprocess
+import sys
+from pathlib import Path
+
+from . import conftest
+
+TEST_DIR = Path(__file__).resolve().parent
+REPO = TEST_DIR.parent
+
+
+def _imports_rclpy_at_top(path: Path) -> bool:
+    for node in ast.parse(path.read_text(encoding="utf-8")).body:
+        names = ([a.name for a in node.names] if isinstance(node, ast.Import)
+                 else [node.module or ""] if isinstance(node, ast.ImportFrom) else [])
+        if any(n.split(".")[0] == "rclpy" for n in names):
+            return True
+    return False
+
+
+def test_modules_importing_rclpy_at_the_top_are_marked_whole():
+    offenders = [p.name for p in sorted(TEST_DIR.glob("test_*.py"))
+                 if _imports_rclpy_at_top(p) and p.name not in conftest.ROS_MODULES]
+    assert not offenders, f"add to ROS_MODULES in test/conftest.py: {offenders}"
+
+
+def test_marked_names_exist():
+    for name in conftest.ROS_MODULES:
+        assert (TEST_DIR / name).is_file(), name
+    for entry in conftest.ROS_TESTS:
+        module, test = entry.split("::")
+        assert f"def {test}(" in (TEST_DIR / module).read_text(encoding="utf-8"), entry
+
+
+def test_not_ros_collection_loads_no_rclpy():
+    code = ("import sys, pytest\n"
+            "rc = pytest.main(['-q', '-p', 'no:cacheprovider', '--collect-only', "
+            "'-m', 'not ros', 'test'])\n"
+            "print('RCLPY_LOADED', 'rclpy' in sys.modules)\n"
+            "sys.exit(rc)\n")
+    run = subprocess.run([sys.executable, "-c", code], cwd=REPO, capture_output=True,
+                         text=True, timeout=300)
+    assert run.returncode == 0, run.stdout[-2000:] + run.stderr[-2000:]
+    assert "RCLPY_LOADED False" in run.stdout
+    collected = [line for line in run.stdout.splitlines() if "::" in line]
+    assert collected, run.stdout[-2000:]
+    for module in conftest.ROS_MODULES:
+        assert not any(line.startswith(f"test/{module}::") for line in collected), module
+    for entry in conftest.ROS_TESTS:
+        assert not any(line.startswith(f"test/{entry}") for line in collected), entry
+    assert any(line.startswith("test/test_markers.py::") for line in collected)
