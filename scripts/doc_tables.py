@@ -1,0 +1,292 @@
+#!/usr/bin/env python3
+"""Render the documentation tables that restate code, from the code itself.
+
+Each table sits in a markdown file between the marker lines
+
+    <!-- BEGIN generated: NAME -->
+    ...
+    <!-- END generated: NAME -->
+
+and is rendered here from the source of truth: the parameter schema
+(``anchor_predictor.physics.parameters.SCHEMA``), the node settings
+(``anchor_predictor.tracking`` ``SETTING_SPECS``, ``node.frame_id``), the output contract
+(``anchor_predictor.tracking.outputs.OUTPUTS``) and the diagnostic statuses, which are
+produced by driving the pure ``Tracker`` into each situation and reading its ``status()``.
+
+    python scripts/doc_tables.py           # rewrite the blocks in README.md and docs/*.md
+    python scripts/doc_tables.py --check   # exit 1 if any block differs (what test_docs does)
+
+Pure: no rclpy, no rosbags, no matplotlib.
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+import sys
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+if str(REPO) not in sys.path:  # run as a script from a source tree
+    sys.path.insert(0, str(REPO))
+
+from anchor_predictor.physics.parameters import (SCHEMA, ParameterSpec,  # noqa: E402
+                                                 read_parameter_file)
+from anchor_predictor.tracking import outputs  # noqa: E402
+from anchor_predictor.tracking import tracker as tracking  # noqa: E402
+
+REGENERATE = "python scripts/doc_tables.py"
+BLOCK = re.compile(r"(<!-- BEGIN generated: (?P<name>[a-z_]+) -->\n)(?P<body>.*?)"
+                   r"(<!-- END generated: (?P=name) -->)", re.S)
+NS = 1_000_000_000
+LEVELS = {tracking.OK: "OK", tracking.WARN: "WARN", tracking.ERROR: "ERROR"}
+
+
+def _cell(text: str) -> str:
+    return str(text).replace("|", "\\|").replace("\n", " ")
+
+
+def _table(header: list[str], rows: list[list[str]]) -> str:
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(_cell(c) for c in row) + " |" for row in rows]
+    return "\n".join(lines) + "\n"
+
+
+def _default(spec: ParameterSpec) -> str:
+    if spec.default is None:
+        return "required"
+    return f"`{spec.default}`" if isinstance(spec.default, str) else f"{spec.default:g}"
+
+
+def _bundled() -> dict:
+    return read_parameter_file(REPO / "config" / "params.yaml")
+
+
+def _value(value) -> str:
+    if value is None:
+        return "-"
+    return f"`{value}`" if isinstance(value, str) else f"{value:g}"
+
+
+def parameters() -> str:
+    """The model parameters: the schema, and the bundled config/params.yaml values."""
+    bundled = _bundled()
+    rows = [[f"`{s.name}`", s.unit or "-", _default(s), _value(bundled.get(s.name)),
+             s.allowed(), s.description] for s in SCHEMA]
+    return _table(["name", "unit", "schema default", "config/params.yaml", "allowed",
+                   "meaning"], rows)
+
+
+def settings() -> str:
+    """The node's own settings (node.*), and use_sim_time."""
+    bundled = _bundled()
+    rows = [[f"`{s.name}`", s.unit or "-", _default(s), _value(bundled.get(s.name)),
+             s.allowed(), s.description] for s in tracking.SETTING_SPECS]
+    rows.append([f"`{tracking.FRAME_ID_NAME}`", "-", f"`{tracking.FRAME_ID_DEFAULT}`",
+                 _value(bundled.get(tracking.FRAME_ID_NAME)), "text",
+                 tracking.FRAME_ID_DESCRIPTION])
+    rows.append(["`use_sim_time`", "-", "false", _value(bundled.get("use_sim_time")),
+                 "bool", "Take time from /clock (bag replay); a standard rclpy parameter."])
+    return _table(["name", "unit", "default", "config/params.yaml", "allowed", "meaning"],
+                  rows)
+
+
+# What each output carries (the contract's topics, types and QoS come from OUTPUTS).
+OUTPUT_MEANING = {
+    outputs.PROFILE_TOPIC: "predicted tip depth, speed and acceleration from the "
+                           "measured state to rest (m, m/s, m/s^2, s)",
+    outputs.FINAL_DEPTH_TOPIC: "predicted tip depth at rest (m)",
+    outputs.IMPACT_SPEED_TOPIC: "predicted downward speed when the tip reaches the "
+                                "mudline (m/s); not published for a state in the soil",
+    outputs.DIAGNOSTICS_TOPIC: "one status, `<node name>" + outputs.STATUS_SUFFIX + "`",
+}
+
+
+def _qos(spec: outputs.QosSpec) -> str:
+    return (("reliable" if spec.reliable else "best effort") + ", "
+            + ("transient local" if spec.transient_local else "volatile")
+            + f", depth {spec.depth}")
+
+
+def output_topics() -> str:
+    """Every topic the node publishes (and the replay writes), from outputs.OUTPUTS."""
+    missing = set(outputs.OUTPUTS) - set(OUTPUT_MEANING)
+    if missing:
+        raise SystemExit(f"scripts/doc_tables.py: say what {sorted(missing)} carries in "
+                         "OUTPUT_MEANING")
+    rows = [[f"`{topic}`", f"`{kind}`", _qos(qos), OUTPUT_MEANING[topic]]
+            for topic, (kind, qos) in outputs.OUTPUTS.items()]
+    return _table(["topic (out)", "type", "QoS", "carries"], rows)
+
+
+# -- diagnostic statuses: each situation driven on a real Tracker ------------------------
+
+def _tracker():
+    params, settings, _ = tracking.load_config(None)
+    return tracking.Tracker(params, settings)
+
+
+def _s_waiting_height():
+    return _tracker(), 1 * NS
+
+
+def _s_waiting_prediction():
+    t = _tracker()
+    t.height(1 * NS, 30.0, now_ns=1 * NS)
+    return t, 1 * NS
+
+
+def _s_predicting():
+    t = _tracker()
+    t.height(1 * NS, 30.0, now_ns=1 * NS)
+    t.run_pending()
+    return t, 1 * NS
+
+
+def _s_in_soil():
+    t = _tracker()
+    t.height(1 * NS, 1.0, now_ns=1 * NS)
+    t.run_pending()
+    for i in range(1, 6):    # 20 m/s down for 0.5 s: the tip is 9 m into the clay
+        t.speed(1 * NS + i * NS // 10, -20.0, now_ns=1 * NS + i * NS // 10)
+    t.run_pending()
+    return t, 1 * NS + NS // 2
+
+
+def _s_rejected():
+    t = _tracker()
+    t.height(1 * NS, float("nan"), now_ns=1 * NS)
+    return t, 1 * NS
+
+
+def _s_failed():
+    t = _tracker()
+    t.height(1 * NS, 30.0, now_ns=1 * NS)
+    t.done(t.take(timeout=0), error="<reason>")
+    return t, 1 * NS
+
+
+def _s_stale():
+    t = _tracker()
+    t.height(1 * NS, 30.0, now_ns=1 * NS)
+    t.run_pending()
+    return t, 3 * NS
+
+
+def _s_no_fresh_height():
+    t = _tracker()
+    t.height(1 * NS, 30.0, now_ns=1 * NS)
+    t.run_pending()
+    for i in range(1, 21):   # hanging (speed 0) for 2 s, the altimeter silent
+        t.speed(1 * NS + i * NS // 10, 0.0, now_ns=1 * NS + i * NS // 10)
+    return t, 3 * NS
+
+
+def _s_dead_reckoning_stopped():
+    t = _tracker()
+    t.height(1 * NS, 30.0, now_ns=1 * NS)
+    t.speed(1 * NS + NS // 10, -5.0, now_ns=1 * NS + NS // 10)
+    t.run_pending()
+    t.speed(4 * NS, -5.0, now_ns=4 * NS)      # a 2.9 s gap in the speeds
+    return t, 4 * NS
+
+
+def _s_not_paired():
+    t = _tracker()
+    t.speed(1 * NS, 0.0, now_ns=1 * NS)
+    t.height(1 * NS + NS // 5, 30.0, now_ns=1 * NS + NS // 5)
+    return t, 1 * NS + NS // 5
+
+
+# (situation, when): in the order the status method decides.
+STATUS_SITUATIONS = (
+    (_s_failed, "the model cannot predict from the state with these parameters (e.g. a "
+                "soil too weak to stop the anchor); until the next successful prediction"),
+    (_s_rejected, "a bad input (`drop_height`, `speed`, `soil`, `parameter`); until the "
+                  f"next accepted input of that kind, at most {tracking.REJECTION_HOLD_S:g} "
+                  "s of node time"),
+    (_s_waiting_height, "no height yet, or since a reset"),
+    (_s_stale, "nothing fresh on any input"),
+    (_s_no_fresh_height, "speeds still come but the altimeter is silent while the "
+                         "dead-reckoned tip is still above the mudline"),
+    (_s_dead_reckoning_stopped, "a gap in the speed samples stopped the dead reckoning; "
+                                "until the next height"),
+    (_s_not_paired, "no speed sample near the (fresh) height's stamp; a stale height shows "
+                    "as `no fresh drop_height` above, whatever the IMU rate"),
+    (_s_waiting_prediction, "a state is pending, no prediction has finished yet"),
+    (_s_predicting, "the last prediction is from a paired altimeter height and speed"),
+    (_s_in_soil, "the last prediction is from a dead-reckoned state in the soil: normal "
+                 "once the tip is in the clay"),
+)
+
+
+def _generic(message: str) -> str:
+    message = re.sub(r"^\w+ rejected: .*", "<input> rejected: <reason>", message)
+    message = re.sub(r"^prediction failed: .*", "prediction failed: <reason>", message)
+    return re.sub(r"\b\d+(\.\d+)?\b", "...", message)
+
+
+def statuses() -> str:
+    """Level and message of the /diagnostics status in each situation."""
+    rows = []
+    for situation, when in STATUS_SITUATIONS:
+        t, now = situation()
+        status = t.status(now)
+        rows.append([LEVELS[status.level], f"`{_generic(status.message)}`", when])
+    return _table(["level", "message", "when"], rows)
+
+
+def status_keys() -> str:
+    """The key names of the status values, in order (``rejected <kind>`` per kind)."""
+    t, now = _s_rejected()
+    keys = [key for key, _ in t.status(now).values]
+    return ", ".join(f"`{k}`" for k in keys) + "\n"
+
+
+TABLES = {
+    "parameters": parameters,
+    "settings": settings,
+    "output_topics": output_topics,
+    "statuses": statuses,
+    "status_keys": status_keys,
+}
+
+
+def doc_files() -> list[Path]:
+    return [REPO / "README.md", *sorted((REPO / "docs").glob("*.md"))]
+
+
+def render(text: str) -> str:
+    """``text`` with every generated block rendered anew."""
+    def block(match: re.Match) -> str:
+        name = match["name"]
+        if name not in TABLES:
+            raise SystemExit(f"unknown generated block {name!r} (known: {', '.join(TABLES)})")
+        return match.group(1) + TABLES[name]() + match.group(4)
+    return BLOCK.sub(block, text)
+
+
+def stale_files() -> list[Path]:
+    """The doc files whose generated blocks differ from what the code renders now."""
+    return [p for p in doc_files() if p.is_file()
+            and render(p.read_text(encoding="utf-8")) != p.read_text(encoding="utf-8")]
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--check", action="store_true",
+                        help="change nothing; exit 1 if a block is out of date")
+    args = parser.parse_args(argv)
+    stale = stale_files()
+    if args.check:
+        for path in stale:
+            print(f"{path.relative_to(REPO)}: generated tables out of date; run {REGENERATE}")
+        return 1 if stale else 0
+    for path in stale:
+        path.write_text(render(path.read_text(encoding="utf-8")), encoding="utf-8")
+        print(f"updated {path.relative_to(REPO)}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
