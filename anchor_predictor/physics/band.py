@@ -157,16 +157,15 @@ class Ensemble:
         su0 = self._value(v, "soil.mudline_strength", count)
         k = self._value(v, "soil.strength_gradient", count)
         alpha = self._value(v, "soil.adhesion_factor", count)
-        scale = (self._value(v, "soil.strength_scale", count)
-                 if "soil.strength_scale" in ALL_SPECS else np.ones(count))
+        scale = self._value(v, "soil.strength_scale", count)
         # C = scale (su0 [(1 - alpha) Cn_su + alpha (Cn + Cs)_su] + k [same]_k).
         unit = {}
         for key, s0, kk in (("su", 1.0, 0.0), ("k", 0.0, 1.0)):
             for a in (0.0, 1.0):
                 unit[key, a] = PenetrationResistance(p.updated({
                     "soil.mudline_strength": s0, "soil.strength_gradient": kk,
-                    "soil.adhesion_factor": a, "uncertainty.parameters": [],
-                    "uncertainty.cov": []}))
+                    "soil.adhesion_factor": a, "soil.strength_scale": 1.0,
+                    "uncertainty.parameters": [], "uncertainty.cov": []}))
         bases = [unit["su", 0.0], unit["su", 1.0], unit["k", 0.0], unit["k", 1.0]]
         w = np.stack([scale * su0 * (1 - alpha), scale * su0 * alpha,
                       scale * k * (1 - alpha), scale * k * alpha], axis=1)
