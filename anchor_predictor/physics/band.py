@@ -26,13 +26,21 @@ from scipy.stats import norm, qmc
 
 from . import ensemble
 from .parameters import ALL_SPECS, Parameters
-from .prediction import (ATOL, MAX_DEPTH_M, MAX_HEIGHT_M, MAX_SPEED_M_S, MAX_TIME_S,
-                         MAX_TIP_DEPTH_M, RTOL, PredictionError, _finite)
+from .prediction import (MAX_DEPTH_M, MAX_HEIGHT_M, MAX_SPEED_M_S, MAX_TIME_S,
+                         MAX_TIP_DEPTH_M, PredictionError, _finite)
 from .resistance import PenetrationResistance
 from .water import WaterColumn
 
 PERCENTILES = (10.0, 50.0, 90.0)
 GRID_POINTS = 101
+# The ensemble's tolerances: looser than the scalar path's 1e-8 (which keeps the final
+# depth within ~1e-6 of converged); they keep every sample within ~1e-5 relative of the
+# scalar prediction (docs/uncertainty.md), well inside the 1e-4 required.
+RTOL = 1e-6
+ATOL = (1e-6, 1e-6)
+# The speed band is taken over the first samples only (a Sobol prefix of 2^12 points is
+# itself balanced): its percentiles move by far less than the band is wide.
+BAND_SAMPLES = 4096
 Z10, Z90 = float(norm.ppf(0.1)), float(norm.ppf(0.9))
 
 
@@ -260,16 +268,17 @@ def predict_band(params: Parameters, *, impact_speed: float | None = None,
     top = d0
     bottom = float(np.quantile(fd_ok, 0.995)) if len(fd_ok) else max(d0, 0.0) + 1.0
     grid = np.linspace(top, max(bottom, top + 1e-3), GRID_POINTS)
+    m = min(n, BAND_SAMPLES)
     ids, dd, uu, aa = soil.points
-    keep = ids < n
-    keep[keep] = ok[ids[keep]]
-    speeds = ensemble.speed_on_grid((ids[keep], dd[keep], uu[keep], aa[keep]), n, grid)
+    keep = ids < m
+    speeds = ensemble.speed_on_grid((ids[keep], dd[keep], uu[keep], aa[keep]), m, grid)
     if d0 < 0.0:
         above = grid < 0.0
         water = ensemble.water_speed(grid[above][None, :] - d0, u0, ens.submerged_weight,
-                                     ens.effective_mass, ens.drag_factor[:n, None])
+                                     ens.effective_mass, ens.drag_factor[:m, None])
         speeds[:, above] = water
-    band = np.percentile(speeds[ok], PERCENTILES, axis=0) if ok.any() else \
+    band_ok = ok[:m]
+    band = np.percentile(speeds[band_ok], PERCENTILES, axis=0) if band_ok.any() else \
         np.full((3, GRID_POINTS), np.nan)
     rows = final[n:]
     tornado = sorted((Tornado(name, low, high, float(rows[2 * j]), float(rows[2 * j + 1]))
