@@ -380,6 +380,6 @@ def speed_on_grid(points: tuple, n: int, grid_m: np.ndarray) -> np.ndarray:
     h01 = xx * xx * (3 - 2 * xx)
     h11 = xx * xx * (xx - 1)
     e = h00 * e0 + h10 * width * a[j] + h01 * e1 + h11 * width * a[j + 1]
-    out[inside] = np.sqrt(np.maximum(np.where(moving, e, e0), 0.0))
+    out[inside] = np.sqrt(2.0 * np.maximum(np.where(moving, e, e0), 0.0))
     out[before] = np.nan
     return out.reshape(n, len(grid_m))
