@@ -16,6 +16,9 @@
     band.depth_grid, band.speed_p10, band.speed_p50, band.speed_p90     # speed band
     band.tornado, band.failed                                           # sensitivity
 
+    plan = plan_drop(params, target_depth=35.0, confidence=0.9)   # docs/planning.md
+    plan.drop_height, plan.reachable, plan.max_reachable_depth          # m
+
 The model is Sharma (2019), J. Fluid Mech. Rapids, read as docs/model.md
 fixes it; see the modules shape, flow, clay, resistance (the physics), motion (the ODE
 solver), water (the free fall) and prediction (the driver).
@@ -25,7 +28,8 @@ from anchor_predictor.physics.parameters import (SCHEMA, ParameterError, Paramet
                          make_parameters)
 from anchor_predictor.physics.prediction import Prediction, PredictionError, Predictor, Profile, predict
 from anchor_predictor.physics.band import BandPrediction, Tornado, predict_band
+from anchor_predictor.physics.planning import DropPlan, plan_drop
 
-__all__ = ["SCHEMA", "BandPrediction", "ParameterError", "Parameters", "Prediction", "PredictionError",
+__all__ = ["SCHEMA", "BandPrediction", "DropPlan", "ParameterError", "Parameters", "Prediction", "PredictionError",
            "Predictor", "Profile", "Tornado", "load_parameters", "make_parameters", "predict",
-           "predict_band"]
+           "plan_drop", "predict_band"]

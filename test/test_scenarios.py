@@ -10,7 +10,7 @@ from anchor_predictor.model import load_parameters, predict
 from anchor_predictor.physics.shape import ovoid_volume
 
 SCENARIOS = Path(__file__).resolve().parent.parent / "config" / "scenarios"
-NAMES = ("figure3", "figure4_tyro86", "figure5_centrifuge")
+NAMES = ("figure3", "figure3_uncertain", "figure4_tyro86", "figure5_centrifuge")
 SPEEDS = (0.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0)
 
 # docs/model.md, "Reference values": U0 -> (final tip depth m, time to rest s, max speed m/s)
@@ -25,7 +25,7 @@ def load(name):
     return load_parameters(SCENARIOS / f"{name}.yaml")
 
 
-def test_the_three_scenarios_are_bundled():
+def test_the_scenarios_are_bundled():
     assert sorted(p.stem for p in SCENARIOS.glob("*.yaml")) == sorted(NAMES)
 
 

@@ -1,0 +1,134 @@
+"""``anchor-plan``: the release height that reaches a target tip embedment.
+
+    anchor-plan [--params-file SITE.yaml] --target-depth D [--confidence C]
+                [--start-speed u] [--json] [--plot PNG]
+
+The inverse of ``anchor-predict`` (``anchor_predictor.model.plan_drop``): the smallest
+height of the tip above the mudline from which the final tip depth reaches D with
+probability C over the ``uncertainty.*`` block of the parameter file (without one, the
+deterministic inverse). Exit status 0 with a plan; 1 when no release height reaches the
+target (one line naming the deepest reachable depth) or an output file cannot be
+written; 2 for a usage error, a bad parameter file or a bad target or confidence.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Sequence, TextIO
+
+from anchor_predictor.model import load_parameters, plan_drop
+from anchor_predictor.physics.parameters import ParameterError, default_params_path
+from anchor_predictor.physics.planning import DropPlan
+from anchor_predictor.physics.prediction import PredictionError
+
+PROG = "anchor-plan"
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog=PROG, description="The release height (tip above the mudline, m) from which "
+        "the anchor's tip ends at least --target-depth below the mudline with probability "
+        "--confidence over the parameter file's uncertainty.* block.",
+        epilog="Exit status 0 planned, 1 target not reachable from any height (or an "
+               "output not written), 2 usage error or bad input.")
+    parser.add_argument("--params-file", type=Path, metavar="FILE",
+                        help="ROS 2 parameter file (default: the bundled config/params.yaml)")
+    parser.add_argument("--target-depth", type=float, required=True, metavar="D",
+                        help="required final tip depth below the mudline, m (> 0)")
+    parser.add_argument("--confidence", type=float, default=0.5, metavar="C",
+                        help="probability of reaching at least D, strictly between 0 and 1 "
+                             "(default 0.5; without uncertainty.* the plan is deterministic)")
+    parser.add_argument("--start-speed", type=float, default=0.0, metavar="u",
+                        help="downward speed at release, m/s (default 0: at rest)")
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.add_argument("--plot", type=Path, metavar="PNG",
+                        help="final depth band against release height, target and plan marked")
+    return parser
+
+
+def plan_record(plan: DropPlan) -> dict:
+    """The JSON object of a plan (SI units in the key names)."""
+    return {
+        "target_depth_m": plan.target_depth,
+        "confidence": plan.confidence,
+        "deterministic": plan.deterministic,
+        "reachable": plan.reachable,
+        "drop_height_m": plan.drop_height,
+        "start_speed_m_s": plan.start_speed,
+        "impact_speed_m_s": plan.impact_speed,
+        "final_depth_p10_m": plan.final_depth_p10,
+        "final_depth_p50_m": plan.final_depth_p50,
+        "final_depth_p90_m": plan.final_depth_p90,
+        "quantile_depth_m": plan.quantile_depth,
+        "max_reachable_depth_m": plan.max_reachable_depth,
+        "terminal_speed_m_s": plan.terminal_speed,
+        "depth_per_height_m_m": plan.depth_per_height,
+        "mudline_release_suffices": plan.mudline_release_suffices,
+    }
+
+
+def format_plan(plan: DropPlan, params_path: Path) -> str:
+    """The text summary of a plan."""
+    how = ("deterministic (no uncertainty.* block)" if plan.deterministic
+           else f"{plan.confidence:.0%} confidence over "
+                + ", ".join(t.parameter for t in plan.band.tornado))
+    lines = [f"parameters {params_path}; target tip depth {plan.target_depth:.2f} m, {how}"]
+    if plan.mudline_release_suffices:
+        lines.append("a release with the tip at the mudline (0 m) already reaches it")
+    lines.append(f"release height: {plan.drop_height:.2f} m above the mudline "
+                 f"(start speed {plan.start_speed:g} m/s)")
+    lines.append(f"impact speed: {plan.impact_speed:.2f} m/s (terminal speed "
+                 f"{plan.terminal_speed:.2f} m/s)")
+    if plan.deterministic:
+        lines.append(f"final tip depth: {plan.final_depth_p50:.2f} m")
+    else:
+        lines.append(f"final tip depth: P10 {plan.final_depth_p10:.2f} m, P50 "
+                     f"{plan.final_depth_p50:.2f} m, P90 {plan.final_depth_p90:.2f} m")
+    if plan.depth_per_height is not None:
+        lines.append(f"sensitivity: {plan.depth_per_height * 100:.2f} cm of depth per m of "
+                     f"height; deepest from any height {plan.max_reachable_depth:.2f} m")
+        if plan.depth_per_height < 0.01:
+            lines.append("note: near the terminal speed, more height gains little depth")
+    return "\n".join(lines)
+
+
+def _error(stream: TextIO, message: str) -> None:
+    stream.write(f"{PROG}: error: {' '.join(str(message).split())}\n")
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        params_path = args.params_file or default_params_path()
+        params = load_parameters(params_path)
+        plan = plan_drop(params, args.target_depth, args.confidence, args.start_speed)
+    except (ParameterError, PredictionError) as exc:
+        _error(sys.stderr, exc)
+        return 2
+    if args.json:
+        sys.stdout.write(json.dumps(plan_record(plan), allow_nan=False) + "\n")
+    elif plan.reachable:
+        sys.stdout.write(format_plan(plan, params_path) + "\n")
+    sys.stdout.flush()   # the plan before any notice on stderr
+    status = 0
+    if not plan.reachable:
+        sys.stderr.write(f"{PROG}: target not reachable: {plan.target_depth:g} m is deeper "
+                         f"than the deepest reachable tip depth {plan.max_reachable_depth:.2f}"
+                         f" m at {plan.confidence:.0%} confidence from any release height\n")
+        status = 1
+    if args.plot is not None:
+        from anchor_predictor.plots.planning import write_plan_plot  # matplotlib on demand
+        try:
+            write_plan_plot(args.plot, params, plan)
+            print(f"{PROG}: wrote {args.plot}", file=sys.stderr)
+        except OSError as exc:
+            _error(sys.stderr, f"cannot write {exc.filename or ''}: {exc.strerror or exc}")
+            return 1
+    return status
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,245 @@
+"""Drop planning: the release height that reaches a target tip embedment with a stated
+confidence, the inverse of a prediction (docs/planning.md).
+
+For a release at rest (or at ``start_speed``) with the tip H above the mudline, let
+D_q(H) be the q-quantile of the final tip depth over the parameters' uncertainty
+(``uncertainty.*``, :mod:`.band`), q = 1 - confidence: the tip ends at least D_q(H)
+deep with probability ``confidence``. The plan is the smallest H with D_q(H) = target.
+Without an ``uncertainty.*`` block D_q is the deterministic final depth of
+:func:`.prediction.predict`, whatever the confidence.
+
+D_q grows with H (a higher release hits faster) but levels off: the free fall tends to
+the terminal speed (:meth:`.water.WaterColumn.terminal_speed`), so the deepest depth any
+release reaches, D_q at the schema's height limit, is finite. A target beyond it cannot
+be planned; near it each extra metre of height buys little, and the plan says how
+little (``depth_per_height``).
+
+Root finding: ``scipy.optimize.brentq`` on [0, MAX_HEIGHT_M]. With a band, the quantile
+of a Sobol prefix (``COARSE_SAMPLES`` points, the same sequence) brackets the root
+cheaply; the full ensemble then takes secant steps from there to within
+``DEPTH_TOLERANCE_M``, a small fraction of the band's sampling error.
+Units: m, m/s.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import brentq
+
+from .band import BandPrediction, predict_band
+from .numbers import finite_number
+from .parameters import Parameters
+from .prediction import MAX_HEIGHT_M, MAX_SPEED_M_S, Prediction, PredictionError, predict
+from .water import WaterColumn
+
+# Stop when the planned height's quantile is this close to the target (m).
+DEPTH_TOLERANCE_M = 0.005
+HEIGHT_TOLERANCE_M = 1e-3
+# Sobol prefix that brackets the root before the full ensemble refines it.
+COARSE_SAMPLES = 512
+MAX_REFINEMENTS = 8
+# The full ensemble checks a mudline release only when the prefix is this close (m).
+MARGIN_M = 0.5
+
+
+@dataclass(frozen=True)
+class DropPlan:
+    """Result of :func:`plan_drop` (SI units).
+
+    ``drop_height`` is None when the target cannot be reached at this confidence; then
+    ``max_reachable_depth`` says how deep the tip gets from the highest release the
+    schema allows (MAX_HEIGHT_M), which is as deep as any release gets.
+    """
+
+    target_depth: float              # m, tip below the mudline
+    confidence: float                # probability of reaching at least the target
+    reachable: bool
+    drop_height: float | None        # m, tip above the mudline at release
+    start_speed: float               # m/s, downward at release
+    impact_speed: float | None       # m/s at the mudline (P50 with a band)
+    final_depth_p10: float | None    # m, at the planned height
+    final_depth_p50: float | None
+    final_depth_p90: float | None
+    quantile_depth: float | None     # m, the (1 - confidence) quantile at the height
+    max_reachable_depth: float       # m, that quantile from MAX_HEIGHT_M
+    terminal_speed: float            # m/s, nominal parameters
+    depth_per_height: float | None   # m of depth per m of extra height at the plan
+    mudline_release_suffices: bool   # the target is reached from H = 0 already
+    band: BandPrediction | None      # at the planned height (None: deterministic)
+    prediction: Prediction | None    # nominal parameters, at the planned height
+    evaluations: int                 # model evaluations of the root search
+
+    @property
+    def deterministic(self) -> bool:
+        return self.band is None
+
+
+def _confidence(value) -> float:
+    try:
+        c = finite_number(value)
+    except (TypeError, ValueError):
+        raise PredictionError(f"confidence = {value!r}: must be a number strictly "
+                              "between 0 and 1 (e.g. 0.9 for 90 %)") from None
+    if not 0.0 < c < 1.0:
+        raise PredictionError(f"confidence = {value!r}: must be strictly between 0 and 1 "
+                              "(0 and 1 ask for certainty the model cannot give)")
+    return c
+
+
+def _target(value) -> float:
+    try:
+        d = finite_number(value)
+    except (TypeError, ValueError):
+        raise PredictionError(f"target_depth = {value!r}: must be a finite number "
+                              "(m, tip below the mudline)") from None
+    if d <= 0.0:
+        raise PredictionError(f"target_depth = {value!r} m: must be > 0 (tip below the "
+                              "mudline)")
+    return d
+
+
+class _Quantile:
+    """D_q(H): the (1 - confidence) quantile of the final depth from a release at H, on
+    the full ensemble or (``coarse``) on its Sobol prefix; bands are kept by height."""
+
+    def __init__(self, params: Parameters, q: float, start_speed: float):
+        self.params, self.q, self.start_speed = params, q, start_speed
+        self.evaluations = 0
+        self.banded = bool(params.uncertainty_parameters)
+        self.coarse_params = params.updated({"uncertainty.samples": min(
+            COARSE_SAMPLES, params.uncertainty_samples)}) if self.banded else params
+        self._bands: dict[tuple[float, bool], BandPrediction] = {}
+
+    def band(self, height: float, coarse: bool = False) -> BandPrediction:
+        key = (height, coarse)
+        if key not in self._bands:
+            self.evaluations += 1
+            self._bands[key] = predict_band(self.coarse_params if coarse else self.params,
+                                            drop_height=height, speed=self.start_speed)
+        return self._bands[key]
+
+    def of_band(self, band: BandPrediction) -> float:
+        depths = band.final_depth[np.isfinite(band.final_depth)]
+        if depths.size == 0:
+            raise PredictionError("no sample of the band comes to rest: no plan")
+        return float(np.quantile(depths, self.q))
+
+    def __call__(self, height: float, coarse: bool = False) -> float:
+        if not self.banded:
+            self.evaluations += 1
+            return predict(self.params, drop_height=height,
+                           speed=self.start_speed).final_depth
+        return self.of_band(self.band(height, coarse))
+
+
+def plan_drop(params: Parameters, target_depth: float, confidence: float = 0.5,
+              start_speed: float = 0.0) -> DropPlan:
+    """The smallest release height H (m, tip above the mudline) from which the final
+    tip depth reaches ``target_depth`` (m) with probability ``confidence`` over the
+    parameters' uncertainty; the deterministic inverse without ``uncertainty.*``.
+
+    Parameters
+    ----------
+    params : Parameters
+        Site and anchor; ``uncertainty.*`` makes the plan probabilistic.
+    target_depth : float
+        Required final tip embedment below the mudline, m (> 0).
+    confidence : float
+        Probability of reaching at least the target, strictly between 0 and 1.
+    start_speed : float
+        Downward speed at release, m/s (0: released at rest).
+
+    Returns
+    -------
+    DropPlan
+        With ``reachable`` False and ``drop_height`` None when no release height
+        reaches the target (the free fall is limited by the terminal speed).
+
+    Raises
+    ------
+    PredictionError
+        For a bad target, confidence or start speed.
+    """
+    target, c = _target(target_depth), _confidence(confidence)
+    try:
+        u0 = finite_number(start_speed)
+    except (TypeError, ValueError):
+        raise PredictionError(f"start_speed = {start_speed!r}: must be a finite number "
+                              "(m/s)") from None
+    if not 0.0 <= u0 <= MAX_SPEED_M_S:
+        raise PredictionError(f"start_speed = {start_speed!r} m/s: must be within "
+                              f"[0, {MAX_SPEED_M_S:g}]")
+    quantile = _Quantile(params, 1.0 - c, u0)
+    terminal = WaterColumn.from_parameters(params).terminal_speed()
+    # The coarse quantile decides the bracket; the full one only where it matters.
+    coarse_top, coarse_bottom = quantile(MAX_HEIGHT_M, True), quantile(0.0, True)
+    deepest = quantile(MAX_HEIGHT_M)
+    if deepest < target:
+        return DropPlan(target, c, False, None, u0, None, None, None, None, None, deepest,
+                        terminal, None, False, None, None, quantile.evaluations)
+    at_mudline = quantile(0.0) if coarse_bottom >= target - MARGIN_M else -math.inf
+    if at_mudline >= target:
+        height = 0.0
+    elif not quantile.banded:
+        height = brentq(lambda h: quantile(h) - target, 0.0, MAX_HEIGHT_M,
+                        xtol=HEIGHT_TOLERANCE_M)
+    else:
+        height = _banded_root(quantile, target, coarse_top, coarse_bottom)
+    return _plan_at(quantile, params, target, c, u0, height, deepest, terminal,
+                    at_mudline >= target)
+
+
+def _banded_root(quantile: _Quantile, target: float, coarse_top: float,
+                 coarse_bottom: float) -> float:
+    """H with D_q(H) = target on the full ensemble: bracketed on the Sobol prefix, then
+    secant steps on the full ensemble (D_q is smooth and monotone in H)."""
+    if coarse_bottom >= target:
+        h0 = 0.0
+    elif coarse_top <= target:
+        h0 = MAX_HEIGHT_M
+    else:
+        h0 = brentq(lambda h: quantile(h, True) - target, 0.0, MAX_HEIGHT_M, xtol=0.25, rtol=1e-4)
+    lo, hi = 0.0, MAX_HEIGHT_M
+    g0 = quantile(h0) - target
+    if abs(g0) <= DEPTH_TOLERANCE_M:
+        return h0
+    # The secant's first slope: the coarse one, which the full one resembles.
+    dh = max(0.5, 0.01 * h0)
+    up = min(h0 + dh, MAX_HEIGHT_M)
+    slope = (quantile(up, True) - quantile(max(up - dh, 0.0), True)) / dh
+    for _ in range(MAX_REFINEMENTS):
+        lo, hi = (max(lo, h0), hi) if g0 < 0.0 else (lo, min(hi, h0))
+        h1 = h0 - g0 / slope if slope > 0.0 else 0.5 * (lo + hi)
+        if not lo < h1 < hi:
+            h1 = 0.5 * (lo + hi)
+        g1 = quantile(h1) - target
+        if abs(g1) <= DEPTH_TOLERANCE_M or hi - lo <= HEIGHT_TOLERANCE_M:
+            return h1
+        slope = (g1 - g0) / (h1 - h0) if h1 != h0 else 0.0
+        h0, g0 = h1, g1
+    return h0
+
+
+def _plan_at(quantile: _Quantile, params: Parameters, target: float, c: float, u0: float,
+             height: float, deepest: float, terminal: float,
+             mudline: bool) -> DropPlan:
+    nominal = predict(params, drop_height=height, speed=u0)
+    band = quantile.band(height) if quantile.banded else None
+    # Sensitivity: one-sided difference over 1 m (or 1 % of the height).
+    dh = max(1.0, 0.01 * height)
+    if band is None:
+        d_here, (p10, p50, p90) = nominal.final_depth, (nominal.final_depth,) * 3
+        impact = nominal.impact_speed
+        slope = (quantile(min(height + dh, MAX_HEIGHT_M)) - d_here) / dh
+    else:
+        d_here = quantile.of_band(band)
+        p10, p50, p90 = band.final_depth_p10, band.final_depth_p50, band.final_depth_p90
+        impact = band.impact_speed_p50
+        slope = (quantile(min(height + dh, MAX_HEIGHT_M), True)
+                 - quantile(height, True)) / dh
+    return DropPlan(target, c, True, float(height), u0, impact, p10, p50, p90, d_here,
+                    deepest, terminal, float(slope) if math.isfinite(slope) else None,
+                    mudline, band, nominal, quantile.evaluations)

@@ -1,0 +1,78 @@
+"""PNG of ``anchor-plan --plot``: the final tip depth against the release height.
+
+With a band, the P10-P90 range and the P50 of the final depth (curves from the Sobol
+prefix the planner brackets with, the planned point from the full ensemble), the
+(1 - confidence) quantile the plan solves for, the target and the planned height; without
+one, the deterministic curve. Depth is on a downward axis. Agg canvas, no display.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+from anchor_predictor.physics.band import predict_band
+from anchor_predictor.physics.parameters import Parameters
+from anchor_predictor.physics.planning import COARSE_SAMPLES, DropPlan
+from anchor_predictor.physics.prediction import predict
+
+DPI = 130
+GRID_POINTS = 31
+
+
+def _heights(plan: DropPlan) -> np.ndarray:
+    top = 2.0 * plan.drop_height if plan.reachable and plan.drop_height > 0 else 100.0
+    return np.linspace(0.0, max(top, 10.0), GRID_POINTS)
+
+
+def write_plan_plot(path: str | Path, params: Parameters, plan: DropPlan) -> Path:
+    """Write the figure to ``path`` (parent folders created) and return the path."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    heights = _heights(plan)
+    fig = Figure(figsize=(7.5, 5.0), dpi=DPI)
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot(1, 1, 1)
+    if params.uncertainty_parameters:
+        coarse = params.updated({"uncertainty.samples": min(COARSE_SAMPLES,
+                                                             params.uncertainty_samples)})
+        q = 1.0 - plan.confidence
+        rows = []
+        for h in heights:
+            band = predict_band(coarse, drop_height=float(h), speed=plan.start_speed)
+            depths = band.final_depth[np.isfinite(band.final_depth)]
+            rows.append((band.final_depth_p10, band.final_depth_p50, band.final_depth_p90,
+                         np.quantile(depths, q)))
+        p10, p50, p90, pq = np.array(rows).T
+        ax.fill_between(heights, p10, p90, color="tab:blue", alpha=0.2,
+                        label="final depth P10-P90")
+        ax.plot(heights, p50, color="tab:blue", label="final depth P50")
+        ax.plot(heights, pq, color="tab:red", ls="--",
+                label=f"reached with {plan.confidence:.0%} confidence")
+    else:
+        depth = [predict(params, drop_height=float(h), speed=plan.start_speed).final_depth
+                 for h in heights]
+        ax.plot(heights, depth, color="tab:blue", label="final depth (deterministic)")
+    ax.axhline(plan.target_depth, color="k", lw=0.8, label=f"target {plan.target_depth:g} m")
+    ax.axhline(plan.max_reachable_depth, color="0.5", lw=0.8, ls=":",
+               label=f"deepest from any height {plan.max_reachable_depth:.1f} m")
+    if plan.reachable:
+        ax.axvline(plan.drop_height, color="tab:green", lw=1.0)
+        ax.plot([plan.drop_height], [plan.quantile_depth], "o", color="tab:green",
+                label=f"plan: H = {plan.drop_height:.1f} m")
+        title = (f"Release {plan.drop_height:.1f} m above the mudline for a tip depth of "
+                 f"at least {plan.target_depth:g} m")
+    else:
+        title = f"Target {plan.target_depth:g} m not reachable from any release height"
+    ax.set_title(title, fontsize=10)
+    ax.set_xlabel("release height of the tip above the mudline H (m)")
+    ax.set_ylabel("final tip depth below the mudline (m)")
+    ax.invert_yaxis()
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="lower right")
+    fig.tight_layout()
+    fig.savefig(path, format="png")
+    return path

@@ -1,0 +1,165 @@
+"""Drop planning (anchor_predictor.physics.planning, anchor-plan) against independent truth:
+the forward prediction from the planned height, the parameters' own quantiles, the band
+recomputed at the plan, and the terminal-speed limit of the free fall."""
+
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.stats import norm
+
+from anchor_predictor.model import (PredictionError, load_parameters, plan_drop, predict,
+                                    predict_band)
+from anchor_predictor.physics.band import lognormal
+from anchor_predictor.physics.prediction import MAX_HEIGHT_M
+
+from .helpers import PARAMS_FILE, REPO
+
+UNCERTAIN = REPO / "config" / "scenarios" / "figure3_uncertain.yaml"
+SCRIPT = Path(sys.executable).parent / "anchor-plan"
+COMMAND = [str(SCRIPT)] if SCRIPT.exists() else [sys.executable, "-m",
+                                                  "anchor_predictor.cli.plan"]
+
+
+@pytest.fixture(scope="module")
+def params():
+    return load_parameters(PARAMS_FILE)
+
+
+@pytest.mark.parametrize("target", [31.0, 35.0, 40.0, 50.0, 60.0])
+def test_deterministic_plan_reaches_the_target_when_predicted_forward(params, target):
+    plan = plan_drop(params, target)
+    assert plan.reachable and plan.deterministic
+    forward = predict(params, drop_height=plan.drop_height)
+    assert abs(forward.final_depth - target) < 0.01
+    assert plan.impact_speed == pytest.approx(forward.impact_speed, rel=1e-9)
+    # The smallest such height: 5 cm lower falls short.
+    assert predict(params, drop_height=max(plan.drop_height - 0.05, 0.0)).final_depth \
+        < target
+
+
+def test_final_depth_grows_with_height_and_levels_off_at_the_terminal_speed(params):
+    heights = [0.0, 2.0, 5.0, 10.0, 20.0, 40.0, 80.0, 160.0, 320.0, 640.0, 1280.0]
+    depths = [predict(params, drop_height=h).final_depth for h in heights]
+    assert all(b > a for a, b in zip(depths, depths[1:]))
+    # Gains shrink: the free fall approaches the terminal speed.
+    gains = np.diff(depths) / np.diff(heights)
+    assert all(b < a for a, b in zip(gains, gains[1:]))
+    terminal = predict(params, drop_height=MAX_HEIGHT_M)
+    assert terminal.final_depth - depths[-1] < 0.01
+    assert terminal.final_depth == pytest.approx(predict(
+        params, impact_speed=plan_drop(params, 40.0).terminal_speed).final_depth, abs=1e-3)
+
+
+def test_a_target_in_the_flat_part_is_planned_and_flagged(params):
+    deepest = predict(params, drop_height=MAX_HEIGHT_M).final_depth
+    plan = plan_drop(params, deepest - 0.05)
+    assert plan.reachable and plan.drop_height > 300.0
+    assert abs(predict(params, drop_height=plan.drop_height).final_depth
+               - (deepest - 0.05)) < 0.01
+    assert plan.depth_per_height < 1e-3     # m per m: more height buys almost nothing
+
+
+def test_an_unreachable_target_names_the_deepest_depth_and_plans_nothing(params):
+    deepest = predict(params, drop_height=MAX_HEIGHT_M).final_depth
+    plan = plan_drop(params, deepest + 0.5)
+    assert not plan.reachable
+    assert plan.drop_height is None and plan.final_depth_p50 is None
+    assert plan.max_reachable_depth == pytest.approx(deepest, abs=1e-9)
+
+
+def test_a_target_shallower_than_a_mudline_release_reaches_needs_no_height(params):
+    at_mudline = predict(params, drop_height=0.0).final_depth
+    plan = plan_drop(params, at_mudline - 2.0)
+    assert plan.reachable and plan.drop_height == 0.0 and plan.mudline_release_suffices
+    assert plan.final_depth_p50 == pytest.approx(at_mudline)
+
+
+def test_a_start_speed_lowers_the_plan(params):
+    at_rest, moving = plan_drop(params, 45.0), plan_drop(params, 45.0, start_speed=8.0)
+    assert moving.drop_height < at_rest.drop_height
+    assert abs(predict(params, drop_height=moving.drop_height, speed=8.0).final_depth
+               - 45.0) < 0.01
+
+
+@pytest.mark.parametrize("confidence", [0.0, 1.0, math.nan, -0.1, 1.5, "0.9", True])
+def test_bad_confidence_is_refused_by_name(params, confidence):
+    with pytest.raises(PredictionError, match="confidence"):
+        plan_drop(params, 35.0, confidence)
+
+
+@pytest.mark.parametrize("target", [0.0, -3.0, math.inf, math.nan])
+def test_bad_target_is_refused_by_name(params, target):
+    with pytest.raises(PredictionError, match="target_depth"):
+        plan_drop(params, target)
+
+
+def test_one_varied_parameter_plans_to_its_own_quantile(params):
+    """With the strength scale alone uncertain (the final depth falls as it grows), the
+    depth reached with 90 % confidence is the prediction at the scale's own P90."""
+    cov = 0.3
+    uncertain = params.updated({"uncertainty.parameters": ["soil.strength_scale"],
+                                "uncertainty.cov": [cov]})
+    plan = plan_drop(uncertain, 36.0, confidence=0.9)
+    assert plan.reachable and not plan.deterministic
+    scale_p90 = float(lognormal(1.0, cov, norm.ppf(0.9)))
+    at_quantile = predict(params.updated({"soil.strength_scale": scale_p90}),
+                          drop_height=plan.drop_height).final_depth
+    assert at_quantile == pytest.approx(36.0, abs=0.03)   # Sobol sampling error
+
+
+def test_the_band_at_the_plan_has_its_quantile_at_the_target():
+    uncertain = load_parameters(UNCERTAIN)
+    plan = plan_drop(uncertain, 35.0, confidence=0.9)
+    band = predict_band(uncertain, drop_height=plan.drop_height)
+    depths = band.final_depth[np.isfinite(band.final_depth)]
+    assert np.quantile(depths, 0.1) == pytest.approx(35.0, abs=0.01)
+    assert plan.final_depth_p10 == pytest.approx(band.final_depth_p10)
+    # A higher confidence asks for a higher release.
+    assert plan_drop(uncertain, 35.0, confidence=0.5).drop_height < plan.drop_height
+
+
+def _run(*args):
+    return subprocess.run(COMMAND + list(args), capture_output=True, text=True,
+                          timeout=120, cwd=REPO)
+
+
+def test_cli_json_plan_is_the_library_plan(params):
+    result = _run("--params-file", str(PARAMS_FILE), "--target-depth", "40", "--json")
+    assert result.returncode == 0, result.stderr
+    record = json.loads(result.stdout)
+    plan = plan_drop(params, 40.0)
+    assert record["reachable"] is True
+    assert record["drop_height_m"] == pytest.approx(plan.drop_height)
+    assert record["impact_speed_m_s"] == pytest.approx(plan.impact_speed)
+    for key in ("final_depth_p10_m", "final_depth_p50_m", "final_depth_p90_m",
+                "max_reachable_depth_m"):
+        assert math.isfinite(record[key])
+
+
+def test_cli_unreachable_target_exits_1_with_one_line(params):
+    result = _run("--params-file", str(PARAMS_FILE), "--target-depth", "500")
+    assert result.returncode == 1
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and "not reachable" in lines[0]
+    deepest = predict(params, drop_height=MAX_HEIGHT_M).final_depth
+    assert f"{deepest:.2f} m" in lines[0]
+    assert result.stdout == ""
+
+
+def test_cli_bad_confidence_exits_2(params):
+    result = _run("--params-file", str(PARAMS_FILE), "--target-depth", "35",
+                  "--confidence", "1")
+    assert result.returncode == 2 and "confidence" in result.stderr
+
+
+def test_cli_plot_is_a_png(tmp_path):
+    out = tmp_path / "plan.png"
+    result = _run("--params-file", str(PARAMS_FILE), "--target-depth", "35",
+                  "--plot", str(out))
+    assert result.returncode == 0, result.stderr
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
