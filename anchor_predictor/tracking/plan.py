@@ -1,0 +1,119 @@
+"""The node's drop plan: the release height it recommends for ``plan.target_depth``.
+
+No rclpy here. With ``plan.target_depth`` > 0 the node asks :func:`compute_plan`
+(``plan_drop``, docs/planning.md) for the smallest release height from which the tip
+ends at least that deep with probability ``plan.confidence`` over the site's
+``uncertainty.*`` block, whenever the parameters, the soil or the plan settings change
+(not on every measurement: the plan does not depend on the measured state). Output,
+latched like ``final_depth``:
+
+* ``recommended_drop_height``: std_msgs/Float64, m of the tip above the mudline; NaN
+  when the target cannot be reached from any height (no number pretending to be a plan;
+  /diagnostics says how deep the tip can get).
+
+/diagnostics carries the plan's key values and the measured hang height against it.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+from anchor_predictor.physics.parameters import Parameters, ParameterSpec
+from anchor_predictor.physics.planning import DropPlan, plan_drop
+
+from .outputs import LATCHED, QosSpec
+from .status import fmt
+
+TARGET_NAME, CONFIDENCE_NAME = "plan.target_depth", "plan.confidence"
+PLAN_SPECS: tuple[ParameterSpec, ...] = (
+    ParameterSpec(TARGET_NAME, "m", "Target final tip depth below the mudline for the "
+                  "recommended release height (recommended_drop_height); 0 = no plan.",
+                  0.0, minimum=0.0, maximum=1000.0),
+    # 0.9 rather than the library's 0.5: a go/no-go call on deck wants the depth that
+    # is reached nine times in ten, not a coin flip.
+    ParameterSpec(CONFIDENCE_NAME, "", "Probability with which the tip reaches at least "
+                  "plan.target_depth over the site's uncertainty.* block (deterministic "
+                  "without one).", 0.9, minimum=0.0, minimum_inclusive=False, maximum=1.0,
+                  maximum_inclusive=False),
+)
+RECOMMENDED_DROP_HEIGHT_TOPIC = "recommended_drop_height"
+PLAN_OUTPUTS: dict[str, tuple[str, QosSpec]] = {
+    RECOMMENDED_DROP_HEIGHT_TOPIC: ("std_msgs/msg/Float64", LATCHED),
+}
+
+
+@dataclass(frozen=True)
+class PlanRequest:
+    """What a plan is computed from: the parameter set and the plan settings."""
+
+    seq: int
+    params: Parameters
+    target_depth: float     # m
+    confidence: float
+
+    @property
+    def key(self) -> tuple:
+        """Requests with the same key have the same plan."""
+        return (self.params, self.target_depth, self.confidence)
+
+
+@dataclass(frozen=True)
+class PlanDone:
+    """A plan computed (or failed) for a request, and what it cost."""
+
+    request: PlanRequest
+    plan: DropPlan | None
+    error: str
+    compute_s: float
+
+
+def compute_plan(request: PlanRequest) -> PlanDone:
+    """Run plan_drop for a request, timed; a failure is reported, not raised."""
+    started = time.perf_counter()
+    try:
+        plan, error = plan_drop(request.params, request.target_depth,
+                                request.confidence), ""
+    except Exception as exc:  # noqa: BLE001 -- reported, the worker goes on
+        plan, error = None, f"{type(exc).__name__}: {exc}"
+    return PlanDone(request, plan, error, time.perf_counter() - started)
+
+
+def recommended_height(done: PlanDone) -> float:
+    """Return the value of ``recommended_drop_height``: the plan's height (m), or NaN."""
+    plan = done.plan
+    return plan.drop_height if plan is not None and plan.reachable else math.nan
+
+
+def plan_values(done: PlanDone | None, target_depth: float, confidence: float,
+                hang_height_m: float | None, computing: bool) -> tuple[tuple[str, str], ...]:
+    """Return the plan's /diagnostics key values (empty while no plan is asked for).
+
+    ``hang_height_m`` is the newest measured drop height (None: none yet); it is shown
+    against the recommendation, above (+) or below (-) it.
+    """
+    if target_depth <= 0.0:
+        return ()
+    items = [("plan target_depth (m)", fmt(target_depth, 3)),
+             ("plan confidence", fmt(confidence, 3)),
+             ("plan state", "computing" if computing else "idle")]
+    if done is None or done.request.target_depth != target_depth \
+            or done.request.confidence != confidence:
+        return tuple(items)
+    if done.plan is None:
+        return tuple(items + [("plan error", done.error)])
+    plan = done.plan
+    items += [("plan reachable", "true" if plan.reachable else "false"),
+              ("plan max_reachable_depth (m)", fmt(plan.max_reachable_depth)),
+              ("plan compute_time (ms)", fmt(done.compute_s * 1e3, 1))]
+    if not plan.reachable:
+        return tuple(items + [("plan drop_height (m)", "")])
+    items += [("plan drop_height (m)", fmt(plan.drop_height)),
+              ("plan impact_speed (m/s)", fmt(plan.impact_speed))]
+    if hang_height_m is not None:
+        gap = hang_height_m - plan.drop_height
+        side = "above" if gap >= 0.0 else "below"
+        items += [("hang_height (m)", fmt(hang_height_m)),
+                  ("hang_height vs plan (m)", f"{gap:+.3f} ({side} the plan)")]
+    return tuple(items)
