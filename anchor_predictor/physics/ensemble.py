@@ -68,8 +68,9 @@ class SoilTables:
     per sample), as cubics in s = sqrt(tip depth) on the nominal spline's intervals.
 
     One more row holds the fully embedded anchor, where each coefficient is affine in
-    h = s^2 - R/2, i.e. the cubic 0 s^3 + slope s^2 + 0 s + (value - slope R/2) in s
-    itself: every sample then costs one gather and one Horner scheme.
+    h = s^2 - R/2: with w = s - s_L (s_L = sqrt(length), the last knot) that is the
+    cubic 0 w^3 + slope w^2 + 2 slope s_L w + (value + slope (length - R/2)), so every
+    sample costs one index, one gather and one Horner scheme whatever its depth.
     """
 
     def __init__(self, nominal: PenetrationResistance, strength: list):
@@ -79,8 +80,9 @@ class SoilTables:
         table = np.concatenate(cols, axis=2)                      # (intervals, 4, F)
         full0 = np.concatenate([v0[:3], [v for _, v, _ in strength]])
         slope = np.concatenate([s0[:3], [sl for _, _, sl in strength]])
-        beyond = np.stack([np.zeros_like(slope), slope, np.zeros_like(slope),
-                           full0 - slope * half])[None]
+        s_l = nominal.table.s_grid[-1]
+        beyond = np.stack([np.zeros_like(slope), slope, 2.0 * slope * s_l,
+                           full0 + slope * (s_l * s_l - half)])[None]
         table = np.concatenate([table, beyond], axis=0)
         self.fields = table.shape[2]
         # (power, field, interval): a gather per power gives contiguous (field, n) rows.
@@ -110,11 +112,9 @@ def acceleration(tables: SoilTables, density_ratio, strength_weights, rate_param
     (2.1) as (m + M_a) du/dt = m g - N_0 with R_f of (2.11)."""
     t = tables
     s = np.sqrt(np.maximum(d, 0.0))
-    i = (s * (1.0 / t.ds)).astype(np.intp)
-    # The last row (index panels) is the fully embedded anchor, a cubic in s itself.
-    beyond = d >= t.length
-    i = np.where(beyond, t.panels, np.minimum(i, t.panels - 1))
-    x = np.where(beyond, s, s - i * t.ds)
+    # Row i covers s in [i ds, (i + 1) ds); row ``panels`` all of s >= s_L.
+    i = np.minimum((s * (1.0 / t.ds)).astype(np.intp), t.panels)
+    x = s - i * t.ds
     c0, c1, c2, c3 = t.coef
     # Horner in place: temporaries of (fields, n) cost more than the arithmetic.
     v = c0.take(i, axis=1)
@@ -216,26 +216,39 @@ def integrate_soil(tables: SoilTables, density_ratio, strength_weights, rate_par
     # others are the kinks where the scalar path restarts (full embedment, rate law).
     events = ((1, 0.0, -1), (0, length, +1), (1, u_ref, +1), (1, u_ref, -1))
     A, B, E = _A, _B, _E
-    kd = np.empty((7, len(ids)))
-    ku = np.empty((7, len(ids)))
+    y = np.stack([d, u])               # (2, n): depth and speed
+    scale0 = np.array([[atol_d], [atol_u]])
     while len(ids):
         steps += 1
-        tiny = 10.0 * (np.nextafter(np.abs(t), np.inf) - np.abs(t))
-        bad = (t > t_max) | (d > d_max) | (h < tiny)
+        bad = (t > t_max) | (y[0] > d_max)
+        if steps % 16 == 0:
+            # A collapsed step (checked now and then: it takes many steps to get there).
+            bad |= h < 10.0 * np.spacing(np.abs(t))
         if steps > MAX_STEPS:
             bad[:] = True
-        kd, ku = kd[:, :len(ids)], ku[:, :len(ids)]
-        kd[0], ku[0] = u, a
+        n_act = len(ids)
+        # Stages k[j] = (dd/dt, du/dt) = (u, a), flat (7, 2 n) for one matmul per stage.
+        k = np.empty((7, 2, n_act))
+        k[0, 0], k[0, 1] = y[1], a
+        kf = k.reshape(7, 2 * n_act)
         for j in range(1, 6):
-            uu = u + h * (A[j, :j] @ ku[:j])
-            kd[j], ku[j] = uu, rhs(d + h * (A[j, :j] @ kd[:j]), uu)
-        dn = d + h * (B @ kd[:6])
-        un = u + h * (B @ ku[:6])
-        an = rhs(dn, un)
-        kd[6], ku[6] = un, an
-        sd = atol_d + np.maximum(np.abs(d), np.abs(dn)) * rtol
-        su = atol_u + np.maximum(np.abs(u), np.abs(un)) * rtol
-        err = np.sqrt(((h * (E @ kd) / sd) ** 2 + (h * (E @ ku) / su) ** 2) * 0.5)
+            yj = (A[j, :j] @ kf[:j]).reshape(2, n_act)
+            yj *= h
+            yj += y
+            k[j, 0], k[j, 1] = yj[1], rhs(yj[0], yj[1])
+        yn = (B @ kf[:6]).reshape(2, n_act)
+        yn *= h
+        yn += y
+        an = rhs(yn[0], yn[1])
+        k[6, 0], k[6, 1] = yn[1], an
+        sc = np.maximum(np.abs(y), np.abs(yn))
+        sc *= rtol
+        sc += scale0
+        ratio = (E @ kf).reshape(2, n_act)
+        ratio *= h
+        ratio /= sc
+        ratio *= ratio
+        err = np.sqrt(0.5 * (ratio[0] + ratio[1]))
         bad |= ~np.isfinite(err)
         ok = (err < 1.0) & ~bad
         with np.errstate(divide="ignore"):
@@ -248,15 +261,14 @@ def integrate_soil(tables: SoilTables, density_ratio, strength_weights, rate_par
         # Events within the accepted steps: the earliest ends the step at the crossing.
         xev, which = None, None
         for e, (comp, value, sign) in enumerate(events):
-            y_old, y_new = (u, un) if comp else (d, dn)
+            y_old, y_new = y[comp], yn[comp]
             hit = ok & (sign * (y_old - value) < 0.0) & (0.0 <= sign * (y_new - value))
             if not hit.any():
                 continue
             if xev is None:
-                xev, which = np.full(len(ids), 2.0), np.full(len(ids), -1)
+                xev, which = np.full(n_act, 2.0), np.full(n_act, -1)
             sel = np.flatnonzero(hit)
-            q = _dense_q(kd[:, sel] if comp == 0 else ku[:, sel])
-            x = _locate(q, y_old[sel], value, h[sel])
+            x = _locate(_dense_q(k[:, comp, sel]), y_old[sel], value, h[sel])
             better = x < xev[sel]
             xev[sel[better]] = x[better]
             which[sel[better]] = e
@@ -265,8 +277,8 @@ def integrate_soil(tables: SoilTables, density_ratio, strength_weights, rate_par
             # The state at the crossing, on the step's dense output (from the old state).
             sel = np.flatnonzero(which >= 0)
             x, he, ev = xev[sel], h[sel], which[sel]
-            de = d[sel] + he * _poly(_dense_q(kd[:, sel]), x)
-            ue = u[sel] + he * _poly(_dense_q(ku[:, sel]), x)
+            de = y[0, sel] + he * _poly(_dense_q(k[:, 0, sel]), x)
+            ue = y[1, sel] + he * _poly(_dense_q(k[:, 1, sel]), x)
             for e, (comp, value, _) in enumerate(events):
                 m = ev == e
                 if comp == 0:
@@ -275,27 +287,27 @@ def integrate_soil(tables: SoilTables, density_ratio, strength_weights, rate_par
                     ue[m] = value
             crossing = (sel, t[sel] + x * he, de, ue, rhs(de, ue, sel), he, ev)
         t = np.where(ok, t + h, t)
-        d = np.where(ok, dn, d)
-        u = np.where(ok, un, u)
+        y = np.where(ok, yn, y)
         a = np.where(ok, an, a)
         stop = None
         if crossing is not None:
             sel, te, de, ue, ae, he, ev = crossing
-            t[sel], d[sel], u[sel], a[sel] = te, de, ue, ae
+            t[sel], y[0, sel], y[1, sel], a[sel] = te, de, ue, ae
             h_next[sel] = he  # the scalar path restarts with the full step
-            stop = np.zeros(len(ids), bool)
+            stop = np.zeros(n_act, bool)
             stop[sel[ev == 0]] = True
         h = h_next
         acc = np.flatnonzero(ok)
-        rec.append((ids[acc], d[acc], u[acc], a[acc]))
+        rec.append((ids[acc], y[0, acc], y[1, acc], a[acc]))
         done = bad if stop is None else (stop | bad)
         if stop is not None:
-            final_d[ids[stop]], final_t[ids[stop]] = d[stop], t[stop]
+            final_d[ids[stop]], final_t[ids[stop]] = y[0, stop], t[stop]
         failed[ids[bad]] = True
         if done.any():
             keep = ~done
-            ids, t, d, u, a, h, rejected, wr, ws, lam, t_max, d_max = (
-                x[keep] for x in (ids, t, d, u, a, h, rejected, wr, ws, lam, t_max, d_max))
+            ids, t, a, h, rejected, wr, ws, lam, t_max, d_max = (
+                x[keep] for x in (ids, t, a, h, rejected, wr, ws, lam, t_max, d_max))
+            y = y[:, keep]
     points = tuple(np.concatenate(col) for col in zip(*rec))
     return SoilRun(final_d, final_t, failed, points)
 
@@ -350,36 +362,43 @@ def water_speed(distance_m, u0: float, submerged_weight_n: float,
     return np.sqrt(np.where(c == 0.0, u0 * u0 + 2.0 * g * s, u2))
 
 
-def speed_on_grid(points: tuple, n: int, grid_m: np.ndarray) -> np.ndarray:
+def speed_on_grid(points: tuple, n: int, grid_m: np.ndarray, chunk: int = 512) -> np.ndarray:
     """Speed (m/s) of each sample at each grid depth, (n, len(grid)), from the step ends
     of the soil phase: u^2/2 is cubic-Hermite-interpolated in depth, its slope being
     du/dt (d(u^2/2)/dd = du/dt). A sample at rest above a grid depth has speed 0 there;
-    a grid depth above a sample's first soil point is NaN (the caller fills the water)."""
+    a grid depth above a sample's first soil point is NaN (the caller fills the water).
+    Samples are taken ``chunk`` at a time (small temporaries are cheaper)."""
     ids, d, u, a = points
     order = np.argsort(ids, kind="stable")
     ids, d, u, a = ids[order], d[order], u[order], a[order]
+    e_pts = 0.5 * u * u
     lo = min(float(d.min()), float(grid_m.min()))
     span = max(float(d.max()), float(grid_m.max())) - lo + 1.0
     keys = ids * span + (d - lo)
-    queries = (np.arange(n)[:, None] * span + (grid_m[None, :] - lo)).ravel()
-    pos = np.searchsorted(keys, queries, side="right") - 1
-    sample = np.repeat(np.arange(n), len(grid_m))
-    g = np.tile(grid_m, n)
-    out = np.zeros(len(queries))
-    before = (pos < 0) | (ids[np.maximum(pos, 0)] != sample)
-    nxt = np.minimum(pos + 1, len(ids) - 1)
-    inside = ~before & (pos + 1 < len(ids)) & (ids[nxt] == sample)
-    j = pos[inside]
-    d0, d1 = d[j], d[j + 1]
-    width = d1 - d0
-    moving = width > 0.0
-    xx = np.where(moving, (g[inside] - d0) / np.where(moving, width, 1.0), 0.0)
-    e0, e1 = 0.5 * u[j] ** 2, 0.5 * u[j + 1] ** 2
-    h00 = (1 + 2 * xx) * (1 - xx) ** 2
-    h10 = xx * (1 - xx) ** 2
-    h01 = xx * xx * (3 - 2 * xx)
-    h11 = xx * xx * (xx - 1)
-    e = h00 * e0 + h10 * width * a[j] + h01 * e1 + h11 * width * a[j + 1]
-    out[inside] = np.sqrt(2.0 * np.maximum(np.where(moving, e, e0), 0.0))
-    out[before] = np.nan
-    return out.reshape(n, len(grid_m))
+    g_rel = grid_m - lo
+    out = np.empty((n, len(grid_m)))
+    last = len(ids) - 1
+    for first in range(0, n, chunk):
+        rows = np.arange(first, min(first + chunk, n))
+        queries = (rows[:, None] * span + g_rel[None, :]).ravel()
+        pos = np.searchsorted(keys, queries, side="right") - 1
+        sample = np.repeat(rows, len(grid_m))
+        before = (pos < 0) | (ids[np.maximum(pos, 0)] != sample)
+        j = np.minimum(np.maximum(pos, 0), last - 1)
+        inside = ~before & (pos < last) & (ids[j + 1] == sample)
+        d0 = d[j]
+        width = d[j + 1] - d0
+        moving = inside & (width > 0.0)
+        x = np.where(moving, (queries - (ids[j] * span + (d0 - lo)))
+                     / np.where(moving, width, 1.0), 0.0)
+        # Hermite basis on [0, 1]: e = e0 h00 + w a0 h10 + e1 h01 + w a1 h11.
+        xm = 1.0 - x
+        e = e_pts[j] * (1.0 + 2.0 * x) * xm * xm
+        e += width * a[j] * x * xm * xm
+        e += e_pts[j + 1] * x * x * (3.0 - 2.0 * x)
+        e -= width * a[j + 1] * x * x * xm
+        e = np.where(moving, e, np.where(inside, e_pts[j], 0.0))
+        speed = np.sqrt(2.0 * np.maximum(e, 0.0))
+        speed[before] = np.nan
+        out[rows] = speed.reshape(len(rows), len(grid_m))
+    return out

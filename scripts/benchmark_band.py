@@ -1,0 +1,112 @@
+#!/usr/bin/env python3
+"""Speed benchmark of the band (issue 11): the vectorised ensemble against scalar predict.
+
+On the bundled config/params.yaml anchor, with six parameters varied (strength scale,
+strength gradient, adhesion, rate parameter, density, drag coefficient), times in one run:
+
+* one scalar ``predict(params, impact_speed=20.0)`` with its tables built (median);
+* 10,000 samples from the same mudline state: the ensemble integration alone
+  (``band.run``) and the whole ``predict_band`` (percentiles, speed band, tornado),
+  against targets of 100 and 150 scalar predictions;
+* the default 16,384 samples from an in-water state (``drop_height=30``), target 0.5 s;
+* the per-sample agreement of the ensemble with scalar predict on a few samples.
+
+Medians after a warm-up; the samples and tables are built (and cached) before timing,
+as they are for every update in the node. Exit status 1 only if the agreement fails
+(1e-4 relative in final depth); speed is reported, not enforced (machine dependent).
+
+    python scripts/benchmark_band.py [--repeat N]
+"""
+
+from __future__ import annotations
+
+import argparse
+import gc
+import os
+import platform
+import statistics
+import sys
+import time
+
+import numpy as np
+
+from anchor_predictor.model import load_parameters, predict, predict_band
+from anchor_predictor.physics import band
+from anchor_predictor.physics.parameters import default_params_path
+
+VARIED = {"soil.strength_scale": 0.25, "soil.strength_gradient": 0.2,
+          "soil.adhesion_factor": 0.25, "soil.rate_parameter": 0.4, "soil.density": 0.08,
+          "anchor.drag_coefficient": 0.3}
+
+
+def median_time(call, repeat: int, warmup: int = 2) -> float:
+    for _ in range(warmup):
+        call()
+    times = []
+    gc.collect()
+    gc.disable()
+    try:
+        for _ in range(repeat):
+            start = time.perf_counter()
+            call()
+            times.append(time.perf_counter() - start)
+    finally:
+        gc.enable()
+    return statistics.median(times)
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--repeat", type=int, default=7, help="timed repetitions (7)")
+    args = parser.parse_args(argv)
+    params = load_parameters(default_params_path())
+    print(f"anchor_predictor band benchmark  (python {platform.python_version()}, "
+          f"{platform.machine()}, {os.cpu_count()} CPUs)")
+    print("varied: " + ", ".join(f"{k} cov {v:g}" for k, v in VARIED.items()))
+
+    scalar = median_time(lambda: predict(params, impact_speed=20.0), 200, warmup=20)
+
+    def with_samples(n):
+        return params.updated({"uncertainty.parameters": list(VARIED),
+                               "uncertainty.cov": list(VARIED.values()),
+                               "uncertainty.samples": n})
+
+    p10k, p16k = with_samples(10_000), with_samples(16_384)
+    ens10k = band.ensemble_for(p10k)
+    build = median_time(lambda: band.Ensemble(p16k), 3, warmup=0)
+    band.ensemble_for(p16k)
+    integrate = median_time(lambda: band.run(ens10k, 0.0, 20.0), args.repeat)
+    whole = median_time(lambda: predict_band(p10k, impact_speed=20.0), args.repeat)
+    water = median_time(lambda: predict_band(p16k, drop_height=30.0), args.repeat)
+
+    result = predict_band(p10k, impact_speed=20.0)
+    worst = 0.0
+    for i in np.linspace(0, 9999, 12).astype(int):
+        values = {k: float(ens10k.values[k][i]) for k in VARIED}
+        depth = predict(params.updated(values), impact_speed=20.0).final_depth
+        worst = max(worst, abs(result.final_depth[i] - depth) / depth)
+
+    def row(label, seconds, target=None):
+        text = f"{label:<52} {seconds * 1e3:9.2f} ms  = {seconds / scalar:7.1f} scalar"
+        if target is not None:
+            text += f"   target <= {target}: {'met' if seconds / scalar <= target else 'MISSED'}"
+        print(text)
+
+    print()
+    print(f"{'scalar predict, impact_speed=20 m/s':<52} {scalar * 1e3:9.3f} ms  (median of 200)")
+    row("samples + tables, 16,384 (once per parameter set)", build)
+    row("10,000 samples, mudline: ensemble integration", integrate, 100)
+    row("10,000 samples, mudline: whole predict_band", whole, 150)
+    print(f"{'16,384 samples, drop_height=30 m: predict_band':<52} {water * 1e3:9.2f} ms"
+          f"   target < 500 ms: {'met' if water < 0.5 else 'MISSED'}")
+    print()
+    print(f"P10/P50/P90 final depth (10,000, mudline)  {result.final_depth_p10:.3f} / "
+          f"{result.final_depth_p50:.3f} / {result.final_depth_p90:.3f} m, "
+          f"failed {result.failed}, driver {result.driver}")
+    print(f"worst per-sample difference to scalar predict (12 samples)  {worst:.2e}   "
+          f"required <= 1e-4: {'met' if worst <= 1e-4 else 'MISSED'}")
+    return 0 if worst <= 1e-4 else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
