@@ -2,7 +2,7 @@
 
     anchor-predict [--params-file FILE]
                    (--impact-speed U0 [U0 ...] | --drop-height H [H ...] [--speed u])
-                   [--json] [--csv PATH] [--plot PATH]
+                   [--json] [--csv PATH] [--plot PATH] [--band [--vary NAME=COV ...]]
 
 One prediction (``anchor_predictor.model.predict``) per impact speed or drop height, all
 with the same parameter file. Output: a readable summary per case, or with ``--json``
@@ -23,6 +23,7 @@ from typing import Sequence, TextIO
 
 import numpy as np
 
+from anchor_predictor.cli import band as band_cli
 from anchor_predictor.model import load_parameters, predict
 from anchor_predictor.physics.parameters import SCHEMA, ParameterError, Parameters, default_params_path
 from anchor_predictor.physics.prediction import Prediction, PredictionError
@@ -102,7 +103,7 @@ def build_parser() -> argparse.ArgumentParser:
             "rate-dependent clay: final tip depth, time to rest and the speed profile, "
             "from an impact speed at the mudline or a drop height above it (Sharma "
             "2019, J. Fluid Mech. Rapids, plus a free fall through the water).", 86),
-        epilog=EPILOG)
+        epilog=EPILOG + "\n" + band_cli.EPILOG)
     parser.add_argument(
         "--params-file", metavar="FILE", type=Path, default=None,
         help="ROS 2 parameter YAML file (format below); default: the bundled "
@@ -133,6 +134,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="write a PNG of the paper's Figure 3 panels: speed against time and "
              "against depth (one curve per case), and with several drop heights the "
              "final depth against drop height")
+    band_cli.add_arguments(parser)
     return parser
 
 
@@ -278,6 +280,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         params_path = args.params_file or default_params_path()
         params = load_parameters(params_path)
+        if args.vary and not args.band:
+            parser.error("--vary goes with --band")
+        bands = None
+        if args.band:
+            params = band_cli.band_parameters(params, args.vary)
+            bands = band_cli.run_bands(params, kind, values, args.speed)
         results = run_predictions(params, kind, values, args.speed)
     except (ParameterError, PredictionError) as exc:
         _error(sys.stderr, exc)
@@ -285,11 +293,16 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     if args.json:
         records = [case_record(kind, v, r) for v, r in zip(values, results)]
+        for record, b in zip(records, bands or ()):
+            record["band"] = band_cli.band_record(b)
         document = records[0] if len(records) == 1 else records
         sys.stdout.write(json.dumps(document, allow_nan=False) + "\n")
     else:
         blocks = [_summary_header(params, params_path)]
-        blocks += [format_case(kind, v, args.speed, r) for v, r in zip(values, results)]
+        cases = [format_case(kind, v, args.speed, r) for v, r in zip(values, results)]
+        if bands:
+            cases = [c + "\n" + band_cli.format_band(b, params) for c, b in zip(cases, bands)]
+        blocks += cases
         sys.stdout.write("\n\n".join(blocks) + "\n")
 
     # File notices go to stderr so that stdout stays one JSON value under --json.
@@ -300,7 +313,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.plot is not None:
             from anchor_predictor.plots import prediction as plots  # matplotlib only when a plot is asked for
             plots.write_figure3(args.plot, kind, values, results, params,
-                                start_speed=args.speed)
+                                start_speed=args.speed, bands=bands)
             print(f"{PROG}: wrote {args.plot}", file=sys.stderr)
     except OSError as exc:
         _error(sys.stderr, f"cannot write {exc.filename or ''}: {exc.strerror or exc}")

@@ -52,18 +52,20 @@ def _title(params: Parameters, kind: str, start_speed: float | None) -> str:
 
 def write_figure3(path: str | Path, kind: str, values: Sequence[float],
                   results: Sequence[Prediction], params: Parameters,
-                  start_speed: float | None = None) -> Path:
+                  start_speed: float | None = None, bands=None) -> Path:
     """Write the PNG to ``path`` (parent folders are created) and return the path.
 
     ``kind`` is 'impact_speed' (values in m/s) or 'drop_height' (values in m); one
-    :class:`Prediction` per value.
+    :class:`Prediction` per value; ``bands`` (one BandPrediction per value, or None)
+    adds the speed band to (b) and a tornado panel of the first case.
     """
     path = Path(path)
     drops = kind == "drop_height"
     third = drops and len(values) > 1
-    fig = Figure(figsize=(16.5 if third else 12.0, 5.4), dpi=DPI, layout="constrained")
+    panels = (3 if third else 2) + (1 if bands else 0)
+    fig = Figure(figsize=(4.5 + 4.0 * panels, 5.4), dpi=DPI, layout="constrained")
     FigureCanvasAgg(fig)
-    axes = fig.subplots(1, 3 if third else 2)
+    axes = fig.subplots(1, panels)
     ax_t, ax_d = axes[0], axes[1]
     colours = _colours(values)
     any_water = False
@@ -84,6 +86,12 @@ def write_figure3(path: str | Path, kind: str, values: Sequence[float],
         ax_d.annotate(f"{result.final_depth:.1f} m", (0.0, result.final_depth),
                       xytext=(5, 2), textcoords="offset points", fontsize=7.5,
                       color="0.2", va="bottom")
+
+    if bands:
+        from anchor_predictor.plots import band as band_plots
+        band_plots.draw_speed_band(ax_d, bands, colours)
+        band_plots.draw_tornado(axes[-1], bands[0], _label(kind, values[0]),
+                                "abcd"[len(axes) - 1])
 
     ax_t.set_xlabel("time since " + ("impact" if not drops else "release") + " t (s)")
     ax_t.set_ylabel("downward speed u (m/s)")
@@ -121,7 +129,7 @@ def write_figure3(path: str | Path, kind: str, values: Sequence[float],
         ax_t.plot([], [], "v", ms=6, mfc="white", color="0.4", label="impact at mudline")
     ax_t.plot([], [], "s", ms=4, color="0.4", label="rest")
 
-    for ax in axes:
+    for ax in axes[:len(axes) - (1 if bands else 0)]:
         ax.grid(True, color="0.85", lw=0.7)
         ax.set_axisbelow(True)
     ax_t.legend(fontsize=8, loc="best", framealpha=0.9)

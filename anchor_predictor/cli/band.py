@@ -1,0 +1,123 @@
+"""``anchor-predict --band``: the P10/P50/P90 band and the tornado of each case.
+
+The varied parameters come from the parameter file (``uncertainty.parameters`` and
+``uncertainty.cov``) or from ``--vary NAME=COV`` options, which replace them. The band
+is ``anchor_predictor.model.predict_band`` from the same start state as the case.
+"""
+
+from __future__ import annotations
+
+import argparse
+from typing import Sequence
+
+from anchor_predictor.model import predict_band
+from anchor_predictor.physics.band import BandPrediction
+from anchor_predictor.physics.parameters import ParameterError, Parameters
+
+EPILOG = """\
+band (--band):
+  P10/P50/P90 of the final depth, the time to rest and (from a drop) the impact speed
+  over uncertainty.samples lognormal samples of the parameters of
+  uncertainty.parameters (coefficients of variation uncertainty.cov, medians their
+  nominal values), and a tornado: the final depth with each varied parameter at its own
+  P10 and P90, the others nominal. --vary NAME=COV (repeatable) sets the varied
+  parameters instead of the file. With --json each case gets a "band" object:
+  final_depth_m, time_to_rest_s, impact_speed_m_s ({p10, p50, p90}), samples, failed,
+  clipped, nominal_final_depth_m, driver, tornado (list of {parameter, low_value,
+  high_value, depth_at_low_m, depth_at_high_m}) and speed_band ({depth_m, p10, p50, p90}
+  arrays). --plot adds the speed band to the speed-depth panel and a tornado panel.
+"""
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """The --band and --vary options."""
+    parser.add_argument(
+        "--band", action="store_true",
+        help="also compute the P10/P50/P90 band and the tornado of each case (see "
+             "'band' below)")
+    parser.add_argument(
+        "--vary", metavar="NAME=COV", action="append", default=None,
+        help="with --band: vary parameter NAME lognormally with coefficient of "
+             "variation COV (repeatable; replaces the file's uncertainty.* lists)")
+
+
+def band_parameters(params: Parameters, vary: Sequence[str] | None) -> Parameters:
+    """The parameter set with --vary applied; ParameterError for a bad option or when
+    nothing is varied."""
+    if vary:
+        names, covs = [], []
+        for item in vary:
+            name, sep, cov = item.partition("=")
+            try:
+                value = float(cov)
+            except ValueError:
+                value = None
+            if not sep or value is None:
+                raise ParameterError(f"--vary {item!r}: must be NAME=COV, e.g. "
+                                     "soil.strength_gradient=0.2")
+            names.append(name.strip())
+            covs.append(value)
+        params = params.updated({"uncertainty.parameters": names,
+                                 "uncertainty.cov": covs})
+    if not params.uncertainty_parameters:
+        raise ParameterError("--band: no parameter is varied: set uncertainty.parameters "
+                             "and uncertainty.cov in the parameter file, or give --vary "
+                             "NAME=COV")
+    return params
+
+
+def run_bands(params: Parameters, kind: str, values: Sequence[float],
+              speed: float | None) -> list[BandPrediction]:
+    """One band per case value, from the same start states as the predictions."""
+    if kind == "impact_speed":
+        return [predict_band(params, impact_speed=v) for v in values]
+    return [predict_band(params, drop_height=v, speed=speed) for v in values]
+
+
+def _triple(p10, p50, p90):
+    return None if p10 is None else {"p10": float(p10), "p50": float(p50),
+                                     "p90": float(p90)}
+
+
+def band_record(result: BandPrediction) -> dict:
+    """The JSON object of one band (keys in EPILOG); finite numbers only."""
+    r = result
+    return {
+        "final_depth_m": _triple(r.final_depth_p10, r.final_depth_p50, r.final_depth_p90),
+        "time_to_rest_s": _triple(r.time_to_rest_p10, r.time_to_rest_p50,
+                                  r.time_to_rest_p90),
+        "impact_speed_m_s": _triple(r.impact_speed_p10, r.impact_speed_p50,
+                                    r.impact_speed_p90),
+        "samples": r.samples, "failed": r.failed, "clipped": dict(r.clipped),
+        "nominal_final_depth_m": float(r.nominal_final_depth), "driver": r.driver,
+        "tornado": [{"parameter": t.parameter, "low_value": t.low_value,
+                     "high_value": t.high_value, "depth_at_low_m": t.depth_at_low,
+                     "depth_at_high_m": t.depth_at_high} for t in r.tornado],
+        "speed_band": {"depth_m": r.depth_grid.tolist(), "p10": r.speed_p10.tolist(),
+                       "p50": r.speed_p50.tolist(), "p90": r.speed_p90.tolist()},
+    }
+
+
+def format_band(result: BandPrediction, params: Parameters) -> str:
+    """Readable block of one band: percentiles, counts and the tornado."""
+    r = result
+    varied = ", ".join(f"{n} (cov {c:g})" for n, c in zip(params.uncertainty_parameters,
+                                                          params.uncertainty_cov))
+    lines = [f"  band over {r.samples} samples of {varied}:",
+             f"    {'':22}{'P10':>9} {'P50':>9} {'P90':>9}",
+             f"    {'final tip depth m':<22}{r.final_depth_p10:9.3f} "
+             f"{r.final_depth_p50:9.3f} {r.final_depth_p90:9.3f}",
+             f"    {'time to rest s':<22}{r.time_to_rest_p10:9.3f} "
+             f"{r.time_to_rest_p50:9.3f} {r.time_to_rest_p90:9.3f}"]
+    if r.impact_speed_p10 is not None:
+        lines.append(f"    {'impact speed m/s':<22}{r.impact_speed_p10:9.3f} "
+                     f"{r.impact_speed_p50:9.3f} {r.impact_speed_p90:9.3f}")
+    clipped = ", ".join(f"{n} {c}" for n, c in r.clipped.items() if c)
+    lines.append(f"    failed (no rest) {r.failed}; clipped to range: {clipped or 'none'}")
+    lines.append(f"    tornado (final depth m with one parameter at its P10 / P90; "
+                 f"nominal {r.nominal_final_depth:.3f}):")
+    for t in r.tornado:
+        lines.append(f"      {t.parameter:<26} {t.low_value:10.4g} -> {t.depth_at_low:8.3f}"
+                     f"   {t.high_value:10.4g} -> {t.depth_at_high:8.3f}"
+                     f"   swing {t.swing:7.3f}")
+    return "\n".join(lines)

@@ -1,0 +1,81 @@
+"""``anchor-predict --band`` run as a user runs it (console script in a subprocess): the
+JSON band equals predict_band's, the text shows it, --plot draws it, refusals exit 2."""
+
+import json
+
+import pytest
+
+from anchor_predictor.model import load_parameters, predict_band
+
+from .helpers import PARAMS_FILE
+from .test_cli import run
+
+VARY = ["--vary", "soil.strength_gradient=0.2", "--vary", "soil.adhesion_factor=0.25"]
+
+
+@pytest.fixture(scope="module")
+def varied():
+    return load_parameters(PARAMS_FILE).updated({
+        "uncertainty.parameters": ["soil.strength_gradient", "soil.adhesion_factor"],
+        "uncertainty.cov": [0.2, 0.25]})
+
+
+def test_json_band_is_predict_band(varied):
+    proc = run("--drop-height", 20, 40, "--band", *VARY, "--json")
+    assert proc.returncode == 0, proc.stderr
+    records = json.loads(proc.stdout)
+    for record, height in zip(records, (20.0, 40.0)):
+        expected = predict_band(varied, drop_height=height)
+        band = record["band"]
+        assert band["final_depth_m"] == {"p10": expected.final_depth_p10,
+                                         "p50": expected.final_depth_p50,
+                                         "p90": expected.final_depth_p90}
+        assert band["impact_speed_m_s"]["p50"] == expected.impact_speed_p50
+        assert band["samples"] == 16384 and band["failed"] == 0
+        assert band["driver"] == expected.driver
+        assert [t["parameter"] for t in band["tornado"]] == [
+            t.parameter for t in expected.tornado]
+        assert band["speed_band"]["p90"] == expected.speed_p90.tolist()
+        assert band["final_depth_m"]["p10"] < record["final_depth_m"] \
+            < band["final_depth_m"]["p90"]
+
+
+def test_text_band_and_plot(tmp_path, varied):
+    png = tmp_path / "band.png"
+    proc = run("--impact-speed", 20, "--band", *VARY, "--plot", png)
+    assert proc.returncode == 0, proc.stderr
+    expected = predict_band(varied, impact_speed=20.0)
+    assert f"{expected.final_depth_p10:9.3f} {expected.final_depth_p50:9.3f} " \
+           f"{expected.final_depth_p90:9.3f}" in proc.stdout
+    assert "tornado" in proc.stdout and "soil.strength_gradient" in proc.stdout
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_band_from_the_parameter_file(tmp_path):
+    path = tmp_path / "params.yaml"
+    path.write_text(PARAMS_FILE.read_text() + "    uncertainty:\n"
+                    "      parameters: [soil.rate_parameter]\n      cov: [0.3]\n"
+                    "      samples: 512\n")
+    proc = run("--params-file", path, "--impact-speed", 10, "--band", "--json")
+    assert proc.returncode == 0, proc.stderr
+    band = json.loads(proc.stdout)["band"]
+    expected = predict_band(load_parameters(path), impact_speed=10.0)
+    assert band["samples"] == 512
+    assert band["final_depth_m"]["p50"] == expected.final_depth_p50
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--band"], "no parameter is varied"),
+    (["--band", "--vary", "anchor.mass=0.1"], "'anchor.mass' is refused"),
+    (["--band", "--vary", "soil.density"], "must be NAME=COV"),
+    (["--band", "--vary", "soil.density=-1"], "refused"),
+])
+def test_band_refusals_exit_2(args, message):
+    proc = run("--impact-speed", 10, *args)
+    assert proc.returncode == 2 and message in proc.stderr, proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1
+
+
+def test_vary_without_band_is_a_usage_error():
+    proc = run("--impact-speed", 10, "--vary", "soil.density=0.1")
+    assert proc.returncode == 2 and "--vary goes with --band" in proc.stderr
