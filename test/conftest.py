@@ -28,7 +28,8 @@ import sys  # noqa: E402
 import pytest  # noqa: E402
 
 # Whole modules: every test in them starts ROS (the first two import rclpy at the top).
-ROS_MODULES = frozenset({"test_node.py", "test_replay_live.py", "test_node_demo.py",
+ROS_MODULES = frozenset({"test_node.py", "test_node_band.py", "test_replay_live.py",
+                         "test_node_demo.py",
                          "test_colcon.py"})
 # Single tests in otherwise pure modules that import rclpy (module::test name).
 ROS_TESTS = frozenset({

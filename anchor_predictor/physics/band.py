@@ -22,7 +22,7 @@ import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.stats import norm, qmc
+from scipy.special import ndtri
 
 from . import ensemble
 from .parameters import ALL_SPECS, Parameters
@@ -41,7 +41,7 @@ ATOL = (1e-6, 1e-6)
 # The speed band is taken over the first samples only (a Sobol prefix of 2^12 points is
 # itself balanced): its percentiles move by far less than the band is wide.
 BAND_SAMPLES = 4096
-Z10, Z90 = float(norm.ppf(0.1)), float(norm.ppf(0.9))
+Z10, Z90 = float(ndtri(0.1)), float(ndtri(0.9))   # standard normal quantiles
 
 
 @dataclass(frozen=True)
@@ -101,12 +101,15 @@ class BandPrediction:
 
 def sobol_normals(dimensions: int, samples: int, seed: int) -> np.ndarray:
     """(samples, dimensions) standard normal deviates from scrambled Sobol points."""
+    # Imported here: scipy.stats takes about a second to import, and only building an
+    # ensemble needs it (not the node's start, nor the scalar model).
+    from scipy.stats import qmc
     engine = qmc.Sobol(d=dimensions, scramble=True, rng=np.random.default_rng(seed))
     with warnings.catch_warnings():
         # Balance is exact for powers of two only; other sizes are still well spread.
         warnings.simplefilter("ignore", UserWarning)
         points = engine.random(samples)
-    return norm.ppf(points)
+    return ndtri(points)
 
 
 def lognormal(nominal: float, cov: float, z):

@@ -22,7 +22,7 @@ import math
 import re
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Iterable, Mapping
+from typing import Any, Iterable, Mapping, Sequence
 
 import yaml
 
@@ -178,7 +178,8 @@ class ArraySpec(ParameterSpec):
         return f"a list of finite numbers > {self.minimum:g} and <= {self.maximum:g}"
 
     def validate(self, value: Any) -> tuple:
-        if isinstance(value, (str, bytes)) or not isinstance(value, (list, tuple)):
+        # Any sequence but text: rclpy returns double arrays as array.array.
+        if isinstance(value, (str, bytes)) or not isinstance(value, Sequence):
             raise ParameterError(f"{self.name} = {value!r}: must be {self.allowed()}")
         items = tuple(value)
         for item in items:

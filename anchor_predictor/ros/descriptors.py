@@ -17,7 +17,8 @@ import math
 
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, ParameterType
 
-from anchor_predictor.physics.parameters import SCHEMA, ParameterSpec
+from anchor_predictor.physics.parameters import (SCHEMA, UNCERTAINTY_SCHEMA, ArraySpec,
+                                                 IntegerSpec, ParameterSpec)
 from anchor_predictor.tracking import (FRAME_ID_DEFAULT, FRAME_ID_DESCRIPTION, FRAME_ID_NAME, SETTING_SPECS)
 
 CROSS_FIELD_RULES = {
@@ -41,7 +42,12 @@ def descriptor(spec: ParameterSpec) -> ParameterDescriptor:
         additional_constraints="; ".join(constraints),
         dynamic_typing=True,
     )
-    if spec.is_text:
+    if isinstance(spec, ArraySpec):
+        result.type = (ParameterType.PARAMETER_STRING_ARRAY if spec.is_text
+                       else ParameterType.PARAMETER_DOUBLE_ARRAY)
+    elif isinstance(spec, IntegerSpec):
+        result.type = ParameterType.PARAMETER_INTEGER
+    elif spec.is_text:
         result.type = ParameterType.PARAMETER_STRING
     else:
         result.type = ParameterType.PARAMETER_DOUBLE
@@ -62,8 +68,9 @@ def frame_id_descriptor() -> ParameterDescriptor:
 
 
 def all_specs() -> tuple[ParameterSpec, ...]:
-    """Model parameters, then the node's numeric settings."""
-    return SCHEMA + SETTING_SPECS
+    """Model parameters, the band's uncertainty.* settings, then the node's numeric
+    settings."""
+    return SCHEMA + UNCERTAINTY_SCHEMA + SETTING_SPECS
 
 
 def declarations(defaults: dict) -> list[tuple[str, object, ParameterDescriptor]]:

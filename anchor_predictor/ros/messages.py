@@ -45,6 +45,23 @@ def joint_trajectory(contents: outputs.ProfileContents) -> JointTrajectory:
     return trajectory
 
 
+def band_trajectory(contents) -> JointTrajectory:
+    """The ``profile_band`` JointTrajectory (tracking.band.BandProfileContents): per
+    depth of the grid, the depth three times and the P10/P50/P90 speeds."""
+    trajectory = JointTrajectory()
+    trajectory.header.stamp = time_msg(contents.stamp_ns)
+    trajectory.header.frame_id = contents.frame_id
+    trajectory.joint_names = contents.joint_names
+    points = []
+    for positions, velocities in contents.points():
+        point = JointTrajectoryPoint()
+        point.positions = positions
+        point.velocities = velocities
+        points.append(point)
+    trajectory.points = points
+    return trajectory
+
+
 def diagnostic_array(fields: outputs.StatusFields, now_ns: int) -> DiagnosticArray:
     """The ``/diagnostics`` message of one status, stamped with the node clock."""
     array = DiagnosticArray()

@@ -12,6 +12,7 @@ Run: ``anchor_predictor_node --ros-args --params-file config/params.yaml``.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import gc
 import sys
@@ -44,11 +45,12 @@ from std_msgs.msg import Float64, String  # noqa: E402
 from trajectory_msgs.msg import JointTrajectory  # noqa: E402
 from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
 
-from anchor_predictor.physics.parameters import (NODE_NAME, SCHEMA, SPECS,  # noqa: E402
-                                                 ParameterError, make_parameters,
-                                                 model_values)
+from anchor_predictor.physics.parameters import (ALL_SPECS, NODE_NAME,  # noqa: E402
+                                                 SCHEMA, ParameterError,
+                                                 make_parameters, model_values)
 from anchor_predictor.physics.prediction import PredictionError  # noqa: E402
 from anchor_predictor.ros.descriptors import declarations  # noqa: E402
+from anchor_predictor.ros.band_worker import BandWorker  # noqa: E402
 from anchor_predictor.ros.messages import diagnostic_array, joint_trajectory  # noqa: E402
 from anchor_predictor.ros.qos import INPUT_QOS, LATCHED_QOS, qos_profile  # noqa: E402
 from anchor_predictor.stamps import to_ns  # noqa: E402
@@ -60,7 +62,7 @@ from anchor_predictor.tracking import (FRAME_ID_NAME, HEIGHT, PARAMETER,  # noqa
 # A repeated rejection of one kind is logged at most this often (s); a new reason at
 # once. Rate-limiting a log is no decision about the data, so it uses a monotonic clock.
 LOG_REPEAT_S = 2.0
-_OUR_NAMES = set(SPECS) | set(SETTING_SPECS_BY_NAME) | {FRAME_ID_NAME}
+_OUR_NAMES = set(ALL_SPECS) | set(SETTING_SPECS_BY_NAME) | {FRAME_ID_NAME}
 _FLOAT_NAMES = {s.name for s in SCHEMA if not s.is_text} | set(SETTING_SPECS_BY_NAME)
 
 
@@ -148,6 +150,9 @@ class PredictorNode(Node):
                                              self._periodic_status)
         self._worker = threading.Thread(target=self._work, name="anchor_predictor_worker")
         self._worker.start()
+        # The band (uncertainty.parameters non-empty): a worker and latched topics.
+        self._band = BandWorker(self, lambda: self.tracker.settings.frame_id,
+                                lambda: self._publish_status(force=True), self._worker_log)
         self.get_logger().info(
             "ready: anchor.mass {:g} kg, anchor.length {:g} m, soil.strength_gradient {:g} "
             "Pa/m; subscribed to {}, {}, {}".format(
@@ -332,6 +337,8 @@ class PredictorNode(Node):
                 self._worker_log(f"publishing failed: {exc}")
         self.tracker.done(request, prediction, compute_s=compute_s)
         self._publish_status()
+        # After the point prediction is out: the band worker takes the newest state.
+        self._band.offer(request)
 
     def _worker_log(self, text: str) -> None:
         if not self.tracker.stopped:
@@ -362,6 +369,10 @@ class PredictorNode(Node):
         with self._diag_lock:
             now = self._now_ns()
             status = self.tracker.status(now)
+            band_values = self._band.values()
+            if band_values:
+                status = dataclasses.replace(status, values=tuple(status.values)
+                                             + band_values)
             if not self._status_gate.admit(status, force):
                 return
             array = diagnostic_array(outputs.status_fields(
@@ -378,6 +389,7 @@ class PredictorNode(Node):
         """Stop and join the worker, then destroy the node."""
         self.tracker.stop()
         self._worker.join(timeout)
+        self._band.close(timeout)
         self.destroy_node()
 
 

@@ -7,8 +7,8 @@ from dataclasses import dataclass, fields, replace
 from pathlib import Path
 from typing import Any, Mapping
 
-from anchor_predictor.physics.parameters import (SCHEMA, ParameterError, Parameters,
-                                                 ParameterSpec, default_params_path,
+from anchor_predictor.physics.parameters import (SCHEMA, UNCERTAINTY_SCHEMA, ParameterError,
+                                                 Parameters, ParameterSpec, default_params_path,
                                                  make_parameters, model_values,
                                                  read_parameter_file)
 
@@ -92,6 +92,9 @@ def bundled_defaults() -> dict[str, Any]:
     without --params-file on the Figure 3 anchor in Kaolin clay. Without a readable
     bundled file, the schema defaults alone."""
     values: dict[str, Any] = {s.name: s.default for s in SCHEMA + SETTING_SPECS}
+    # uncertainty.*: lists as ROS declares arrays (an empty one is a valid default).
+    values.update({s.name: list(s.default) if isinstance(s.default, tuple) else s.default
+                   for s in UNCERTAINTY_SCHEMA})
     values[FRAME_ID_NAME] = FRAME_ID_DEFAULT
     try:
         flat = read_parameter_file(default_params_path())

@@ -41,7 +41,8 @@ import threading
 from collections import deque
 from typing import Any, Mapping
 
-from anchor_predictor.physics.parameters import SPECS, ParameterError, Parameters, make_parameters
+from anchor_predictor.physics.parameters import (ALL_SPECS, ParameterError, Parameters,
+                                                 make_parameters)
 from anchor_predictor.physics.prediction import Prediction, PredictionError
 from anchor_predictor.stamps import NS_PER_S
 
@@ -153,7 +154,7 @@ class Tracker(Health):
         qos_overrides.*)."""
         with self._cv:
             params, settings = self.params, self.settings
-        model = {k: v for k, v in changes.items() if k in SPECS}
+        model = {k: v for k, v in changes.items() if k in ALL_SPECS}
         node = {k: v for k, v in changes.items() if k.startswith("node.")}
         try:
             if model:

@@ -1,0 +1,68 @@
+"""The node's band: a worker thread of its own computing ``predict_band`` from the
+newest state whose point prediction was published, and the latched band topics
+(tracking.band describes them). The point prediction never waits for it: its worker only
+hands the state over (one slot, replaced by every newer state)."""
+
+from __future__ import annotations
+
+import threading
+
+from std_msgs.msg import Float64
+from trajectory_msgs.msg import JointTrajectory
+
+from anchor_predictor.ros.messages import band_trajectory
+from anchor_predictor.ros.qos import qos_profile
+from anchor_predictor.tracking import band as band_outputs
+
+
+class BandWorker:
+    """Publishers, slot and thread of the band for one node.
+
+    ``frame_id`` returns the frame of the profile; ``published`` is called after every
+    band (to publish the status); ``log`` reports a failure (one line).
+    """
+
+    def __init__(self, node, frame_id, published, log):
+        qos = {t: qos_profile(spec) for t, (_, spec) in band_outputs.BAND_OUTPUTS.items()}
+        self._depth_pubs = [node.create_publisher(Float64, t, qos[t])
+                            for t in band_outputs.FINAL_DEPTH_TOPICS]
+        topic = band_outputs.PROFILE_BAND_TOPIC
+        self._profile_pub = node.create_publisher(JointTrajectory, topic, qos[topic])
+        self.slot = band_outputs.BandSlot()
+        self._frame_id, self._published, self._log = frame_id, published, log
+        self._stopping = False
+        self._thread = threading.Thread(target=self._work, name="anchor_predictor_band")
+        self._thread.start()
+
+    def offer(self, request) -> None:
+        """The state of a point prediction just published (returns at once)."""
+        self.slot.offer(request)
+
+    def values(self):
+        return self.slot.values()
+
+    def _work(self) -> None:
+        while True:
+            request = self.slot.take()
+            if request is None:
+                return
+            try:
+                done = self.slot.compute(request)
+                if done.band is None:
+                    self._log(f"band failed: {done.error}")
+                else:
+                    for pub, value in zip(self._depth_pubs,
+                                          band_outputs.final_depths(done.band)):
+                        pub.publish(Float64(data=value))
+                    self._profile_pub.publish(band_trajectory(
+                        band_outputs.profile_band_contents(request, done.band,
+                                                           self._frame_id())))
+                self._published()
+            except Exception as exc:  # noqa: BLE001 -- the band worker lives on
+                if not self._stopping:
+                    self._log(f"band worker: unexpected {type(exc).__name__}: {exc}")
+
+    def close(self, timeout: float) -> None:
+        self._stopping = True
+        self.slot.stop()
+        self._thread.join(timeout)

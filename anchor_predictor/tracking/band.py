@@ -1,0 +1,162 @@
+"""The band outputs of the node and the replay, and the node's one-slot band queue.
+
+No rclpy here. When ``uncertainty.parameters`` is non-empty, every state the point
+prediction was made from is offered to a :class:`BandSlot`; a band worker takes the
+newest state offered (a computation in flight is never queued behind: the next one
+takes whatever is newest then) and computes ``predict_band`` from it, after the point
+prediction of that state has been published. The outputs (latched, like final_depth):
+
+* ``final_depth_p10``, ``final_depth_p50``, ``final_depth_p90``: std_msgs/Float64 (m);
+* ``profile_band``: trajectory_msgs/JointTrajectory with joints anchor_tip_p10/p50/p90,
+  one point per depth of the band's grid: ``positions`` that depth (m, three times),
+  ``velocities`` the P10/P50/P90 speeds there (m/s), ``time_from_start`` 0 (a depth
+  grid has no time); header stamp and frame as the profile of the same state.
+
+Band key values go on /diagnostics with the node's status (see :meth:`BandSlot.values`).
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+
+from anchor_predictor.physics.band import BandPrediction, predict_band
+
+from .outputs import LATCHED, QosSpec
+from .requests import Request
+from .status import fmt
+
+FINAL_DEPTH_TOPICS = ("final_depth_p10", "final_depth_p50", "final_depth_p90")
+PROFILE_BAND_TOPIC = "profile_band"
+BAND_JOINTS = ["anchor_tip_p10", "anchor_tip_p50", "anchor_tip_p90"]
+BAND_OUTPUTS: dict[str, tuple[str, QosSpec]] = {
+    **{topic: ("std_msgs/msg/Float64", LATCHED) for topic in FINAL_DEPTH_TOPICS},
+    PROFILE_BAND_TOPIC: ("trajectory_msgs/msg/JointTrajectory", LATCHED),
+}
+
+
+class BandProfileContents(NamedTuple):
+    """The fields of ``profile_band``: stamp (ns), frame_id, joint names, the depth grid
+    (m) and the speeds (3, grid) of P10, P50, P90 (m/s)."""
+
+    stamp_ns: int
+    frame_id: str
+    joint_names: list[str]
+    depth: np.ndarray
+    speeds: np.ndarray
+
+    def points(self) -> list[tuple[list[float], list[float]]]:
+        """Per grid depth (positions, velocities), Python numbers."""
+        return [([d, d, d], [p10, p50, p90]) for d, p10, p50, p90 in
+                zip(self.depth.tolist(), *self.speeds.tolist())]
+
+
+def band_for(request: Request) -> BandPrediction:
+    """The band from a request's state (raises PredictionError)."""
+    if request.tip_depth is not None:
+        return predict_band(request.params, tip_depth=request.tip_depth, speed=request.speed)
+    return predict_band(request.params, drop_height=request.drop_height, speed=request.speed)
+
+
+def final_depths(band: BandPrediction) -> tuple[float, float, float]:
+    """The three Float64 values, in FINAL_DEPTH_TOPICS order (m)."""
+    return (float(band.final_depth_p10), float(band.final_depth_p50),
+            float(band.final_depth_p90))
+
+
+def profile_band_contents(request: Request, band: BandPrediction,
+                          frame_id: str) -> BandProfileContents:
+    return BandProfileContents(request.stamp_ns, frame_id, list(BAND_JOINTS),
+                               band.depth_grid,
+                               np.stack([band.speed_p10, band.speed_p50, band.speed_p90]))
+
+
+@dataclass(frozen=True)
+class BandDone:
+    """The last band computed (or failed) and what it cost."""
+
+    seq: int
+    band: BandPrediction | None
+    error: str
+    compute_s: float
+
+
+class BandSlot:
+    """One pending state for the band worker, replaced by every newer one (coalescing)."""
+
+    def __init__(self):
+        self._cv = threading.Condition()
+        self._pending: Request | None = None
+        self._stopped = False
+        self._computing = False
+        self.last: BandDone | None = None
+        self.coalesced = 0     # offered states replaced before the worker took them
+        self.computed = 0
+
+    def offer(self, request: Request) -> bool:
+        """Offer the state of a published point prediction; False if no band is asked
+        for (uncertainty.parameters empty)."""
+        if not request.params.uncertainty_parameters:
+            return False
+        with self._cv:
+            if self._pending is not None:
+                self.coalesced += 1
+            self._pending = request
+            self._cv.notify()
+        return True
+
+    def take(self, timeout: float | None = None) -> Request | None:
+        """The newest state offered (waits); None once stopped (or on timeout)."""
+        with self._cv:
+            self._cv.wait_for(lambda: self._pending is not None or self._stopped, timeout)
+            if self._stopped or self._pending is None:
+                return None
+            request, self._pending = self._pending, None
+            self._computing = True
+            return request
+
+    def compute(self, request: Request) -> BandDone:
+        """predict_band for a taken request, timed; the result becomes ``last``."""
+        started = time.perf_counter()
+        try:
+            band, error = band_for(request), ""
+        except Exception as exc:  # noqa: BLE001 -- reported, the worker goes on
+            band, error = None, f"{type(exc).__name__}: {exc}"
+        done = BandDone(request.seq, band, error, time.perf_counter() - started)
+        with self._cv:
+            self.last = done
+            self._computing = False
+            self.computed += 1
+        return done
+
+    def stop(self) -> None:
+        with self._cv:
+            self._stopped = True
+            self._cv.notify_all()
+
+    def values(self) -> tuple[tuple[str, str], ...]:
+        """Band key values for /diagnostics (empty before the first band)."""
+        with self._cv:
+            last, busy = self.last, self._computing
+        if last is None:
+            return ()
+        items = [("band_state", "computing" if busy else "idle"),
+                 ("band_request", str(last.seq)),
+                 ("band_compute_time (ms)", fmt(last.compute_s * 1e3, 1)),
+                 ("bands_computed", str(self.computed)),
+                 ("band_coalesced", str(self.coalesced))]
+        if last.band is None:
+            return tuple(items + [("band_error", last.error)])
+        b = last.band
+        return tuple(items + [
+            ("band_final_depth_p10 (m)", fmt(b.final_depth_p10)),
+            ("band_final_depth_p50 (m)", fmt(b.final_depth_p50)),
+            ("band_final_depth_p90 (m)", fmt(b.final_depth_p90)),
+            ("band_spread (m)", fmt(b.spread)),
+            ("band_samples", str(b.samples)),
+            ("band_failed", str(b.failed)),
+            ("band_driver", b.driver)])
