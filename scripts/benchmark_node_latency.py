@@ -63,6 +63,8 @@ def main() -> int:
     parser.add_argument("--duration", type=float, default=10.0, help="s of load")
     parser.add_argument("--warmup", type=float, default=2.0, help="s of load before")
     parser.add_argument("--json", action="store_true", help="print JSON only")
+    parser.add_argument("--params-file", type=Path, default=REPO / "config" / "params.yaml",
+                        help="node parameters (e.g. with uncertainty.* for the band)")
     args = parser.parse_args()
     sys.setswitchinterval(0.0005)  # as the node does: the receiving thread must not wait
 
@@ -70,7 +72,7 @@ def main() -> int:
     log = tempfile.NamedTemporaryFile("w", prefix="anchor_bench_node_", suffix=".log",
                                       delete=False)
     node_proc = subprocess.Popen([str(script), "--ros-args", "--params-file",
-                                  str(REPO / "config" / "params.yaml")],
+                                  str(args.params_file)],
                                  stdout=log, stderr=subprocess.STDOUT)
     rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
     node = rclpy.create_node("anchor_benchmark")

@@ -1,7 +1,8 @@
-"""The node's band: a worker thread of its own computing ``predict_band`` from the
-newest state whose point prediction was published, and the latched band topics
-(tracking.band describes them). The point prediction never waits for it: its worker only
-hands the state over (one slot, replaced by every newer state)."""
+"""The node's band: a worker thread of its own that has ``predict_band`` computed, in a
+child process (tracking.band_process: its own GIL and core), from the newest state whose
+point prediction was published, and the latched band topics (tracking.band describes
+them). The point prediction never waits for it: its worker only hands the state over
+(one slot, replaced by every newer state)."""
 
 from __future__ import annotations
 
@@ -13,6 +14,7 @@ from trajectory_msgs.msg import JointTrajectory
 from anchor_predictor.ros.messages import band_trajectory
 from anchor_predictor.ros.qos import qos_profile
 from anchor_predictor.tracking import band as band_outputs
+from anchor_predictor.tracking.band_process import BandProcess
 
 
 class BandWorker:
@@ -29,6 +31,7 @@ class BandWorker:
         topic = band_outputs.PROFILE_BAND_TOPIC
         self._profile_pub = node.create_publisher(JointTrajectory, topic, qos[topic])
         self.slot = band_outputs.BandSlot()
+        self._process = BandProcess()
         self._frame_id, self._published, self._log = frame_id, published, log
         self._stopping = False
         self._thread = threading.Thread(target=self._work, name="anchor_predictor_band")
@@ -47,7 +50,8 @@ class BandWorker:
             if request is None:
                 return
             try:
-                done = self.slot.compute(request)
+                done = self._process.compute(request)
+                self.slot.record(done)
                 if done.band is None:
                     self._log(f"band failed: {done.error}")
                 else:
@@ -65,4 +69,5 @@ class BandWorker:
     def close(self, timeout: float) -> None:
         self._stopping = True
         self.slot.stop()
+        self._process.close()
         self._thread.join(timeout)

@@ -4,7 +4,8 @@ No rclpy here. When ``uncertainty.parameters`` is non-empty, every state the poi
 prediction was made from is offered to a :class:`BandSlot`; a band worker takes the
 newest state offered (a computation in flight is never queued behind: the next one
 takes whatever is newest then) and computes ``predict_band`` from it, after the point
-prediction of that state has been published. The outputs (latched, like final_depth):
+prediction of that state has been published (the node in a process of its own,
+``band_process``, so that the band never holds the point prediction's GIL). The outputs (latched, like final_depth):
 
 * ``final_depth_p10``, ``final_depth_p50``, ``final_depth_p90``: std_msgs/Float64 (m);
 * ``profile_band``: trajectory_msgs/JointTrajectory with joints anchor_tip_p10/p50/p90,
@@ -85,6 +86,17 @@ class BandDone:
     compute_s: float
 
 
+def compute_band(request: Request) -> BandDone:
+    """predict_band for a request, timed (a measurement: perf_counter); a failure is
+    reported in the result, not raised."""
+    started = time.perf_counter()
+    try:
+        band, error = band_for(request), ""
+    except Exception as exc:  # noqa: BLE001 -- reported, the worker goes on
+        band, error = None, f"{type(exc).__name__}: {exc}"
+    return BandDone(request.seq, band, error, time.perf_counter() - started)
+
+
 class BandSlot:
     """One pending state for the band worker, replaced by every newer one (coalescing)."""
 
@@ -119,19 +131,12 @@ class BandSlot:
             self._computing = True
             return request
 
-    def compute(self, request: Request) -> BandDone:
-        """predict_band for a taken request, timed; the result becomes ``last``."""
-        started = time.perf_counter()
-        try:
-            band, error = band_for(request), ""
-        except Exception as exc:  # noqa: BLE001 -- reported, the worker goes on
-            band, error = None, f"{type(exc).__name__}: {exc}"
-        done = BandDone(request.seq, band, error, time.perf_counter() - started)
+    def record(self, done: BandDone) -> None:
+        """A finished band (computed by :func:`compute_band`) becomes ``last``."""
         with self._cv:
             self.last = done
             self._computing = False
             self.computed += 1
-        return done
 
     def stop(self) -> None:
         with self._cv:

@@ -1,0 +1,99 @@
+"""The band computed in a process of its own, so that it never holds the node's GIL.
+
+The node's band worker thread hands a request to :class:`BandProcess` and waits (the
+wait releases the GIL); the child, ``python -m anchor_predictor.tracking.band_process``,
+computes ``predict_band`` (its ensembles cached across requests, as in-process) and
+answers. Messages are pickles with an 8-byte length prefix on the child's stdin and
+stdout. No rclpy in the child: it imports the physics only.
+"""
+
+from __future__ import annotations
+
+import os
+import pickle
+import signal
+import struct
+import subprocess
+import sys
+
+from .band import BandDone, compute_band
+
+_LENGTH = struct.Struct("<Q")
+NICENESS = 19
+
+
+def _send(stream, obj) -> None:
+    data = pickle.dumps(obj, protocol=pickle.HIGHEST_PROTOCOL)
+    stream.write(_LENGTH.pack(len(data)) + data)
+    stream.flush()
+
+
+def _receive(stream):
+    head = stream.read(_LENGTH.size)
+    if len(head) < _LENGTH.size:
+        raise EOFError("band process closed")
+    (size,) = _LENGTH.unpack(head)
+    data = stream.read(size)
+    if len(data) < size:
+        raise EOFError("band process closed")
+    return pickle.loads(data)
+
+
+class BandProcess:
+    """Client of the child process, started at the first request."""
+
+    def __init__(self):
+        self._proc: subprocess.Popen | None = None
+
+    def compute(self, request) -> BandDone:
+        """predict_band for ``request`` in the child (started if need be)."""
+        proc = self._proc
+        if proc is None or proc.poll() is not None:
+            proc = self._proc = subprocess.Popen(
+                [sys.executable, "-m", "anchor_predictor.tracking.band_process"],
+                stdin=subprocess.PIPE, stdout=subprocess.PIPE)
+        try:
+            _send(proc.stdin, request)
+            return _receive(proc.stdout)
+        except (EOFError, OSError, ValueError) as exc:  # ValueError: closed under us
+            self.close()
+            return BandDone(request.seq, None, f"band process failed: {exc}", 0.0)
+
+    def close(self, timeout: float = 0.5) -> None:
+        proc, self._proc = self._proc, None
+        if proc is None:
+            return
+        proc.terminate()
+        try:
+            proc.wait(timeout)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+        for stream in (proc.stdin, proc.stdout):
+            try:
+                stream.close()
+            except OSError:
+                pass
+
+
+def serve(stdin=None, stdout=None) -> int:
+    """The child's loop: a request in, its BandDone out, until stdin closes."""
+    # Ctrl-C in a terminal reaches the whole process group: the node ends the child.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    # Below the node in CPU priority: on a busy machine the point prediction goes first.
+    try:
+        os.nice(NICENESS)
+    except OSError:
+        pass
+    stdin = stdin or sys.stdin.buffer
+    stdout = stdout or sys.stdout.buffer
+    while True:
+        try:
+            request = _receive(stdin)
+        except EOFError:
+            return 0
+        _send(stdout, compute_band(request))
+
+
+if __name__ == "__main__":
+    sys.exit(serve())
