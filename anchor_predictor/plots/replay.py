@@ -53,6 +53,16 @@ def write_plot(path: str | Path, run: ReplayRun) -> Path:
         ax.step(times, values, where="post", color=colour, lw=1.5, label=label)
         ax.plot(times, values, ".", color=colour, ms=3)
         ax.margins(y=0.25)
+    bands = [(t, done.band) for t, _, done in run.bands if done.band is not None]
+    if bands:   # the band holds until the next one, like the latched topics
+        t_band = seconds([t for t, _ in bands])
+        low = [b.final_depth_p10 for _, b in bands]
+        high = [b.final_depth_p90 for _, b in bands]
+        ax_d.fill_between(t_band, low, high, step="post", color="tab:red", alpha=0.18,
+                          lw=0, label=f"P10-P90 band ({bands[-1][1].samples} samples; "
+                                      f"last {low[-1]:.2f}-{high[-1]:.2f} m)")
+        ax_d.step(t_band, [b.final_depth_p50 for _, b in bands], where="post",
+                  color="tab:red", lw=0.9, ls="--", label="band P50")
     ax_d.set_ylabel("final tip depth (m)")
     ax_d.invert_yaxis()
     ax_d.set_title("(a) predicted final depth against time", loc="left")

@@ -6,6 +6,11 @@ with the node clock set to the bag time of each message, as under ``use_sim_time
 ``ros2 bag play --clock``. After every input the pending request is computed at once, so
 no state is coalesced: every state the node could have predicted from gets its
 prediction, and every output goes to the sink (an :class:`~.output_bag.OutputBag`).
+
+With ``uncertainty.parameters`` set, the band (tracking.band) is computed from the first
+predicted state, then from the newest one at least ``BAND_PERIOD_S`` of bag time after
+the last band's, and from the final one: deterministic, unlike the live node's
+coalescing, whose cadence depends on the machine; written at the bag time of its state.
 """
 
 from __future__ import annotations
@@ -22,6 +27,7 @@ from anchor_predictor.physics.prediction import Prediction
 from anchor_predictor.stamps import NS_PER_S, to_ns
 from anchor_predictor.tracking import (HEIGHT, SOIL, SPEED, Outcome, Request, Settings,
                                        StatusGate, Tracker)
+from anchor_predictor.tracking.band import BandDone, compute_band
 
 if TYPE_CHECKING:
     from .output_bag import OutputBag
@@ -30,6 +36,9 @@ if TYPE_CHECKING:
 def absolute_topic(name: str) -> str:
     return name if name.startswith("/") else "/" + name
 
+
+# Bag time between two bands of a replay (s); the final state always gets one.
+BAND_PERIOD_S = 0.5
 
 # The node's inputs under the root namespace, as `ros2 bag record` names them.
 INPUT_KINDS = {"/drop_height": HEIGHT, "/speed": SPEED, "/soil": SOIL}
@@ -99,6 +108,7 @@ class ReplayRun:
     heights: list[tuple[int, float]] = field(default_factory=list)  # accepted (stamp, m)
     speeds: list[tuple[int, float]] = field(default_factory=list)   # accepted (stamp, vz)
     soil_updates: list[int] = field(default_factory=list)  # bag times of applied soil
+    bands: list[tuple[int, Request, BandDone]] = field(default_factory=list)  # bag time
     broken: str = ""                  # why the bag broke off, if it did
     tracker: Tracker | None = None
 
@@ -203,14 +213,29 @@ def replay(bag_path: str | Path, params: Parameters, settings: Settings | None =
                 run.records.append(Record(now, request, prediction, error))
                 if prediction is not None and sink is not None:
                     sink.prediction(now, request, prediction, tracker.settings.frame_id)
+                if prediction is not None and request.params.uncertainty_parameters:
+                    last = run.bands[-1][0] if run.bands else None
+                    if last is None or now - last >= BAND_PERIOD_S * NS_PER_S:
+                        _band(run, sink, now, request)
                 diagnostics.publish(now)
         except BagWriteError:
             raise               # the output failed, not the input bag
         except BagError as exc:
             run.broken = str(exc)
+        final = run.final
+        if final is not None and final.request.params.uncertainty_parameters \
+                and (not run.bands or run.bands[-1][1] is not final.request):
+            _band(run, sink, final.bag_time_ns, final.request)
     if sink is not None:
         run.outputs_written = sink.counts
     return run
+
+
+def _band(run: ReplayRun, sink, now_ns: int, request: Request) -> None:
+    done = compute_band(request)
+    run.bands.append((now_ns, request, done))
+    if done.band is not None and sink is not None:
+        sink.band(now_ns, request, done.band, run.tracker.settings.frame_id)
 
 
 def _renamed_topics(reader: BagReader, remaps: dict[str, str]):

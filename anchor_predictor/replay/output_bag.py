@@ -7,10 +7,13 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
+
 from anchor_predictor import bags
 from anchor_predictor.physics.parameters import NODE_NAME
 from anchor_predictor.physics.prediction import Prediction
 from anchor_predictor.tracking import Request, Status, outputs
+from anchor_predictor.tracking import band as band_outputs
 
 from .offline import absolute_topic
 
@@ -31,6 +34,29 @@ def profile_cdr(request: Request, prediction: Prediction, frame_id: str) -> byte
     c = outputs.profile_contents(request, prediction, frame_id)
     return bags.joint_trajectory_cdr(c.stamp_ns, c.frame_id, c.joint_names, c.depth,
                                      c.speed, c.acceleration, c.time_from_start_ns)
+
+
+# The band's topics, declared at the first band (a replay without one has none).
+BAND_TYPES = {absolute_topic(topic): msgtype
+              for topic, (msgtype, _) in band_outputs.BAND_OUTPUTS.items()}
+BAND_QOS = {absolute_topic(topic): bags.rosbags_qos(spec)
+            for topic, (_, spec) in band_outputs.BAND_OUTPUTS.items()}
+
+
+def band_profile_cdr(request: Request, band, frame_id: str) -> bytes:
+    """/profile_band with the contents the node publishes (tracking.band), serialized:
+    per grid depth, the depth three times and the P10/P50/P90 speeds; no accelerations."""
+    types = bags.typestore().types
+    c = band_outputs.profile_band_contents(request, band, frame_id)
+    zero = types["builtin_interfaces/msg/Duration"](sec=0, nanosec=0)
+    empty = np.zeros(0)
+    points = [types["trajectory_msgs/msg/JointTrajectoryPoint"](
+        positions=np.array(p, float), velocities=np.array(v, float), accelerations=empty,
+        effort=empty, time_from_start=zero) for p, v in c.points()]
+    msg = types["trajectory_msgs/msg/JointTrajectory"](
+        header=bags.header_message(c.stamp_ns, c.frame_id), joint_names=c.joint_names,
+        points=points)
+    return bags.serialize(msg, "trajectory_msgs/msg/JointTrajectory")
 
 
 def float64_cdr(value: float) -> bytes:
@@ -79,6 +105,17 @@ class OutputBag:
         self.writer.write_raw("/final_depth", bag_time_ns, float64_cdr(final_depth))
         if impact_speed is not None:   # as the node: none from a state in the soil
             self.writer.write_raw("/impact_speed", bag_time_ns, float64_cdr(impact_speed))
+
+    def band(self, bag_time_ns: int, request: Request, band, frame_id: str) -> None:
+        """The band topics of one band (declared at the first)."""
+        if "/profile_band" not in self.writer.counts:
+            for topic, msgtype in BAND_TYPES.items():
+                self.writer.add_topic(topic, msgtype, [BAND_QOS[topic]])
+        for topic, value in zip(band_outputs.FINAL_DEPTH_TOPICS,
+                                band_outputs.final_depths(band)):
+            self.writer.write_raw(absolute_topic(topic), bag_time_ns, float64_cdr(value))
+        self.writer.write_raw("/profile_band", bag_time_ns,
+                              band_profile_cdr(request, band, frame_id))
 
     def status(self, now_ns: int, status: Status) -> None:
         self.writer.write_raw("/diagnostics", now_ns, diagnostics_cdr(status, now_ns))

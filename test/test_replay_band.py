@@ -1,0 +1,81 @@
+"""Offline replay with the band (issue 11): the output bag carries /final_depth_p10/p50/p90
+and /profile_band as the node fills them, at the bag times of their states, and the plot
+shows the band."""
+
+import pytest
+
+from anchor_predictor import bags, replay
+from anchor_predictor.model import predict_band
+from anchor_predictor.replay.offline import BAND_PERIOD_S
+from anchor_predictor.stamps import NS_PER_S
+
+from .helpers import PARAMS_FILE
+from .test_replay import SAMPLE, read_all, run_cli, stamp
+
+UNCERTAINTY = ("    uncertainty:\n"
+               "      parameters: [soil.strength_gradient, soil.rate_parameter]\n"
+               "      cov: [0.2, 0.3]\n      samples: 512\n")
+
+
+@pytest.fixture(scope="module")
+def band_params(tmp_path_factory):
+    path = tmp_path_factory.mktemp("replay_band") / "params.yaml"
+    path.write_text(PARAMS_FILE.read_text() + UNCERTAINTY)
+    return path
+
+
+@pytest.fixture(scope="module")
+def replayed(tmp_path_factory, band_params):
+    out = tmp_path_factory.mktemp("replay_band_out") / "out"
+    assert replay.main([str(SAMPLE / "mcap"), "--out", str(out),
+                        "--params-file", str(band_params)]) == 0
+    return out
+
+
+def test_band_topics_in_the_output_bag(replayed, band_params):
+    loaded, settings, _ = replay.load_config(band_params)
+    run = replay.replay(SAMPLE / "mcap", loaded, settings)
+    assert len(run.bands) >= 2
+    times = [t for t, _, _ in run.bands]
+    assert all(b - a >= BAND_PERIOD_S * NS_PER_S for a, b in zip(times[:-2], times[1:-1]))
+    # The final prediction's state has a band (the last one).
+    assert run.bands[-1][1] is run.final.request
+    messages = read_all(replayed)
+    by_topic = {}
+    for raw, msg in messages:
+        by_topic.setdefault(raw.topic, []).append((raw.timestamp, msg))
+    for topic in ("/final_depth_p10", "/final_depth_p50", "/final_depth_p90",
+                  "/profile_band"):
+        assert [t for t, _ in by_topic[topic]] == times
+    for (t, request, done), (_, p50), (_, profile) in zip(
+            run.bands, by_topic["/final_depth_p50"], by_topic["/profile_band"]):
+        band = done.band
+        assert p50.data == band.final_depth_p50
+        assert stamp(profile.header) == request.stamp_ns
+        assert profile.joint_names == ["anchor_tip_p10", "anchor_tip_p50",
+                                       "anchor_tip_p90"]
+        assert [list(p.positions) for p in profile.points] == [[d] * 3 for d in
+                                                               band.depth_grid]
+        assert [list(p.velocities) for p in profile.points] == [
+            [a, b, c] for a, b, c in zip(band.speed_p10, band.speed_p50, band.speed_p90)]
+    final = run.final.request
+    expected = predict_band(loaded, tip_depth=final.tip_depth, speed=final.speed)
+    assert by_topic["/final_depth_p90"][-1][1].data == expected.final_depth_p90
+    with bags.BagReader(replayed) as reader:
+        assert reader.topics["/profile_band"].msgtype == \
+            "trajectory_msgs/msg/JointTrajectory"
+
+
+def test_no_band_topics_without_varied_parameters(tmp_path):
+    out = tmp_path / "out"
+    assert replay.main([str(SAMPLE / "mcap"), "--out", str(out)]) == 0
+    with bags.BagReader(out) as reader:
+        assert "/profile_band" not in reader.topics
+
+
+def test_plot_shows_the_band(tmp_path, capsys, band_params):
+    png = tmp_path / "replay.png"
+    status, _, err = run_cli(capsys, SAMPLE / "mcap", "--params-file", band_params,
+                             "--plot", png, "--out", tmp_path / "out")
+    assert status == 0, err
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
