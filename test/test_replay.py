@@ -353,6 +353,7 @@ def test_outputs_are_filled_exactly_as_the_node_fills_them(replayed, params):
                            _profile_pub=sink, _depth_pub=sink, _impact_pub=sink,
                            _diag_pub=sink, _diag_lock=__import__("threading").Lock(),
                            _status_gate=StatusGate(), get_name=lambda: "anchor_predictor",
+                           _band=SimpleNamespace(values=lambda: ()),
                            get_fully_qualified_name=lambda: "/anchor_predictor",
                            _now_ns=lambda: run.end_ns)
     above = [r for r in run.records if not r.request.in_soil][-1]
