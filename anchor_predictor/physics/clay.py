@@ -3,7 +3,9 @@
 Conventions (docs/model.md): z is the position along the anchor in the source frame (m), h the
 position of the mudline in that frame (m), so a point at z lies at depth d = h - z below
 the mudline. u > 0 is the downward speed (m/s). Stresses and pressures are in Pa, tension
-positive. The strength is generalised to K = R_f (s_u0 + k d) (docs/model.md C9).
+positive. The strength is generalised to K = R_f (s_u0 + k d) (docs/model.md C9) and, for
+site profiles, to K = R_f s_u(d) with a local density and a lithostatic far field
+(docs/model.md C11; the ``profile_*`` functions, of which the linear ones are a case).
 """
 
 from __future__ import annotations
@@ -104,15 +106,34 @@ def surface_pressure(z_m, h_m: float, speed_m_s: float, dudt_m_s2: float, radius
 
     p_a = rho_s g (h - z) + [-rho_s R^2 u'/(4 r~) + rho_s (z R^2/(4 r~^3) + R^4/(32 r~^4)) u^2
           + sqrt(3) R_f (2 s_u0 + k (2h - 3z)) ln r~]_{r=F}^{r=r_p}
-    with a lithostatic far field at r_p.
+    with a lithostatic far field at r_p: the linear case of ``profile_surface_pressure``.
     """
     z = np.asarray(z_m, float)
+    return profile_surface_pressure(
+        z, soil_density_kg_m3 * gravity_m_s2 * (h_m - z), speed_m_s, dudt_m_s2, radius_m,
+        body_radius_m, plastic_radius_m, soil_density_kg_m3, factor,
+        mudline_strength_pa + strength_gradient_pa_m * (h_m - z), strength_gradient_pa_m)
+
+
+def profile_surface_pressure(z_m, far_field_pa, speed_m_s: float, dudt_m_s2: float,
+                             radius_m: float, body_radius_m, plastic_radius_m: float,
+                             density_kg_m3, factor: float, strength_pa, strength_slope_pa_m):
+    """Pressure p_a (Pa) on r = F(z) for a strength profile, (2.18) with docs/model.md C11.
+
+    At the point z, at depth d = h - z, with s = s_u(d) (Pa), s' = ds_u/dd (Pa/m), the
+    local density rho = rho(d) and the lithostatic far field sigma_v = g int_0^d rho:
+    p_a = sigma_v + [-rho R^2 u'/(4 r~) + rho (z R^2/(4 r~^3) + R^4/(32 r~^4)) u^2
+          + sqrt(3) R_f (2 s - z s') ln r~]_{r=F}^{r=r_p}
+    ((2.17) integrated along r at fixed z with K = R_f s_u(h - z), dK/dz = -R_f s').
+    """
+    z = np.asarray(z_m, float)
+    rho = np.asarray(density_kg_m3, float)
     added, inertia, log = pressure_bracket_terms(z, radius_m, plastic_radius_m, body_radius_m)
-    return (soil_density_kg_m3 * gravity_m_s2 * (h_m - z)
-            + soil_density_kg_m3 * dudt_m_s2 * added
-            + soil_density_kg_m3 * speed_m_s ** 2 * inertia
-            + SQRT3 * factor * (2.0 * mudline_strength_pa
-                                + strength_gradient_pa_m * (2.0 * h_m - 3.0 * z)) * log)
+    return (np.asarray(far_field_pa, float)
+            + rho * dudt_m_s2 * added
+            + rho * speed_m_s ** 2 * inertia
+            + SQRT3 * factor * (2.0 * np.asarray(strength_pa, float)
+                                - z * np.asarray(strength_slope_pa_m, float)) * log)
 
 
 def traction_weights(z_m, body_radius_m, slope):
@@ -145,9 +166,23 @@ def vertical_traction(z_m, h_m: float, speed_m_s: float, dudt_m_s2: float, radiu
     """Upward vertical traction T (Pa) on the surface at z, equation (2.14) with (2.12)-(2.13)
     and the pressure (2.18). Returns (normal part, shear part)."""
     z = np.asarray(z_m, float)
-    p = surface_pressure(z, h_m, speed_m_s, dudt_m_s2, radius_m, body_radius_m,
-                         plastic_radius_m, soil_density_kg_m3, factor,
-                         strength_gradient_pa_m, mudline_strength_pa, gravity_m_s2)
-    k = shear_strength(h_m - z, factor, strength_gradient_pa_m, mudline_strength_pa)
+    return profile_vertical_traction(
+        z, soil_density_kg_m3 * gravity_m_s2 * (h_m - z), speed_m_s, dudt_m_s2, radius_m,
+        body_radius_m, slope, plastic_radius_m, soil_density_kg_m3, factor,
+        mudline_strength_pa + strength_gradient_pa_m * (h_m - z), strength_gradient_pa_m,
+        adhesion_factor)
+
+
+def profile_vertical_traction(z_m, far_field_pa, speed_m_s: float, dudt_m_s2: float,
+                              radius_m: float, body_radius_m, slope, plastic_radius_m: float,
+                              density_kg_m3, factor: float, strength_pa, strength_slope_pa_m,
+                              adhesion_factor: float):
+    """(normal, shear) parts of T (Pa), (2.14), for a strength profile (docs/model.md C11):
+    K = R_f s_u(d) at the point's depth; arguments as ``profile_surface_pressure``."""
+    z = np.asarray(z_m, float)
+    p = profile_surface_pressure(z, far_field_pa, speed_m_s, dudt_m_s2, radius_m,
+                                 body_radius_m, plastic_radius_m, density_kg_m3, factor,
+                                 strength_pa, strength_slope_pa_m)
+    k = factor * np.asarray(strength_pa, float)
     g_p, g_n, g_s = traction_weights(z, body_radius_m, slope)
     return p * g_p + k * g_n, adhesion_factor * k * g_s

@@ -48,29 +48,67 @@ class ParameterSpec:
     maximum: float | None = None
     maximum_inclusive: bool = True
     choices: tuple[str, ...] | None = None
+    # An array parameter (a ROS 2 double array): a list of up to max_items numbers,
+    # each within the bounds above; canonical value a tuple of floats.
+    array: bool = False
+    max_items: int = 0
 
     @property
     def is_text(self) -> bool:
         return self.choices is not None
 
-    def allowed(self) -> str:
-        """Human description of the allowed values, e.g. ``a number > 0 (kg)``."""
-        if self.choices is not None:
-            return "one of " + ", ".join(repr(c) for c in self.choices)
+    def _bounds(self) -> str:
         parts = []
         if self.minimum is not None:
             parts.append(f"{'>=' if self.minimum_inclusive else '>'} {self.minimum:g}")
         if self.maximum is not None:
             parts.append(f"{'<=' if self.maximum_inclusive else '<'} {self.maximum:g}")
-        text = "a finite number" + (" " + " and ".join(parts) if parts else "")
+        return " and ".join(parts)
+
+    def allowed(self) -> str:
+        """Human description of the allowed values, e.g. ``a number > 0 (kg)``."""
+        if self.choices is not None:
+            return "one of " + ", ".join(repr(c) for c in self.choices)
+        bounds = self._bounds()
+        if self.array:
+            text = (f"a list of at most {self.max_items} finite numbers"
+                    + (f", each {bounds}" if bounds else ""))
+        else:
+            text = "a finite number" + (" " + bounds if bounds else "")
         return text + (f" ({self.unit})" if self.unit else "")
 
-    def validate(self, value: Any) -> float | str:
+    def validate(self, value: Any) -> float | str | tuple:
         """Return the value in its canonical type or raise ParameterError."""
         if self.choices is not None:
             if isinstance(value, str) and value in self.choices:
                 return value
             raise ParameterError(f"{self.name} = {value!r}: must be {self.allowed()}")
+        if self.array:
+            return self._validate_array(value)
+        return self._validate_number(value)
+
+    def _validate_array(self, value: Any) -> tuple:
+        if isinstance(value, (str, bytes, Mapping)) or not hasattr(value, "__len__"):
+            raise ParameterError(f"{self.name} = {short_repr(value)}: must be "
+                                 f"{self.allowed()}, not {type(value).__name__}")
+        items = list(value)
+        if len(items) > self.max_items:
+            raise ParameterError(f"{self.name}: {len(items)} values, must be "
+                                 f"{self.allowed()}")
+        out = []
+        for i, item in enumerate(items):
+            try:
+                out.append(self._validate_number(item))
+            except ParameterError:
+                kind = ("" if isinstance(item, (int, float)) and not isinstance(item, bool)
+                        else f", not {type(item).__name__}")
+                raise ParameterError(f"{self.name}[{i}] = {item!r}: each value must be a "
+                                     f"finite number {self._bounds()}"
+                                     f"{f' ({self.unit})' if self.unit else ''}{kind}"
+                                     ) from None
+        return tuple(out)
+
+    def _validate_number(self, value: Any) -> float:
         # bool is an int subclass; 'true' is never a mass.
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise ParameterError(f"{self.name} = {value!r}: must be {self.allowed()}, "
@@ -89,6 +127,20 @@ class ParameterSpec:
 
 def _spec(name, unit, description, default=None, **limits) -> ParameterSpec:
     return ParameterSpec(name, unit, description, default, **limits)
+
+
+def short_repr(value: Any, limit: int = 60) -> str:
+    """repr of a value cut to about ``limit`` characters (a long profile stays one short
+    line in a message)."""
+    text = repr(list(value) if isinstance(value, tuple) else value)
+    return text if len(text) <= limit else text[:limit - 4] + " ...]"
+
+
+# Site profiles (docs/model.md C11): arrays of equal length; at most this many points.
+PROFILE_MAX_POINTS = 1000
+PROFILE_NAMES = ("soil.profile_depth", "soil.profile_strength", "soil.profile_density")
+PROFILE_UNUSED = ("When soil.profile_depth is given, soil.mudline_strength and "
+                  "soil.strength_gradient are not used.")
 
 
 SCHEMA: tuple[ParameterSpec, ...] = (
@@ -116,6 +168,19 @@ SCHEMA: tuple[ParameterSpec, ...] = (
           minimum=0.0, maximum=1e6),
     _spec("soil.mudline_strength", "Pa", "Undrained shear strength s_u0 at the mudline "
           "(docs/model.md C9: K = R_f (s_u0 + k d)).", default=0.0, minimum=0.0, maximum=1e7),
+    _spec("soil.profile_depth", "m", "Site profile: depths below the mudline of its "
+          "points, strictly increasing from 0; empty = the linear profile of "
+          "soil.mudline_strength and soil.strength_gradient. " + PROFILE_UNUSED,
+          default=(), minimum=0.0, maximum=1000.0, array=True,
+          max_items=PROFILE_MAX_POINTS),
+    _spec("soil.profile_strength", "Pa", "Site profile: undrained shear strength s_u at "
+          "each soil.profile_depth, linear between points; below the last point it "
+          "continues with the last segment's gradient (constant for one point).",
+          default=(), minimum=0.0, maximum=1e7, array=True, max_items=PROFILE_MAX_POINTS),
+    _spec("soil.profile_density", "kg/m^3", "Site profile: bulk density at each "
+          "soil.profile_depth, linear between points, the last value below; empty = "
+          "the constant soil.density.", default=(), minimum=0.0, minimum_inclusive=False,
+          maximum=5000.0, array=True, max_items=PROFILE_MAX_POINTS),
     _spec("soil.strength_scale", "", "Multiplier on the whole strength profile (linear "
           "or tabulated): K = R_f x scale x s_u(d) (docs/model.md C11). 1 = the design "
           "line; vary it for a site stronger or weaker than that.", default=1.0,
@@ -161,6 +226,9 @@ class Parameters:
     anchor_added_mass_coefficient: float = 0.02
     soil_mudline_strength: float = 0.0
     soil_strength_scale: float = 1.0
+    soil_profile_depth: tuple = ()
+    soil_profile_strength: tuple = ()
+    soil_profile_density: tuple = ()
     soil_reference_strain_rate: float = 0.17
     soil_plastic_radius_ratio: float = 4.0
     water_density: float = 1025.0
@@ -196,8 +264,37 @@ assert _SCHEMA_FIELDS == {f.name for f in dataclasses.fields(Parameters)}, \
     "Parameters fields and SCHEMA disagree"
 
 
+def check_profile(params: "Parameters") -> None:
+    """The rules of a site profile (docs/model.md C11) across its three arrays."""
+    depth = params.soil_profile_depth
+    strength = params.soil_profile_strength
+    density = params.soil_profile_density
+    if len(strength) != len(depth):
+        raise ParameterError(
+            f"soil.profile_strength = {short_repr(strength)}: must have as many values as "
+            f"soil.profile_depth ({len(depth)}), has {len(strength)}")
+    if density and len(density) != len(depth):
+        raise ParameterError(
+            f"soil.profile_density = {short_repr(density)}: must be empty or have as many "
+            f"values as soil.profile_depth ({len(depth)}), has {len(density)}")
+    if depth and depth[0] != 0.0:
+        raise ParameterError(f"soil.profile_depth = {short_repr(depth)}: must start at 0 "
+                             "(the mudline)")
+    for i in range(1, len(depth)):
+        if not depth[i] > depth[i - 1]:
+            raise ParameterError(
+                f"soil.profile_depth = {short_repr(depth)}: must be strictly increasing "
+                f"({depth[i]:g} follows {depth[i - 1]:g})")
+
+
+def has_profile(params: "Parameters") -> bool:
+    """True when a site profile replaces the linear strength (docs/model.md C11)."""
+    return bool(params.soil_profile_depth)
+
+
 def check_consistency(params: "Parameters") -> None:
     """Rules that involve more than one parameter."""
+    check_profile(params)
     radius, length = params.anchor_radius, params.anchor_length
     if length <= radius:
         raise ParameterError(

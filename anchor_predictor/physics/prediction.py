@@ -77,6 +77,9 @@ class Prediction:
     start_depth: float           # m, tip depth of the start state (negative above)
     start_speed: float           # m/s
     profile: Profile = field(repr=False)
+    # True when a site profile is given and final_depth lies below its last point: the
+    # strength there is the profile's extrapolation (docs/model.md C11).
+    beyond_profile: bool = False
 
     @property
     def time(self) -> np.ndarray:
@@ -119,6 +122,10 @@ class Predictor:
         # Kinks of the right-hand side: full embedment and the rate-law threshold (2.11).
         self._soil_breakpoints = [Crossing(0, params.anchor_length, +1),
                                   Crossing(1, u_ref, +1), Crossing(1, u_ref, -1)]
+        switch = self.resistance.switch_depth
+        if switch > params.anchor_length:
+            # A site profile: the tail passes its last point, the tables end (C11).
+            self._soil_breakpoints.append(Crossing(0, switch, +1))
 
     def predict(self, *, impact_speed=None, drop_height=None, tip_depth=None, speed=None,
                 samples: int = 201, water_samples: int = 101) -> Prediction:
@@ -166,7 +173,8 @@ class Predictor:
             depth_at_max_speed=depth_at_max,
             impact_speed=None if in_soil else u_impact,
             time_to_impact=None if in_soil else t_impact,
-            start_depth=d0, start_speed=u0, profile=profile)
+            start_depth=d0, start_speed=u0, profile=profile,
+            beyond_profile=self.resistance.beyond_profile(soil.d[-1]))
 
     def _water_phase(self, d0: float, u0: float) -> motion.Trajectory:
         # Parameters guarantee a sinking anchor, so the mudline is always reached.

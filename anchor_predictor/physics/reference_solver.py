@@ -16,7 +16,10 @@ hand-written DOPRI5 in ``motion.py``) can be checked against it:
 Choices, all as docs/model.md fixes them: the prediction starts with the tip at the mudline
 (d = 0, h = -R/2; item 3); soil acts on the embedded part z_s..min(L, h) with
 h = d - R/2 (item 4); the surface element is the paper's T F dz or the area-weighted
-T F sqrt(1 + F'^2) dz (item 5, ``model.traction_integral``); K = R_f (s_u0 + k d) (item 9).
+T F sqrt(1 + F'^2) dz (item 5, ``model.traction_integral``); K = R_f (s_u0 + k d) (item 9),
+or for a site profile K = R_f s_u(d) with the local density and a lithostatic far field
+(item 11), the quadrature split where the body crosses a profile point; K includes
+``soil.strength_scale``.
 
 It takes seconds per prediction where ``predict`` takes about a millisecond; use it for
 tests and the benchmark, not in the node. Units: m, s, kg, N throughout; d is the tip's
@@ -25,6 +28,7 @@ depth below the mudline (positive down), u the downward speed.
 
 from __future__ import annotations
 
+import bisect
 import math
 from dataclasses import dataclass
 
@@ -33,6 +37,7 @@ from scipy.integrate import quad, solve_ivp
 
 from . import clay, shape
 from .parameters import Parameters
+from .profile import SoilProfile
 
 TWO_PI = 2.0 * math.pi
 # quad tolerances: far below the 1e-8 of the time integration, so that the integrals are
@@ -68,6 +73,22 @@ class DirectModel:
         self.area_weighted = params.model_traction_integral == "area_weighted"
         self.z_tip = shape.tip_position(self.radius)
         self.z_tail = shape.tail_position(self.radius, params.anchor_length)
+        # The soil at a depth, piece by piece (docs/model.md C11; the linear profile is
+        # its one-piece case), as plain floats for the scalar integrands.
+        prof = SoilProfile.from_parameters(params)
+        self._depth = prof.depth.tolist()
+        self._pieces = list(zip(prof.strength.tolist(), prof.strength_slope.tolist(),
+                                prof.density.tolist(), prof.density_slope.tolist(),
+                                prof.overburden.tolist()))
+        self._kinks = prof.kinks.tolist()
+
+    def soil(self, depth_m: float) -> tuple[float, float, float, float]:
+        """(s_u in Pa, ds_u/dd in Pa/m, rho in kg/m^3, sigma_v in Pa) at depth d >= 0 (m)."""
+        k = max(bisect.bisect_right(self._depth, depth_m) - 1, 0)
+        strength, slope, rho, rho_slope, overburden = self._pieces[k]
+        e = depth_m - self._depth[k]
+        return (strength + slope * e, slope, rho + rho_slope * e,
+                self.params.gravity * (overburden + rho * e + 0.5 * rho_slope * e * e))
 
     def _embedded_s_max(self, tip_depth_m: float) -> float:
         """Upper limit of the substituted variable s for the embedded range z_s..min(L, h).
@@ -93,27 +114,35 @@ class DirectModel:
         surface measure (N per unit s)."""
         p = self.params
         z, f, fp, measure = self._surface(s)
-        # soil.strength_scale multiplies K, like R_f (docs/model.md C11).
-        normal, shear = clay.vertical_traction(
-            z, h, u, 0.0, self.radius, f, fp, self.plastic_radius, p.soil_density,
-            rate_factor * p.soil_strength_scale, p.soil_strength_gradient, p.soil_adhesion_factor,
-            p.soil_mudline_strength, p.gravity)
+        strength, slope, rho, far_field = self.soil(h - z)
+        normal, shear = clay.profile_vertical_traction(
+            z, far_field, u, 0.0, self.radius, f, fp, self.plastic_radius, rho,
+            rate_factor, strength, slope, p.soil_adhesion_factor)
         return float(normal) * measure, float(shear) * measure
 
-    def _added_mass_density(self, s: float) -> float:
-        """Integrand of M_a = 2 pi int rho_s R^2/4 (1/r~_F - 1/r~_p) F' F / sqrt(1 + F'^2)
+    def _added_mass_density(self, s: float, h: float) -> float:
+        """Integrand of M_a = 2 pi int rho(d) R^2/4 (1/r~_F - 1/r~_p) F' F / sqrt(1 + F'^2)
         (w) dz, per unit s (kg per unit s): the du/dt part of the pressure (2.18) projected
-        on the vertical by the normal's direction."""
+        on the vertical by the normal's direction, with the local density (C11)."""
         z, f, fp, measure = self._surface(s)
         added, _, _ = clay.pressure_bracket_terms(z, self.radius, self.plastic_radius, f)
-        return self.params.soil_density * float(added) * fp / math.sqrt(1.0 + fp * fp) * measure
+        rho = self.soil(h - z)[2]
+        return rho * float(added) * fp / math.sqrt(1.0 + fp * fp) * measure
 
-    def _quad(self, integrand, s_max: float) -> float:
+    def _quad(self, integrand, s_max: float, h: float) -> float:
+        """integral_0^s_max of integrand ds, split where the body crosses a profile point
+        (z = h - D_k: the strength gradient and the density gradient jump there)."""
         if s_max <= 0.0:
             return 0.0
-        value, _ = quad(integrand, 0.0, s_max, epsabs=QUAD_EPSABS, epsrel=QUAD_EPSREL,
-                        limit=QUAD_LIMIT)
-        return value
+        cuts = sorted(math.sqrt(h - depth - self.z_tip) for depth in self._kinks
+                      if 0.0 < h - depth - self.z_tip < s_max * s_max)
+        edges = [0.0] + cuts + [s_max]
+        total = 0.0
+        for lo, hi in zip(edges[:-1], edges[1:]):
+            if hi > lo:
+                total += quad(integrand, lo, hi, epsabs=QUAD_EPSABS, epsrel=QUAD_EPSREL,
+                              limit=QUAD_LIMIT)[0]
+        return total
 
     def rate_factor(self, speed_m_s: float) -> float:
         """R_f (2.11) at downward speed u (m/s)."""
@@ -123,15 +152,17 @@ class DirectModel:
 
     def added_mass(self, tip_depth_m: float) -> float:
         """M_a (kg) of the embedded part at tip depth d (m)."""
-        return self._quad(self._added_mass_density, self._embedded_s_max(tip_depth_m))
+        h = tip_depth_m + self.z_tip
+        return self._quad(lambda s: self._added_mass_density(s, h),
+                          self._embedded_s_max(tip_depth_m), h)
 
     def static_forces(self, tip_depth_m: float, speed_m_s: float) -> tuple[float, float]:
         """Upward soil force at du/dt = 0 at (d, u): (normal part N_0n, shear part) in N."""
         s_max = self._embedded_s_max(tip_depth_m)
         h = tip_depth_m + self.z_tip
         rf = self.rate_factor(speed_m_s)
-        normal = self._quad(lambda s: self._traction(s, h, speed_m_s, rf)[0], s_max)
-        shear = self._quad(lambda s: self._traction(s, h, speed_m_s, rf)[1], s_max)
+        normal = self._quad(lambda s: self._traction(s, h, speed_m_s, rf)[0], s_max, h)
+        shear = self._quad(lambda s: self._traction(s, h, speed_m_s, rf)[1], s_max, h)
         return normal, shear
 
     def forces(self, tip_depth_m: float, speed_m_s: float) -> tuple[float, float, float]:
@@ -150,8 +181,8 @@ class DirectModel:
         h = tip_depth_m + self.z_tip
         rf = self.rate_factor(speed_m_s)
         # Normal and shear summed in one quadrature: the motion needs only N_0.
-        n0 = self._quad(lambda s: sum(self._traction(s, h, speed_m_s, rf)), s_max)
-        m_a = self._quad(self._added_mass_density, s_max)
+        n0 = self._quad(lambda s: sum(self._traction(s, h, speed_m_s, rf)), s_max, h)
+        m_a = self._quad(lambda s: self._added_mass_density(s, h), s_max, h)
         p = self.params
         return (p.anchor_mass * p.gravity - n0) / (p.anchor_mass + m_a)
 

@@ -28,11 +28,13 @@ from scipy.interpolate import CubicSpline
 
 from . import clay, shape
 from .parameters import Parameters
+from .profile import SoilProfile, convolution
 
 TWO_PI = 2.0 * math.pi
 
 # Cumulative geometry integrals, in this order (see GeometryTable).
-_BASIS = ("p", "pz", "p_inertia", "p_log", "p_log_z", "n", "nz", "s", "sz", "added")
+_BASIS = ("p", "pz", "p_inertia", "p_log", "p_log_z", "n", "nz", "s", "sz", "added",
+          "pz2", "p_inertia_z", "added_z")
 
 
 def surface_integrands(z_m, radius_m: float, plastic_radius_m: float, area_weighted: bool):
@@ -40,7 +42,9 @@ def surface_integrands(z_m, radius_m: float, plastic_radius_m: float, area_weigh
 
     With c = 2 pi F g_p w, e = 2 pi F g_n w, f = 2 pi F g_s w (clay.traction_weights):
     p = c, pz = c z, p_inertia = c [..u^2 term of (2.18)], p_log = c ln(r~_p/r~_F),
-    p_log_z = p_log z, n = e, nz = e z, s = f, sz = f z, added = c R^2/4 (1/r~_F - 1/r~_p).
+    p_log_z = p_log z, n = e, nz = e z, s = f, sz = f z, added = c R^2/4 (1/r~_F - 1/r~_p);
+    for site profiles (docs/model.md C11) also pz2 = c z^2, p_inertia_z = p_inertia z and
+    added_z = added z.
     """
     z = np.asarray(z_m, float)
     f = shape.ovoid_radius(z, radius_m)
@@ -53,7 +57,8 @@ def surface_integrands(z_m, radius_m: float, plastic_radius_m: float, area_weigh
     fr = TWO_PI * f * g_s * w
     return {"p": c, "pz": c * z, "p_inertia": c * inertia, "p_log": c * log,
             "p_log_z": c * log * z, "n": e, "nz": e * z, "s": fr, "sz": fr * z,
-            "added": c * added}
+            "added": c * added, "pz2": c * z * z, "p_inertia_z": c * inertia * z,
+            "added_z": c * added * z}
 
 
 @dataclass(frozen=True)
@@ -115,9 +120,15 @@ class PenetrationResistance:
 
     ``tip_depth`` d is the tip's depth below the mudline (m): the mudline sits at
     h = d - R/2 in the source frame (docs/model.md C3).
+
+    Three ranges of d: entering (d < length; cubic splines in s = sqrt(d)), the profile
+    range (length <= d < length + the profile's last depth, site profiles only; cubic
+    splines on a uniform grid in d, spacing ``depth_step``), and beyond, where the whole
+    body lies in the last (linear) piece and every coefficient is affine in h.
     """
 
-    def __init__(self, params: Parameters, panels: int | None = None):
+    def __init__(self, params: Parameters, panels: int | None = None,
+                 depth_step: float | None = None):
         self.params = params
         radius, length = params.anchor_radius, params.anchor_length
         if panels is None:
@@ -129,18 +140,63 @@ class PenetrationResistance:
         self.table = geometry_table(radius, length, params.soil_plastic_radius_ratio,
                                     params.model_traction_integral == "area_weighted",
                                     panels)
+        self.profile = SoilProfile.from_parameters(params)
+        self.reference_speed = 2.0 * radius * params.soil_reference_strain_rate
         s = self.table.s_grid
         h = s * s - self.half_radius
-        coeffs = self._combine(self.table.values, h)
+        self._deep = None
+        if not self.profile.tabulated:
+            coeffs = np.stack([getattr(self._combine(self.table.values, h), f)
+                               for f in _FIELDS], -1)
+            self.switch_depth = length
+            # While the anchor enters, the upper limit is h itself; afterwards it is the
+            # tail and every integral is constant, so the coefficients are affine in h.
+            self._full = self.table.full
+            at_0, at_1 = self._combine(self._full, 0.0), self._combine(self._full, 1.0)
+            self._h0 = 0.0
+        else:
+            coeffs, at_0, at_1 = self._profile_tables(h, depth_step)
         # C2 cubic splines in s: a merely continuous interpolant (linear) puts a kink
         # in the right-hand side at every node, and the step control then crawls.
         # One vector-valued spline: the five coefficients share their knots, so one
         # evaluation serves all of them.
-        self._spline = CubicSpline(s, np.stack([getattr(coeffs, f) for f in _FIELDS], -1))
-        # While the anchor enters, the upper limit is h itself; afterwards it is the tail
-        # and every integral is constant, so the coefficients are affine in h.
-        self._full = self.table.full
-        self.reference_speed = 2.0 * radius * params.soil_reference_strain_rate
+        self._spline = CubicSpline(s, coeffs)
+        self._value0 = np.array([float(getattr(at_0, f)) for f in _FIELDS])
+        self._slope = np.array([float(getattr(at_1, f)) for f in _FIELDS]) - self._value0
+
+    def _profile_tables(self, h, depth_step):
+        """Entering coefficients at mudline positions h, the profile-range spline and the
+        affine coefficients beyond it, for a site profile (docs/model.md C11)."""
+        p, prof = self.params, self.profile
+        basis = CubicSpline(self.table.s_grid,
+                            np.stack([self.table.values[n] for n in _BASIS], -1))
+        z_tip = -self.half_radius
+        z_tail = self.length + z_tip
+        length = self.length
+
+        def cumulative(z):
+            return basis(np.sqrt(np.clip(z - z_tip, 0.0, length)))
+
+        def at(hh, top_integrals=None):
+            return np.stack(convolution(prof, cumulative, _BASIS, z_tip, z_tail, hh,
+                                        p.soil_adhesion_factor, top_integrals), -1)
+
+        nodes = np.stack([self.table.values[n] for n in _BASIS], -1)
+        full = nodes[-1]
+
+        self.switch_depth = length + prof.last_depth
+        if prof.last_depth > 0.0:
+            # Final depths change by < 5e-6 relative from this step down to 0.01 m.
+            step = depth_step or min(0.25 * p.anchor_radius, 0.15)
+            n = max(2, math.ceil(prof.last_depth / step))
+            grid = np.linspace(length, self.switch_depth, n + 1)
+            self._deep = CubicSpline(grid, at(grid - self.half_radius,
+                                              np.broadcast_to(full, (grid.size, full.size))))
+        self._h0 = self.switch_depth - self.half_radius
+        ends = at(np.array([self._h0, self._h0 + 1.0]), np.stack([full, full]))
+        # Entering: the top of the body is the mudline, a node of the table.
+        return (at(h, nodes), ResistanceCoefficients(*ends[0]),
+                ResistanceCoefficients(*ends[1]))
 
     def _combine(self, integrals, h):
         p = self.params
@@ -157,6 +213,11 @@ class PenetrationResistance:
         added = rho * integrals["added"]
         return ResistanceCoefficients(lith, inertia, strength, friction, added)
 
+    def beyond_profile(self, tip_depth_m: float) -> bool:
+        """True when a site profile is given and the tip lies below its last point (the
+        strength there is the profile's extrapolation)."""
+        return self.profile.tabulated and tip_depth_m > self.profile.last_depth
+
     def coefficients(self, tip_depth_m) -> ResistanceCoefficients:
         """Coefficients at tip depths d >= 0 (m), vectorised."""
         d = np.maximum(np.asarray(tip_depth_m, float), 0.0)
@@ -164,10 +225,17 @@ class PenetrationResistance:
         inside = self._spline(np.sqrt(np.minimum(d, self.length)))
         if np.all(entering):
             return ResistanceCoefficients(*np.moveaxis(inside, -1, 0))
-        beyond = self._combine(self._full, d - self.half_radius)
-        return ResistanceCoefficients(*(
-            np.where(entering, inside[..., i], getattr(beyond, f))
-            for i, f in enumerate(_FIELDS)))
+        h = d - self.half_radius
+        if self._deep is None and not self.profile.tabulated:
+            beyond = np.stack(np.broadcast_arrays(
+                *(getattr(self._combine(self._full, h), f) for f in _FIELDS)), -1)
+        else:
+            beyond = self._value0 + self._slope * (h - self._h0)[..., None]
+        if self._deep is not None:
+            deep = self._deep(np.clip(d, self.length, self.switch_depth))
+            beyond = np.where((d < self.switch_depth)[..., None], deep, beyond)
+        return ResistanceCoefficients(*np.moveaxis(
+            np.where(entering[..., None], inside, beyond), -1, 0))
 
     def rate_factor(self, speed_m_s):
         """R_f (2.11) at downward speeds u (m/s)."""
@@ -190,32 +258,40 @@ class PenetrationResistance:
     def scalar_acceleration(self):
         """A fast pure-Python du/dt(d, u) for the ODE solver; same model as ``forces``.
 
-        The same cubic splines in s as ``coefficients``, evaluated by hand (one index,
-        four Horner polynomials); every lookup is bound to a local, since this runs
-        several hundred times per prediction.
+        The same cubic splines as ``coefficients``, evaluated by hand (one index, four
+        Horner polynomials); every lookup is bound to a local, since this runs several
+        hundred times per prediction.
         """
-        c = self._spline.c  # (4, intervals, field)
         column = {f: i for i, f in enumerate(_FIELDS)}
 
-        def per_interval(poly):
-            """Interval i -> (c0, c1, c2, c3), value = ((c0 t + c1) t + c2) t + c3."""
-            return list(zip(*poly.tolist()))
+        def per_interval(c):
+            """(4, intervals, field) -> per field: interval i -> (c0, c1, c2, c3), value
+            = ((c0 t + c1) t + c2) t + c3; strength and friction summed."""
+            def one(poly):
+                return list(zip(*poly.tolist()))
+            return ([one(c[:, :, column[f]]) for f in ("lithostatic", "inertia",
+                                                        "added_mass")]
+                    + [one(c[:, :, column["strength_normal"]] + c[:, :, column["friction"]])])
 
-        lith, inertia, added = (per_interval(c[:, :, column[f]])
-                                for f in ("lithostatic", "inertia", "added_mass"))
-        total = per_interval(c[:, :, column["strength_normal"]] + c[:, :, column["friction"]])
+        lith, inertia, added, total = per_interval(self._spline.c)
         panels = self.table.panels
         ds = self.table.s_grid[-1] / panels
         inv_ds = 1.0 / ds
         length, half_radius = self.length, self.half_radius
-        full = self._full
-        # Fully embedded: coefficients affine in h, taken at h = 0 and h = 1 m.
-        at_0, at_1 = self._combine(full, 0.0), self._combine(full, 1.0)
-        lith0 = float(at_0.lithostatic)
-        lith1 = float(at_1.lithostatic) - lith0
-        tot0 = float(at_0.strength_normal + at_0.friction)
-        tot1 = float(at_1.strength_normal + at_1.friction) - tot0
-        inertia_full, added_full = float(at_0.inertia), float(at_0.added_mass)
+        switch = self.switch_depth
+        if self._deep is not None:
+            d_lith, d_inertia, d_added, d_total = per_interval(self._deep.c)
+            d_intervals = len(d_lith)
+            d_step = (switch - length) / d_intervals
+            inv_d_step = 1.0 / d_step
+        # Beyond: coefficients affine in h, value at h0 and slope per metre.
+        v0, dv = self._value0, self._slope
+        h0 = self._h0
+        lith0, lith1 = float(v0[column["lithostatic"]]), float(dv[column["lithostatic"]])
+        tot0 = float(v0[column["strength_normal"]] + v0[column["friction"]])
+        tot1 = float(dv[column["strength_normal"]] + dv[column["friction"]])
+        inertia_full = float(v0[column["inertia"]])
+        added_full = float(v0[column["added_mass"]])
         p = self.params
         m, weight = p.anchor_mass, p.anchor_mass * p.gravity
         lam = p.soil_rate_parameter
@@ -241,8 +317,22 @@ class PenetrationResistance:
                     ma = ((p0 * w + p1) * w + p2) * w + p3
                 else:
                     a = b = c = ma = 0.0
+            elif d < switch:
+                x = d - length
+                i = int(x * inv_d_step)
+                if i >= d_intervals:
+                    i = d_intervals - 1
+                w = x - i * d_step
+                p0, p1, p2, p3 = d_lith[i]
+                a = ((p0 * w + p1) * w + p2) * w + p3
+                p0, p1, p2, p3 = d_inertia[i]
+                b = ((p0 * w + p1) * w + p2) * w + p3
+                p0, p1, p2, p3 = d_total[i]
+                c = ((p0 * w + p1) * w + p2) * w + p3
+                p0, p1, p2, p3 = d_added[i]
+                ma = ((p0 * w + p1) * w + p2) * w + p3
             else:
-                h = d - half_radius
+                h = d - half_radius - h0
                 a = lith0 + lith1 * h
                 b = inertia_full
                 c = tot0 + tot1 * h
