@@ -22,7 +22,7 @@ SCRIPT = Path(sys.executable).parent / "anchor-predict"
 COMMAND = [str(SCRIPT)] if SCRIPT.exists() else [sys.executable, "-m", "anchor_predictor.cli.predict"]
 
 SUMMARY_KEYS = {"impact_speed_m_s", "final_depth_m", "time_to_rest_s", "max_speed_m_s",
-                "depth_at_max_speed_m", "profile"}
+                "depth_at_max_speed_m", "beyond_profile", "profile"}
 PROFILE_KEYS = {"time_s", "depth_m", "speed_m_s", "deceleration_m_s2", "normal_force_n",
                 "shear_force_n"}
 PROFILE_ATTRS = {"time_s": "time", "depth_m": "depth", "speed_m_s": "speed",
@@ -55,6 +55,7 @@ def assert_matches(record, result, with_drop=False):
     assert record["time_to_rest_s"] == result.time_to_rest
     assert record["max_speed_m_s"] == result.max_speed
     assert record["depth_at_max_speed_m"] == result.depth_at_max_speed
+    assert record["beyond_profile"] is result.beyond_profile
     profile = record["profile"]
     assert set(profile) == PROFILE_KEYS | ({"phase"} if with_drop else set())
     for key, attr in PROFILE_ATTRS.items():
@@ -195,7 +196,9 @@ def test_csv_has_one_row_per_sample_and_unit_headers(tmp_path, params):
     with open(path, newline="") as handle:
         rows = list(csv.DictReader(handle))
     assert list(rows[0]) == ["impact_speed_m_s", "time_s", "depth_m", "speed_m_s",
-                             "deceleration_m_s2", "normal_force_n", "shear_force_n"]
+                             "deceleration_m_s2", "normal_force_n", "shear_force_n",
+                             "beyond_profile"]
+    assert {row["beyond_profile"] for row in rows} == {"false"}  # no site profile
     for u0 in speeds:
         r = predict(params, impact_speed=u0)
         mine = [row for row in rows if float(row["impact_speed_m_s"]) == u0]
@@ -211,7 +214,8 @@ def test_csv_of_drops_has_a_case_and_phase_column(tmp_path, params):
     assert proc.returncode == 0, proc.stderr
     with open(path, newline="") as handle:
         rows = list(csv.DictReader(handle))
-    assert list(rows[0])[0] == "drop_height_m" and list(rows[0])[-1] == "phase"
+    assert list(rows[0])[0] == "drop_height_m" and list(rows[0])[-2:] == ["phase",
+                                                                          "beyond_profile"]
     counts = {h: sum(float(row["drop_height_m"]) == h for row in rows) for h in (0.0, 20.0)}
     assert counts == {0.0: 201, 20.0: 201 + 101}
     fall = [row for row in rows if float(row["drop_height_m"]) == 20.0]

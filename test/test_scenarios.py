@@ -10,7 +10,7 @@ from anchor_predictor.model import load_parameters, predict
 from anchor_predictor.physics.shape import ovoid_volume
 
 SCENARIOS = Path(__file__).resolve().parent.parent / "config" / "scenarios"
-NAMES = ("figure3", "figure4_tyro86", "figure5_centrifuge")
+NAMES = ("figure3", "figure4_tyro86", "figure5_centrifuge", "layered_site")
 SPEEDS = (0.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0)
 
 # docs/model.md, "Reference values": U0 -> (final tip depth m, time to rest s, max speed m/s)

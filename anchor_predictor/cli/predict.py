@@ -24,7 +24,8 @@ from typing import Sequence, TextIO
 import numpy as np
 
 from anchor_predictor.model import load_parameters, predict
-from anchor_predictor.physics.parameters import SCHEMA, ParameterError, Parameters, default_params_path
+from anchor_predictor.physics.parameters import (SCHEMA, ParameterError, Parameters,
+                                                 default_params_path, has_profile)
 from anchor_predictor.physics.prediction import Prediction, PredictionError
 
 PROG = "anchor-predict"
@@ -44,7 +45,8 @@ TABLE_ROWS = 10
 def _params_help() -> str:
     lines = []
     for spec in SCHEMA:
-        default = "required" if spec.default is None else f"default {spec.default!r}"
+        default = ("required" if spec.default is None else "default [] (no profile)"
+                   if spec.array else f"default {spec.default!r}")
         lines.append(f"    {spec.name:<30} {spec.allowed()}; {default}")
     return "\n".join(lines)
 
@@ -72,9 +74,22 @@ parameter file (--params-file):
   Unknown names, missing required ones and bad values are refused with a one-line
   message. Scenario files for the paper's figures are in config/scenarios.
 
+site profile (docs/site_profiles.md):
+  soil.profile_depth (m, strictly increasing from 0), soil.profile_strength (Pa) and
+  optionally soil.profile_density (kg/m^3) are double arrays of equal length, e.g.
+        soil: {{profile_depth: [0.0, 3.0, 20.0], profile_strength: [2.0e3, 5.0e3, 4.0e4]}}
+  linear between points; below the last point the strength keeps the last gradient
+  and the density its last value. When a profile is given, soil.mudline_strength and
+  soil.strength_gradient are NOT used (soil.density only where no density profile is
+  given). soil.strength_scale multiplies the strength, profile or linear. A final
+  depth below the last point is flagged (beyond_profile), as it rests on the
+  extrapolation. anchor-profile converts CSV and AGS4 site data to such a fragment.
+
 --json output:
   One object per case (a list of them for several cases) with impact_speed_m_s,
-  final_depth_m, time_to_rest_s, max_speed_m_s, depth_at_max_speed_m and profile =
+  final_depth_m, time_to_rest_s, max_speed_m_s, depth_at_max_speed_m, beyond_profile
+  (true when a site profile is given and the final depth is below its last point;
+  also a CSV column) and profile =
   {{time_s, depth_m, speed_m_s, deceleration_m_s2, normal_force_n, shear_force_n}}
   (arrays); with --drop-height also drop_height_m, time_to_impact_s and profile.phase
   ('water' or 'soil'). Profiles have 201 instants equally spaced in time from impact
@@ -162,6 +177,7 @@ def case_record(kind: str, value: float, result: Prediction) -> dict:
         "time_to_rest_s": float(result.time_to_rest),
         "max_speed_m_s": float(result.max_speed),
         "depth_at_max_speed_m": float(result.depth_at_max_speed),
+        "beyond_profile": bool(result.beyond_profile),
     })
     profile = {key: getattr(result.profile, attr).astype(float).tolist()
                for key, attr in PROFILE_COLUMNS}
@@ -178,6 +194,7 @@ def write_csv(path: Path, kind: str, values: Sequence[float],
     header = [case_column] + [key for key, _ in PROFILE_COLUMNS]
     if kind == "drop_height":
         header.append("phase")
+    header.append("beyond_profile")
     path.parent.mkdir(parents=True, exist_ok=True)
     with open(path, "w", newline="", encoding="utf-8") as handle:
         writer = csv.writer(handle)
@@ -188,6 +205,7 @@ def write_csv(path: Path, kind: str, values: Sequence[float],
                 row = [repr(float(value))] + [repr(float(c[i])) for c in columns]
                 if kind == "drop_height":
                     row.append(str(result.profile.phase[i]))
+                row.append(str(bool(result.beyond_profile)).lower())
                 writer.writerow(row)
 
 
@@ -220,12 +238,22 @@ def _table_rows(result: Prediction) -> list[int]:
 
 def _summary_header(params: Parameters, params_path: Path) -> str:
     p = params
+    if has_profile(p):
+        density = ("density profile" if p.soil_profile_density
+                   else f"density {p.soil_density:g} kg/m^3")
+        clay = (f"site profile of {len(p.soil_profile_depth)} points to "
+                f"{p.soil_profile_depth[-1]:g} m (s_u {p.soil_profile_strength[0]:g} to "
+                f"{p.soil_profile_strength[-1]:g} Pa), {density}")
+    else:
+        clay = (f"density {p.soil_density:g} kg/m^3, strength gradient "
+                f"{p.soil_strength_gradient:g} Pa/m, mudline strength "
+                f"{p.soil_mudline_strength:g} Pa")
+    scale = (f", strength scale {p.soil_strength_scale:g}"
+             if p.soil_strength_scale != 1.0 else "")
     return (f"Parameters: {params_path}\n"
             f"  anchor: mass {p.anchor_mass:g} kg, radius {p.anchor_radius:g} m, "
             f"length {p.anchor_length:g} m\n"
-            f"  clay:   density {p.soil_density:g} kg/m^3, strength gradient "
-            f"{p.soil_strength_gradient:g} Pa/m, mudline strength "
-            f"{p.soil_mudline_strength:g} Pa, adhesion {p.soil_adhesion_factor:g}, "
+            f"  clay:   {clay}{scale}, adhesion {p.soil_adhesion_factor:g}, "
             f"rate parameter {p.soil_rate_parameter:g}\n"
             f"  traction integral: {p.model_traction_integral}")
 
@@ -246,6 +274,9 @@ def format_case(kind: str, value: float, start_speed: float | None,
         lines.append(f"  impact speed        {result.impact_speed:9.3f} m/s")
         since = "since release"
     lines.append(f"  final tip depth     {result.final_depth:9.3f} m below the mudline")
+    if result.beyond_profile:
+        lines.append("  WARNING: the final depth is below the last point of the site profile;"
+                     " the strength there is extrapolated")
     lines.append(f"  time to rest        {result.time_to_rest:9.3f} s ({since})")
     lines.append(f"  max speed           {result.max_speed:9.3f} m/s at tip depth "
                  f"{result.depth_at_max_speed:.3f} m")

@@ -163,12 +163,15 @@ SCHEMA: tuple[ParameterSpec, ...] = (
     _spec("anchor.added_mass_coefficient", "", "Axial added-mass coefficient C_a in "
           "water (added mass C_a rho_w V). Calibrate for a given anchor.",
           default=0.02, minimum=0.0, maximum=10.0),
-    _spec("soil.density", "kg/m^3", "Bulk density rho_s of the seabed clay.",
+    _spec("soil.density", "kg/m^3", "Bulk density rho_s of the seabed clay. Not used "
+          "when soil.profile_density is given.",
           minimum=0.0, minimum_inclusive=False, maximum=5000.0),
-    _spec("soil.strength_gradient", "Pa/m", "Shear strength gradient k with depth (2.10).",
+    _spec("soil.strength_gradient", "Pa/m", "Shear strength gradient k with depth (2.10). "
+          "Not used when soil.profile_depth is given.",
           minimum=0.0, maximum=1e6),
     _spec("soil.mudline_strength", "Pa", "Undrained shear strength s_u0 at the mudline "
-          "(docs/model.md C9: K = R_f (s_u0 + k d)).", default=0.0, minimum=0.0, maximum=1e7),
+          "(docs/model.md C9: K = R_f (s_u0 + k d)). Not used when soil.profile_depth is "
+          "given.", default=0.0, minimum=0.0, maximum=1e7),
     _spec("soil.profile_depth", "m", "Site profile: depths below the mudline of its "
           "points, strictly increasing from 0; empty = the linear profile of "
           "soil.mudline_strength and soil.strength_gradient. " + PROFILE_UNUSED,

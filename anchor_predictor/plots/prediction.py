@@ -1,7 +1,8 @@
 """PNG figures for ``anchor-predict --plot``: the panels of Sharma (2019) Figure 3.
 
-(a) speed against time, (b) speed against depth, one curve per case, and with several
-drop heights (c) the final tip depth against the drop height. Depth is on a downward
+(a) speed against time, (b) speed against depth, one curve per case, with several
+drop heights (c) the final tip depth against the drop height, and with a site profile
+a last panel of the strength profile with the final depths (plots.profile). Depth is on a downward
 axis, as is usual in geotechnics. The paper plots u/U_R against scaled time and depth;
 these panels are dimensional (m, s, m/s).
 
@@ -18,8 +19,9 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from anchor_predictor.physics.parameters import Parameters
+from anchor_predictor.physics.parameters import Parameters, has_profile
 from anchor_predictor.physics.prediction import Prediction
+from anchor_predictor.plots.profile import draw_strength_profile
 
 DPI = 130
 
@@ -43,9 +45,11 @@ def _title(params: Parameters, kind: str, start_speed: float | None) -> str:
     start = ("tip at the mudline at $U_0$" if kind == "impact_speed" else
              "released at rest at height H above the mudline" if not start_speed else
              f"released at {start_speed:g} m/s at height H above the mudline")
+    clay = (f"site profile of {len(p.soil_profile_depth)} points to "
+            f"{p.soil_profile_depth[-1]:g} m" if has_profile(p) else
+            f"$\\rho_s$ = {p.soil_density:g} kg/m$^3$, k = {p.soil_strength_gradient:g} Pa/m")
     return (f"Anchor {p.anchor_mass / 1e3:g} t, R = {p.anchor_radius:g} m, length "
-            f"{p.anchor_length:g} m;  clay $\\rho_s$ = {p.soil_density:g} kg/m$^3$, "
-            f"k = {p.soil_strength_gradient:g} Pa/m, $\\alpha$ = {p.soil_adhesion_factor:g}, "
+            f"{p.anchor_length:g} m;  clay {clay}, $\\alpha$ = {p.soil_adhesion_factor:g}, "
             f"$\\lambda$ = {p.soil_rate_parameter:g};  traction integral: "
             f"{p.model_traction_integral};  {start}")
 
@@ -61,9 +65,13 @@ def write_figure3(path: str | Path, kind: str, values: Sequence[float],
     path = Path(path)
     drops = kind == "drop_height"
     third = drops and len(values) > 1
-    fig = Figure(figsize=(16.5 if third else 12.0, 5.4), dpi=DPI, layout="constrained")
+    # A site profile adds its strength panel (docs/model.md C11).
+    site = has_profile(params)
+    count = 2 + third + site
+    fig = Figure(figsize=(4.6 + 3.8 * count if count > 2 else 12.0, 5.4), dpi=DPI,
+                 layout="constrained")
     FigureCanvasAgg(fig)
-    axes = fig.subplots(1, 3 if third else 2)
+    axes = fig.subplots(1, count)
     ax_t, ax_d = axes[0], axes[1]
     colours = _colours(values)
     any_water = False
@@ -121,7 +129,7 @@ def write_figure3(path: str | Path, kind: str, values: Sequence[float],
         ax_t.plot([], [], "v", ms=6, mfc="white", color="0.4", label="impact at mudline")
     ax_t.plot([], [], "s", ms=4, color="0.4", label="rest")
 
-    for ax in axes:
+    for ax in axes[:2 + third]:
         ax.grid(True, color="0.85", lw=0.7)
         ax.set_axisbelow(True)
     ax_t.legend(fontsize=8, loc="best", framealpha=0.9)
@@ -145,6 +153,10 @@ def write_figure3(path: str | Path, kind: str, values: Sequence[float],
                        loc="left", fontsize=10)
         ax_h.margins(x=0.1, y=0.1)
         ax_h.invert_yaxis()
+
+    if site:
+        draw_strength_profile(axes[-1], params, results, colours,
+                              f"({'abcd'[count - 1]}) strength profile and final depth")
 
     fig.suptitle(_title(params, kind, start_speed), fontsize=9.5)
     path.parent.mkdir(parents=True, exist_ok=True)
