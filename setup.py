@@ -29,6 +29,7 @@ setup(
     entry_points={
         "console_scripts": [
             "anchor-predict = anchor_predictor.cli.predict:main",
+            "anchor-profile = anchor_predictor.cli.profile:main",
             "anchor-replay = anchor_predictor.replay.cli:main",
             "anchor_predictor_node = anchor_predictor.ros.node:main",
             "drop_simulator = anchor_predictor.ros.drop_simulator:main",

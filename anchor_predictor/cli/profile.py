@@ -1,0 +1,188 @@
+"""``anchor-profile``: site investigation data to a parameter-file fragment of a site
+profile (docs/site_profiles.md, docs/model.md C11).
+
+    anchor-profile (--csv FILE | --ags4 FILE [--nkt N | --direct])
+                   [--density RHO] [--location ID] [--water-depth W]
+                   [--max-points N] [--tolerance PA] [-o OUT]
+
+Writes ROS 2 parameter YAML (``/**: ros__parameters: soil: {profile_depth: [...],
+profile_strength: [...], profile_density: [...]}``) that anchor-predict and the node
+read, merged with a parameter file's other entries. Exit status 0 on success, 2 for bad
+input (one-line message), 1 when the output cannot be written.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import textwrap
+from pathlib import Path
+from types import SimpleNamespace
+from typing import Sequence
+
+import numpy as np
+
+from anchor_predictor.physics.parameters import ParameterError, SPECS, check_profile
+from anchor_predictor.site.simplify import simplify
+from anchor_predictor.site.sources import (SiteDataError, SiteSeries, read_ags4_cpt,
+                                           read_ags4_direct, read_csv)
+
+PROG = "anchor-profile"
+
+EPILOG = """\
+inputs:
+  --csv FILE   a table with a header row naming each column with its unit:
+               depth (m), a strength column (strength, s_u, su or cu; Pa, kPa, MPa) and
+               optionally density (kg/m3, t/m3, Mg/m3, g/cm3) or unit_weight (kN/m3).
+               Forms 'depth (m)', 'depth [m]' and 'depth_m' are all read.
+  --ags4 FILE  an AGS4 file. By default the CPT (group SCPT): s_u = (q_t - sigma_v0)/N_kt
+               with --nkt N_kt (required), q_t = SCPT_QT (or qc + (1 - a) u2, or qc),
+               sigma_v0 = g * integral of the density from the mudline (SCPT_BDEN, else
+               --density), plus rho_w g W with --water-depth W for a cone not zeroed at
+               the seabed. --direct uses the direct strength records instead: vane
+               IVAN_IVAN and triaxial TRIT_CU (kPa), the mean of records at one depth.
+
+output:
+  depths strictly increasing from 0 (the first record's values are carried up to the
+  mudline if it starts below it); s_u >= 0. With --max-points N the trace is simplified
+  to at most N points of a piecewise-linear profile through measured points (greedy
+  top-down insertion of the worst-fitting point, Ramer-Douglas-Peucker style), stopping
+  early once the deviation is within --tolerance; the header comment states the largest
+  deviation |s_u(data) - s_u(profile)| over all data points. A density column gives
+  soil.profile_density (interpolated at the kept depths).
+
+example:
+  anchor-profile --ags4 site.ags --nkt 15 --max-points 20 -o site_profile.yaml
+"""
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog=PROG, formatter_class=argparse.RawDescriptionHelpFormatter,
+        description=textwrap.fill(
+            "Convert a site's strength (and density) data, from a CSV table or an AGS4 "
+            "file, into the soil.profile_* parameters of anchor-predict and the node.", 86),
+        epilog=EPILOG)
+    source = parser.add_mutually_exclusive_group(required=True)
+    source.add_argument("--csv", metavar="FILE", type=Path, help="CSV table (see below)")
+    source.add_argument("--ags4", metavar="FILE", type=Path, help="AGS4 file (see below)")
+    parser.add_argument("--nkt", metavar="N", type=float, default=None,
+                        help="cone factor N_kt of s_u = (q_t - sigma_v0) / N_kt (AGS4 CPT; "
+                             "required there)")
+    parser.add_argument("--direct", action="store_true",
+                        help="AGS4: use the direct strength records (IVAN, TRIT), not the CPT")
+    parser.add_argument("--density", metavar="RHO", type=float, default=None,
+                        help="bulk density in kg/m3 for sigma_v0 where the file has none")
+    parser.add_argument("--location", metavar="ID", default=None,
+                        help="AGS4 LOCA_ID to use when the file has several")
+    parser.add_argument("--water-depth", metavar="W", type=float, default=0.0,
+                        help="m of sea water above the mudline to add to sigma_v0 "
+                             "(default 0: cone readings zeroed at the seabed)")
+    parser.add_argument("--max-points", metavar="N", type=int, default=None,
+                        help="simplify to at most N points (>= 2)")
+    parser.add_argument("--tolerance", metavar="PA", type=float, default=None,
+                        help="with or without --max-points: stop simplifying once the "
+                             "largest deviation is <= PA (Pa)")
+    parser.add_argument("-o", "--output", metavar="OUT", type=Path, default=None,
+                        help="write the fragment to OUT (default: stdout)")
+    return parser
+
+
+def read_series(args) -> SiteSeries:
+    if args.csv is not None:
+        return read_csv(args.csv)
+    if args.direct:
+        return read_ags4_direct(args.ags4, args.location)
+    if args.nkt is None:
+        raise SiteDataError("--nkt is required for CPT data (s_u = (q_t - sigma_v0) / N_kt);"
+                            " or use --direct for the direct strength records")
+    return read_ags4_cpt(args.ags4, args.nkt, args.density, args.location,
+                         args.water_depth)
+
+
+def profile_arrays(series: SiteSeries, max_points: int | None, tolerance: float | None):
+    """(depth, strength, density or None, max deviation in Pa, notes) of the profile."""
+    order = np.argsort(series.depth, kind="stable")
+    depth, strength = series.depth[order], series.strength[order]
+    density = None if series.density is None else series.density[order]
+    if depth.size == 0:
+        raise SiteDataError(f"{series.source}: no data rows")
+    if depth[0] < 0.0:
+        raise SiteDataError(f"{series.source}: depth {depth[0]:g} m is above the mudline")
+    keep = np.concatenate(([True], np.diff(depth) > 0.0))
+    notes = list(series.notes)
+    if not keep.all():
+        notes.append(f"{int((~keep).sum())} repeated depths dropped (first value kept)")
+    depth, strength = depth[keep], strength[keep]
+    density = None if density is None else density[keep]
+    if depth[0] > 0.0:
+        notes.append(f"the first record's values at {depth[0]:g} m carried up to the mudline")
+        depth = np.concatenate(([0.0], depth))
+        strength = np.concatenate((strength[:1], strength))
+        density = None if density is None else np.concatenate((density[:1], density))
+    result = simplify(depth, strength, max_points, tolerance)
+    idx = result.indices
+    if idx.size < depth.size:
+        notes.append(f"simplified from {depth.size} to {idx.size} points; largest deviation "
+                     f"from the data {result.max_error:.4g} Pa")
+    return (depth[idx], strength[idx], None if density is None else density[idx],
+            result.max_error, notes)
+
+
+def _flow(values, digits: int) -> str:
+    return "[" + ", ".join(repr(round(float(v), digits)) for v in values) + "]"
+
+
+def fragment(series: SiteSeries, depth, strength, density, notes) -> str:
+    """The YAML text, checked by the schema's own rules for the three arrays."""
+    checked = {name: SPECS[name].validate([float(v) for v in values]) for name, values in
+               (("soil.profile_depth", np.round(depth, 3)),
+                ("soil.profile_strength", np.round(strength, 1)),
+                ("soil.profile_density", [] if density is None else np.round(density, 1)))}
+    check_profile(SimpleNamespace(soil_profile_depth=checked["soil.profile_depth"],
+                                  soil_profile_strength=checked["soil.profile_strength"],
+                                  soil_profile_density=checked["soil.profile_density"]))
+    lines = [f"# {PROG}: site profile from {series.source}"]
+    lines += [f"#   {note}" for note in notes]
+    lines += ["# soil.mudline_strength and soil.strength_gradient are not used with a "
+              "profile.", "/**:", "  ros__parameters:", "    soil:",
+              f"      profile_depth: {_flow(checked['soil.profile_depth'], 3)}  # m",
+              f"      profile_strength: {_flow(checked['soil.profile_strength'], 1)}  # Pa"]
+    if density is not None:
+        lines.append(f"      profile_density: "
+                     f"{_flow(checked['soil.profile_density'], 1)}  # kg/m^3")
+    return "\n".join(lines) + "\n"
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if args.max_points is not None and args.max_points < 2:
+        parser.error(f"--max-points = {args.max_points}: must be >= 2")
+    if args.tolerance is not None and not args.tolerance >= 0.0:
+        parser.error(f"--tolerance = {args.tolerance!r}: must be a number >= 0 (Pa)")
+    if args.csv is not None and (args.nkt is not None or args.direct):
+        parser.error("--nkt and --direct go with --ags4")
+    try:
+        series = read_series(args)
+        depth, strength, density, _, notes = profile_arrays(series, args.max_points,
+                                                           args.tolerance)
+        text = fragment(series, depth, strength, density, notes)
+    except (SiteDataError, ParameterError) as exc:
+        sys.stderr.write(f"{PROG}: error: {' '.join(str(exc).split())}\n")
+        return 2
+    if args.output is None:
+        sys.stdout.write(text)
+        return 0
+    try:
+        args.output.parent.mkdir(parents=True, exist_ok=True)
+        args.output.write_text(text, encoding="utf-8")
+    except OSError as exc:
+        sys.stderr.write(f"{PROG}: error: cannot write {args.output}: {exc.strerror}\n")
+        return 1
+    print(f"{PROG}: wrote {args.output}", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

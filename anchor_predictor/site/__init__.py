@@ -1,0 +1,3 @@
+"""Site investigation data to site profiles (docs/site_profiles.md): CSV tables and AGS4
+files read into depth series (``sources``), simplified to piecewise-linear profiles
+(``simplify``). Pure library: no ROS, no plotting."""
