@@ -53,10 +53,16 @@ def _table(header: list[str], rows: list[list[str]]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _number_or_text(value) -> str:
+    if isinstance(value, str):
+        return f"`{value}`"
+    if isinstance(value, (tuple, list)):
+        return "[" + ", ".join(f"{v:g}" for v in value) + "]"
+    return f"{value:g}"
+
+
 def _default(spec: ParameterSpec) -> str:
-    if spec.default is None:
-        return "required"
-    return f"`{spec.default}`" if isinstance(spec.default, str) else f"{spec.default:g}"
+    return "required" if spec.default is None else _number_or_text(spec.default)
 
 
 def _bundled() -> dict:
@@ -64,9 +70,7 @@ def _bundled() -> dict:
 
 
 def _value(value) -> str:
-    if value is None:
-        return "-"
-    return f"`{value}`" if isinstance(value, str) else f"{value:g}"
+    return "-" if value is None else _number_or_text(value)
 
 
 def parameters() -> str:

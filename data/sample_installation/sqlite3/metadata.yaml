@@ -10,7 +10,7 @@ rosbag2_bagfile_information:
       8.0, "imu_offset": 0.047, "imu_rate": 20.0, "rest_time": 2.0, "seed": 2025,
       "soil_time": 1.5, "speed_drift": 0.01, "speed_noise": 0.03, "start_ns": 1748772000000000000}'
     synthetic: 'true'
-    truth_final_depth_m: '39.376951557412916'
+    truth_final_depth_m: '39.3769515574129'
     truth_impact_ns: '1748772007777268565'
     truth_impact_speed_m_s: '20.771475516908403'
     truth_release_ns: '1748772005000000000'
