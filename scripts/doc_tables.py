@@ -32,8 +32,9 @@ if str(REPO) not in sys.path:  # run as a script from a source tree
 
 from anchor_predictor.physics.parameters import (SCHEMA, ParameterSpec,  # noqa: E402
                                                  read_parameter_file)
+from anchor_predictor import tracking  # noqa: E402  (the layer's public interface)
 from anchor_predictor.tracking import outputs  # noqa: E402
-from anchor_predictor.tracking import tracker as tracking  # noqa: E402
+from anchor_predictor.tracking.health import REJECTION_HOLD_S  # noqa: E402
 
 REGENERATE = "python scripts/doc_tables.py"
 BLOCK = re.compile(r"(<!-- BEGIN generated: (?P<name>[a-z_]+) -->\n)(?P<body>.*?)"
@@ -203,7 +204,7 @@ STATUS_SITUATIONS = (
     (_s_failed, "the model cannot predict from the state with these parameters (e.g. a "
                 "soil too weak to stop the anchor); until the next successful prediction"),
     (_s_rejected, "a bad input (`drop_height`, `speed`, `soil`, `parameter`); until the "
-                  f"next accepted input of that kind, at most {tracking.REJECTION_HOLD_S:g} "
+                  f"next accepted input of that kind, at most {REJECTION_HOLD_S:g} "
                   "s of node time"),
     (_s_waiting_height, "no height yet, or since a reset"),
     (_s_stale, "nothing fresh on any input"),
