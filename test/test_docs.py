@@ -111,3 +111,18 @@ def test_input_topics_documented_as_the_node_subscribes():
     interface = (REPO / "docs" / "ros_interface.md").read_text(encoding="utf-8")
     rows = set(re.findall(r"^\| `(\w+)` \(in\) \| `\w+/msg/(\w+)` \|", interface, re.M))
     assert rows == {(topic, kind) for kind, topic in subscribed}
+
+
+def test_readme_example_is_the_real_output():
+    """The README's anchor-predict run is what the command prints now."""
+    import subprocess
+    import sys
+    readme = (REPO / "README.md").read_text(encoding="utf-8")
+    block = re.search(r"```console\n\$ anchor-predict (.*?)\n(.*?)```", readme, re.S)
+    assert block, "README: no ```console block with an anchor-predict run"
+    args, shown = block.group(1).split(), block.group(2)
+    run = subprocess.run([sys.executable, "-m", "anchor_predictor.cli.predict", *args],
+                         cwd=REPO, capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stderr
+    assert run.stdout == shown, ("README's anchor-predict output is not what it prints "
+                                 "now: paste the new output")
