@@ -341,8 +341,24 @@ def read_parameter_file(path: str | Path) -> dict[str, Any]:
 def load_parameters(path: str | Path) -> Parameters:
     """Read a ROS 2 parameter YAML file into a validated :class:`Parameters`.
 
-    Raises ParameterError (one line, naming the parameter, the bad value and what is
-    allowed) for unreadable files, unknown or missing names and bad values.
+    Parameters
+    ----------
+    path : str or Path
+        A ROS 2 parameter file: ``anchor_predictor:`` or ``/**``, then
+        ``ros__parameters:`` with the dotted names of :data:`SCHEMA` (SI units, e.g.
+        ``anchor.mass`` in kg). The node's own ``node.*``, ``use_sim_time`` and
+        ``qos_overrides.*`` entries are ignored.
+
+    Returns
+    -------
+    Parameters
+        The validated set, schema defaults filled in.
+
+    Raises
+    ------
+    ParameterError
+        One line naming the parameter, the bad value and what is allowed, for
+        unreadable files, bad YAML, unknown or missing names and bad values.
     """
     return make_parameters(model_values(read_parameter_file(path)))
 

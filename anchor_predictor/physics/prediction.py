@@ -270,13 +270,50 @@ def predict(params: Parameters, *, impact_speed: float | None = None,
             water_samples: int = 101) -> Prediction:
     """Predict the anchor's motion to rest from one start state.
 
-    Give exactly one of
-      - ``impact_speed`` U0 (m/s): the tip touches the mudline at U0 (paper's start);
-      - ``drop_height`` H >= 0 (m) with ``speed`` u >= 0 (m/s, default 0, released at
-        rest): tip H above the mudline moving down at u; H = 0 is the mudline start;
-      - ``tip_depth`` d >= 0 (m) with ``speed`` u (default 0): a state in the soil.
-    Returns a :class:`Prediction`; raises :class:`PredictionError` for a bad state or
-    when the anchor would not come to rest.
+    Give exactly one of ``impact_speed``, ``drop_height`` or ``tip_depth``.
+
+    Parameters
+    ----------
+    params : Parameters
+        A validated parameter set (SI units), e.g. from :func:`load_parameters`.
+    impact_speed : float, optional
+        U0 (m/s, 0 to MAX_SPEED_M_S = 500): the tip touches the mudline moving down
+        at U0 (the paper's start, docs/model.md C3).
+    drop_height : float, optional
+        H (m, 0 to MAX_HEIGHT_M = 12000): the tip H above the mudline moving down at
+        ``speed``; the anchor falls through the water first (docs/model.md, "The water
+        phase"). H = 0 is the mudline start.
+    tip_depth : float, optional
+        d (m, 0 to MAX_TIP_DEPTH_M = 10000): the tip d below the mudline moving down
+        at ``speed`` (a state in the soil, e.g. dead-reckoned).
+    speed : float, optional
+        Downward speed u (m/s, 0 to 500) of a ``drop_height`` or ``tip_depth`` start;
+        default 0 (released at rest). Not with ``impact_speed``.
+    samples : int
+        Profile instants in the soil, equally spaced in time from the impact (or the
+        start in the soil) to rest, both included (default 201).
+    water_samples : int
+        Profile instants in the water, from the start (included) to the impact
+        (excluded), after a ``drop_height`` start (default 101).
+
+    Returns
+    -------
+    Prediction
+        ``final_depth`` (m, tip below the mudline at rest), ``time_to_rest`` (s from
+        the start), ``max_speed`` (m/s) and ``depth_at_max_speed`` (m),
+        ``impact_speed`` (m/s) and ``time_to_impact`` (s; both None for a start in the
+        soil), and the sampled ``profile`` (time s, depth m, speed m/s, acceleration
+        m/s^2, normal and shear force N, phase).
+
+    Raises
+    ------
+    PredictionError
+        A bad start state (one line naming the value and the rule), or the anchor
+        would not come to rest within the model's limits.
+
+    References
+    ----------
+    Sharma (2019), J. Fluid Mech. Rapids, equations (2.1)-(2.18), read as docs/model.md.
     """
     return predictor(params).predict(impact_speed=impact_speed, drop_height=drop_height,
                                      tip_depth=tip_depth, speed=speed, samples=samples,
