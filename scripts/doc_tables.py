@@ -32,8 +32,8 @@ if str(REPO) not in sys.path:  # run as a script from a source tree
 
 from anchor_predictor.physics.parameters import (SCHEMA, ParameterSpec,  # noqa: E402
                                                  read_parameter_file)
-from anchor_predictor import tracking  # noqa: E402  (the layer's public interface)
 from anchor_predictor.tracking import outputs  # noqa: E402
+from anchor_predictor import tracking  # noqa: E402
 from anchor_predictor.tracking.health import REJECTION_HOLD_S  # noqa: E402
 
 REGENERATE = "python scripts/doc_tables.py"
