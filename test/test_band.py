@@ -57,6 +57,41 @@ def test_every_sample_agrees_with_the_scalar_predict(params, start):
             assert result.impact_speed[i] == pytest.approx(scalar.impact_speed, rel=1e-6)
 
 
+SITE = {"soil.profile_depth": [0.0, 4.0, 12.0, 25.0],
+        "soil.profile_strength": [1500.0, 5000.0, 16000.0, 40000.0]}
+
+
+@pytest.mark.parametrize("start", [dict(impact_speed=20.0), dict(drop_height=25.0),
+                                   dict(tip_depth=8.0, speed=3.0)],
+                         ids=lambda s: ",".join(f"{k}={v}" for k, v in s.items()))
+@pytest.mark.parametrize("density", [None, [1600.0, 1750.0, 1900.0, 2000.0]])
+def test_site_profile_samples_agree_with_the_scalar_predict(params, start, density):
+    """A tabulated profile: strength scale, adhesion, rate parameter, drag (and the
+    density when the profile gives none) vary; the tables are the profile's own."""
+    spread = {"soil.strength_scale": 0.3, "soil.adhesion_factor": 0.25,
+              "soil.rate_parameter": 0.4, "anchor.drag_coefficient": 0.3}
+    site = dict(SITE)
+    if density is None:
+        spread["soil.density"] = 0.08
+    else:
+        site["soil.profile_density"] = density
+    p = varied(params, spread, samples=512, **site)
+    result = predict_band(p, **start)
+    assert result.failed == 0
+    for i in np.random.default_rng(2).choice(512, 10, replace=False):
+        scalar = predict(sample_params(p, i), **start)
+        assert result.final_depth[i] == pytest.approx(scalar.final_depth, rel=1e-4)
+        assert result.time_to_rest[i] == pytest.approx(scalar.time_to_rest, rel=1e-4)
+
+
+@pytest.mark.parametrize("name, extra", [
+    ("soil.strength_gradient", {}), ("soil.mudline_strength", {}),
+    ("soil.density", {"soil.profile_density": [1600.0, 1750.0, 1900.0, 2000.0]})])
+def test_a_parameter_the_site_profile_leaves_unused_is_refused(params, name, extra):
+    with pytest.raises(ParameterError, match=f"{name} is not used with the site profile"):
+        varied(params, {name: 0.2}, **SITE, **extra, **{"soil.mudline_strength": 100.0})
+
+
 def test_a_start_at_rest_where_the_soil_holds_stays(params):
     p = varied(params, {"soil.strength_gradient": 0.2}, samples=64)
     result = predict_band(p, tip_depth=60.0, speed=0.0)

@@ -25,7 +25,7 @@ import numpy as np
 from scipy.special import ndtri
 
 from . import ensemble
-from .parameters import ALL_SPECS, Parameters
+from .parameters import ALL_SPECS, Parameters, has_profile
 from .prediction import (MAX_DEPTH_M, MAX_HEIGHT_M, MAX_SPEED_M_S, MAX_TIME_S,
                          MAX_TIP_DEPTH_M, PredictionError, _finite)
 from .resistance import PenetrationResistance
@@ -169,25 +169,29 @@ class Ensemble:
         k = self._value(v, "soil.strength_gradient", count)
         alpha = self._value(v, "soil.adhesion_factor", count)
         scale = self._value(v, "soil.strength_scale", count)
-        # C = scale (su0 [(1 - alpha) Cn_su + alpha (Cn + Cs)_su] + k [same]_k).
-        unit = {}
-        for key, s0, kk in (("su", 1.0, 0.0), ("k", 0.0, 1.0)):
-            for a in (0.0, 1.0):
-                unit[key, a] = PenetrationResistance(p.updated({
-                    "soil.mudline_strength": s0, "soil.strength_gradient": kk,
-                    "soil.adhesion_factor": a, "soil.strength_scale": 1.0,
-                    "uncertainty.parameters": [], "uncertainty.cov": []}))
-        bases = [unit["su", 0.0], unit["su", 1.0], unit["k", 0.0], unit["k", 1.0]]
-        w = np.stack([scale * su0 * (1 - alpha), scale * su0 * alpha,
-                      scale * k * (1 - alpha), scale * k * alpha], axis=1)
-        # Fewest tables: an orthogonal basis of the weights' column space (rank <= 4).
+        # C = scale (su0 [(1 - alpha) Cn_su + alpha (Cn + Cs)_su] + k [same]_k), each
+        # table of a unit coefficient; a site profile is one unit profile (scale 1).
+        unit = {"soil.strength_scale": 1.0, "uncertainty.parameters": [],
+                "uncertainty.cov": []}
+        if has_profile(p):
+            bases = [PenetrationResistance(p.updated({**unit, "soil.adhesion_factor": a}))
+                     for a in (0.0, 1.0)]
+            w = np.stack([scale * (1 - alpha), scale * alpha], axis=1)
+        else:
+            bases = [PenetrationResistance(p.updated({
+                **unit, "soil.mudline_strength": s0, "soil.strength_gradient": kk,
+                "soil.adhesion_factor": a}))
+                for s0, kk in ((1.0, 0.0), (0.0, 1.0)) for a in (0.0, 1.0)]
+            w = np.stack([scale * su0 * (1 - alpha), scale * su0 * alpha,
+                          scale * k * (1 - alpha), scale * k * alpha], axis=1)
+        # Fewest tables: an orthogonal basis of the weights' column space.
         _, sv, vt = np.linalg.svd(w, full_matrices=False)
-        rank = int(np.count_nonzero(sv > 1e-12 * max(sv[0], 1e-300)))
+        rank = max(1, int(np.count_nonzero(sv > 1e-12 * max(sv[0], 1e-300))))
         vt = vt[:rank]
-        polys = [ensemble.strength_polys(res) for res in bases]
-        strength = [tuple(sum(vt[j, b] * polys[b][part] for b in range(4))
-                          for part in range(3)) for j in range(rank)]
+        polys = [ensemble.range_polys(res).strength() for res in bases]
+        strength = [ensemble.combine(polys, vt[j]) for j in range(rank)]
         self.tables = ensemble.SoilTables(nominal, strength)
+        # A site density profile is not varied (check_uncertainty refuses soil.density).
         self.density_ratio = rho / p.soil_density
         self.strength_weights = w @ vt.T
         self.rate_parameter = self._value(v, "soil.rate_parameter", count)

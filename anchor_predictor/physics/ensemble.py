@@ -43,52 +43,89 @@ _SAFETY, _MIN_FACTOR, _MAX_FACTOR, _ERR_EXP = 0.9, 0.2, 10.0, -0.2
 _FIELDS = ("lithostatic", "inertia", "added_mass", "strength_normal", "friction")
 
 
-def _polys(res: PenetrationResistance):
-    """(spline coefficients (intervals, 4, 5), value at h = 0, slope in h) of the five
-    coefficients of one resistance, the last two for the fully embedded anchor."""
-    column = {f: i for i, f in enumerate(("lithostatic", "inertia", "strength_normal",
-                                          "friction", "added_mass"))}
-    order = [column[f] for f in _FIELDS]
-    c = np.moveaxis(res._spline.c, 0, 1)[:, :, order]
-    at0, at1 = res._combine(res._full, 0.0), res._combine(res._full, 1.0)
-    v0 = np.array([float(getattr(at0, f)) for f in _FIELDS])
-    v1 = np.array([float(getattr(at1, f)) for f in _FIELDS])
-    return c, v0, v1 - v0
+@dataclass(frozen=True)
+class RangePolys:
+    """The five coefficients of one resistance (in _FIELDS order) as piecewise cubics:
+    ``entering`` (intervals, 4, 5) in s = sqrt(d) on the geometry table's intervals,
+    ``deep`` (intervals, 4, 5) in d on the site-profile range [length, switch) (none for
+    the linear profile) and, beyond, the affine ``value + slope (d - switch)``."""
+
+    entering: np.ndarray
+    deep: np.ndarray
+    deep_start: float
+    deep_step: float
+    switch: float
+    value: np.ndarray
+    slope: np.ndarray
+
+    def strength(self) -> "RangePolys":
+        """The same ranges for C_n + C_s alone (a field axis of length 1)."""
+        def tot(a):
+            return a[..., 3:4] + a[..., 4:5]
+        return RangePolys(tot(self.entering), tot(self.deep), self.deep_start,
+                          self.deep_step, self.switch, tot(self.value), tot(self.slope))
 
 
-def strength_polys(res: PenetrationResistance):
-    """The (spline coefficients (intervals, 4), value at h = 0, slope) of C_n + C_s."""
-    c, v0, s0 = _polys(res)
-    return c[:, :, 3] + c[:, :, 4], v0[3] + v0[4], s0[3] + s0[4]
+def combine(polys: list, weights) -> "RangePolys":
+    """sum_b weights[b] polys[b]: the tables of a linear combination (same ranges)."""
+    first = polys[0]
+
+    def total(name):
+        return sum(w * getattr(p, name) for w, p in zip(weights, polys))
+    return RangePolys(total("entering"), total("deep"), first.deep_start, first.deep_step,
+                      first.switch, total("value"), total("slope"))
+
+
+_RES_ORDER = ("lithostatic", "inertia", "strength_normal", "friction", "added_mass")
+
+
+def range_polys(res: PenetrationResistance) -> RangePolys:
+    """The coefficient tables of a resistance, as its scalar path evaluates them."""
+    order = [_RES_ORDER.index(f) for f in _FIELDS]
+    entering = np.moveaxis(res._spline.c, 0, 1)[:, :, order]
+    switch = res.switch_depth
+    if res._deep is not None:
+        deep = np.moveaxis(res._deep.c, 0, 1)[:, :, order]
+        knots = res._deep.x
+        start, step = float(knots[0]), float(knots[1] - knots[0])
+    else:
+        deep, start, step = np.zeros((0, 4, len(_FIELDS))), switch, 1.0
+    # Beyond: value0 + slope (h - h0), h = d - R/2; at d = switch + x.
+    value0, slope = res._value0[order], res._slope[order]
+    value = value0 + slope * (switch - res.half_radius - res._h0)
+    return RangePolys(entering, deep, start, step, switch, value, slope)
 
 
 class SoilTables:
     """The shared coefficient tables: A, B, M_a of the nominal resistance (scaled per
     sample by the density ratio) and strength tables T_b (C_n + C_s combinations, weighted
-    per sample), as cubics in s = sqrt(tip depth) on the nominal spline's intervals.
-
-    One more row holds the fully embedded anchor, where each coefficient is affine in
-    h = s^2 - R/2: with w = s - s_L (s_L = sqrt(length), the last knot) that is the
-    cubic 0 w^3 + slope w^2 + 2 slope s_L w + (value + slope (length - R/2)), so every
-    sample costs one index, one gather and one Horner scheme whatever its depth.
+    per sample), as cubics on the nominal tables' intervals: in s = sqrt(tip depth) while
+    the anchor enters, in d on a site profile's range, and one last row for beyond, where
+    each coefficient is affine in d (0 x^3 + 0 x^2 + slope x + value, x = d - switch).
+    Every sample then costs one index, one gather and one Horner scheme whatever its depth.
     """
 
     def __init__(self, nominal: PenetrationResistance, strength: list):
-        c0, v0, s0 = _polys(nominal)
-        half = nominal.half_radius
-        cols = [c0[:, :, :3]] + [c[:, :, None] for c, _, _ in strength]
-        table = np.concatenate(cols, axis=2)                      # (intervals, 4, F)
-        full0 = np.concatenate([v0[:3], [v for _, v, _ in strength]])
-        slope = np.concatenate([s0[:3], [sl for _, _, sl in strength]])
-        s_l = nominal.table.s_grid[-1]
-        beyond = np.stack([np.zeros_like(slope), slope, 2.0 * slope * s_l,
-                           full0 + slope * (s_l * s_l - half)])[None]
-        table = np.concatenate([table, beyond], axis=0)
+        base = range_polys(nominal)
+        parts = [base] + list(strength)
+
+        def cat(name, axis):
+            return np.concatenate([getattr(base, name)[..., :3]]
+                                  + [getattr(p, name) for p in strength], axis=axis)
+
+        value, slope = cat("value", 0), cat("slope", 0)
+        zeros = np.zeros_like(slope)
+        beyond = np.stack([zeros, zeros, slope, value])[None]
+        table = np.concatenate([cat("entering", 2), cat("deep", 2), beyond], axis=0)
+        assert all(p.deep.shape[0] == base.deep.shape[0] for p in parts)
         self.fields = table.shape[2]
         # (power, field, interval): a gather per power gives contiguous (field, n) rows.
         self.coef = [np.ascontiguousarray(table[:, k, :].T) for k in range(4)]
         self.panels = nominal.table.panels
         self.ds = nominal.table.s_grid[-1] / self.panels
+        self.deep_rows = base.deep.shape[0]
+        self.deep_start, self.deep_step = base.deep_start, base.deep_step
+        self.switch = base.switch
         self.length = nominal.length
         self.reference_speed = nominal.reference_speed
         p = nominal.params
@@ -112,9 +149,18 @@ def acceleration(tables: SoilTables, density_ratio, strength_weights, rate_param
     (2.1) as (m + M_a) du/dt = m g - N_0 with R_f of (2.11)."""
     t = tables
     s = np.sqrt(np.maximum(d, 0.0))
-    # Row i covers s in [i ds, (i + 1) ds); row ``panels`` all of s >= s_L.
-    i = np.minimum((s * (1.0 / t.ds)).astype(np.intp), t.panels)
+    # Rows: [0, panels) entering (x in s), then the profile range (x in d), then beyond.
+    i = np.minimum((s * (1.0 / t.ds)).astype(np.intp), t.panels - 1)
     x = s - i * t.ds
+    beyond = d >= t.switch
+    if t.deep_rows:
+        deep = (d >= t.length) & ~beyond
+        j = np.clip(((d - t.deep_start) * (1.0 / t.deep_step)).astype(np.intp), 0,
+                    t.deep_rows - 1)
+        i = np.where(deep, t.panels + j, i)
+        x = np.where(deep, d - (t.deep_start + j * t.deep_step), x)
+    i = np.where(beyond, t.panels + t.deep_rows, i)
+    x = np.where(beyond, d - t.switch, x)
     c0, c1, c2, c3 = t.coef
     # Horner in place: temporaries of (fields, n) cost more than the arithmetic.
     v = c0.take(i, axis=1)
@@ -215,6 +261,9 @@ def integrate_soil(tables: SoilTables, density_ratio, strength_weights, rate_par
     # Events (component, value, direction), as prediction's: index 0 (rest) ends it; the
     # others are the kinks where the scalar path restarts (full embedment, rate law).
     events = ((1, 0.0, -1), (0, length, +1), (1, u_ref, +1), (1, u_ref, -1))
+    if tables.switch > length:
+        # A site profile: the tail passes its last point, the tables end (C11).
+        events += ((0, tables.switch, +1),)
     A, B, E = _A, _B, _E
     y = np.stack([d, u])               # (2, n): depth and speed
     scale0 = np.array([[atol_d], [atol_u]])
