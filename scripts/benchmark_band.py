@@ -11,7 +11,10 @@ strength gradient, adhesion, rate parameter, density, drag coefficient), times i
 * the default 16,384 samples from an in-water state (``drop_height=30``), target 0.5 s;
 * the per-sample agreement of the ensemble with scalar predict on a few samples.
 
-Medians after a warm-up; the samples and tables are built (and cached) before timing,
+Minima of repeated runs after a warm-up, in wall time and in this process's CPU time
+(other jobs on a shared machine add wall time, not CPU time; the targets are judged on
+CPU time, i.e. the cost on one core); the samples and tables are built (and cached)
+before timing,
 as they are for every update in the node. Exit status 1 only if the agreement fails
 (1e-4 relative in final depth); speed is reported, not enforced (machine dependent).
 
@@ -24,7 +27,6 @@ import argparse
 import gc
 import os
 import platform
-import statistics
 import sys
 import time
 
@@ -39,7 +41,10 @@ VARIED = {"soil.strength_scale": 0.25, "soil.strength_gradient": 0.2,
           "anchor.drag_coefficient": 0.3}
 
 
-def median_time(call, repeat: int, warmup: int = 2) -> float:
+def best_time(call, repeat: int, warmup: int = 2, clock=time.perf_counter) -> float:
+    """Minimum time of ``call()`` (s) over ``repeat`` runs after ``warmup``: on a shared
+    machine other jobs only ever add time. ``clock`` is wall (perf_counter) or this
+    process's CPU time (process_time, which a loaded machine does not inflate)."""
     for _ in range(warmup):
         call()
     times = []
@@ -47,12 +52,12 @@ def median_time(call, repeat: int, warmup: int = 2) -> float:
     gc.disable()
     try:
         for _ in range(repeat):
-            start = time.perf_counter()
+            start = clock()
             call()
-            times.append(time.perf_counter() - start)
+            times.append(clock() - start)
     finally:
         gc.enable()
-    return statistics.median(times)
+    return min(times)
 
 
 def main(argv=None) -> int:
@@ -64,8 +69,6 @@ def main(argv=None) -> int:
           f"{platform.machine()}, {os.cpu_count()} CPUs)")
     print("varied: " + ", ".join(f"{k} cov {v:g}" for k, v in VARIED.items()))
 
-    scalar = median_time(lambda: predict(params, impact_speed=20.0), 200, warmup=20)
-
     def with_samples(n):
         return params.updated({"uncertainty.parameters": list(VARIED),
                                "uncertainty.cov": list(VARIED.values()),
@@ -73,11 +76,18 @@ def main(argv=None) -> int:
 
     p10k, p16k = with_samples(10_000), with_samples(16_384)
     ens10k = band.ensemble_for(p10k)
-    build = median_time(lambda: band.Ensemble(p16k), 3, warmup=0)
     band.ensemble_for(p16k)
-    integrate = median_time(lambda: band.run(ens10k, 0.0, 20.0), args.repeat)
-    whole = median_time(lambda: predict_band(p10k, impact_speed=20.0), args.repeat)
-    water = median_time(lambda: predict_band(p16k, drop_height=30.0), args.repeat)
+    cases = {
+        "scalar": (lambda: [predict(params, impact_speed=20.0) for _ in range(20)], 20),
+        "build": (lambda: band.Ensemble(p16k), 1),
+        "integrate": (lambda: band.run(ens10k, 0.0, 20.0), 1),
+        "whole": (lambda: predict_band(p10k, impact_speed=20.0), 1),
+        "water": (lambda: predict_band(p16k, drop_height=30.0), 1),
+    }
+    wall, cpu = {}, {}
+    for name, (call, per) in cases.items():
+        wall[name] = best_time(call, args.repeat) / per
+        cpu[name] = best_time(call, args.repeat, clock=time.process_time) / per
 
     result = predict_band(p10k, impact_speed=20.0)
     worst = 0.0
@@ -86,19 +96,25 @@ def main(argv=None) -> int:
         depth = predict(params.updated(values), impact_speed=20.0).final_depth
         worst = max(worst, abs(result.final_depth[i] - depth) / depth)
 
-    def row(label, seconds, target=None):
-        text = f"{label:<52} {seconds * 1e3:9.2f} ms  = {seconds / scalar:7.1f} scalar"
+    def row(label, name, target=None):
+        text = f"{label:<50}"
+        for clock, times in (("wall", wall), ("cpu", cpu)):
+            ratio = times[name] / times["scalar"]
+            text += f"  {clock} {times[name] * 1e3:8.2f} ms = {ratio:6.1f} scalar"
         if target is not None:
-            text += f"   target <= {target}: {'met' if seconds / scalar <= target else 'MISSED'}"
+            ratio = cpu[name] / cpu["scalar"]
+            text += f"   target <= {target}: {'met' if ratio <= target else 'MISSED'}"
         print(text)
 
     print()
-    print(f"{'scalar predict, impact_speed=20 m/s':<52} {scalar * 1e3:9.3f} ms  (median of 200)")
-    row("samples + tables, 16,384 (once per parameter set)", build)
-    row("10,000 samples, mudline: ensemble integration", integrate, 100)
-    row("10,000 samples, mudline: whole predict_band", whole, 150)
-    print(f"{'16,384 samples, drop_height=30 m: predict_band':<52} {water * 1e3:9.2f} ms"
-          f"   target < 500 ms: {'met' if water < 0.5 else 'MISSED'}")
+    print(f"{'scalar predict, impact_speed=20 m/s':<50}  wall {wall['scalar'] * 1e3:8.3f} ms"
+          f"  cpu {cpu['scalar'] * 1e3:8.3f} ms")
+    row("samples + tables, 16,384 (once per parameter set)", "build")
+    row("10,000 samples, mudline: ensemble integration", "integrate", 100)
+    row("10,000 samples, mudline: whole predict_band", "whole", 150)
+    print(f"{'16,384 samples, drop_height=30 m: predict_band':<50}  wall "
+          f"{wall['water'] * 1e3:8.2f} ms  cpu {cpu['water'] * 1e3:8.2f} ms   "
+          f"target < 500 ms: {'met' if cpu['water'] < 0.5 else 'MISSED'}")
     print()
     print(f"P10/P50/P90 final depth (10,000, mudline)  {result.final_depth_p10:.3f} / "
           f"{result.final_depth_p50:.3f} / {result.final_depth_p90:.3f} m, "

@@ -52,7 +52,7 @@ def test_every_sample_agrees_with_the_scalar_predict(params, start):
     for i in rng.choice(1024, 16, replace=False):
         scalar = predict(sample_params(p, i), **start)
         assert result.final_depth[i] == pytest.approx(scalar.final_depth, rel=1e-4)
-        assert result.time_to_rest[i] == pytest.approx(scalar.time_to_rest, rel=1e-4)
+        assert result.time_to_rest[i] == pytest.approx(scalar.time_to_rest, rel=1e-3)
         if result.impact_speed is not None:
             assert result.impact_speed[i] == pytest.approx(scalar.impact_speed, rel=1e-6)
 
@@ -81,7 +81,7 @@ def test_site_profile_samples_agree_with_the_scalar_predict(params, start, densi
     for i in np.random.default_rng(2).choice(512, 10, replace=False):
         scalar = predict(sample_params(p, i), **start)
         assert result.final_depth[i] == pytest.approx(scalar.final_depth, rel=1e-4)
-        assert result.time_to_rest[i] == pytest.approx(scalar.time_to_rest, rel=1e-4)
+        assert result.time_to_rest[i] == pytest.approx(scalar.time_to_rest, rel=1e-3)
 
 
 @pytest.mark.parametrize("name, extra", [

@@ -38,9 +38,9 @@ GRID_POINTS = 101
 # scalar prediction (docs/uncertainty.md), well inside the 1e-4 required.
 RTOL = 1e-6
 ATOL = (1e-6, 1e-6)
-# The speed band is taken over the first samples only (a Sobol prefix of 2^12 points is
+# The speed band is taken over the first samples only (a Sobol prefix of 2^11 points is
 # itself balanced): its percentiles move by far less than the band is wide.
-BAND_SAMPLES = 4096
+BAND_SAMPLES = 2048
 Z10, Z90 = float(ndtri(0.1)), float(ndtri(0.9))   # standard normal quantiles
 
 

@@ -170,7 +170,10 @@ def acceleration(tables: SoilTables, density_ratio, strength_weights, rate_param
     v += c2.take(i, axis=1)
     v *= x
     v += c3.take(i, axis=1)
-    strength = np.einsum("fn,nf->n", v[3:], strength_weights)
+    # strength_weights is (tables, n): one multiply-add per table.
+    strength = v[3] * strength_weights[0]
+    for b in range(1, len(strength_weights)):
+        strength += v[3 + b] * strength_weights[b]
     u_ref = t.reference_speed
     rf = np.maximum(u * (1.0 / u_ref), 1.0)
     np.log(rf, out=rf)
@@ -238,12 +241,12 @@ def integrate_soil(tables: SoilTables, density_ratio, strength_weights, rate_par
     d = np.array(d0, float)
     u = np.array(u0, float)
     wr = np.array(density_ratio, float)
-    ws = np.ascontiguousarray(strength_weights, float)
+    ws = np.ascontiguousarray(np.asarray(strength_weights, float).T)  # (tables, n)
     lam = np.array(rate_parameter, float)
     t_max, d_max = np.array(t_max, float), np.array(d_max, float)
 
     def rhs(dd, uu, sel=slice(None)):
-        return acceleration(tables, wr[sel], ws[sel], lam[sel], dd, uu)
+        return acceleration(tables, wr[sel], ws[:, sel], lam[sel], dd, uu)
 
     a = rhs(d, u)
     rec = [(ids, d.copy(), u.copy(), a.copy())]
@@ -251,8 +254,9 @@ def integrate_soil(tables: SoilTables, density_ratio, strength_weights, rate_par
     rest = (u == 0.0) & (a <= 0.0)
     final_d[rest], final_t[rest] = d[rest], t[rest]
     keep = ~rest
-    ids, t, d, u, a, wr, ws, lam, t_max, d_max = (
-        x[keep] for x in (ids, t, d, u, a, wr, ws, lam, t_max, d_max))
+    ids, t, d, u, a, wr, lam, t_max, d_max = (
+        x[keep] for x in (ids, t, d, u, a, wr, lam, t_max, d_max))
+    ws = ws[:, keep]
     atol_d, atol_u = atol
     h = _initial_step(rhs, d, u, a, rtol, atol_d, atol_u)
     rejected = np.zeros(len(ids), bool)
@@ -335,9 +339,12 @@ def integrate_soil(tables: SoilTables, density_ratio, strength_weights, rate_par
                 else:
                     ue[m] = value
             crossing = (sel, t[sel] + x * he, de, ue, rhs(de, ue, sel), he, ev)
-        t = np.where(ok, t + h, t)
-        y = np.where(ok, yn, y)
-        a = np.where(ok, an, a)
+        # Accepted steps move on; the few rejected ones keep their state.
+        kept = np.flatnonzero(~ok)
+        t_old, y_old, a_old = t[kept], y[:, kept], a[kept]
+        t = t + h
+        y, a = yn, an
+        t[kept], y[:, kept], a[kept] = t_old, y_old, a_old
         stop = None
         if crossing is not None:
             sel, te, de, ue, ae, he, ev = crossing
@@ -354,9 +361,9 @@ def integrate_soil(tables: SoilTables, density_ratio, strength_weights, rate_par
         failed[ids[bad]] = True
         if done.any():
             keep = ~done
-            ids, t, a, h, rejected, wr, ws, lam, t_max, d_max = (
-                x[keep] for x in (ids, t, a, h, rejected, wr, ws, lam, t_max, d_max))
-            y = y[:, keep]
+            ids, t, a, h, rejected, wr, lam, t_max, d_max = (
+                x[keep] for x in (ids, t, a, h, rejected, wr, lam, t_max, d_max))
+            y, ws = y[:, keep], ws[:, keep]
     points = tuple(np.concatenate(col) for col in zip(*rec))
     return SoilRun(final_d, final_t, failed, points)
 
