@@ -3,7 +3,7 @@ reading (:mod:`.reader`), writing (:mod:`.writer`), QoS records (:mod:`.qos`), m
 built as CDR (:mod:`.messages`) and a simulated drop recorded as the node's inputs
 (:mod:`.recording`). The names below are the package's public interface."""
 
-from .messages import header_message, joint_trajectory_cdr, time_message
+from .messages import header_message, joint_trajectory_cdr, path_cdr, time_message
 from .qos import offered_spec, rosbags_qos
 from .reader import (BAG_VERSION, STORAGES, BagError, BagReader, BagWriteError, RawMessage,
                      TopicInfo, deserialize, is_bag_directory, serialize, typestore)
@@ -13,4 +13,5 @@ from .writer import BagWriter
 __all__ = ["BAG_VERSION", "INPUT_QOS", "INPUT_TYPES", "STORAGES", "BagError", "BagReader",
            "BagWriteError", "BagWriter", "RawMessage", "TopicInfo", "deserialize",
            "header_message", "is_bag_directory", "joint_trajectory_cdr", "offered_spec",
+           "path_cdr",
            "rosbags_qos", "serialize", "time_message", "typestore", "write_simulated_drop"]
