@@ -36,22 +36,23 @@ def test_profile_contents_are_the_prediction_with_times_rounded_to_the_ns():
                                                   prediction.impact_speed)
 
 
-@pytest.mark.parametrize("name,full,hardware_id", [
-    ("anchor_predictor", None, "/anchor_predictor"),
-    ("anchor_predictor", "/vessel/anchor_predictor", "/vessel/anchor_predictor"),
-])
-def test_status_fields(name, full, hardware_id):
+@pytest.mark.parametrize("full", [None, "/vessel/anchor_predictor"])
+def test_status_fields(full):
+    # Named as diagnostic_updater names its tasks: the full node name, namespace included.
     status = Status(WARN, "waiting for drop_height", (("resets", "0"),))
-    fields = outputs.status_fields(status, name, full)
-    assert fields == (WARN, "anchor_predictor: prediction", "waiting for drop_height",
-                      hardware_id, [("resets", "0")])
+    fields = (outputs.status_fields(status) if full is None
+              else outputs.status_fields(status, full))
+    full = full or "/anchor_predictor"
+    assert fields == (WARN, f"{full}: prediction", "waiting for drop_height", full,
+                      [("resets", "0")])
     assert outputs.diagnostics_stamp_ns(-5) == 0
 
 
 def test_output_topics_and_qos():
     assert list(outputs.OUTPUTS) == ["profile", "final_depth", "impact_speed",
-                                     "/diagnostics"]
-    assert all(spec == outputs.LATCHED for _, spec in list(outputs.OUTPUTS.values())[:3])
+                                     "predicted_path", "/diagnostics"]
+    assert all(spec == outputs.LATCHED for _, spec in list(outputs.OUTPUTS.values())[:4])
+    assert outputs.OUTPUTS["predicted_path"][0] == "nav_msgs/msg/Path"
     assert outputs.OUTPUTS["/diagnostics"][1] == outputs.QosSpec(True, False, 10)
 
 

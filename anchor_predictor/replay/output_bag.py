@@ -33,6 +33,12 @@ def profile_cdr(request: Request, prediction: Prediction, frame_id: str) -> byte
                                      c.speed, c.acceleration, c.time_from_start_ns)
 
 
+def path_cdr(request: Request, prediction: Prediction, frame_id: str) -> bytes:
+    """/predicted_path with the contents node.py publishes, serialized."""
+    c = outputs.profile_contents(request, prediction, frame_id)
+    return bags.path_cdr(c.stamp_ns, c.frame_id, c.path_stamps_ns(), c.path_z())
+
+
 def float64_cdr(value: float) -> bytes:
     """std_msgs/msg/Float64, serialized."""
     return bags.serialize(bags.typestore().types["std_msgs/msg/Float64"](data=float(value)),
@@ -43,7 +49,7 @@ def diagnostics_cdr(status: Status, now_ns: int) -> bytes:
     """/diagnostics with the contents node.py publishes (outputs.status_fields) for a
     node named anchor_predictor in the root namespace, stamped with the node clock."""
     types = bags.typestore().types
-    fields = outputs.status_fields(status, NODE_NAME)
+    fields = outputs.status_fields(status, "/" + NODE_NAME)
     array = types["diagnostic_msgs/msg/DiagnosticArray"](
         header=bags.header_message(outputs.diagnostics_stamp_ns(now_ns), ""),
         status=[types["diagnostic_msgs/msg/DiagnosticStatus"](
@@ -76,6 +82,8 @@ class OutputBag:
         final_depth, impact_speed = outputs.scalar_results(prediction)
         self.writer.write_raw("/profile", bag_time_ns,
                               profile_cdr(request, prediction, frame_id))
+        self.writer.write_raw("/predicted_path", bag_time_ns,
+                              path_cdr(request, prediction, frame_id))
         self.writer.write_raw("/final_depth", bag_time_ns, float64_cdr(final_depth))
         if impact_speed is not None:   # as the node: none from a state in the soil
             self.writer.write_raw("/impact_speed", bag_time_ns, float64_cdr(impact_speed))

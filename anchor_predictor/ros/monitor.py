@@ -26,9 +26,11 @@ from rclpy.node import Node
 from std_msgs.msg import String
 from trajectory_msgs.msg import JointTrajectory
 
+from anchor_predictor.physics.parameters import NODE_NAME
 from anchor_predictor.ros.qos import LATCHED_QOS as LATCHED
 from anchor_predictor.ros.runtime import init_with_stop_signals, spin_until
 from anchor_predictor.stamps import NS_PER_S, to_ns
+from anchor_predictor.tracking.outputs import status_name
 
 NS = NS_PER_S
 
@@ -42,8 +44,9 @@ class Monitor(Node):
         self.print_period = self.declare_parameter("print_period", 0.25).value
         self.settle_time = self.declare_parameter("settle_time", 1.0).value
         self.max_duration = self.declare_parameter("max_duration", 120.0).value
-        self.predictor = self.declare_parameter("predictor_status",
-                                                "anchor_predictor: prediction").value
+        # The predictor in this monitor's namespace, by default.
+        self.predictor = self.declare_parameter("predictor_status", status_name(
+            self.get_namespace().rstrip("/") + "/" + NODE_NAME)).value
         self.truth: dict | None = None
         self.status = None
         self.received = 0

@@ -78,6 +78,8 @@ class Health:
             ("final_depth (m)", fmt(r and r.final_depth)),
             # The latched topic's value: a soil state predicts no impact speed.
             ("impact_speed (m/s)", fmt(self.last_impact_speed)),
+            # From the state's stamp; empty from a state in the soil (impact past).
+            ("time_to_impact (s)", fmt(r and r.time_to_impact)),
             ("time_to_rest (s)", fmt(r and r.time_to_rest)),
             ("max_speed (m/s)", fmt(r and r.max_speed)),
             ("compute_time (ms)", fmt(r and r.compute_s * 1e3, 3)),

@@ -23,7 +23,8 @@ from .status import Status
 
 # The profile's one joint: the anchor tip, its position the depth below the mudline.
 JOINT_NAME = "anchor_tip"
-# The diagnostic status is named "<node name>: prediction".
+# The diagnostic status is named "<full node name>: prediction", as diagnostic_updater
+# names its tasks: two nodes in one domain (other namespaces) never share a name.
 STATUS_SUFFIX = ": prediction"
 
 
@@ -44,12 +45,14 @@ DIAGNOSTICS = QosSpec(reliable=True, transient_local=False, depth=10)
 PROFILE_TOPIC = "profile"
 FINAL_DEPTH_TOPIC = "final_depth"
 IMPACT_SPEED_TOPIC = "impact_speed"
+PATH_TOPIC = "predicted_path"
 DIAGNOSTICS_TOPIC = "/diagnostics"
 # Every output: topic -> (type, QoS), in the order the node creates the publishers.
 OUTPUTS: dict[str, tuple[str, QosSpec]] = {
     PROFILE_TOPIC: ("trajectory_msgs/msg/JointTrajectory", LATCHED),
     FINAL_DEPTH_TOPIC: ("std_msgs/msg/Float64", LATCHED),
     IMPACT_SPEED_TOPIC: ("std_msgs/msg/Float64", LATCHED),
+    PATH_TOPIC: ("nav_msgs/msg/Path", LATCHED),
     DIAGNOSTICS_TOPIC: ("diagnostic_msgs/msg/DiagnosticArray", DIAGNOSTICS),
 }
 
@@ -73,6 +76,16 @@ class ProfileContents(NamedTuple):
         """Per point (depth, speed, acceleration, time_from_start_ns), Python numbers."""
         return list(zip(self.depth.tolist(), self.speed.tolist(),
                         self.acceleration.tolist(), self.time_from_start_ns.tolist()))
+
+    def path_stamps_ns(self) -> np.ndarray:
+        """``predicted_path``: each pose's stamp, the absolute predicted time (ns) = the
+        state's stamp + time_from_start."""
+        return self.stamp_ns + self.time_from_start_ns
+
+    def path_z(self) -> np.ndarray:
+        """``predicted_path``: each pose's position.z (m), z up (REP 103) = minus the tip
+        depth below the mudline (so above the mudline z > 0)."""
+        return -self.depth
 
 
 def profile_contents(request: Request, prediction: Prediction,
@@ -102,16 +115,18 @@ class StatusFields(NamedTuple):
     values: list[tuple[str, str]]       # key, value
 
 
-def status_name(node_name: str = NODE_NAME) -> str:
-    return node_name + STATUS_SUFFIX
+ROOT_FULL_NAME = "/" + NODE_NAME
 
 
-def status_fields(status: Status, node_name: str = NODE_NAME,
-                  hardware_id: str | None = None) -> StatusFields:
-    """The status of a node named ``node_name`` whose full name is ``hardware_id``
-    (default: ``node_name`` in the root namespace)."""
-    return StatusFields(status.level, status_name(node_name), status.message,
-                        "/" + node_name if hardware_id is None else hardware_id,
+def status_name(full_name: str = ROOT_FULL_NAME) -> str:
+    """The status name of the node whose full name (namespace included) is
+    ``full_name``: "/ns/anchor_predictor: prediction"."""
+    return full_name + STATUS_SUFFIX
+
+
+def status_fields(status: Status, full_name: str = ROOT_FULL_NAME) -> StatusFields:
+    """The status of the node whose full name is ``full_name`` (also the hardware_id)."""
+    return StatusFields(status.level, status_name(full_name), status.message, full_name,
                         list(status.values))
 
 

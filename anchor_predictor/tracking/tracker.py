@@ -219,6 +219,21 @@ class Tracker(Health):
         with self._cv:
             self._reset_locked(reason)
 
+    def reset_for_next_drop(self, reason: str) -> str:
+        """:meth:`reset` (the ``~/reset`` service), returning what it cleared, one line."""
+        with self._cv:
+            parts = []
+            if self._height is not None:
+                parts.append(f"drop_height {self._height.value:g} m")
+            if self._speeds:
+                parts.append(f"{len(self._speeds)} speed samples")
+            if self._dr.in_soil:
+                parts.append(f"dead reckoning (tip depth {self._dr.depth:g} m)")
+            if self._pending is not None:
+                parts.append("a pending request")
+            self._reset_locked(reason)
+            return ", ".join(parts) or "nothing (no measured state)"
+
     def clock(self, now_ns: int | None) -> str:
         """Tell the tracker the node clock; returns the reset reason if it jumped back."""
         with self._cv:
