@@ -4,6 +4,15 @@
 used it, predictions made and coalesced, and the node's memory (RSS) when it is up, after
 the warm-up load and at the end. Exit status 1 if p99 is not under 20 ms.
 
+Cross-process, as an integrator measures it: the publisher (this process) stamps each
+sample with the system clock and publishes it over DDS on loopback to the node (its own
+process); the latency is from that stamp to the arrival, back in this process, of the
+``profile`` that used it. Then it shows where the time goes: the node's stages timed
+in this process on the same kind of state (input handling, prediction, building and
+serializing the profile and predicted_path), the old way of building the profile
+(rclpy message objects) for comparison, and the rest (DDS both ways, thread wake-ups,
+scheduling on the machine's cores) as the difference.
+
     .venv/bin/python scripts/benchmark_node_latency.py [--rate 200] [--duration 10]
 
 Runs the node as its console script in a subprocess, on loopback only, in a ROS domain
@@ -57,6 +66,58 @@ def rss_mib(pid: int) -> float:
     return float("nan")
 
 
+def _median_ms(function, repeat: int = 200) -> float:
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter_ns()
+        function()
+        times.append(time.perf_counter_ns() - t0)
+    return round(float(np.median(times)) * 1e-6, 3)
+
+
+def stage_times() -> dict[str, float]:
+    """Median time (ms) of each stage of the node on one state of the benchmark's
+    drop (30 m falling at 10 m/s), in this process, one core."""
+    from rclpy.serialization import serialize_message
+    from anchor_predictor.cdr import joint_trajectory_cdr, path_cdr
+    from anchor_predictor.model import load_parameters
+    from anchor_predictor.ros.messages import joint_trajectory
+    from anchor_predictor.tracking import Settings, Tracker, outputs, timed_prediction
+
+    params = load_parameters(REPO / "config" / "params.yaml")
+    tracker = Tracker(params, Settings(input_timeout=3600.0))
+    stamp = [time.time_ns()]
+
+    def inputs():
+        stamp[0] += 5_000_000
+        tracker.speed(stamp[0], -10.0, stamp[0])
+        tracker.height(stamp[0], 20.0, stamp[0])
+    input_ms = _median_ms(inputs)
+    inputs()
+    request = tracker.take(timeout=0)
+    prediction, _ = timed_prediction(request)
+    c = outputs.profile_contents(request, prediction, "mudline")
+
+    def build():
+        c2 = outputs.profile_contents(request, prediction, "mudline")
+        joint_trajectory_cdr(c2.stamp_ns, c2.frame_id, c2.joint_names, c2.depth,
+                             c2.speed, c2.acceleration, c2.time_from_start_ns)
+        path_cdr(c2.stamp_ns, c2.frame_id, c2.path_stamps_ns(), c2.path_z())
+    return {
+        "profile_points": int(c.depth.size),
+        "profile_bytes": len(joint_trajectory_cdr(
+            c.stamp_ns, c.frame_id, c.joint_names, c.depth, c.speed, c.acceleration,
+            c.time_from_start_ns)),
+        "path_bytes": len(path_cdr(c.stamp_ns, c.frame_id, c.path_stamps_ns(),
+                                   c.path_z())),
+        "stage_ms_input_handling": round(input_ms / 2, 3),   # one height or speed
+        "stage_ms_prediction": _median_ms(lambda: timed_prediction(request), 50),
+        "stage_ms_build_profile_and_path": _median_ms(build),
+        "old_ms_profile_as_rclpy_objects": _median_ms(
+            lambda: serialize_message(joint_trajectory(c)), 50),
+    }
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--rate", type=float, default=200.0, help="Hz, each topic")
@@ -95,7 +156,7 @@ def main() -> int:
 
     def on_diag(msg: DiagnosticArray):
         for s in msg.status:
-            if s.name == "anchor_predictor: prediction":
+            if s.name == "/anchor_predictor: prediction":
                 status.update({kv.key: kv.value for kv in s.values})
 
     node.create_subscription(JointTrajectory, "profile", on_profile, latched, raw=True)
@@ -180,6 +241,11 @@ def main() -> int:
         "node_rss_mib_end": round(rss_end, 1),
         "node_exit_status": code,
     }
+    result.update(stage_times())
+    stages = sum(result[k] for k in ("stage_ms_input_handling", "stage_ms_prediction",
+                                     "stage_ms_build_profile_and_path"))
+    if result["latency_ms_p50"] is not None:
+        result["rest_ms_at_p50"] = round(result["latency_ms_p50"] - stages, 2)
     if args.json:
         print(json.dumps(result))
     else:

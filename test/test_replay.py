@@ -292,10 +292,12 @@ def test_output_bag_is_read_by_rosbags_and_rclpy(storage, replayed):
     from rclpy.serialization import deserialize_message
     from diagnostic_msgs.msg import DiagnosticArray
     from std_msgs.msg import Float64
+    from nav_msgs.msg import Path
     from trajectory_msgs.msg import JointTrajectory
 
     classes = {"/profile": JointTrajectory, "/final_depth": Float64,
-               "/impact_speed": Float64, "/diagnostics": DiagnosticArray}
+               "/impact_speed": Float64, "/predicted_path": Path,
+               "/diagnostics": DiagnosticArray}
     with bags.BagReader(replayed[storage]) as reader:
         assert reader.storage == storage
         assert {t: i.msgtype for t, i in reader.topics.items()} == replay.OUTPUT_TYPES
@@ -310,6 +312,11 @@ def test_output_bag_is_read_by_rosbags_and_rclpy(storage, replayed):
                     [p.positions[0] for p in ours.points]
             elif raw.topic == "/diagnostics":
                 assert theirs.status[0].message == ours.status[0].message
+            elif raw.topic == "/predicted_path":
+                assert [p.pose.position.z for p in theirs.poses] == \
+                    [p.pose.position.z for p in ours.poses]
+                assert [p.header.stamp.nanosec for p in theirs.poses] == \
+                    [p.header.stamp.nanosec for p in ours.poses]
             else:
                 assert theirs.data == ours.data
             count += 1
@@ -338,6 +345,7 @@ def test_outputs_are_filled_exactly_as_the_node_fills_them(replayed, params):
     messages as the output bag holds (compared after CDR round trips)."""
     from diagnostic_msgs.msg import DiagnosticArray
     from rclpy.serialization import deserialize_message
+    from nav_msgs.msg import Path
     from std_msgs.msg import Float64
     from trajectory_msgs.msg import JointTrajectory
 
@@ -351,7 +359,7 @@ def test_outputs_are_filled_exactly_as_the_node_fills_them(replayed, params):
     fake = SimpleNamespace(tracker=SimpleNamespace(settings=settings, stopped=False,
                                                    status=run.tracker.status),
                            _profile_pub=sink, _depth_pub=sink, _impact_pub=sink,
-                           _diag_pub=sink, _diag_lock=__import__("threading").Lock(),
+                           _path_pub=sink, _diag_pub=sink, _diag_lock=__import__("threading").Lock(),
                            _status_gate=StatusGate(), get_name=lambda: "anchor_predictor",
                            get_fully_qualified_name=lambda: "/anchor_predictor",
                            _now_ns=lambda: run.end_ns)
@@ -359,17 +367,22 @@ def test_outputs_are_filled_exactly_as_the_node_fills_them(replayed, params):
     for record, points in ((above, 302), (run.records[-1], 201)):
         published.clear()
         node.PredictorNode._publish_prediction(fake, record.request, record.prediction)
+        # The node publishes profile and path as CDR bytes; the rest as rclpy messages.
         # rclpy's generated __eq__ compares every field (its CDR leaves padding undefined).
-        assert published[0] == deserialize_message(
+        profile, path = (deserialize_message(data, cls)
+                         for data, cls in zip(published[:2], (JointTrajectory, Path)))
+        assert profile == deserialize_message(
             replay.profile_cdr(record.request, record.prediction, settings.frame_id),
             JointTrajectory)
-        assert published[1] == deserialize_message(
+        assert path == deserialize_message(
+            replay.path_cdr(record.request, record.prediction, settings.frame_id), Path)
+        assert published[2] == deserialize_message(
             replay.float64_cdr(record.prediction.final_depth), Float64)
-        assert len(published[0].points) == points
+        assert len(profile.points) == len(path.poses) == points
         if record.request.in_soil:   # no impact speed from the soil: none published
-            assert len(published) == 2
+            assert len(published) == 3
         else:
-            assert published[2:] == [deserialize_message(
+            assert published[3:] == [deserialize_message(
                 replay.float64_cdr(record.prediction.impact_speed), Float64)]
     published.clear()
     node.PredictorNode._publish_status(fake, force=True)

@@ -5,86 +5,74 @@ A thin shell around :class:`anchor_predictor.tracking.tracker.Tracker` (validati
 time jumps, coalescing, dead reckoning below the mudline) and
 :func:`anchor_predictor.model.predict`. Subscription and parameter callbacks only
 validate and store; the worker thread predicts from the newest state (paired height and
-speed, or in the soil the dead-reckoned tip depth and speed) and publishes. The interface is documented in the README, section "ROS 2 node".
+speed, or in the soil the dead-reckoned tip depth and speed) and publishes. The
+interface is documented in docs/ros_interface.md. Start-up refusals (one FATAL line,
+exit status 2): :mod:`.startup`; the soil subscriptions: :mod:`.soil_subscriptions`;
+``~/reset``: :mod:`.services`; the two large outputs are published as CDR built with
+numpy (:mod:`anchor_predictor.cdr`).
 
 Run: ``anchor_predictor_node --ros-args --params-file config/params.yaml``.
 """
 
 from __future__ import annotations
 
-import functools
 import gc
 import sys
 import threading
-import time
 import traceback
 from pathlib import Path
-from typing import Any
 
 from anchor_predictor.ros import runtime
 
 if __name__ == "__main__" or Path(sys.argv[0]).name == "anchor_predictor_node":
     # As the console script or as ``python -m anchor_predictor.ros.node`` (the demo):
-    # a signal while rclpy, numpy and scipy load also ends the node cleanly.
-    runtime.install_stop_handlers()
+    # a signal while rclpy, numpy and scipy load ends the node at once, cleanly.
+    runtime.install_stop_handlers(early=True)
 
 import rclpy  # noqa: E402 -- after the stop handlers, on purpose
 from geometry_msgs.msg import TwistStamped  # noqa: E402
-from rcl_interfaces.msg import SetParametersResult  # noqa: E402
 from rclpy.clock import JumpThreshold  # noqa: E402
 from rclpy.duration import Duration  # noqa: E402
-from rclpy.event_handler import SubscriptionEventCallbacks  # noqa: E402
 from rclpy.exceptions import ParameterException  # noqa: E402
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor  # noqa: E402
 from rclpy.node import Node  # noqa: E402
 from rclpy.parameter import Parameter  # noqa: E402
 from rclpy.qos_overriding_options import QoSOverridingOptions  # noqa: E402
+from nav_msgs.msg import Path as PathMsg  # noqa: E402
+from rclpy._rclpy_pybind11 import RCLError  # noqa: E402
 from sensor_msgs.msg import Range  # noqa: E402
 from std_msgs.msg import Float64, String  # noqa: E402
 from trajectory_msgs.msg import JointTrajectory  # noqa: E402
 from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
 
-from anchor_predictor.physics.parameters import (NODE_NAME, SCHEMA, SPECS,  # noqa: E402
-                                                 ParameterError, make_parameters,
-                                                 model_values)
+from anchor_predictor.cdr import joint_trajectory_cdr, path_cdr  # noqa: E402
+from anchor_predictor.physics.parameters import (NODE_NAME, ParameterError,  # noqa: E402
+                                                 make_parameters, model_values)
 from anchor_predictor.physics.prediction import PredictionError  # noqa: E402
+from anchor_predictor.ros.callbacks import FLOAT_NAMES, OUR_NAMES  # noqa: E402
+from anchor_predictor.ros.callbacks import ParameterCallbacks  # noqa: E402
+from anchor_predictor.ros.callbacks import guarded as _guarded  # noqa: E402
 from anchor_predictor.ros.descriptors import declarations  # noqa: E402
-from anchor_predictor.ros.messages import diagnostic_array, joint_trajectory  # noqa: E402
-from anchor_predictor.ros.qos import INPUT_QOS, LATCHED_QOS, qos_profile  # noqa: E402
+from anchor_predictor.ros.messages import diagnostic_array  # noqa: E402
+from anchor_predictor.ros.qos import input_qos, qos_profile  # noqa: E402
+from anchor_predictor.ros.rejection_log import RejectionLog  # noqa: E402
+from anchor_predictor.ros.services import create_reset_service  # noqa: E402
+from anchor_predictor.ros.soil_subscriptions import SoilSubscriptions  # noqa: E402
+from anchor_predictor.ros.startup import StartupError, check_params_files  # noqa: E402
 from anchor_predictor.stamps import to_ns  # noqa: E402
-from anchor_predictor.tracking import (FRAME_ID_NAME, HEIGHT, PARAMETER,  # noqa: E402
-                                       SETTING_SPECS_BY_NAME, SOIL, SPEED, InputRejected,
+from anchor_predictor.tracking import (HEIGHT, PARAMETER, SOIL, SPEED,  # noqa: E402
+                                       InputRejected,
                                        Outcome, Request, Settings, StatusGate, Tracker,
                                        bundled_defaults, outputs, timed_prediction)
 
-# A repeated rejection of one kind is logged at most this often (s); a new reason at
-# once. Rate-limiting a log is no decision about the data, so it uses a monotonic clock.
+# A rejection of one input kind for one kind of reason (its text without the numbers:
+# rejection_log.reason_key) is logged at most this often (s); another reason at once.
 LOG_REPEAT_S = 2.0
-_OUR_NAMES = set(SPECS) | set(SETTING_SPECS_BY_NAME) | {FRAME_ID_NAME}
-_FLOAT_NAMES = {s.name for s in SCHEMA if not s.is_text} | set(SETTING_SPECS_BY_NAME)
+_OUR_NAMES = OUR_NAMES
+_FLOAT_NAMES = FLOAT_NAMES
 
 
-def _guarded(kind: str | None, fallback=lambda self, *args: None):
-    """A callback that never raises into the executor: an unexpected exception is
-    logged and, for an input (``kind``; PARAMETER: the kind being set), counted as a
-    rejected input; the callback then returns ``fallback(self, *args)``."""
-    def wrap(method):
-        @functools.wraps(method)
-        def guarded(self, *args):
-            try:
-                return method(self, *args)
-            except Exception as exc:  # noqa: BLE001 -- the node must outlive any input
-                self._unexpected(kind, method.__name__, exc)
-                return fallback(self, *args)
-        return guarded
-    return wrap
-
-
-class StartupError(RuntimeError):
-    """The node cannot start on the parameters it was given (message is one line)."""
-
-
-class PredictorNode(Node):
+class PredictorNode(ParameterCallbacks, Node):
     """The anchor_predictor node (see the module doc and the README)."""
 
     def __init__(self, **kwargs):
@@ -114,7 +102,7 @@ class PredictorNode(Node):
         self.tracker = Tracker(params, settings)
         self._diag_lock = threading.Lock()
         self._status_gate = StatusGate()
-        self._logged: dict[str, tuple[str, float]] = {}
+        self._rejection_log = RejectionLog(LOG_REPEAT_S)
         self._setting_kind = PARAMETER
         self.add_pre_set_parameters_callback(self._pre_set)
         self.add_on_set_parameters_callback(self._on_set)
@@ -124,21 +112,16 @@ class PredictorNode(Node):
         self._profile_pub = self._output_publisher(JointTrajectory, outputs.PROFILE_TOPIC)
         self._depth_pub = self._output_publisher(Float64, outputs.FINAL_DEPTH_TOPIC)
         self._impact_pub = self._output_publisher(Float64, outputs.IMPACT_SPEED_TOPIC)
+        self._path_pub = self._output_publisher(PathMsg, outputs.PATH_TOPIC)
         self._diag_pub = self._output_publisher(DiagnosticArray, outputs.DIAGNOSTICS_TOPIC)
-        overrides = QoSOverridingOptions.with_default_policies()
-        self.create_subscription(Range, "drop_height", self._on_height, INPUT_QOS,
-                                 qos_overriding_options=overrides)
-        self.create_subscription(TwistStamped, "speed", self._on_speed, INPUT_QOS,
-                                 qos_overriding_options=overrides)
-        self.create_subscription(String, "soil", self._on_soil, INPUT_QOS,
-                                 qos_overriding_options=overrides)
-        # A second soil subscription, reliable and transient local, gets the message of a
-        # latched publisher that sent it before the node was up, and without loss; a
-        # publisher matching both delivers twice, and the repeat is a no-op. It cannot
-        # match volatile publishers (the first one serves those), hence no QoS warning.
-        self.create_subscription(String, "soil", self._on_soil, LATCHED_QOS,
-                                 event_callbacks=SubscriptionEventCallbacks(
-                                     incompatible_qos=lambda event: None))
+        # A profile of its own for each subscription: see qos.input_qos.
+        for topic, msg_class, callback in (("drop_height", Range, self._on_height),
+                                           ("speed", TwistStamped, self._on_speed)):
+            self.create_subscription(
+                msg_class, topic, callback, input_qos(),
+                qos_overriding_options=QoSOverridingOptions.with_default_policies())
+        self._soil = SoilSubscriptions(self, self._on_soil)
+        self._reset_service = create_reset_service(self)
         # Any backward jump reaches the tracker, which applies node.time_jump_threshold.
         self._jump_handle = self.get_clock().create_jump_callback(
             JumpThreshold(min_forward=None, min_backward=Duration(nanoseconds=-1),
@@ -228,10 +211,7 @@ class PredictorNode(Node):
         self._publish_status()
 
     def _log_rejection(self, kind: str, reason: str) -> None:
-        now = time.monotonic()
-        last = self._logged.get(kind)
-        if last is None or last[0] != reason or now - last[1] > LOG_REPEAT_S:
-            self._logged[kind] = (reason, now)
+        if self._rejection_log.admit(kind, reason):
             self.get_logger().warning(f"{kind} rejected: {reason}")
 
     @_guarded(None)
@@ -240,59 +220,6 @@ class PredictorNode(Node):
         if reason:
             self.get_logger().info(f"inputs reset: {reason}")
             self._publish_status()
-
-    # -- parameters --------------------------------------------------------------
-
-    @staticmethod
-    def _changes(parameters: list[Parameter]) -> dict[str, Any]:
-        return {p.name: p.value for p in parameters if p.name in _OUR_NAMES}
-
-    @_guarded(PARAMETER, fallback=lambda self, parameters: parameters)
-    def _pre_set(self, parameters: list[Parameter]) -> list[Parameter]:
-        """Integers become doubles; a change that will be refused is counted and logged
-        here, before rclpy's own range check could refuse it unseen."""
-        out = [Parameter(p.name, Parameter.Type.DOUBLE, float(p.value))
-               if p.name in _FLOAT_NAMES and p.type_ == Parameter.Type.INTEGER else p
-               for p in parameters]
-        changes = self._changes(out)
-        if changes and self._setting_kind == PARAMETER:
-            try:
-                self.tracker.check_parameters(changes)
-            except InputRejected as exc:
-                self.tracker.reject(PARAMETER, exc.reason, self._now_ns())
-                self._log_rejection(PARAMETER, exc.reason)
-                self._publish_status()
-        return out
-
-    @_guarded(PARAMETER, fallback=lambda self, parameters: SetParametersResult(
-        successful=False, reason="internal error checking the change (see the log)"))
-    def _on_set(self, parameters: list[Parameter]) -> SetParametersResult:
-        changes = self._changes(parameters)
-        if changes:
-            try:
-                self.tracker.check_parameters(changes)
-            except InputRejected as exc:
-                return SetParametersResult(successful=False, reason=exc.reason)
-        return SetParametersResult(successful=True)
-
-    @_guarded(PARAMETER)
-    def _post_set(self, parameters: list[Parameter]) -> None:
-        changes = self._changes(parameters)
-        if not changes:
-            return
-        params, settings = self.tracker.check_parameters(changes)
-        period = self.tracker.settings.diagnostic_period
-        rerun = self.tracker.apply(params, settings, self._now_ns(), kind=self._setting_kind)
-        if settings.diagnostic_period != period:
-            self._diag_timer.cancel()
-            self.destroy_timer(self._diag_timer)
-            self._diag_timer = self.create_timer(settings.diagnostic_period,
-                                                 self._periodic_status)
-        if self._setting_kind == PARAMETER:
-            self.get_logger().info("parameters set: " + ", ".join(
-                f"{k} = {v!r}" for k, v in changes.items())
-                + ("; re-predicting" if rerun else ""))
-        self._publish_status()
 
     # -- the worker thread -------------------------------------------------------
 
@@ -338,11 +265,15 @@ class PredictorNode(Node):
             self.get_logger().error(text)
 
     def _publish_prediction(self, request: Request, prediction) -> None:
-        contents = outputs.profile_contents(request, prediction,
-                                            self.tracker.settings.frame_id)
-        trajectory = joint_trajectory(contents)
+        # Serialized with numpy and published as bytes: building a JointTrajectory of
+        # some 300 points as rclpy objects took milliseconds (docs: latency).
+        c = outputs.profile_contents(request, prediction, self.tracker.settings.frame_id)
         final_depth, impact_speed = outputs.scalar_results(prediction)
-        self._profile_pub.publish(trajectory)
+        self._profile_pub.publish(joint_trajectory_cdr(
+            c.stamp_ns, c.frame_id, c.joint_names, c.depth, c.speed, c.acceleration,
+            c.time_from_start_ns))
+        self._path_pub.publish(path_cdr(c.stamp_ns, c.frame_id, c.path_stamps_ns(),
+                                        c.path_z()))
         self._depth_pub.publish(Float64(data=final_depth))
         if impact_speed is not None:   # None from a state in the soil: latched one stays
             self._impact_pub.publish(Float64(data=impact_speed))
@@ -352,6 +283,10 @@ class PredictorNode(Node):
     @_guarded(None)
     def _periodic_status(self) -> None:
         self._publish_status(force=True)
+
+    def publish_status(self) -> None:
+        """Publish the status now if its level or message changed."""
+        self._publish_status()
 
     def _publish_status(self, force: bool = False) -> None:
         """Publish the status if forced (period) or its level or message changed."""
@@ -365,7 +300,7 @@ class PredictorNode(Node):
             if not self._status_gate.admit(status, force):
                 return
             array = diagnostic_array(outputs.status_fields(
-                status, self.get_name(), self.get_fully_qualified_name()), now)
+                status, self.get_fully_qualified_name()), now)
             try:
                 self._diag_pub.publish(array)
             except Exception:  # context already shut down while stopping
@@ -383,7 +318,15 @@ class PredictorNode(Node):
 
 def main(args: list[str] | None = None) -> int:
     """Console script ``anchor_predictor_node``; exit status 0 on SIGINT/SIGTERM."""
-    stop = runtime.init_with_stop_signals(args)
+    argv = sys.argv if args is None else args
+    try:
+        # rcl reads the files itself in init: refused with one line before it does.
+        check_params_files(argv, _OUR_NAMES)
+        stop = runtime.init_with_stop_signals(argv)
+    except (StartupError, RCLError) as exc:
+        text = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        rclpy.logging.get_logger(NODE_NAME).fatal(text)
+        return 2
     # The executor and the worker share the GIL; at the default 5 ms switch interval a
     # waiting thread can stall that long, which is most of the latency budget.
     sys.setswitchinterval(0.0005)

@@ -21,7 +21,18 @@ def qos_profile(spec: QosSpec) -> QoSProfile:
 
 # Subscriptions: best effort matches both reliable and best-effort (sensor data)
 # publishers; the newest sample is what counts, so a short queue is enough.
-INPUT_QOS = qos_profile(QosSpec(reliable=False, transient_local=False, depth=10))
+INPUT_SPEC = QosSpec(reliable=False, transient_local=False, depth=10)
+INPUT_QOS = qos_profile(INPUT_SPEC)
+
+
+def input_qos() -> QoSProfile:
+    """A new profile of the inputs' QoS for each subscription: rclpy applies the
+    ``qos_overrides./<topic>.subscription.*`` parameters to the profile object it is
+    given, in place, so one shared object would carry an override of one topic over
+    to every subscription created after it."""
+    return qos_profile(INPUT_SPEC)
+
+
 # Reliable, transient local, depth 1: the node's results, the latched soil message and
 # the simulator's truth.
 LATCHED_QOS = qos_profile(outputs.LATCHED)

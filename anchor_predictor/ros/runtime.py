@@ -2,28 +2,39 @@
 start, rclpy initialised without its own handlers, and spinning until stopped.
 
 Importing this module loads no rclpy: the node installs the handlers before rclpy,
-numpy and scipy load (~0.5 s), so that a SIGINT or SIGTERM arriving meanwhile also ends
-it with status 0 and no traceback.
+numpy and scipy load (0.7-1.1 s measured, most of its start-up), so that a SIGINT or
+SIGTERM arriving meanwhile also ends it with status 0 and no traceback. While it is still
+loading (``early``: before :func:`init_with_stop_signals`) nothing of ROS exists yet, so
+a signal ends the process at once instead of after the loading and the start it would
+otherwise wait for (issue 9, defect 13: that took 0.7-1.7 s).
 """
 
 from __future__ import annotations
 
+import os
 import signal
 import sys
 import threading
 
 # Set by SIGINT/SIGTERM once the handlers are installed.
 STOP = threading.Event()
+# True while the process only loads modules (no rclpy context, no DDS entity yet).
+_loading = False
 
 
 def _on_stop_signal(signum, frame):
+    if _loading:
+        os._exit(0)   # nothing to clean up or flush yet: end now, status 0
     STOP.set()
 
 
-def install_stop_handlers() -> threading.Event:
+def install_stop_handlers(early: bool = False) -> threading.Event:
     """SIGINT and SIGTERM set :data:`STOP` from now on (instead of raising
     KeyboardInterrupt, which may land anywhere, even in a finalizer, and print a
-    traceback); returns it."""
+    traceback); returns it. ``early``: the process is still loading, and a signal ends
+    it at once (status 0) until :func:`init_with_stop_signals`."""
+    global _loading
+    _loading = early
     signal.signal(signal.SIGINT, _on_stop_signal)
     signal.signal(signal.SIGTERM, _on_stop_signal)
     return STOP
