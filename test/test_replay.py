@@ -359,7 +359,8 @@ def test_outputs_are_filled_exactly_as_the_node_fills_them(replayed, params):
     fake = SimpleNamespace(tracker=SimpleNamespace(settings=settings, stopped=False,
                                                    status=run.tracker.status),
                            _profile_pub=sink, _depth_pub=sink, _impact_pub=sink,
-                           _path_pub=sink, _diag_pub=sink, _diag_lock=__import__("threading").Lock(),
+                           _path_pub=sink, _diag_pub=sink,
+                           _diag_lock=__import__("threading").Lock(),
                            _status_gate=StatusGate(), get_name=lambda: "anchor_predictor",
                            get_fully_qualified_name=lambda: "/anchor_predictor",
                            _now_ns=lambda: run.end_ns)
