@@ -115,11 +115,12 @@ class PredictorNode(ParameterCallbacks, Node):
         self._path_pub = self._output_publisher(PathMsg, outputs.PATH_TOPIC)
         self._diag_pub = self._output_publisher(DiagnosticArray, outputs.DIAGNOSTICS_TOPIC)
         # A profile of its own for each subscription: see qos.input_qos.
-        for topic, msg_class, callback in (("drop_height", Range, self._on_height),
-                                           ("speed", TwistStamped, self._on_speed)):
-            self.create_subscription(
-                msg_class, topic, callback, input_qos(),
-                qos_overriding_options=QoSOverridingOptions.with_default_policies())
+        self.create_subscription(
+            Range, "drop_height", self._on_height, input_qos(),
+            qos_overriding_options=QoSOverridingOptions.with_default_policies())
+        self.create_subscription(
+            TwistStamped, "speed", self._on_speed, input_qos(),
+            qos_overriding_options=QoSOverridingOptions.with_default_policies())
         self._soil = SoilSubscriptions(self, self._on_soil)
         self._reset_service = create_reset_service(self)
         # Any backward jump reaches the tracker, which applies node.time_jump_threshold.

@@ -25,7 +25,7 @@ from std_msgs.msg import String
 
 from anchor_predictor.ros.qos import LATCHED_QOS, input_qos
 
-TOPIC = "soil"
+TOPIC = "soil"   # (written out in the calls, where the docs test finds them)
 
 
 class SoilSubscriptions:
@@ -36,7 +36,7 @@ class SoilSubscriptions:
         self._callback = callback
         self.window_s = window_s
         self.subscription = node.create_subscription(
-            String, TOPIC, callback, input_qos(),
+            String, "soil", callback, input_qos(),
             qos_overriding_options=QoSOverridingOptions.with_default_policies())
         self.latched = None             # the transient-local subscription, while open
         self._latched_until = 0.0
@@ -60,7 +60,7 @@ class SoilSubscriptions:
             self._latched_until = now + self.window_s
             if self.latched is None:
                 self.latched = self._node.create_subscription(
-                    String, TOPIC, self._callback, LATCHED_QOS,
+                    String, "soil", self._callback, LATCHED_QOS,
                     event_callbacks=SubscriptionEventCallbacks(
                         incompatible_qos=lambda event: None))
         elif self.latched is not None and now >= self._latched_until:
