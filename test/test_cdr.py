@@ -18,12 +18,11 @@ STAMP_NS = 1_700_000_000_123_456_789
 
 def rosbags_path(stamp_ns, frame_id, stamps, z):
     types = bags.typestore().types
-    pose = types["geometry_msgs/msg/Pose"]
+    pose, point = types["geometry_msgs/msg/Pose"], types["geometry_msgs/msg/Point"]
+    identity = types["geometry_msgs/msg/Quaternion"](x=0.0, y=0.0, z=0.0, w=1.0)
     poses = [types["geometry_msgs/msg/PoseStamped"](
         header=bags.header_message(int(s), frame_id),
-        pose=pose(position=types["geometry_msgs/msg/Point"](x=0.0, y=0.0, z=float(zz)),
-                  orientation=types["geometry_msgs/msg/Quaternion"](x=0.0, y=0.0, z=0.0,
-                                                                     w=1.0)))
+        pose=pose(position=point(x=0.0, y=0.0, z=float(zz)), orientation=identity))
         for s, zz in zip(stamps, z)]
     return bags.serialize(types["nav_msgs/msg/Path"](
         header=bags.header_message(stamp_ns, frame_id), poses=poses), "nav_msgs/msg/Path")
