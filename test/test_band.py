@@ -275,3 +275,14 @@ def test_no_band_without_varied_parameters_and_bad_states(params):
         predict_band(p, impact_speed=10.0, drop_height=3.0)
     with pytest.raises(PredictionError, match="drop_height = -1"):
         predict_band(p, drop_height=-1.0)
+
+
+@pytest.mark.parametrize("drag, speed", [(0.0, 0.0), (0.7, 40.0), (0.7, 0.0)])
+def test_closed_form_fall_equals_the_integrated_water_phase(params, drag, speed):
+    """Without drag (free fall), from faster than terminal speed, and from rest."""
+    p = varied(params, {"soil.density": 0.05}, samples=64,
+               **{"anchor.drag_coefficient": drag})
+    result = predict_band(p, drop_height=50.0, speed=speed)
+    scalar = predict(p, drop_height=50.0, speed=speed)
+    assert np.allclose(result.impact_speed, scalar.impact_speed, rtol=1e-7)
+    assert result.nominal_final_depth == pytest.approx(scalar.final_depth, rel=1e-4)

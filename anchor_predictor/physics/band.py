@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.special import ndtri
 
-from . import ensemble
+from . import ensemble, speed_band, water
 from .parameters import ALL_SPECS, Parameters, has_profile
 from .prediction import (MAX_DEPTH_M, MAX_HEIGHT_M, MAX_SPEED_M_S, MAX_TIME_S,
                          MAX_TIP_DEPTH_M, PredictionError, _finite)
@@ -195,9 +195,9 @@ class Ensemble:
         self.density_ratio = rho / p.soil_density
         self.strength_weights = w @ vt.T
         self.rate_parameter = self._value(v, "soil.rate_parameter", count)
-        water = WaterColumn.from_parameters(p)
-        self.submerged_weight = water.submerged_weight_n
-        self.effective_mass = water.effective_mass_kg
+        column = WaterColumn.from_parameters(p)
+        self.submerged_weight = column.submerged_weight_n
+        self.effective_mass = column.effective_mass_kg
         cd = self._value(v, "anchor.drag_coefficient", count)
         # 1/2 rho_w C_D pi R^2, as water.WaterColumn.
         self.drag_factor = 0.5 * p.water_density * cd * math.pi * p.anchor_radius ** 2
@@ -232,7 +232,7 @@ def run(ens: Ensemble, d0: float, u0: float):
     count = len(ens.rate_parameter)
     impact = None
     if d0 < 0.0:
-        impact, t_imp = ensemble.water_fall(-d0, u0, ens.submerged_weight,
+        impact, t_imp = water.fall_per_drag(-d0, u0, ens.submerged_weight,
                                             ens.effective_mass, ens.drag_factor)
         u_soil, d_soil = impact, np.zeros(count)
     else:
@@ -278,12 +278,12 @@ def predict_band(params: Parameters, *, impact_speed: float | None = None,
     m = min(n, BAND_SAMPLES)
     ids, dd, uu, aa = soil.points
     keep = ids < m
-    speeds = ensemble.speed_on_grid((ids[keep], dd[keep], uu[keep], aa[keep]), m, grid)
+    speeds = speed_band.speed_on_grid((ids[keep], dd[keep], uu[keep], aa[keep]), m, grid)
     if d0 < 0.0:
         above = grid < 0.0
-        water = ensemble.water_speed(grid[above][None, :] - d0, u0, ens.submerged_weight,
-                                     ens.effective_mass, ens.drag_factor[:m, None])
-        speeds[:, above] = water
+        speeds[:, above] = water.speed_per_drag(grid[above][None, :] - d0, u0,
+                                                ens.submerged_weight, ens.effective_mass,
+                                                ens.drag_factor[:m, None])
     band_ok = ok[:m]
     band = np.percentile(speeds[band_ok], PERCENTILES, axis=0) if band_ok.any() else \
         np.full((3, GRID_POINTS), np.nan)

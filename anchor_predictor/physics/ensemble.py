@@ -17,9 +17,8 @@ gather of the shared tables at each sample's depth and a few multiply-adds.
 
 The soil phase is the scalar solver's Dormand-Prince 5(4) step, step control and events
 (stop at u = 0, restarts at full embedment and at the rate-law threshold), applied to all
-samples at once, each with its own step size. The water phase is the closed form of
-``water`` (drag varies per sample): u^2(s) = v_t^2 + (u_0^2 - v_t^2) exp(-2 k s) and the
-time t = (k s + ln((1 + u/v_t) / (1 + u_0/v_t))) / (k v_t), k = rho_w C_D A / (2 m_eff).
+samples at once, each with its own step size. The water phase of the ensemble is the
+closed form (``water.fall_per_drag``); the speed band comes from ``speed_band``.
 
 Units: m, s, m/s, N, kg.
 """
@@ -382,79 +381,3 @@ def _initial_step(rhs, d, u, a, rtol, atol_d, atol_u):
         h1 = np.where(big <= 1e-15, np.maximum(1e-6, h0 * 1e-3),
                       (0.01 / np.maximum(big, 1e-300)) ** 0.2)
     return np.minimum(100 * h0, h1)
-
-
-def water_fall(height_m: float, u0: float, submerged_weight_n: float,
-               effective_mass_kg: float, drag_factor_kg_m):
-    """Impact speed (m/s) and time (s) of a fall of ``height_m`` from downward speed u0,
-    per drag factor 1/2 rho_w C_D A (kg/m, array): the closed form of ``water``."""
-    c = np.asarray(drag_factor_kg_m, float)
-    g = submerged_weight_n / effective_mass_kg
-    k = c / effective_mass_kg
-    if height_m == 0.0:
-        return np.full(c.shape, float(u0)), np.zeros(c.shape)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        vt = np.sqrt(g / k)
-        x0 = u0 / vt
-        xi = np.sqrt(1.0 + (x0 * x0 - 1.0) * np.exp(-2.0 * k * height_m))
-        t = (k * height_m + np.log((1.0 + xi) / (1.0 + x0))) / (k * vt)
-    free_u = math.sqrt(u0 * u0 + 2.0 * g * height_m)
-    no_drag = c == 0.0
-    u_imp = np.where(no_drag, free_u, xi * vt)
-    t = np.where(no_drag, (free_u - u0) / g, t)
-    return u_imp, t
-
-
-def water_speed(distance_m, u0: float, submerged_weight_n: float,
-                effective_mass_kg: float, drag_factor_kg_m):
-    """Speed (m/s) after falling ``distance_m`` (array, broadcast against the drag factors)."""
-    s = np.asarray(distance_m, float)
-    c = np.asarray(drag_factor_kg_m, float)
-    g = submerged_weight_n / effective_mass_kg
-    k = c / effective_mass_kg
-    with np.errstate(divide="ignore", invalid="ignore"):
-        vt2 = g / k
-        u2 = vt2 + (u0 * u0 - vt2) * np.exp(-2.0 * k * s)
-    return np.sqrt(np.where(c == 0.0, u0 * u0 + 2.0 * g * s, u2))
-
-
-def speed_on_grid(points: tuple, n: int, grid_m: np.ndarray, chunk: int = 512) -> np.ndarray:
-    """Speed (m/s) of each sample at each grid depth, (n, len(grid)), from the step ends
-    of the soil phase: u^2/2 is cubic-Hermite-interpolated in depth, its slope being
-    du/dt (d(u^2/2)/dd = du/dt). A sample at rest above a grid depth has speed 0 there;
-    a grid depth above a sample's first soil point is NaN (the caller fills the water).
-    Samples are taken ``chunk`` at a time (small temporaries are cheaper)."""
-    ids, d, u, a = points
-    order = np.argsort(ids, kind="stable")
-    ids, d, u, a = ids[order], d[order], u[order], a[order]
-    e_pts = 0.5 * u * u
-    lo = min(float(d.min()), float(grid_m.min()))
-    span = max(float(d.max()), float(grid_m.max())) - lo + 1.0
-    keys = ids * span + (d - lo)
-    g_rel = grid_m - lo
-    out = np.empty((n, len(grid_m)))
-    last = len(ids) - 1
-    for first in range(0, n, chunk):
-        rows = np.arange(first, min(first + chunk, n))
-        queries = (rows[:, None] * span + g_rel[None, :]).ravel()
-        pos = np.searchsorted(keys, queries, side="right") - 1
-        sample = np.repeat(rows, len(grid_m))
-        before = (pos < 0) | (ids[np.maximum(pos, 0)] != sample)
-        j = np.minimum(np.maximum(pos, 0), last - 1)
-        inside = ~before & (pos < last) & (ids[j + 1] == sample)
-        d0 = d[j]
-        width = d[j + 1] - d0
-        moving = inside & (width > 0.0)
-        x = np.where(moving, (queries - (ids[j] * span + (d0 - lo)))
-                     / np.where(moving, width, 1.0), 0.0)
-        # Hermite basis on [0, 1]: e = e0 h00 + w a0 h10 + e1 h01 + w a1 h11.
-        xm = 1.0 - x
-        e = e_pts[j] * (1.0 + 2.0 * x) * xm * xm
-        e += width * a[j] * x * xm * xm
-        e += e_pts[j + 1] * x * x * (3.0 - 2.0 * x)
-        e -= width * a[j + 1] * x * x * xm
-        e = np.where(moving, e, np.where(inside, e_pts[j], 0.0))
-        speed = np.sqrt(2.0 * np.maximum(e, 0.0))
-        speed[before] = np.nan
-        out[rows] = speed.reshape(len(rows), len(grid_m))
-    return out

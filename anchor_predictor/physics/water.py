@@ -81,3 +81,40 @@ class WaterColumn:
         vt2 = self.submerged_weight_n / self.drag_factor_kg_m
         decay = np.exp(-2.0 * self.drag_factor_kg_m * s / self.effective_mass_kg)
         return np.sqrt(vt2 + (start_speed_m_s ** 2 - vt2) * decay)
+
+
+def fall_per_drag(height_m: float, u0: float, submerged_weight_n: float,
+               effective_mass_kg: float, drag_factor_kg_m):
+    """Impact speed (m/s) and time (s) of a fall of ``height_m`` from downward speed u0,
+    per drag factor 1/2 rho_w C_D A (kg/m, array; the band's samples): the closed form
+    u^2 = v_t^2 + (u0^2 - v_t^2) exp(-2 k s) and, integrating ds/u, the time
+    t = (k s + ln((1 + u/v_t) / (1 + u0/v_t))) / (k v_t), k = drag / m_eff, valid above
+    and below v_t alike (no drag: free fall)."""
+    c = np.asarray(drag_factor_kg_m, float)
+    g = submerged_weight_n / effective_mass_kg
+    k = c / effective_mass_kg
+    if height_m == 0.0:
+        return np.full(c.shape, float(u0)), np.zeros(c.shape)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        vt = np.sqrt(g / k)
+        x0 = u0 / vt
+        xi = np.sqrt(1.0 + (x0 * x0 - 1.0) * np.exp(-2.0 * k * height_m))
+        t = (k * height_m + np.log((1.0 + xi) / (1.0 + x0))) / (k * vt)
+    free_u = math.sqrt(u0 * u0 + 2.0 * g * height_m)
+    no_drag = c == 0.0
+    u_imp = np.where(no_drag, free_u, xi * vt)
+    t = np.where(no_drag, (free_u - u0) / g, t)
+    return u_imp, t
+
+
+def speed_per_drag(distance_m, u0: float, submerged_weight_n: float,
+                effective_mass_kg: float, drag_factor_kg_m):
+    """Speed (m/s) after falling ``distance_m`` (array, broadcast against the drag factors)."""
+    s = np.asarray(distance_m, float)
+    c = np.asarray(drag_factor_kg_m, float)
+    g = submerged_weight_n / effective_mass_kg
+    k = c / effective_mass_kg
+    with np.errstate(divide="ignore", invalid="ignore"):
+        vt2 = g / k
+        u2 = vt2 + (u0 * u0 - vt2) * np.exp(-2.0 * k * s)
+    return np.sqrt(np.where(c == 0.0, u0 * u0 + 2.0 * g * s, u2))
