@@ -87,8 +87,10 @@ def test_range_outside_declared_sensor_span_rejected(tracker):
     outcome = tracker.height(T0, 150.0, now_ns=T0, min_range=0.0, max_range=100.0)
     assert not outcome.accepted and "span" in outcome.reason
     assert tracker.height(T0, 50.0, now_ns=T0, min_range=0.0, max_range=100.0).accepted
-    # An undeclared span (both 0, the message default) is not a limit.
-    assert tracker.height(T0 + 1, 150.0, now_ns=T0, min_range=0.0, max_range=0.0).accepted
+    # An undeclared span (both 0, the message default) is not a limit (3 s later, so
+    # that the height gate does not compare with the 50 m of before).
+    assert tracker.height(T0 + 3 * S, 150.0, now_ns=T0 + 3 * S, min_range=0.0,
+                          max_range=0.0).accepted
 
 
 def test_unstamped_and_stale_and_future_inputs_rejected(tracker):
@@ -147,9 +149,9 @@ def test_small_reordering_ignored_not_rejected(tracker):
 
 def test_superseded_requests_are_coalesced(tracker):
     for i in range(5):
-        tracker.height(T0 + i * 1000, 20.0 + i, now_ns=T0)
+        tracker.height(T0 + i * 1000, 20.0 + 0.1 * i, now_ns=T0)
     request = take(tracker)
-    assert request.drop_height == 24.0
+    assert request.drop_height == 20.4
     assert tracker.requests_coalesced == 4
 
 
@@ -356,10 +358,10 @@ def test_speed_at_the_height_instant_is_interpolated_and_older_samples_do_not_co
 
 def test_fresh_heights_keep_the_paired_state_and_a_new_height_restarts(tracker):
     samples = [(T0 + k * 50 * MS, 20.0) for k in range(1, 4)]
-    tracker.height(T0, 10.0, now_ns=T0)
+    tracker.height(T0, 3.5, now_ns=T0)
     take(tracker)
-    for request in feed_speeds(tracker, samples):   # 3 m of 10: above the mudline
-        assert request.source == "altimeter" and request.drop_height == 10.0
+    for request in feed_speeds(tracker, samples):   # 3 m of 3.5: above the mudline
+        assert request.source == "altimeter" and request.drop_height == 3.5
     # A height older than the newest speed: the kept samples newer than it count.
     t_h = T0 + 120 * MS
     tracker.height(t_h, 0.5, now_ns=t_h)
@@ -368,9 +370,9 @@ def test_fresh_heights_keep_the_paired_state_and_a_new_height_restarts(tracker):
     assert request.tip_depth == pytest.approx(-0.5 + 20.0 * 0.030, abs=1e-12)
     assert request.height_stamp_ns == t_h and request.stamp_ns == samples[-1][0]
     # A height newer than every speed sample: the pairing's state again.
-    tracker.height(T0 + 200 * MS, 3.0, now_ns=T0 + 200 * MS)
+    tracker.height(T0 + 200 * MS, 0.4, now_ns=T0 + 200 * MS)
     request = take(tracker)
-    assert (request.source, request.drop_height, request.tip_depth) == ("altimeter", 3.0,
+    assert (request.source, request.drop_height, request.tip_depth) == ("altimeter", 0.4,
                                                                         None)
 
 
@@ -385,11 +387,11 @@ def test_speed_gap_longer_than_the_input_timeout_stops_dead_reckoning(tracker):
     assert status.level == WARN and "dead reckoning stopped" in status.message
     assert tracker.speed(late + 50 * MS, -0.5, now_ns=late + 50 * MS).accepted
     assert tracker.take(timeout=0) is None        # until the next height
-    tracker.height(late + 60 * MS, 0.2, now_ns=late + 60 * MS)
+    tracker.height(late + 60 * MS, 0.05, now_ns=late + 60 * MS)
     assert take(tracker).source == "altimeter"
-    tracker.speed(late + 100 * MS, -20.0, now_ns=late + 100 * MS)
-    u_h = 0.5 + (20.0 - 0.5) * 10 / 50            # interpolated at the height's stamp
-    assert take(tracker).tip_depth == pytest.approx(-0.2 + 0.5 * (u_h + 20.0) * 0.040,
+    tracker.speed(late + 100 * MS, -5.0, now_ns=late + 100 * MS)
+    u_h = 0.5 + (5.0 - 0.5) * 10 / 50             # interpolated at the height's stamp
+    assert take(tracker).tip_depth == pytest.approx(-0.05 + 0.5 * (u_h + 5.0) * 0.040,
                                                     abs=1e-12)
 
 

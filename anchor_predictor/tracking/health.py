@@ -91,6 +91,8 @@ class Health:
             ("requests_coalesced", str(self.requests_coalesced)),
             ("inputs_rejected", str(self.inputs_rejected)),
             *((f"rejected {k}", str(n)) for k, n in self.rejected_by_kind.items()),
+            # Of those, refused by the plausibility gates (tracking/gates.py).
+            *((f"implausible {k}", str(n)) for k, n in self._gates.refused.items()),
             ("inputs_out_of_order", str(self.out_of_order)),
             ("prediction_errors", str(self.prediction_errors)),
             ("resets", str(self.resets)),

@@ -31,6 +31,27 @@ SETTING_SPECS: tuple[ParameterSpec, ...] = (
     ParameterSpec("node.diagnostic_period", "s", "Period of the /diagnostics status "
                   "(it is also published on every change of level or message).", 1.0,
                   minimum=0.01, maximum=60.0),
+    # Gates and rest (docs/tracking_rules.md gives the reasons for the defaults).
+    ParameterSpec("node.max_acceleration", "m/s^2", "Largest physically possible "
+                  "acceleration of the anchor: a speed change faster than this (plus "
+                  "node.speed_noise) is an outlier and refused; it also bounds the height "
+                  "gate. The model's largest deceleration for the bundled configurations "
+                  "is 40 m/s^2.", 100.0, minimum=0.0, minimum_inclusive=False,
+                  maximum=1e4),
+    ParameterSpec("node.speed_noise", "m/s", "Bound of the IMU's velocity noise: allowed "
+                  "on top of node.max_acceleration in the speed gate; a speed within it "
+                  "for node.rest_time in the soil is at rest.", 0.2, minimum=0.0,
+                  maximum=10.0),
+    ParameterSpec("node.height_noise", "m", "Bound of the altimeter's noise: a height "
+                  "change is refused when larger than the speed allows plus this.", 0.5,
+                  minimum=0.0, maximum=100.0),
+    ParameterSpec("node.future_tolerance", "s", "An input stamped further than this "
+                  "ahead of the node clock is refused (clocks not synchronized).", 0.1,
+                  minimum=0.0, maximum=10.0),
+    ParameterSpec("node.rest_time", "s", "After the penetration, a speed within "
+                  "node.speed_noise for this long is rest: the final state is held until "
+                  "a new drop or a reset.", 0.5, minimum=0.0, minimum_inclusive=False,
+                  maximum=60.0),
 )
 
 
@@ -56,6 +77,11 @@ class Settings:
     upward_speed_tolerance: float = SETTING_SPECS_BY_NAME["node.upward_speed_tolerance"].default
     time_jump_threshold: float = SETTING_SPECS_BY_NAME["node.time_jump_threshold"].default
     diagnostic_period: float = SETTING_SPECS_BY_NAME["node.diagnostic_period"].default
+    max_acceleration: float = SETTING_SPECS_BY_NAME["node.max_acceleration"].default
+    speed_noise: float = SETTING_SPECS_BY_NAME["node.speed_noise"].default
+    height_noise: float = SETTING_SPECS_BY_NAME["node.height_noise"].default
+    future_tolerance: float = SETTING_SPECS_BY_NAME["node.future_tolerance"].default
+    rest_time: float = SETTING_SPECS_BY_NAME["node.rest_time"].default
     frame_id: str = FRAME_ID_DEFAULT
 
     def as_dict(self) -> dict[str, Any]:

@@ -46,6 +46,7 @@ from anchor_predictor.physics.prediction import Prediction, PredictionError
 from anchor_predictor.stamps import NS_PER_S
 
 from .dead_reckoning import DeadReckoning
+from .gates import Gates
 from .inputs import HEIGHT, PARAMETER, SOIL, SPEED, InputRejected, Outcome, Sample, finite
 from .requests import Request, Result, timed_prediction
 from .settings import Settings
@@ -80,6 +81,7 @@ class Tracker(Health):
         self._problem = ""            # why the current state gives no new prediction
         self._dr = DeadReckoning()  # from the height _height (see the module doc)
         self._height_order_ns: int | None = None   # newest accepted height stamp
+        self._gates = Gates()       # plausibility gates (see the module doc)
         self._init_health()
 
     # -- measurements --------------------------------------------------------------
@@ -109,6 +111,11 @@ class Tracker(Health):
                 self.out_of_order += 1
                 return Outcome(False, HEIGHT, "older than the newest drop_height: ignored",
                                reset=reset, ignored=True)
+            try:
+                self._gates.check_height(stamp_ns, value, self.settings)
+            except InputRejected as exc:
+                return self._reject_locked(exc, now_ns, reset)
+            self._gates.accept_height(stamp_ns, value)
             self._height_order_ns = stamp_ns
             self._accepted_locked(HEIGHT, stamp_ns)
             if value == 0.0 and self._dr.running:
@@ -137,6 +144,11 @@ class Tracker(Health):
                 self.out_of_order += 1
                 return Outcome(False, SPEED, "older than the newest speed: ignored",
                                reset=reset, ignored=True)
+            try:
+                self._gates.check_speed(stamp_ns, value, self.settings)
+            except InputRejected as exc:
+                return self._reject_locked(exc, now_ns, reset)
+            self._gates.accept_speed(stamp_ns, value)
             # Heave within the tolerance is a hanging anchor: the model's speed is >= 0.
             self._speeds.append(Sample(stamp_ns, max(-value, 0.0)))
             self._accepted_locked(SPEED, stamp_ns)
@@ -322,6 +334,7 @@ class Tracker(Health):
         self._speeds.clear()
         self._newest_stamp_ns = None
         self._height_order_ns = None
+        self._gates.clear()
         self._dr.restart(self._height, self._speeds, self.settings.input_timeout)
         self._pending = None
         self._last_key = None

@@ -1,0 +1,122 @@
+"""Plausibility gates: measurements the anchor cannot physically produce are refused as
+inputs before they reach the state (docs/tracking_rules.md gives the defaults' reasons).
+
+* **Speed gate**: against the last accepted speed sample (stamps ``dt`` s apart, at most
+  ``node.input_timeout``; older or none: nothing to compare with, accepted), a vertical
+  velocity that changed by more than ``node.max_acceleration * dt + node.speed_noise``
+  is refused.
+* **Height gate**: against the last accepted height (same age rule), a range that
+  changed by more than ``v * dt + max_acceleration * dt**2 / 2 + node.height_noise`` is
+  refused, ``v`` being the fastest the anchor can have been meanwhile as measured: the
+  largest ``|vz|`` of the speed samples from ``node.max_skew`` before the last height
+  on (and the newest one before that, if fresh), or the speed the last two accepted
+  heights imply, whichever is larger (so that a node without an IMU still follows a
+  free fall).
+
+A refused sample is counted here (``refused``, shown on /diagnostics), never integrated,
+and does not become the reference the next sample is compared with. Both gates forget
+their references on a reset. Pure (no rclpy).
+"""
+
+from __future__ import annotations
+
+from collections import deque
+
+from anchor_predictor.stamps import NS_PER_S
+
+from .inputs import HEIGHT, SPEED, InputRejected, Sample
+from .settings import Settings
+
+# Raw vertical velocities kept for the height gate: 1 s at 200 Hz.
+GATE_SPEED_HISTORY = 200
+
+
+class Gates:
+    """The references of both gates and the count of refused samples (module doc)."""
+
+    def __init__(self):
+        self.refused = {HEIGHT: 0, SPEED: 0}
+        self._heights: deque[Sample] = deque(maxlen=2)       # last two accepted heights
+        self._speeds: deque[Sample] = deque(maxlen=GATE_SPEED_HISTORY)  # raw vz (z up)
+
+    def clear(self) -> tuple[str, ...]:
+        """Forget the references (not the counts); the names of what was held."""
+        held = tuple(name for name, ref in (("height gate reference", self._height()),
+                                            ("speed gate reference", self._speed()))
+                     if ref is not None)
+        self._heights.clear()
+        self._speeds.clear()
+        return held
+
+    def _height(self) -> Sample | None:
+        return self._heights[-1] if self._heights else None
+
+    def _speed(self) -> Sample | None:
+        return self._speeds[-1] if self._speeds else None
+
+    # -- heights -------------------------------------------------------------------
+
+    def check_height(self, stamp_ns: int, value: float, settings: Settings) -> None:
+        """Raise InputRejected (drop_height) for a change faster than the speed allows (module doc)."""
+        ref = self._height()
+        if ref is None:
+            return
+        dt = (stamp_ns - ref.stamp_ns) / NS_PER_S
+        if dt < 0.0 or dt > settings.input_timeout:
+            return
+        v = self._speed_bound(ref, stamp_ns, settings)
+        allowed = v * dt + 0.5 * settings.max_acceleration * dt * dt + settings.height_noise
+        change = value - ref.value
+        if abs(change) > allowed:
+            self.refused[HEIGHT] += 1
+            raise InputRejected(HEIGHT, f"range = {value!r} m: changed by {change:+.3g} m "
+                                        f"in {dt:.3f} s, more than the speed allows "
+                                        f"({allowed:.3g} m at up to {v:.3g} m/s, "
+                                        "node.max_acceleration, node.height_noise): "
+                                        "implausible, refused")
+
+    def accept_height(self, stamp_ns: int, value: float) -> None:
+        self._heights.append(Sample(stamp_ns, value))
+
+    def _speed_bound(self, ref: Sample, stamp_ns: int, settings: Settings) -> float:
+        """The fastest (m/s, either way) the tip can have moved since the height ``ref``
+        as measured (module doc)."""
+        start = ref.stamp_ns - round(settings.max_skew * NS_PER_S)
+        oldest_ns = stamp_ns - round(settings.input_timeout * NS_PER_S)
+        v = 0.0
+        for sample in reversed(self._speeds):
+            if sample.stamp_ns < oldest_ns:
+                break
+            v = max(v, abs(sample.value))
+            if sample.stamp_ns < start:
+                break                   # the newest one before the window counts too
+        if len(self._heights) == 2:
+            before = self._heights[0]
+            dt = (ref.stamp_ns - before.stamp_ns) / NS_PER_S
+            if 0.0 < dt <= settings.input_timeout:
+                v = max(v, abs(ref.value - before.value) / dt)
+        return v
+
+    # -- speeds --------------------------------------------------------------------
+
+    def check_speed(self, stamp_ns: int, vz: float, settings: Settings) -> None:
+        """Raise InputRejected (speed) for a change faster than node.max_acceleration allows (module doc)."""
+        ref = self._speed()
+        if ref is None:
+            return
+        dt = (stamp_ns - ref.stamp_ns) / NS_PER_S
+        if dt < 0.0 or dt > settings.input_timeout:
+            return
+        allowed = settings.max_acceleration * dt + settings.speed_noise
+        change = vz - ref.value
+        if abs(change) > allowed:
+            self.refused[SPEED] += 1
+            raise InputRejected(SPEED, f"twist.linear.z = {vz!r} m/s: changed by "
+                                       f"{change:+.3g} m/s in {dt:.3f} s, more than "
+                                       f"node.max_acceleration = "
+                                       f"{settings.max_acceleration:g} m/s^2 allows "
+                                       f"(+ node.speed_noise = {settings.speed_noise:g} "
+                                       "m/s): implausible, refused")
+
+    def accept_speed(self, stamp_ns: int, vz: float) -> None:
+        self._speeds.append(Sample(stamp_ns, vz))
