@@ -140,3 +140,25 @@ def test_simulated_drops_pass_the_gates(config, drop_height, rates, seed):
     assert tracker.inputs_rejected == 0, tracker.last_error
     assert tracker._gates.refused == {"drop_height": 0, "speed": 0}
     assert results and results[-1].final_depth == pytest.approx(drop.final_depth, abs=0.5)
+
+
+@pytest.mark.parametrize("kind,value,words", [
+    ("height", 1e6, "above 12000 m"), ("height", 12000.5, "above 12000 m"),
+    ("speed", -1e6, "faster than 500 m/s"), ("speed", -500.5, "faster than 500 m/s")])
+def test_values_outside_the_models_domain_are_refused_as_inputs(params, kind, value, words):
+    """Issue 9 defect 12: a 1e6 m range (no span declared) or a 1e6 m/s speed gave
+    ERROR "prediction failed"; it is an input refused (WARN), as the first sample too,
+    and the model is never asked."""
+    tracker = Tracker(params)
+    outcome = getattr(tracker, kind)(T0, value, T0)
+    assert not outcome.accepted and words in outcome.reason
+    assert tracker.run_pending() is None
+    status = tracker.status(T0)
+    assert status.level == WARN and "rejected" in status.message
+    assert tracker.prediction_errors == 0
+    # At the limit itself the model predicts.
+    tracker.height(T0 + 1, 12000.0 if kind == "height" else 30.0, T0 + 1)
+    if kind == "speed":
+        tracker.speed(T0 + 1, -500.0, T0 + 1)
+    done = tracker.run_pending()
+    assert done is not None and done[1] is not None and tracker.prediction_errors == 0

@@ -1,6 +1,10 @@
 """Plausibility gates: measurements the anchor cannot physically produce are refused as
 inputs before they reach the state (docs/tracking_rules.md gives the defaults' reasons).
 
+* **Limits of the model's domain** (no earlier sample needed): a range above
+  ``MAX_HEIGHT_M`` (12 km: no seabed is that deep, the deepest ocean is about 11 km) and a
+  downward speed above ``MAX_SPEED_M_S`` (500 m/s: more than ten times the terminal speed
+  of any torpedo anchor) are refused as inputs, not handed to the model to fail.
 * **Speed gate**: against the last accepted speed sample (stamps ``dt`` s apart, at most
   ``node.input_timeout``; older or none: nothing to compare with, accepted), a vertical
   velocity that changed by more than ``node.max_acceleration * dt + node.speed_noise``
@@ -22,6 +26,7 @@ from __future__ import annotations
 
 from collections import deque
 
+from anchor_predictor.physics.prediction import MAX_HEIGHT_M, MAX_SPEED_M_S
 from anchor_predictor.stamps import NS_PER_S
 
 from .inputs import HEIGHT, SPEED, InputRejected, Sample
@@ -57,7 +62,12 @@ class Gates:
     # -- heights -------------------------------------------------------------------
 
     def check_height(self, stamp_ns: int, value: float, settings: Settings) -> None:
-        """Raise InputRejected (drop_height) for a change faster than the speed allows (module doc)."""
+        """Raise InputRejected (drop_height) for a range out of the model's domain or a
+        change faster than the speed allows (module doc)."""
+        if value > MAX_HEIGHT_M:
+            raise InputRejected(HEIGHT, f"range = {value!r} m: above {MAX_HEIGHT_M:g} m, "
+                                        "the model's limit (deeper than any ocean); "
+                                        "declare the sensor's span (max_range)")
         ref = self._height()
         if ref is None:
             return
@@ -100,7 +110,12 @@ class Gates:
     # -- speeds --------------------------------------------------------------------
 
     def check_speed(self, stamp_ns: int, vz: float, settings: Settings) -> None:
-        """Raise InputRejected (speed) for a change faster than node.max_acceleration allows (module doc)."""
+        """Raise InputRejected (speed) for a speed out of the model's domain or a change
+        faster than node.max_acceleration allows (module doc)."""
+        if -vz > MAX_SPEED_M_S:
+            raise InputRejected(SPEED, f"twist.linear.z = {vz!r} m/s: faster than "
+                                       f"{MAX_SPEED_M_S:g} m/s downward, the model's "
+                                       "limit (ten times any anchor's terminal speed)")
         ref = self._speed()
         if ref is None:
             return
