@@ -33,6 +33,6 @@
       max_acceleration: 100.0 # m/s^2, speed changes faster than this are outliers (model: <= 40)
       speed_noise: 0.2        # m/s, IMU noise bound: speed gate allowance and rest band
       height_noise: 0.5       # m, altimeter noise bound: height gate allowance
-      future_tolerance: 0.1   # s, inputs stamped further ahead of the node clock are refused
+      future_tolerance: 0.25  # s, inputs stamped further ahead of the node clock are refused
       rest_time: 0.5          # s, speed within speed_noise this long in the soil = at rest
       frame_id: mudline       # header.frame_id of the profile

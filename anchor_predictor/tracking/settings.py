@@ -46,7 +46,7 @@ SETTING_SPECS: tuple[ParameterSpec, ...] = (
                   "change is refused when larger than the speed allows plus this.", 0.5,
                   minimum=0.0, maximum=100.0),
     ParameterSpec("node.future_tolerance", "s", "An input stamped further than this "
-                  "ahead of the node clock is refused (clocks not synchronized).", 0.1,
+                  "ahead of the node clock is refused (clocks not synchronized).", 0.25,
                   minimum=0.0, maximum=10.0),
     ParameterSpec("node.rest_time", "s", "After the penetration, a speed within "
                   "node.speed_noise for this long is rest: the final state is held until "

@@ -15,9 +15,11 @@ Pairing rules (also in the README):
 * before any speed has arrived (since start or the last reset) the anchor is taken to
   hang at rest: speed 0;
 * the request is stamped with the newer of the two stamps ("newest measurement used");
-* an input whose stamp is more than ``node.input_timeout`` older (or newer) than the
-  node clock is refused as stale; a state older than that is never predicted from, even
-  when a parameter changes (WARN "inputs stale"); the last good prediction stays;
+* an input whose stamp is more than ``node.input_timeout`` older than the node clock
+  is refused as stale, one more than ``node.future_tolerance`` ahead of it as from the
+  future (it never becomes the newest stamp); a state older than ``node.input_timeout``
+  is never predicted from, even when a parameter changes (WARN "inputs stale"); the
+  last good prediction stays;
 * the node clock going back by more than ``node.time_jump_threshold`` resets the
   inputs; then a stamp is checked for its age (above: a stale one is refused and
   changes nothing); a fresh stamp (or any, with no clock running) older than the newest
@@ -371,10 +373,13 @@ class Tracker(Health):
             if age > timeout:
                 raise InputRejected(kind, f"stale: stamp {age:.3f} s older than the node "
                                           f"clock (node.input_timeout = {timeout:g} s)")
-            if -age > timeout:
+            ahead = self.settings.future_tolerance
+            if -age > ahead:
+                # Refused, so it never becomes the newest stamp later ones are compared with.
                 raise InputRejected(kind, f"stamp {-age:.3f} s ahead of the node clock "
-                                          f"(node.input_timeout = {timeout:g} s; "
-                                          "use_sim_time mismatch?)")
+                                          f"(more than node.future_tolerance = {ahead:g} "
+                                          "s: clocks not synchronized, or a use_sim_time "
+                                          "mismatch?)")
         threshold_ns = self.settings.time_jump_threshold * NS_PER_S
         newest = self._newest_stamp_ns
         if newest is not None and stamp_ns < newest - threshold_ns:
