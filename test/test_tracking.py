@@ -52,7 +52,10 @@ def test_speed_too_far_from_height_gives_no_prediction_and_warns(tracker):
     tracker.speed(T0, -3.0, now_ns=T0)
     tracker.height(T0 + 200_000_000, 25.0, now_ns=T0 + 200_000_000)
     assert tracker.take(timeout=0) is None
-    status = tracker.status(T0 + 200_000_000)
+    # The height waits node.max_skew for a speed sample at or after its stamp (no
+    # warning meanwhile, see test_tracking_time.py); then it is not paired.
+    assert tracker.status(T0 + 200_000_000).level == OK
+    status = tracker.status(T0 + 260_000_000)
     assert status.level == WARN and "not paired" in status.message
 
 

@@ -10,8 +10,9 @@ Pairing rules (also in the README):
 
 * a prediction needs a drop height; the newest accepted height is paired with the
   accepted speed sample whose stamp is nearest to the height's, if the two stamps are
-  at most ``node.max_skew`` apart; otherwise there is no new prediction (WARN) until a
-  pair exists;
+  at most ``node.max_skew`` apart; a height may wait briefly for a speed sample at or
+  after its stamp, without a warning; otherwise there is no new prediction (WARN) until
+  a pair exists (rules in :mod:`.pairing`);
 * before any speed has arrived (since start or the last reset) the anchor is taken to
   hang at rest: speed 0;
 * the request is stamped with the newer of the two stamps ("newest measurement used");
@@ -49,6 +50,7 @@ from anchor_predictor.stamps import NS_PER_S
 
 from .dead_reckoning import DeadReckoning
 from .gates import Gates
+from .pairing import PAIRED, WAITING, PairingWait, not_paired_message, pair_speed
 from .inputs import HEIGHT, PARAMETER, SOIL, SPEED, InputRejected, Outcome, Sample, finite
 from .requests import Request, Result, timed_prediction
 from .settings import Settings
@@ -84,6 +86,7 @@ class Tracker(Health):
         self._dr = DeadReckoning()  # from the height _height (see the module doc)
         self._height_order_ns: int | None = None   # newest accepted height stamp
         self._gates = Gates()       # plausibility gates (see the module doc)
+        self._pair_wait = PairingWait()  # a height waiting for its speed sample
         self._init_health()
 
     # -- measurements --------------------------------------------------------------
@@ -304,6 +307,9 @@ class Tracker(Health):
             age = (None if self._newest_stamp_ns is None or not now_ns
                    else (now_ns - self._newest_stamp_ns) / NS_PER_S)
             self._expire_rejections_locked(now_ns)
+            if self._pair_wait.expired(now_ns, self.settings.max_skew):
+                self._pair_wait.clear()
+                self._problem = not_paired_message(self.settings.max_skew)
             shown = self._health_problem_locked()
             if shown is not None:
                 level, message = shown
@@ -341,6 +347,7 @@ class Tracker(Health):
         self._pending = None
         self._last_key = None
         self._problem = ""
+        self._pair_wait.clear()
         self._count_reset_locked(reason)
 
     def _clock_locked(self, now_ns: int | None) -> str:
@@ -420,14 +427,14 @@ class Tracker(Health):
         if now_ns and (now_ns - height.stamp_ns) / NS_PER_S > self.settings.input_timeout:
             self._problem = stale_height
             return False
-        speed = None
-        if self._speeds:
-            speed = min(self._speeds, key=lambda s: abs(s.stamp_ns - height.stamp_ns))
-            skew = abs(speed.stamp_ns - height.stamp_ns) / NS_PER_S
-            if skew > self.settings.max_skew:
-                self._problem = (f"drop_height and speed not paired: stamps more than "
-                                 f"node.max_skew = {self.settings.max_skew:g} s apart")
-                return False
+        speed, verdict = pair_speed(height, self._speeds, self.settings.max_skew)
+        if verdict == WAITING and self._pair_wait.wait(height, now_ns,
+                                                       self.settings.max_skew):
+            return False        # the shown state stays: no flicker (see .pairing)
+        self._pair_wait.clear()
+        if verdict != PAIRED:
+            self._problem = not_paired_message(self.settings.max_skew)
+            return False
         # Not older than the height, so fresh too.
         stamp = height.stamp_ns if speed is None else max(height.stamp_ns, speed.stamp_ns)
         self._problem = ""

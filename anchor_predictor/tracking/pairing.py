@@ -1,0 +1,71 @@
+"""Pairing a drop height with a speed sample, without flicker.
+
+* the height is paired with the accepted speed sample whose stamp is nearest to its own,
+  if the two are at most ``node.max_skew`` apart (none accepted yet since the start or
+  a reset: the anchor hangs at rest, speed 0);
+* when none is that near but no speed sample at or after the height's stamp has arrived
+  yet (the usual case when both sensors stamp the same instant and the height is
+  handled first), the height **waits** for one, without a warning: the next speed
+  sample re-pairs it; the wait is bounded: once ``node.max_skew`` of node time has
+  passed since the height arrived (a sample stamped within the skew after the height is
+  due by then, delivered with the same latency) it is "not paired" (WARN);
+* when a speed sample at or after the height's stamp exists and none is within the
+  skew, it is "not paired" at once.
+
+Pure (no rclpy).
+"""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+from anchor_predictor.stamps import NS_PER_S
+
+from .inputs import Sample
+
+PAIRED, WAITING, NOT_PAIRED = "paired", "waiting", "not paired"
+
+
+def not_paired_message(max_skew: float) -> str:
+    return (f"drop_height and speed not paired: stamps more than node.max_skew = "
+            f"{max_skew:g} s apart")
+
+
+def pair_speed(height: Sample, speeds: Sequence[Sample],
+               max_skew: float) -> tuple[Sample | None, str]:
+    """(the speed sample paired or None, PAIRED / WAITING / NOT_PAIRED) for ``height``
+    among ``speeds`` (accepted, in stamp order); (None, PAIRED) before any speed."""
+    if not speeds:
+        return None, PAIRED
+    nearest = min(speeds, key=lambda s: abs(s.stamp_ns - height.stamp_ns))
+    if abs(nearest.stamp_ns - height.stamp_ns) / NS_PER_S <= max_skew:
+        return nearest, PAIRED
+    if speeds[-1].stamp_ns < height.stamp_ns:
+        return None, WAITING
+    return None, NOT_PAIRED
+
+
+class PairingWait:
+    """The height waiting for its speed sample, and since when (node time)."""
+
+    def __init__(self):
+        self.height: Sample | None = None
+        self.since_ns: int | None = None
+
+    def clear(self) -> None:
+        self.height = self.since_ns = None
+
+    def wait(self, height: Sample, now_ns: int | None, max_skew: float) -> bool:
+        """True while ``height`` may still wait (starting the wait at ``now_ns`` if it
+        is a new one); False once the wait is over (then cleared)."""
+        if self.height is not height:
+            self.height, self.since_ns = height, now_ns or None
+        if self.expired(now_ns, max_skew):
+            self.clear()
+            return False
+        return True
+
+    def expired(self, now_ns: int | None, max_skew: float) -> bool:
+        """A wait is pending and more than ``max_skew`` of node time has passed."""
+        return (self.height is not None and self.since_ns is not None and bool(now_ns)
+                and now_ns - self.since_ns > max_skew * NS_PER_S)
