@@ -162,14 +162,19 @@ def expected_states(inputs):
     height and the tip depth dead-reckoned from that height is below the mudline, the
     soil state (tip depth, the newest sample's speed). The dead reckoning: the
     trapezoidal rule over the stamps of the samples newer than the height, from the
-    speed interpolated at the height's stamp. Nothing is coalesced offline: each new
-    state is one prediction. The sample has no gap and no zero range."""
+    speed interpolated at the height's stamp. Rest: once the soil state has come with
+    |vz| <= node.speed_noise (0.2 m/s) on every speed sample for node.rest_time (0.5 s
+    of stamps), that state is held and no new state follows (no new height comes after
+    it in the sample). Nothing is coalesced offline: each new state is one prediction.
+    The sample has no gap and no zero range."""
     states, height, got, soil = [], None, [], False
+    quiet_since, held = None, None
     for raw, m in inputs:
         if raw.topic == "/drop_height":
             height = (stamp(m.header), float(m.range))
         elif raw.topic == "/speed":
             got.append((stamp(m.header), max(-m.twist.linear.z, 0.0)))
+            vz = m.twist.linear.z
         else:
             soil = True
         if height is None:
@@ -194,6 +199,15 @@ def expected_states(inputs):
         if state is None:
             near = min(got, key=lambda s: abs(s[0] - t_h)) if got else None
             state = ("altimeter", t_h, near and near[0], h, near[1] if near else 0.0, soil)
+        if held is not None:
+            continue
+        if raw.topic == "/speed":
+            if state[0] == "soil" and abs(vz) <= 0.2:
+                quiet_since = got[-1][0] if quiet_since is None else quiet_since
+                if got[-1][0] - quiet_since >= 0.5e9:
+                    held = state
+            else:
+                quiet_since = None
         if not states or states[-1] != state:
             states.append(state)
     return states
@@ -248,7 +262,8 @@ def test_every_input_state_gets_exactly_the_library_prediction(storage, replayed
     assert next(impacts, None) is None
     assert used_heights == heights
     # Statuses, stamped in bag time: the last one counts every prediction and, the
-    # altimeter silent in the clay, says it predicts from dead reckoning.
+    # altimeter silent in the clay, says the anchor is at rest there, its final state
+    # (dead-reckoned) held.
     diags = by_topic["/diagnostics"]
     assert diags and all(raw.timestamp == stamp(m.header) for raw, m in diags)
     last_raw, last_msg = diags[-1]
@@ -259,9 +274,9 @@ def test_every_input_state_gets_exactly_the_library_prediction(storage, replayed
         raw.timestamp <= last_raw.timestamp for raw, _ in profiles) > len(profiles) - 25
     assert values["requests_coalesced"] == "0"
     assert float(values["compute_time (ms)"]) > 0    # timed, as in the node
-    assert last.level == 0 and last.message == ("predicting in the soil (dead reckoning "
-                                                "from the last altimeter reading)")
-    assert values["state source"] == "dead reckoning"
+    assert last.level == 0 and last.message.startswith("at rest in the soil")
+    assert values["state source"] == "dead reckoning" and values["at_rest"] == "true"
+    assert int(values["rest stamp (ns)"]) == states[-1][2]
     assert values["impact_speed (m/s)"] == f"{by_topic['/impact_speed'][-1][1].data:.4f}"
 
 
@@ -273,8 +288,8 @@ def test_replay_api_records_match_the_output_bag(replayed, params):
     profiles = [m for raw, m in read_all(replayed["mcap"]) if raw.topic == "/profile"]
     assert [stamp(m.header) for m in profiles] == [r.request.stamp_ns for r in run.records]
     # The last prediction is from the tip at rest in the clay, dead-reckoned over the
-    # 2.4 s of penetration and 2 s at rest: near the simulated truth (the IMU's noise
-    # and drift integrated, and the resting noise rectified by the heave rule).
+    # 2.4 s of penetration and the 0.5 s (node.rest_time) it takes to find it at rest,
+    # then held: near the simulated truth (the IMU's noise and drift integrated).
     with bags.BagReader(SAMPLE / "mcap") as reader:
         truth = float(reader.custom_data["truth_final_depth_m"])
     final = run.final
@@ -387,25 +402,28 @@ def test_summary_csv_and_plot(tmp_path, capsys):
                                "--plot", tmp_path / "p.png")
     assert status == 0
     assert "inputs read: 320 (/drop_height 78, /speed 241, /soil 1)" in out
-    assert "predictions made: 166" in out
-    # The last state is dead-reckoned in the clay; the last one above the mudline too.
-    assert "final prediction (from the state stamped 12.045 s into the bag: tip 39.466 m " \
-           "below the mudline by dead reckoning, downward speed 0.000 m/s):\n" \
-           "  final tip depth 39.466 m, rest in 0.000 s\n" in out
+    # 166 before rest holding (issue 9 defect 5): the 30 speed samples after the
+    # anchor is found at rest (0.5 s after the simulated rest at 10.06 s) predict nothing.
+    assert "predictions made: 136" in out
+    # The last state is dead-reckoned in the clay, the one at rest (it was 12.045 s,
+    # 39.466 m before, the last sample of the bag); the last one above the mudline too.
+    assert "final prediction (from the state stamped 10.545 s into the bag: tip 39.457 m " \
+           "below the mudline by dead reckoning, downward speed 0.009 m/s):\n" \
+           "  final tip depth 39.457 m, rest in 0.001 s\n" in out
     assert "last prediction above the mudline (from the state stamped 7.698 s into the " \
            "bag: height 1.443 m, downward speed 20.256 m/s):\n  final tip depth 39.325 m, " \
            "impact speed 20.708 m/s" in out
     assert "measured after impact" in out
     rows = (tmp_path / "p.csv").read_text().splitlines()
     assert rows[0].split(",") == list(replay.PREDICTION_COLUMNS)
-    assert len(rows) == 1 + 166
+    assert len(rows) == 1 + 136
     table = [dict(zip(replay.PREDICTION_COLUMNS, row.split(","))) for row in rows[1:]]
     soil_rows = [r for r in table if r["source"] == "dead reckoning"]
-    assert len(soil_rows) == 86 and soil_rows == table[-86:]
+    assert len(soil_rows) == 56 and soil_rows == table[-56:]
     assert all(r["drop_height_m"] == r["impact_speed_m_s"] == r["time_to_impact_s"] == ""
                and float(r["tip_depth_m"]) > 0 for r in soil_rows)
     assert all(r["tip_depth_m"] == "" and float(r["impact_speed_m_s"]) > 0
-               for r in table[:-86])
+               for r in table[:-56])
     soil = (tmp_path / "p_speed_depth.csv").read_text().splitlines()
     assert soil[0] == "bag_time_s,depth_m,measured_speed_m_s,predicted_speed_m_s"
     table = np.array([[float(v) for v in line.split(",")] for line in soil[1:]])
@@ -422,7 +440,7 @@ def test_console_script_runs(tmp_path):
     result = subprocess.run([str(script), str(SAMPLE / "sqlite3"), "--out",
                              str(tmp_path / "o")], capture_output=True, text=True, timeout=120)
     assert result.returncode == 0, result.stderr
-    assert "predictions written: 166" in result.stdout
+    assert "predictions written: 136" in result.stdout
     assert (tmp_path / "o" / "metadata.yaml").is_file()
 
 

@@ -462,8 +462,12 @@ def test_simulated_drop_dead_reckons_alike_with_a_silent_or_a_zero_altimeter(par
         # state (the first ones may still dead-reckon above it: noise).
         first = states[0][0]
         assert drop.impact_ns < first < drop.impact_ns + 150_000_000
+        # ... up to the one at which the anchor is at rest (tracking/rest.py): then the
+        # final state is held and nothing more is predicted.
+        rest = int(dict(tracker.status(drop.end_ns).values)["rest stamp (ns)"])
+        assert drop.rest_ns < rest < drop.end_ns
         assert [s for s, _, _ in states] == [int(t) for t in drop.speed_stamps_ns
-                                             if t >= first]
+                                             if first <= t <= rest]
         # The dead-reckoned depth follows the truth within the IMU's error: its drift
         # since the start of the recording (~0.03 m/s after 7 s) over the ~4.5 s from
         # the last height to the end, plus noise.
@@ -471,7 +475,7 @@ def test_simulated_drop_dead_reckons_alike_with_a_silent_or_a_zero_altimeter(par
                   for s, d, _ in states]
         assert max(abs(e) for e in errors) < 0.3
         assert tracker.last_result.final_depth == pytest.approx(states[-1][1], abs=1e-3)
-        assert tracker.status(drop.end_ns).message.startswith("predicting in the soil")
+        assert tracker.status(drop.end_ns).message.startswith("at rest in the soil")
     assert soil_states["zero"] == soil_states["silent"] and len(soil_states["zero"]) > 40
 
 

@@ -87,6 +87,11 @@ class Health:
             ("state tip_depth (m)", fmt(r and r.request.tip_depth)),
             ("state speed (m/s)", fmt(r and r.request.speed)),
             ("state stamp (ns)", str(r.request.stamp_ns) if r else ""),
+            # Rest after the penetration (tracking/rest.py): the state held.
+            ("at_rest", "true" if self._rest.at_rest else "false"),
+            ("rest depth (m)", fmt(self._rest.depth if self._rest.at_rest else None)),
+            ("rest stamp (ns)", str(self._rest.sample.stamp_ns) if self._rest.at_rest
+             else ""),
             ("predictions_made", str(self.predictions_made)),
             ("requests_coalesced", str(self.requests_coalesced)),
             ("inputs_rejected", str(self.inputs_rejected)),

@@ -50,6 +50,7 @@ from anchor_predictor.stamps import NS_PER_S
 
 from .dead_reckoning import DeadReckoning
 from .gates import Gates
+from .rest import RestDetector
 from .pairing import PAIRED, WAITING, PairingWait, not_paired_message, pair_speed
 from .inputs import HEIGHT, PARAMETER, SOIL, SPEED, InputRejected, Outcome, Sample, finite
 from .requests import Request, Result, timed_prediction
@@ -87,6 +88,7 @@ class Tracker(Health):
         self._height_order_ns: int | None = None   # newest accepted height stamp
         self._gates = Gates()       # plausibility gates (see the module doc)
         self._pair_wait = PairingWait()  # a height waiting for its speed sample
+        self._rest = RestDetector()  # after the penetration (see .rest)
         self._init_health()
 
     # -- measurements --------------------------------------------------------------
@@ -127,6 +129,7 @@ class Tracker(Health):
                 # "At or below the mudline": nothing the dead reckoning does not know.
                 return Outcome(True, HEIGHT, reset=reset)
             self._height = Sample(stamp_ns, value)
+            self._rest.clear()          # a new drop (or the state of this one) starts over
             self._dr.restart(self._height, self._speeds, self.settings.input_timeout)
             return Outcome(True, HEIGHT, requested=self._schedule_locked(HEIGHT, now_ns),
                            reset=reset)
@@ -158,6 +161,8 @@ class Tracker(Health):
             self._speeds.append(Sample(stamp_ns, max(-value, 0.0)))
             self._accepted_locked(SPEED, stamp_ns)
             self._dr.advance(self._speeds, len(self._speeds) - 1, self.settings.input_timeout)
+            self._rest.update(stamp_ns, value, self._dr.in_soil, self._dr.sample,
+                              self._dr.depth, self.settings)
             return Outcome(True, SPEED, requested=self._schedule_locked(SPEED, now_ns),
                            reset=reset)
 
@@ -230,11 +235,13 @@ class Tracker(Health):
 
     # -- time ----------------------------------------------------------------------
 
-    def reset(self, reason: str) -> None:
-        """Forget the measured state and any pending request (counters and the last
-        result stay)."""
+    def reset(self, reason: str) -> tuple[str, ...]:
+        """Forget the measured state (inputs, dead reckoning, rest state, gate
+        references) and any pending request; counters, parameters and the last result
+        stay. Returns the names of what held something and was cleared (empty: nothing
+        to clear)."""
         with self._cv:
-            self._reset_locked(reason)
+            return self._reset_locked(reason)
 
     def clock(self, now_ns: int | None) -> str:
         """Tell the tracker the node clock; returns the reset reason if it jumped back."""
@@ -322,6 +329,9 @@ class Tracker(Health):
                 level, message = WARN, self._problem
             elif self.last_result is None:
                 level, message = OK, "waiting for the first prediction"
+            elif self._rest.at_rest:
+                level, message = OK, ("at rest in the soil: final state held (speed "
+                                      "within node.speed_noise for node.rest_time)")
             elif self.last_result.request.in_soil:
                 level, message = OK, ("predicting in the soil (dead reckoning from the "
                                       "last altimeter reading)")
@@ -337,18 +347,24 @@ class Tracker(Health):
         if self._newest_stamp_ns is None or stamp_ns > self._newest_stamp_ns:
             self._newest_stamp_ns = stamp_ns
 
-    def _reset_locked(self, reason: str) -> None:
+    def _reset_locked(self, reason: str) -> tuple[str, ...]:
+        cleared = [name for name, held in (
+            ("drop_height", self._height is not None),
+            ("speed samples", bool(self._speeds)),
+            ("dead reckoning", self._dr.sample is not None or bool(self._dr.stopped)),
+            ("pending request", self._pending is not None)) if held]
+        cleared += self._rest.clear() + self._gates.clear()
         self._height = None
         self._speeds.clear()
         self._newest_stamp_ns = None
         self._height_order_ns = None
-        self._gates.clear()
         self._dr.restart(self._height, self._speeds, self.settings.input_timeout)
         self._pending = None
         self._last_key = None
         self._problem = ""
         self._pair_wait.clear()
         self._count_reset_locked(reason)
+        return tuple(cleared)
 
     def _clock_locked(self, now_ns: int | None) -> str:
         if not now_ns:
@@ -404,6 +420,8 @@ class Tracker(Health):
         if height is None or self._stopped:
             return False
         newest = self._speeds[-1] if self._speeds else None
+        if self._rest.at_rest:
+            return self._held_locked(height, newest, trigger, now_ns)
         if (self._dr.in_soil and newest is self._dr.sample):
             sample, depth = self._dr.sample, self._dr.depth
             if now_ns and (now_ns - sample.stamp_ns) / NS_PER_S > self.settings.input_timeout:
@@ -441,6 +459,19 @@ class Tracker(Health):
         return self._request_locked((height, speed, self.params), height.value,
                                     0.0 if speed is None else speed.value, stamp, height,
                                     speed, trigger)
+
+    def _held_locked(self, height: Sample, newest: Sample, trigger: str,
+                     now_ns: int | None) -> bool:
+        """At rest: the held soil state (see .rest), fresh while the IMU is."""
+        if now_ns and (now_ns - newest.stamp_ns) / NS_PER_S > self.settings.input_timeout:
+            self._problem = ("inputs stale (older than node.input_timeout); "
+                             "last prediction kept")
+            return False
+        self._problem = ""
+        held = self._rest.sample
+        return self._request_locked(("soil", height, held, self._rest.depth, self.params),
+                                    None, held.value, held.stamp_ns, height, held, trigger,
+                                    tip_depth=self._rest.depth, source="dead reckoning")
 
     def _request_locked(self, key: tuple, drop_height: float | None, speed_value: float,
                         stamp: int, height: Sample, speed: Sample | None, trigger: str,

@@ -1,0 +1,117 @@
+"""Rest after the penetration (issue 9 defect 5) and what a reset clears."""
+
+import numpy as np
+import pytest
+
+from anchor_predictor.model import load_parameters
+from anchor_predictor.physics.parameters import default_params_path
+from anchor_predictor.sim import drop as drop_simulation
+from anchor_predictor.tracking import OK, Settings, Tracker
+
+S = 1_000_000_000
+MS = 1_000_000
+T0 = 1_700_000_000 * S
+
+
+@pytest.fixture(scope="module")
+def params():
+    return load_parameters(default_params_path())
+
+
+def feed(tracker, drop):
+    """Every reading, node time = the stamp; the (stamp, final depth) of each result."""
+    finals = []
+    for event in drop.events():
+        now = event.stamp_ns
+        if event.topic == "drop_height":
+            tracker.height(now, event.value, now)
+        elif event.topic == "speed":
+            tracker.speed(now, event.value, now)
+        else:
+            tracker.soil(event.value, now)
+        done = tracker.run_pending()
+        if done is not None and done[1] is not None:
+            finals.append((done[0].stamp_ns, tracker.last_result.final_depth))
+    return finals
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_the_final_depth_stops_moving_at_rest(params, seed):
+    """Issue 9 defect 5: zero-mean 0.03 m/s IMU noise moved the at-rest prediction by
+    0.76 m over 60 s. At rest (speed within node.speed_noise for node.rest_time in the
+    soil) the final state is held: after 60 s at rest the final depth is the one of the
+    moment rest was detected, near the simulated final depth, and /diagnostics says so."""
+    drop = drop_simulation.simulate_drop(params, 30.0, seed=seed, start_ns=T0,
+                                         rest_time=60.0)
+    tracker = Tracker(params)
+    finals = feed(tracker, drop)
+    settings = tracker.settings
+    status = tracker.status(drop.end_ns)
+    values = dict(status.values)
+    assert status.level == OK and status.message.startswith("at rest")
+    assert values["at_rest"] == "true"
+    rest_stamp = int(values["rest stamp (ns)"])
+    # Detected within node.rest_time (+ one IMU period) of the simulated rest...
+    assert drop.rest_ns <= rest_stamp <= drop.rest_ns + (settings.rest_time + 0.1) * S
+    # ... and nothing predicted after it: the final depth stops moving.
+    assert finals[-1][0] == rest_stamp
+    assert tracker.last_result.final_depth == finals[-1][1]
+    assert abs(finals[-1][1] - drop.final_depth) < 0.3
+    assert float(values["rest depth (m)"]) == pytest.approx(finals[-1][1], abs=0.2)
+
+
+def test_without_rest_detection_the_noise_would_move_it(params):
+    """The premise, measured: without rest holding (node.rest_time longer than the
+    recording) the final depth keeps moving over those 60 s (the heave rule rectifies
+    the noise, the drift adds up), while held it does not move at all."""
+    drop = drop_simulation.simulate_drop(params, 30.0, seed=0, start_ns=T0, rest_time=60.0)
+    tracker = Tracker(params, Settings(rest_time=60.0))   # rest never reached in time
+    finals = feed(tracker, drop)
+    after_rest = [f for s, f in finals if s > drop.rest_ns]
+    assert max(after_rest) - min(after_rest) > 0.1
+    held = Tracker(params)
+    assert len({f for s, f in feed(held, drop) if s > drop.rest_ns + 1 * S}) == 0
+
+
+def test_a_new_drop_and_a_reset_start_over(params):
+    first = drop_simulation.simulate_drop(params, 30.0, seed=1, start_ns=T0)
+    tracker = Tracker(params)
+    feed(tracker, first)
+    assert tracker.status(first.end_ns).message.startswith("at rest")
+    # The anchor recovered and dropped again from 20 m, 10 s later.
+    second = drop_simulation.simulate_drop(params, 20.0, seed=2,
+                                           start_ns=first.end_ns + 10 * S)
+    finals = feed(tracker, second)
+    assert any(s < second.impact_ns for s, _ in finals)   # predicted while hanging again
+    assert tracker.status(second.end_ns).message.startswith("at rest")
+    assert abs(tracker.last_result.final_depth - second.final_depth) < 0.3
+    cleared = tracker.reset("next drop")
+    assert "rest state" in cleared and "drop_height" in cleared
+    assert "speed samples" in cleared and "dead reckoning" in cleared
+    values = dict(tracker.status(second.end_ns).values)
+    assert values["at_rest"] == "false"
+    assert tracker.status(second.end_ns).message == "waiting for drop_height"
+    assert tracker.reset("again") == ()
+
+
+def test_rest_needs_the_penetration_and_a_quiet_run(params):
+    """A hanging anchor with a quiet IMU is not at rest (not in the soil), and a single
+    sample outside the band restarts the wait."""
+    tracker = Tracker(params)
+    tracker.height(T0, 30.0, T0)
+    for k in range(40):
+        tracker.speed(T0 + k * 50 * MS, 0.0, T0 + k * 50 * MS)
+    assert dict(tracker.status(T0 + 2 * S).values)["at_rest"] == "false"
+    # In the soil (0.5 m above the mudline, decelerating at 80 m/s^2, then quiet).
+    t = T0 + 3 * S
+    tracker.reset("test")
+    tracker.height(t, 0.5, t)
+    vz = [-20.0, -16.0, -12.0, -8.0, -4.0, -1.0] + [-0.05] * 5 + [-0.5] + [0.05] * 12
+    stamps = [t + (k + 1) * 50 * MS for k in range(len(vz))]
+    rested = []
+    for stamp, v in zip(stamps, vz):
+        assert tracker.speed(stamp, v, stamp).accepted
+        rested.append(dict(tracker.status(stamp).values)["at_rest"] == "true")
+    # Quiet from stamps[12] on (-0.5 m/s restarted the wait); at rest once 0.5 s of
+    # quiet samples are in: stamps[22].
+    assert rested.index(True) == 22
