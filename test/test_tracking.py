@@ -69,7 +69,7 @@ def test_heave_within_tolerance_is_rest_beyond_is_rejected(tracker):
 
 
 @pytest.mark.parametrize("kind,value,words", [
-    ("height", float("nan"), "finite"), ("height", float("inf"), "finite"),
+    ("height", float("nan"), "finite"),      # +-Inf: REP 117 (test_tracking_ranges.py)
     ("height", -0.5, ">= 0"), ("height", "ten", "number"),
     ("speed", float("nan"), "finite"), ("speed", float("-inf"), "finite"),
 ])

@@ -12,6 +12,7 @@ from collections import OrderedDict
 
 from anchor_predictor.stamps import NS_PER_S
 
+from .altimeter import NO_RETURN, TOO_CLOSE
 from .inputs import HEIGHT, PARAMETER, SOIL, SPEED, InputRejected, Outcome
 from .requests import Result
 from .status import ERROR, WARN, fmt
@@ -38,6 +39,8 @@ class Health:
         self.rejected_by_kind = {HEIGHT: 0, SPEED: 0, SOIL: 0, PARAMETER: 0}
         self.out_of_order = 0
         self.resets = 0
+        # REP 117 readings (tracking/altimeter.py): -Inf or 0 below min_range; +Inf.
+        self.range_meanings = {TOO_CLOSE: 0, NO_RETURN: 0}
 
     def _reject_locked(self, exc: InputRejected, now_ns: int | None,
                        reset: str = "") -> Outcome:
@@ -99,6 +102,8 @@ class Health:
             # Of those, refused by the plausibility gates (tracking/gates.py).
             *((f"implausible {k}", str(n)) for k, n in self._gates.refused.items()),
             ("inputs_out_of_order", str(self.out_of_order)),
+            ("ranges too close (-Inf)", str(self.range_meanings[TOO_CLOSE])),
+            ("ranges without return (+Inf)", str(self.range_meanings[NO_RETURN])),
             ("prediction_errors", str(self.prediction_errors)),
             ("resets", str(self.resets)),
             ("last_reset", self.last_reset),

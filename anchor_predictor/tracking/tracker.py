@@ -39,7 +39,6 @@ anchor) is taken as u = 0; beyond it the sample is refused.
 
 from __future__ import annotations
 
-import math
 import threading
 from collections import deque
 from typing import Any, Mapping
@@ -48,6 +47,7 @@ from anchor_predictor.physics.parameters import SPECS, ParameterError, Parameter
 from anchor_predictor.physics.prediction import Prediction, PredictionError
 from anchor_predictor.stamps import NS_PER_S
 
+from .altimeter import read_range
 from .dead_reckoning import DeadReckoning
 from .gates import Gates
 from .rest import RestDetector
@@ -95,25 +95,21 @@ class Tracker(Health):
 
     def height(self, stamp_ns: int, range_m: Any, now_ns: int | None = None,
                min_range: float | None = None, max_range: float | None = None) -> Outcome:
-        """A drop height (sensor_msgs/Range ``range``, m above the mudline). When the
-        sensor declares a span (``max_range`` > ``min_range``), readings outside it are
-        refused as REP 117 says."""
+        """A drop height (sensor_msgs/Range ``range``, m above the mudline), read as
+        REP 117 says (:mod:`.altimeter`): outside a declared span refused, -Inf (too
+        close) the height 0, +Inf (no return) ignored."""
         with self._cv:
             reset = self._clock_locked(now_ns)
             try:
-                value = finite(HEIGHT, "range", range_m, "m")
-                if value < 0.0:
-                    raise InputRejected(HEIGHT, f"range = {value!r} m: must be >= 0 "
-                                                "(height of the tip above the mudline)")
-                if (min_range is not None and max_range is not None
-                        and math.isfinite(min_range) and math.isfinite(max_range)
-                        and max_range > min_range
-                        and not (min_range <= value <= max_range)):
-                    raise InputRejected(HEIGHT, f"range = {value!r} m: outside the sensor's "
-                                                f"span [{min_range:g}, {max_range:g}] m")
+                value, meaning = read_range(range_m, min_range, max_range)
                 reset = self._check_time(HEIGHT, stamp_ns, now_ns) or reset
             except InputRejected as exc:
                 return self._reject_locked(exc, now_ns, reset)
+            if meaning in self.range_meanings:
+                self.range_meanings[meaning] += 1
+            if value is None:
+                return Outcome(False, HEIGHT, "range = +Inf: no return (REP 117), no "
+                               "height: ignored", reset=reset, ignored=True)
             if self._height_order_ns is not None and stamp_ns < self._height_order_ns:
                 self.out_of_order += 1
                 return Outcome(False, HEIGHT, "older than the newest drop_height: ignored",
