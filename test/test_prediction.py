@@ -215,7 +215,9 @@ def test_bad_start_states_are_refused_clearly(params, kwargs, match):
 
 def test_soil_too_weak_to_stop_the_anchor_is_an_error(params):
     # Without strength only the lithostatic pressure on the nose resists (docs/model.md C6).
-    weak = params.updated({"soil.strength_gradient": 0.0, "soil.density": 10.0})
+    # (The lightest soil the schema allows, just denser than the water, and a heavy anchor.)
+    weak = params.updated({"soil.strength_gradient": 0.0, "soil.density": 1026.0,
+                           "anchor.mass": 1e6})
     with pytest.raises(PredictionError, match="does not come to rest within 1000 m"):
         predict(weak, impact_speed=20)
 
@@ -244,7 +246,7 @@ def test_max_speed_and_its_depth_match_an_event_on_zero_acceleration(params):
     {"soil.strength_gradient": 1e6}, {"soil.mudline_strength": 1e7},
     {"soil.reference_strain_rate": 1e-6}, {"soil.rate_parameter": 5.0},
     {"anchor.radius": 1e-3, "anchor.length": 1.0, "anchor.mass": 1.0},
-    {"anchor.mass": 1e7, "soil.strength_gradient": 0.0, "soil.density": 1.0},
+    {"anchor.mass": 1e7, "soil.strength_gradient": 0.0, "soil.density": 1025.001},
 ])
 def test_extreme_allowed_parameters_end_with_a_result_or_a_clear_error(params, changes):
     """Every value the schema accepts either predicts to rest or raises PredictionError

@@ -196,7 +196,10 @@ def test_run_pending_matches_library_and_reports_ok(tracker, params):
 
 
 def test_prediction_failure_is_error_until_next_success(tracker, params):
-    weak = params.updated({"soil.strength_gradient": 0.0, "soil.density": 1.0})
+    # No strength and barely denser than water (the lightest clay the schema allows):
+    # a 1000 t anchor does not stop within 1000 m of soil.
+    weak = params.updated({"soil.strength_gradient": 0.0, "soil.density": 1026.0,
+                           "anchor.mass": 1e6})
     tracker.apply(weak, now_ns=T0)
     tracker.height(T0, 10.0, now_ns=T0)
     _, prediction, error = tracker.run_pending()

@@ -213,6 +213,12 @@ def check_consistency(params: "Parameters") -> None:
             f"anchor.mass = {params.anchor_mass:g}: must exceed the mass of water it "
             f"displaces, {displaced:.6g} kg (water.density x volume {volume:.4g} m^3), "
             "or the anchor does not sink")
+    if params.soil_density <= params.water_density:
+        raise ParameterError(
+            f"soil.density = {params.soil_density:g}: must exceed water.density = "
+            f"{params.water_density:g} kg/m^3 (a seabed clay is water-saturated "
+            "sediment, denser than the sea water above it; bulk densities of marine "
+            "clays are about 1300-2000 kg/m^3)")
 
 
 def make_parameters(values: Mapping[str, Any]) -> Parameters:

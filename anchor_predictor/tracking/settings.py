@@ -97,6 +97,11 @@ class Settings:
                 if not isinstance(value, str):
                     raise ParameterError(f"{name} = {value!r}: must be text, "
                                          f"not {type(value).__name__}")
+                if not value.strip():
+                    raise ParameterError(f"{name} = {value!r}: must not be empty (it "
+                                         "is the header.frame_id of the profile, the "
+                                         "frame its depths are in; tf2 and RViz cannot "
+                                         "place a message in an unnamed frame)")
                 values["frame_id"] = value
             elif name in SETTING_SPECS_BY_NAME:
                 values[name[len("node."):]] = SETTING_SPECS_BY_NAME[name].validate(value)
