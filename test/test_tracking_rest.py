@@ -1,6 +1,5 @@
 """Rest after the penetration (issue 9 defect 5) and what a reset clears."""
 
-import numpy as np
 import pytest
 
 from anchor_predictor.model import load_parameters

@@ -1,5 +1,6 @@
 """The tracker's health: what happened to its inputs and predictions (counters, the
-problems shown on /diagnostics, the last error and reset), as diagnostic key values.
+problems shown on /diagnostics, the last error and reset), as diagnostic key values, and
+the status (level and message) it adds up to.
 
 :class:`Health` is the half of a :class:`~anchor_predictor.tracking.tracker.Tracker`
 that counts; the tracker is the half that measures. Methods ending in ``_locked`` run
@@ -14,8 +15,9 @@ from anchor_predictor.stamps import NS_PER_S
 
 from .altimeter import NO_RETURN, TOO_CLOSE
 from .inputs import HEIGHT, PARAMETER, SOIL, SPEED, InputRejected, Outcome
+from .pairing import not_paired_message
 from .requests import Result
-from .status import ERROR, WARN, fmt
+from .status import ERROR, OK, WARN, Status, fmt
 
 # A rejection shows in the status this long (node time, s) unless an accepted input of
 # the same kind clears it sooner: long enough for an operator to see it.
@@ -23,7 +25,40 @@ REJECTION_HOLD_S = 5.0
 
 
 class Health:
-    """Counters and shown problems (see the module doc)."""
+    """Counters, shown problems and the status (see the module doc). :meth:`status`
+    reads the tracker's state: newest stamp, height, pairing wait, problem, rest."""
+
+    def status(self, now_ns: int | None = None) -> Status:
+        """Level, message and key values for /diagnostics at node time ``now_ns``."""
+        with self._cv:
+            age = (None if self._newest_stamp_ns is None or not now_ns
+                   else (now_ns - self._newest_stamp_ns) / NS_PER_S)
+            self._expire_rejections_locked(now_ns)
+            if self._pair_wait.expired(now_ns, self.settings.max_skew):
+                self._pair_wait.clear()
+                self._problem = not_paired_message(self.settings.max_skew)
+            shown = self._health_problem_locked()
+            if shown is not None:
+                level, message = shown
+            elif self._height is None:
+                level, message = WARN, "waiting for drop_height"
+            elif age is not None and age > self.settings.input_timeout:
+                level, message = WARN, ("inputs stale (older than node.input_timeout); "
+                                        "last prediction kept")
+            elif self._problem:
+                level, message = WARN, self._problem
+            elif self.last_result is None:
+                level, message = OK, "waiting for the first prediction"
+            elif self._rest.at_rest:
+                level, message = OK, ("at rest in the soil: final state held (speed "
+                                      "within node.speed_noise for node.rest_time)")
+            elif self.last_result.request.in_soil:
+                level, message = OK, ("predicting in the soil (dead reckoning from the "
+                                      "last altimeter reading)")
+            else:
+                level, message = OK, "predicting"
+            values = self._health_values_locked(age)
+            return Status(level, message, values)
 
     def _init_health(self) -> None:
         self.last_impact_speed: float | None = None  # the last one predicted (latched)

@@ -6,7 +6,7 @@ heights and speeds as floats, soil updates as text. The tracker validates every 
 pairs height with speed, notices backward time jumps, keeps the one newest prediction
 request (counting the ones it supersedes) and reports health.
 
-Pairing rules (also in the README):
+Rules (also in docs/tracking_rules.md):
 
 * a prediction needs a drop height; the newest accepted height is paired with the
   accepted speed sample whose stamp is nearest to the height's, if the two stamps are
@@ -16,20 +16,11 @@ Pairing rules (also in the README):
 * before any speed has arrived (since start or the last reset) the anchor is taken to
   hang at rest: speed 0;
 * the request is stamped with the newer of the two stamps ("newest measurement used");
-* an input whose stamp is more than ``node.input_timeout`` older than the node clock
-  is refused as stale, one more than ``node.future_tolerance`` ahead of it as from the
-  future (it never becomes the newest stamp); a state older than ``node.input_timeout``
-  is never predicted from, even when a parameter changes (WARN "inputs stale"); the
-  last good prediction stays;
-* the node clock going back by more than ``node.time_jump_threshold`` resets the
-  inputs; then a stamp is checked for its age (above: a stale one is refused and
-  changes nothing); a fresh stamp (or any, with no clock running) older than the newest
-  input by more than ``node.time_jump_threshold`` (a looped bag) resets them;
-  a slightly older stamp on the same input (reordering) is ignored and counted;
-* ``now_ns`` of 0 or None means "clock not running yet" (sim time before the first
-  /clock): age checks are skipped, nothing falls back to the wall clock.
+* stamps and the node clock (stale, future, time jumps): rules in :mod:`.timing`.
 
-Dead reckoning below the mudline: rules in :mod:`.dead_reckoning`.
+Dead reckoning below the mudline: rules in :mod:`.dead_reckoning`; plausibility gates
+in :mod:`.gates`; altimeter readings (REP 117) in :mod:`.altimeter`; rest after the
+penetration in :mod:`.rest`.
 
 Heights are of the anchor tip above the mudline (m, >= 0). Vertical velocity is z up
 (REP 103), so a falling anchor has negative ``vz``; the model's speed is downward,
@@ -50,14 +41,14 @@ from anchor_predictor.stamps import NS_PER_S
 from .altimeter import read_range
 from .dead_reckoning import DeadReckoning
 from .gates import Gates
-from .rest import RestDetector
-from .pairing import PAIRED, WAITING, PairingWait, not_paired_message, pair_speed
+from .health import Health
 from .inputs import HEIGHT, PARAMETER, SOIL, SPEED, InputRejected, Outcome, Sample, finite
+from .pairing import PAIRED, WAITING, PairingWait, not_paired_message, pair_speed
 from .requests import Request, Result, timed_prediction
+from .rest import RestDetector
 from .settings import Settings
 from .soil_messages import parse_soil
-from .health import Health
-from .status import OK, WARN, Status
+from .timing import check_stamp, clock_jumped_back, stamp_jumped_back
 
 # Speed samples kept for pairing: 0.5 s at 200 Hz.
 SPEED_HISTORY = 100
@@ -302,40 +293,6 @@ class Tracker(Health):
     def stopped(self) -> bool:
         return self._stopped
 
-    # -- health --------------------------------------------------------------------
-
-    def status(self, now_ns: int | None = None) -> Status:
-        """Level, message and key values for /diagnostics at node time ``now_ns``."""
-        with self._cv:
-            age = (None if self._newest_stamp_ns is None or not now_ns
-                   else (now_ns - self._newest_stamp_ns) / NS_PER_S)
-            self._expire_rejections_locked(now_ns)
-            if self._pair_wait.expired(now_ns, self.settings.max_skew):
-                self._pair_wait.clear()
-                self._problem = not_paired_message(self.settings.max_skew)
-            shown = self._health_problem_locked()
-            if shown is not None:
-                level, message = shown
-            elif self._height is None:
-                level, message = WARN, "waiting for drop_height"
-            elif age is not None and age > self.settings.input_timeout:
-                level, message = WARN, ("inputs stale (older than node.input_timeout); "
-                                        "last prediction kept")
-            elif self._problem:
-                level, message = WARN, self._problem
-            elif self.last_result is None:
-                level, message = OK, "waiting for the first prediction"
-            elif self._rest.at_rest:
-                level, message = OK, ("at rest in the soil: final state held (speed "
-                                      "within node.speed_noise for node.rest_time)")
-            elif self.last_result.request.in_soil:
-                level, message = OK, ("predicting in the soil (dead reckoning from the "
-                                      "last altimeter reading)")
-            else:
-                level, message = OK, "predicting"
-            values = self._health_values_locked(age)
-            return Status(level, message, values)
-
     # -- internals (lock held) -----------------------------------------------------
 
     def _accepted_locked(self, kind: str, stamp_ns: int) -> None:
@@ -365,48 +322,21 @@ class Tracker(Health):
     def _clock_locked(self, now_ns: int | None) -> str:
         if not now_ns:
             return ""
-        reason = ""
-        threshold_ns = self.settings.time_jump_threshold * NS_PER_S
-        if self._last_now_ns is not None and now_ns < self._last_now_ns - threshold_ns:
-            reason = (f"node clock jumped back by "
-                      f"{(self._last_now_ns - now_ns) / NS_PER_S:.3f} s")
+        reason = clock_jumped_back(now_ns, self._last_now_ns, self.settings)
+        if reason:
             self._reset_locked(reason)
         self._last_now_ns = now_ns
         return reason
 
     def _check_time(self, kind: str, stamp_ns: Any, now_ns: int | None) -> str:
-        """Refuse a bad, stale or future stamp; then, for a stamp that passed (or with
-        no clock running), reset the inputs if it is older than the newest input by more
-        than node.time_jump_threshold. Returns the reset reason ("" if none). The age
-        comes first: a stale sample is refused without wiping the state. (The node
-        clock going back is :meth:`_clock_locked`'s.)"""
-        if isinstance(stamp_ns, bool) or not isinstance(stamp_ns, int) or stamp_ns < 0:
-            raise InputRejected(kind, f"header.stamp = {stamp_ns!r}: must be a time "
-                                      "(integer ns >= 0)")
-        if stamp_ns == 0:
-            raise InputRejected(kind, "header.stamp is 0 (unstamped message): stamp it "
-                                      "with the measurement time")
-        if now_ns:
-            age = (now_ns - stamp_ns) / NS_PER_S
-            timeout = self.settings.input_timeout
-            if age > timeout:
-                raise InputRejected(kind, f"stale: stamp {age:.3f} s older than the node "
-                                          f"clock (node.input_timeout = {timeout:g} s)")
-            ahead = self.settings.future_tolerance
-            if -age > ahead:
-                # Refused, so it never becomes the newest stamp later ones are compared with.
-                raise InputRejected(kind, f"stamp {-age:.3f} s ahead of the node clock "
-                                          f"(more than node.future_tolerance = {ahead:g} "
-                                          "s: clocks not synchronized, or a use_sim_time "
-                                          "mismatch?)")
-        threshold_ns = self.settings.time_jump_threshold * NS_PER_S
-        newest = self._newest_stamp_ns
-        if newest is not None and stamp_ns < newest - threshold_ns:
-            reason = (f"{kind} stamp {(newest - stamp_ns) / NS_PER_S:.3f} s older than "
-                      "the newest input (time jumped back)")
+        """Refuse a bad, stale or future stamp; then, for one that passed, reset the
+        inputs if it jumped back (:mod:`.timing`); returns the reset reason or "". The
+        age comes first: a stale sample is refused without wiping the state."""
+        check_stamp(kind, stamp_ns, now_ns, self.settings)
+        reason = stamp_jumped_back(kind, stamp_ns, self._newest_stamp_ns, self.settings)
+        if reason:
             self._reset_locked(reason)
-            return reason
-        return ""
+        return reason
 
     def _schedule_locked(self, trigger: str, now_ns: int | None) -> bool:
         """Make the current state the pending request, if there is one: the dead-
