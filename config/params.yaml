@@ -30,7 +30,7 @@
       upward_speed_tolerance: 1.5  # m/s, upward velocity taken as heave (speed 0)
       time_jump_threshold: 1.0     # s, a backward jump larger than this resets the inputs
       diagnostic_period: 1.0  # s, period of the /diagnostics status
-      max_acceleration: 100.0 # m/s^2, speed changes faster than this are outliers (model: <= 40)
+      max_acceleration: 100.0 # m/s^2, speed changes faster than this are outliers (model: <= 43)
       speed_noise: 0.2        # m/s, IMU noise bound: speed gate allowance and rest band
       height_noise: 0.5       # m, altimeter noise bound: height gate allowance
       future_tolerance: 0.25  # s, inputs stamped further ahead of the node clock are refused

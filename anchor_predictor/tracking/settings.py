@@ -36,8 +36,8 @@ SETTING_SPECS: tuple[ParameterSpec, ...] = (
                   "acceleration of the anchor: a speed change faster than this (plus "
                   "node.speed_noise) is an outlier and refused; it also bounds the height "
                   "gate. The model's largest deceleration for the bundled configurations "
-                  "is 40 m/s^2.", 100.0, minimum=0.0, minimum_inclusive=False,
-                  maximum=1e4),
+                  "(drops up to 200 m) is 43 m/s^2.", 100.0, minimum=0.0,
+                  minimum_inclusive=False, maximum=1e4),
     ParameterSpec("node.speed_noise", "m/s", "Bound of the IMU's velocity noise: allowed "
                   "on top of node.max_acceleration in the speed gate; a speed within it "
                   "for node.rest_time in the soil is at rest.", 0.2, minimum=0.0,
