@@ -21,7 +21,8 @@ def test_demo_converges_and_exits_cleanly(tmp_path):
     assert abs(error) < 0.5, line  # noisy last state vs. the simulated truth
     # The altimeter is silent in the clay: the last state is the dead-reckoned one.
     assert "last state predicted from: tip" in summary and "(dead reckoning)" in summary
-    assert "node status: OK: predicting in the soil" in summary
+    # ... and at its end the anchor is at rest there, its final state held.
+    assert "node status: OK: at rest in the soil" in summary
     assert "Traceback" not in run.stderr
     for log in ("node.log", "simulator.log"):
         assert "Traceback" not in (tmp_path / log).read_text()
