@@ -114,3 +114,17 @@ def test_rest_needs_the_penetration_and_a_quiet_run(params):
     # Quiet from stamps[12] on (-0.5 m/s restarted the wait); at rest once 0.5 s of
     # quiet samples are in: stamps[22].
     assert rested.index(True) == 22
+
+
+def test_a_parameter_change_at_rest_re_runs_from_the_held_state(params):
+    drop = drop_simulation.simulate_drop(params, 30.0, seed=3, start_ns=T0, rest_time=5.0)
+    tracker = Tracker(params)
+    feed(tracker, drop)
+    held = tracker.last_result.request
+    assert held.in_soil and dict(tracker.status(drop.end_ns).values)["at_rest"] == "true"
+    stiffer = params.updated({"soil.strength_gradient": 1800.0})
+    assert tracker.apply(stiffer, now_ns=drop.end_ns)
+    request, prediction, _ = tracker.run_pending()
+    assert (request.tip_depth, request.speed, request.stamp_ns) == (
+        held.tip_depth, held.speed, held.stamp_ns)
+    assert request.params == stiffer and prediction is not None
