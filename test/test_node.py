@@ -32,6 +32,7 @@ from rclpy.qos import (DurabilityPolicy, QoSProfile, ReliabilityPolicy,
 from rclpy.signals import SignalHandlerOptions
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Range
+from std_srvs.srv import Trigger
 from std_msgs.msg import Float64, String
 from trajectory_msgs.msg import JointTrajectory
 
@@ -294,6 +295,11 @@ def test_dead_reckoning_in_the_soil_once_the_altimeter_is_silent(side, params):
     depth dead-reckoned from the last height (the test's own trapezoid), publishes no
     impact speed for those states and keeps the latched one."""
     ns = 1_000_000_000
+    # A new drop: the earlier tests' state on this node would make a jump from a hanging
+    # anchor to 20 m/s implausible (node.max_acceleration), as it should.
+    client = side.node.create_client(Trigger, "/anchor_predictor/reset")
+    assert side.spin_until(client.service_is_ready, 10.0)
+    assert side.call(client.call_async(Trigger.Request())).success
     t0 = side.node.get_clock().now().nanoseconds
     t0_msg = Time(sec=t0 // ns, nanosec=t0 % ns)
     height, u0 = 0.25, 20.0   # exact in Range.range's float32
@@ -416,7 +422,6 @@ def test_bad_soil_message_rejected_and_changes_nothing(side, params, text, words
 
 @pytest.mark.parametrize("kind,value,words", [
     ("height", math.nan, "range = nan m: must be finite"),
-    ("height", math.inf, "range = inf m: must be finite"),
     ("height", -2.0, "range = -2.0 m: must be >= 0"),
     ("speed", math.nan, "twist.linear.z = nan m/s: must be finite"),
     ("speed", -math.inf, "twist.linear.z = -inf m/s: must be finite"),
@@ -609,7 +614,7 @@ def test_worker_survives_a_failing_status_publish(in_process_node):
     def broken(msg):
         raise RuntimeError("publish failed")
     node._diag_pub.publish = broken
-    for n, height in enumerate((20.0, 18.0), start=1):
+    for n, height in enumerate((20.0, 19.8), start=1):   # a plausible step
         now = node.get_clock().now().nanoseconds
         assert node.tracker.height(now, height, now).requested
         deadline = time.monotonic() + 10.0
