@@ -214,11 +214,12 @@ def test_tornado_rows_are_scalar_predictions_at_p10_and_p90(params):
 
 
 def test_samples_that_cannot_stop_are_counted_and_excluded(params):
-    """A very light, weak clay: the lightest samples do not come to rest within the
-    scalar path's 1000 m of soil either."""
-    weak = varied(params, {"soil.density": 1.5}, samples=64,
-                  **{"soil.density": 600.0, "soil.strength_gradient": 2.0,
-                     "soil.adhesion_factor": 0.1})
+    """A light, very weak clay under a 500 t anchor: the lightest samples do not come to
+    rest within the scalar path's 1000 m of soil either (those below the sea water's
+    density are clipped to just above it, as the schema requires)."""
+    weak = varied(params, {"soil.density": 0.5}, samples=64,
+                  **{"anchor.mass": 5e5, "soil.density": 1300.0,
+                     "soil.strength_gradient": 2.0, "soil.adhesion_factor": 0.1})
     result = predict_band(weak, impact_speed=5.0)
     failed = np.isnan(result.final_depth)
     assert 0 < result.failed == np.count_nonzero(failed) < 64
@@ -230,6 +231,8 @@ def test_samples_that_cannot_stop_are_counted_and_excluded(params):
         predict(sample_params(weak, i_fail), impact_speed=5.0)
     assert result.final_depth_p90 == pytest.approx(
         np.percentile(result.final_depth[~failed], 90))
+    assert result.clipped["soil.density"] == np.count_nonzero(rho < 1025.0 + 1e-9) \
+        + np.count_nonzero(rho == 5000.0) > 0
 
 
 @pytest.mark.parametrize("changes, message", [

@@ -117,12 +117,17 @@ def lognormal(nominal: float, cov: float, z):
     return nominal * np.exp(math.sqrt(math.log1p(cov * cov)) * np.asarray(z, float))
 
 
-def _clip(name: str, values: np.ndarray) -> tuple[np.ndarray, int]:
+def _clip(params: Parameters, name: str, values: np.ndarray) -> tuple[np.ndarray, int]:
+    """Values clipped to the parameter's range, and how many were outside: the schema's
+    range, for soil.density also above water.density (the schema's rule across them)."""
     spec = ALL_SPECS[name]
     low = -np.inf if spec.minimum is None else spec.minimum
     high = np.inf if spec.maximum is None else spec.maximum
+    low_inclusive = spec.minimum_inclusive
+    if name == "soil.density" and params.water_density >= low:
+        low, low_inclusive = params.water_density, False
     out = np.clip(values, low, high)
-    if not spec.minimum_inclusive:
+    if not low_inclusive:
         out = np.where(out <= low, np.nextafter(low, np.inf), out)
     return out, int(np.count_nonzero(out != values))
 
@@ -140,14 +145,14 @@ class Ensemble:
         z = sobol_normals(len(names), n, params.uncertainty_seed)
         values, self.clipped = {}, {}
         for j, name in enumerate(names):
-            values[name], self.clipped[name] = _clip(name, lognormal(params[name], cov[j],
-                                                                     z[:, j]))
+            values[name], self.clipped[name] = _clip(params, name, lognormal(
+                params[name], cov[j], z[:, j]))
         # Tornado rows: parameter j at its P10 and P90, the others nominal; then nominal.
         m = len(names)
         self.tornado_values = []
         for j, name in enumerate(names):
-            low, high = (float(_clip(name, lognormal(params[name], cov[j],
-                                                     np.array([q])))[0][0])
+            low, high = (float(_clip(params, name, lognormal(params[name], cov[j],
+                                                             np.array([q])))[0][0])
                          for q in (Z10, Z90))
             self.tornado_values.append((name, low, high))
         extra = {name: np.full(2 * m + 1, params[name]) for name in names}
