@@ -59,7 +59,7 @@ def test_band_topics_in_the_output_bag(replayed, band_params):
         assert [list(p.velocities) for p in profile.points] == [
             [a, b, c] for a, b, c in zip(band.speed_p10, band.speed_p50, band.speed_p90)]
     final = run.final.request
-    expected = predict_band(loaded, tip_depth=final.tip_depth, speed=final.speed)
+    expected = predict_band(final.params, tip_depth=final.tip_depth, speed=final.speed)
     assert by_topic["/final_depth_p90"][-1][1].data == expected.final_depth_p90
     with bags.BagReader(replayed) as reader:
         assert reader.topics["/profile_band"].msgtype == \
