@@ -243,6 +243,10 @@ def main() -> int:
         "node_rss_mib_end": round(rss_end, 1),
         "node_exit_status": code,
     }
+    if "bands_computed" in after:   # a band asked for (uncertainty.parameters)
+        result["bands_computed"] = int(after["bands_computed"]) - int(
+            before.get("bands_computed") or 0)
+        result["band_compute_ms_last"] = float(after["band_compute_time (ms)"])
     result.update(stage_times())
     stages = sum(result[k] for k in ("stage_ms_input_handling", "stage_ms_prediction",
                                      "stage_ms_build_profile_and_path"))
