@@ -114,7 +114,12 @@ class SoilTables:
 
         value, slope = cat("value", 0), cat("slope", 0)
         zeros = np.zeros_like(slope)
-        beyond = np.stack([zeros, zeros, slope, value])[None]
+        s_l = nominal.table.s_grid[-1]
+        # Without a site profile the beyond row follows the entering rows in s: with
+        # w = s - s_L, d - length = 2 s_L w + w^2 (one index rule for every depth).
+        self.beyond_in_s = base.deep.shape[0] == 0
+        beyond = (np.stack([zeros, slope, 2.0 * s_l * slope, value]) if self.beyond_in_s
+                  else np.stack([zeros, zeros, slope, value]))[None]
         table = np.concatenate([cat("entering", 2), cat("deep", 2), beyond], axis=0)
         assert all(p.deep.shape[0] == base.deep.shape[0] for p in parts)
         self.fields = table.shape[2]
@@ -148,6 +153,11 @@ def acceleration(tables: SoilTables, density_ratio, strength_weights, rate_param
     (2.1) as (m + M_a) du/dt = m g - N_0 with R_f of (2.11)."""
     t = tables
     s = np.sqrt(np.maximum(d, 0.0))
+    if t.beyond_in_s:
+        # Row i covers s in [i ds, (i + 1) ds); row ``panels`` all of s >= s_L.
+        i = np.minimum((s * (1.0 / t.ds)).astype(np.intp), t.panels)
+        x = s - i * t.ds
+        return _evaluate(t, i, x, density_ratio, strength_weights, rate_parameter, u)
     # Rows: [0, panels) entering (x in s), then the profile range (x in d), then beyond.
     i = np.minimum((s * (1.0 / t.ds)).astype(np.intp), t.panels - 1)
     x = s - i * t.ds
@@ -160,6 +170,11 @@ def acceleration(tables: SoilTables, density_ratio, strength_weights, rate_param
         x = np.where(deep, d - (t.deep_start + j * t.deep_step), x)
     i = np.where(beyond, t.panels + t.deep_rows, i)
     x = np.where(beyond, d - t.switch, x)
+    return _evaluate(t, i, x, density_ratio, strength_weights, rate_parameter, u)
+
+
+def _evaluate(t: SoilTables, i, x, density_ratio, strength_weights, rate_parameter, u):
+    """du/dt from the table rows i at the local coordinates x (see acceleration)."""
     c0, c1, c2, c3 = t.coef
     # Horner in place: temporaries of (fields, n) cost more than the arithmetic.
     v = c0.take(i, axis=1)
@@ -314,7 +329,10 @@ def integrate_soil(tables: SoilTables, density_ratio, strength_weights, rate_par
         xev, which = None, None
         for e, (comp, value, sign) in enumerate(events):
             y_old, y_new = y[comp], yn[comp]
-            hit = ok & (sign * (y_old - value) < 0.0) & (0.0 <= sign * (y_new - value))
+            # sign (y_old - value) < 0 <= sign (y_new - value), as motion.integrate.
+            hit = ((y_old < value) & (y_new >= value) if sign > 0
+                   else (y_old > value) & (y_new <= value))
+            hit &= ok
             if not hit.any():
                 continue
             if xev is None:
