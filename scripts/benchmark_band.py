@@ -7,7 +7,7 @@ strength gradient, adhesion, rate parameter, density, drag coefficient), times i
 * one scalar ``predict(params, impact_speed=20.0)`` with its tables built (median);
 * 10,000 samples from the same mudline state: the ensemble integration alone
   (``band.run``) and the whole ``predict_band`` (percentiles, speed band, tornado),
-  against targets of 100 and 150 scalar predictions;
+  against the limit of 150 scalar predictions (target 100);
 * the default 16,384 samples from an in-water state (``drop_height=30``), target 0.5 s;
 * the per-sample agreement of the ensemble with scalar predict on a few samples.
 
@@ -36,6 +36,8 @@ from anchor_predictor.model import load_parameters, predict, predict_band
 from anchor_predictor.physics import band
 from anchor_predictor.physics.parameters import default_params_path
 
+# Issue 11: 10,000 samples from a mudline state cost at most 150 scalar predicts, target 100.
+LIMIT, TARGET = 150.0, 100.0
 VARIED = {"soil.strength_scale": 0.25, "soil.strength_gradient": 0.2,
           "soil.adhesion_factor": 0.25, "soil.rate_parameter": 0.4, "soil.density": 0.08,
           "anchor.drag_coefficient": 0.3}
@@ -103,15 +105,16 @@ def main(argv=None) -> int:
             text += f"  {clock} {times[name] * 1e3:8.2f} ms = {ratio:6.1f} scalar"
         if target is not None:
             ratio = cpu[name] / cpu["scalar"]
-            text += f"   target <= {target}: {'met' if ratio <= target else 'MISSED'}"
+            text += (f"   limit {LIMIT:g} (target {target:g}): "
+                     f"{'met' if ratio <= target else 'limit met' if ratio <= LIMIT else 'MISSED'}")
         print(text)
 
     print()
     print(f"{'scalar predict, impact_speed=20 m/s':<50}  wall {wall['scalar'] * 1e3:8.3f} ms"
           f"  cpu {cpu['scalar'] * 1e3:8.3f} ms")
     row("samples + tables, 16,384 (once per parameter set)", "build")
-    row("10,000 samples, mudline: ensemble integration", "integrate", 100)
-    row("10,000 samples, mudline: whole predict_band", "whole", 150)
+    row("10,000 samples, mudline: ensemble integration", "integrate", TARGET)
+    row("10,000 samples, mudline: whole predict_band", "whole", TARGET)
     print(f"{'16,384 samples, drop_height=30 m: predict_band':<50}  wall "
           f"{wall['water'] * 1e3:8.2f} ms  cpu {cpu['water'] * 1e3:8.2f} ms   "
           f"target < 500 ms: {'met' if cpu['water'] < 0.5 else 'MISSED'}")
