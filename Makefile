@@ -30,6 +30,7 @@ test: $(STAMP)
 # Speed, measured (not asserted in tests): the model, offline replay, node latency.
 bench: $(STAMP)
 	$(PY) scripts/benchmark_model.py
+	$(PY) scripts/benchmark_profiles.py
 	$(PY) scripts/benchmark_replay.py
 	$(PY) scripts/benchmark_node_latency.py
 
