@@ -56,6 +56,8 @@ def _table(header: list[str], rows: list[list[str]]) -> str:
 def _default(spec: ParameterSpec) -> str:
     if spec.default is None:
         return "required"
+    if spec.array:
+        return "`[]` (no profile)"
     return f"`{spec.default}`" if isinstance(spec.default, str) else f"{spec.default:g}"
 
 

@@ -29,7 +29,7 @@ import pytest  # noqa: E402
 
 # Whole modules: every test in them starts ROS (the first two import rclpy at the top).
 ROS_MODULES = frozenset({"test_node.py", "test_replay_live.py", "test_node_demo.py",
-                         "test_colcon.py"})
+                         "test_colcon.py", "test_node_profiles.py"})
 # Single tests in otherwise pure modules that import rclpy (module::test name).
 ROS_TESTS = frozenset({
     "test_replay.py::test_output_bag_is_read_by_rosbags_and_rclpy",

@@ -110,7 +110,9 @@ def test_altimeter_after_impact(params):
 
 def test_soil_message_is_the_soil_of_the_params(params, drop):
     values = yaml.safe_load(drop.soil_text)
-    assert set(values) == {n for n in params.as_dict() if n.startswith("soil.")}
+    # Every soil.* value; an empty site profile (the default) is left out.
+    assert set(values) == {n for n, v in params.as_dict().items()
+                           if n.startswith("soil.") and v != ()}
     assert all(values[n] == params[n] for n in values)
     assert params.updated(values) == params
     assert drop.soil_stamp_ns == drop.start_ns + 50_000_000

@@ -7,8 +7,9 @@ stated in ``additional_constraints``; an open end is +-inf. The node's on-set ca
 enforces the exact rule (``tracking.Tracker.check_parameters``), including the rules
 across parameters. Types are checked there too, with the schema's reason, which is why
 the descriptors allow dynamic typing: integers are turned into floats before that
-(``ros2 param set /anchor_predictor anchor.mass 100000`` works), anything else that is
-not a number is refused with a message naming the parameter.
+(``ros2 param set /anchor_predictor anchor.mass 100000`` works), integer arrays into
+double arrays (the site profile, ``soil.profile_*``), anything else that is not a
+number is refused with a message naming the parameter.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from __future__ import annotations
 import math
 
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, ParameterType
+from rclpy.parameter import Parameter
 
 from anchor_predictor.physics.parameters import SCHEMA, ParameterSpec
 from anchor_predictor.tracking import (FRAME_ID_DEFAULT, FRAME_ID_DESCRIPTION, FRAME_ID_NAME, SETTING_SPECS)
@@ -43,6 +45,10 @@ def descriptor(spec: ParameterSpec) -> ParameterDescriptor:
     )
     if spec.is_text:
         result.type = ParameterType.PARAMETER_STRING
+    elif spec.array:
+        # A site profile (docs/model.md C11): a double array; the element bounds and the
+        # rules across the three arrays are in the description and enforced on set.
+        result.type = ParameterType.PARAMETER_DOUBLE_ARRAY
     else:
         result.type = ParameterType.PARAMETER_DOUBLE
         if spec.minimum is not None or spec.maximum is not None:
@@ -66,10 +72,44 @@ def all_specs() -> tuple[ParameterSpec, ...]:
     return SCHEMA + SETTING_SPECS
 
 
+ARRAY_NAMES = frozenset(s.name for s in SCHEMA if s.array)
+FLOAT_NAMES = frozenset(s.name for s in SCHEMA if not s.is_text and not s.array) | {
+    s.name for s in SETTING_SPECS}
+
+
+def as_declared_type(parameter: Parameter) -> Parameter:
+    """A number parameter as the double it is declared as: an integer becomes a double,
+    an integer array (``[0, 5]`` in a params file) or an empty array of another type (an
+    empty default) a double array; anything else unchanged, for the schema to judge."""
+    name, kind, value = parameter.name, parameter.type_, parameter.value
+    if name in FLOAT_NAMES and kind == Parameter.Type.INTEGER:
+        return Parameter(name, Parameter.Type.DOUBLE, float(value))
+    if name in ARRAY_NAMES and (kind == Parameter.Type.INTEGER_ARRAY or (
+            kind in (Parameter.Type.BYTE_ARRAY, Parameter.Type.BOOL_ARRAY,
+                     Parameter.Type.STRING_ARRAY) and len(value) == 0)):
+        return Parameter(name, Parameter.Type.DOUBLE_ARRAY, [float(v) for v in value])
+    return parameter
+
+
+def model_parameter(name: str, value) -> Parameter:
+    """The rclpy Parameter of a validated model value (a double or a double array)."""
+    if name in ARRAY_NAMES:
+        return Parameter(name, Parameter.Type.DOUBLE_ARRAY, [float(v) for v in value])
+    return Parameter(name, Parameter.Type.DOUBLE, value)
+
+
+def format_value(value) -> str:
+    """A model value for a log line: 2000 or [0, 3, 20]."""
+    if isinstance(value, (tuple, list)):
+        return "[" + ", ".join(f"{v:g}" for v in value) + "]"
+    return f"{value:g}"
+
+
 def declarations(defaults: dict) -> list[tuple[str, object, ParameterDescriptor]]:
     """(name, default, descriptor) for every parameter the node declares; ``defaults``
-    maps dotted names to the declared default values."""
-    out = [(spec.name, defaults[spec.name], descriptor(spec)) for spec in all_specs()]
+    maps dotted names to the declared default values (arrays as lists)."""
+    out = [(spec.name, list(defaults[spec.name]) if spec.array else defaults[spec.name],
+            descriptor(spec)) for spec in all_specs()]
     out.append((FRAME_ID_NAME, defaults.get(FRAME_ID_NAME, FRAME_ID_DEFAULT),
                 frame_id_descriptor()))
     return out

@@ -44,11 +44,12 @@ from std_msgs.msg import Float64, String  # noqa: E402
 from trajectory_msgs.msg import JointTrajectory  # noqa: E402
 from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
 
-from anchor_predictor.physics.parameters import (NODE_NAME, SCHEMA, SPECS,  # noqa: E402
+from anchor_predictor.physics.parameters import (NODE_NAME, SPECS,  # noqa: E402
                                                  ParameterError, make_parameters,
                                                  model_values)
 from anchor_predictor.physics.prediction import PredictionError  # noqa: E402
-from anchor_predictor.ros.descriptors import declarations  # noqa: E402
+from anchor_predictor.ros.descriptors import (as_declared_type, declarations,  # noqa: E402
+                                              format_value, model_parameter)
 from anchor_predictor.ros.messages import diagnostic_array, joint_trajectory  # noqa: E402
 from anchor_predictor.ros.qos import INPUT_QOS, LATCHED_QOS, qos_profile  # noqa: E402
 from anchor_predictor.stamps import to_ns  # noqa: E402
@@ -61,7 +62,6 @@ from anchor_predictor.tracking import (FRAME_ID_NAME, HEIGHT, PARAMETER,  # noqa
 # once. Rate-limiting a log is no decision about the data, so it uses a monotonic clock.
 LOG_REPEAT_S = 2.0
 _OUR_NAMES = set(SPECS) | set(SETTING_SPECS_BY_NAME) | {FRAME_ID_NAME}
-_FLOAT_NAMES = {s.name for s in SCHEMA if not s.is_text} | set(SETTING_SPECS_BY_NAME)
 
 
 def _guarded(kind: str | None, fallback=lambda self, *args: None):
@@ -105,11 +105,13 @@ class PredictorNode(Node):
             settings = Settings.from_values(values)
         except ParameterError as exc:
             raise StartupError(f"parameter refused at start: {exc}") from None
-        # A params file may write 100000 for a float; store it as the double it is.
-        integers = [Parameter(n, Parameter.Type.DOUBLE, float(v)) for n, v in values.items()
-                    if n in _FLOAT_NAMES and isinstance(v, int)]
-        if integers:
-            self.set_parameters(integers)
+        # A params file may write 100000 for a float or [0, 5] for a double array (and
+        # an empty default declares as a byte array); store each as the double (array)
+        # it is.
+        retyped = [p for p in (as_declared_type(self.get_parameter(n)) for n in _OUR_NAMES)
+                   if p.type_ != self.get_parameter(p.name).type_]
+        if retyped:
+            self.set_parameters(retyped)
 
         self.tracker = Tracker(params, settings)
         self._diag_lock = threading.Lock()
@@ -208,8 +210,7 @@ class PredictorNode(Node):
         self._setting_kind = SOIL
         try:
             result = self.set_parameters_atomically(
-                [Parameter(name, Parameter.Type.DOUBLE, value)
-                 for name, value in changes.items()])
+                [model_parameter(name, value) for name, value in changes.items()])
         finally:
             self._setting_kind = PARAMETER
         if not result.successful:
@@ -217,7 +218,7 @@ class PredictorNode(Node):
             self._after_input(Outcome(False, SOIL, result.reason))
             return
         self.get_logger().info("soil updated: " + ", ".join(
-            f"{name} = {value:g}" for name, value in changes.items()))
+            f"{name} = {format_value(value)}" for name, value in changes.items()))
         self._publish_status()
 
     def _after_input(self, outcome: Outcome) -> None:
@@ -251,9 +252,7 @@ class PredictorNode(Node):
     def _pre_set(self, parameters: list[Parameter]) -> list[Parameter]:
         """Integers become doubles; a change that will be refused is counted and logged
         here, before rclpy's own range check could refuse it unseen."""
-        out = [Parameter(p.name, Parameter.Type.DOUBLE, float(p.value))
-               if p.name in _FLOAT_NAMES and p.type_ == Parameter.Type.INTEGER else p
-               for p in parameters]
+        out = [as_declared_type(p) for p in parameters]
         changes = self._changes(out)
         if changes and self._setting_kind == PARAMETER:
             try:

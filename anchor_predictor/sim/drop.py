@@ -147,13 +147,17 @@ class SimulatedDrop:
 
 
 def soil_message_text(params: Parameters) -> str:
-    """The ``soil`` topic text for a parameter set: YAML, every ``soil.*`` name to its value.
+    """The ``soil`` topic text for a parameter set: YAML, every ``soil.*`` name to its value
+    (a site profile's arrays as lists, when there is a profile).
 
     Example: ``"soil.adhesion_factor: 0.4\\nsoil.density: 2000.0\\n..."``; the node
     applies it as a (here complete) soil update.
     """
-    values = {spec.name: params[spec.name] for spec in SCHEMA
-              if spec.name.startswith("soil.")}
+    values = {spec.name: list(params[spec.name]) if spec.array else params[spec.name]
+              for spec in SCHEMA if spec.name.startswith("soil.")
+              # An empty site profile is the default: left out (a message may carry
+              # soil.profile_depth: [] to clear a profile).
+              and not (spec.array and not params[spec.name])}
     return yaml.safe_dump(values, default_flow_style=False, sort_keys=True)
 
 

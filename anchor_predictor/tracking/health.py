@@ -76,6 +76,8 @@ class Health:
         r = self.last_result
         return (
             ("final_depth (m)", fmt(r and r.final_depth)),
+            # "true" while the final depth is below the site profile's last point (C11).
+            ("beyond_profile", ("true" if r.beyond_profile else "false") if r else ""),
             # The latched topic's value: a soil state predicts no impact speed.
             ("impact_speed (m/s)", fmt(self.last_impact_speed)),
             ("time_to_rest (s)", fmt(r and r.time_to_rest)),

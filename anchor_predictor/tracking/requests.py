@@ -40,6 +40,8 @@ class Result:
     time_to_impact: float | None    # None: predicted from a state in the soil
     max_speed: float
     compute_s: float
+    # The final depth lies below the site profile's last point (docs/model.md C11).
+    beyond_profile: bool = False
 
 
 def predict_request(request: Request) -> Prediction:

@@ -51,6 +51,11 @@ from .requests import Request, Result, timed_prediction
 from .settings import Settings
 from .soil_messages import parse_soil
 from .health import Health
+
+# The /diagnostics message (level WARN) while the last final depth lies below the site
+# profile's last point: the strength there is the profile's extrapolation (C11).
+BEYOND_PROFILE = ("final depth below the last point of the site profile (soil.profile_depth):"
+                  " the strength there is extrapolated")
 from .status import OK, WARN, Status
 
 # Speed samples kept for pairing: 0.5 s at 200 Hz.
@@ -255,7 +260,8 @@ class Tracker(Health):
                                       prediction.time_to_rest,
                                       None if prediction.time_to_impact is None
                                       else float(prediction.time_to_impact),
-                                      prediction.max_speed, compute_s)
+                                      prediction.max_speed, compute_s,
+                                      bool(prediction.beyond_profile))
             return self.last_result
 
     def run_pending(self) -> tuple[Request, Prediction | None, str] | None:
@@ -300,6 +306,8 @@ class Tracker(Health):
                                         "last prediction kept")
             elif self._problem:
                 level, message = WARN, self._problem
+            elif self.last_result is not None and self.last_result.beyond_profile:
+                level, message = WARN, BEYOND_PROFILE
             elif self.last_result is None:
                 level, message = OK, "waiting for the first prediction"
             elif self.last_result.request.in_soil:
