@@ -11,8 +11,9 @@ mudline at 20 m/s to rest:
 Each is timed twice: with the table build included (``Predictor(params)`` from nothing,
 the geometry cache cleared, then ``predict``: what a new parameter set costs) and
 excluded (``predict`` on a built Predictor). Medians of many repetitions of the
-process's CPU time (not wall time: the machine is shared), the garbage collector paused. Targets (docs/site_profiles.md): profile / linear <= 2 with the build,
-<= 1.5 without; reported as met or missed, not asserted (machine dependent).
+process's CPU time (not wall time: the machine is shared), the garbage collector
+paused. Targets (docs/site_profiles.md): profile / linear <= 2 with the build, <= 1.5
+without; reported as met or missed, not asserted (machine dependent).
 
     python scripts/benchmark_profiles.py [--repeat N]
 """

@@ -165,8 +165,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.error("--nkt and --direct go with --ags4")
     try:
         series = read_series(args)
-        depth, strength, density, _, notes = profile_arrays(series, args.max_points,
-                                                           args.tolerance)
+        depth, strength, density, _, notes = profile_arrays(
+            series, args.max_points, args.tolerance)
         text = fragment(series, depth, strength, density, notes)
     except (SiteDataError, ParameterError) as exc:
         sys.stderr.write(f"{PROG}: error: {' '.join(str(exc).split())}\n")

@@ -271,8 +271,8 @@ class PenetrationResistance:
             = ((c0 t + c1) t + c2) t + c3; strength and friction summed."""
             def one(poly):
                 return list(zip(*poly.tolist()))
-            return ([one(c[:, :, column[f]]) for f in ("lithostatic", "inertia",
-                                                        "added_mass")]
+            fields = ("lithostatic", "inertia", "added_mass")
+            return ([one(c[:, :, column[f]]) for f in fields]
                     + [one(c[:, :, column["strength_normal"]] + c[:, :, column["friction"]])])
 
         lith, inertia, added, total = per_interval(self._spline.c)

@@ -49,8 +49,7 @@ def simplify(x, y, max_points: int | None = None, tolerance: float | None = None
         # Only the two segments around the new vertex change.
         pos = kept.index(worst)
         lo, hi = kept[pos - 1], kept[pos + 1]
-        idx = np.array(kept)
-        err[lo:hi + 1] = deviation(x[lo:hi + 1], y[lo:hi + 1],
-                                   np.searchsorted(x[lo:hi + 1], x[idx[(idx >= lo) & (idx <= hi)]]))
+        window = np.array([lo, worst, hi]) - lo   # the vertices in x[lo:hi + 1]
+        err[lo:hi + 1] = deviation(x[lo:hi + 1], y[lo:hi + 1], window)
     indices = np.array(kept)
     return Simplified(indices, float(np.max(deviation(x, y, indices))))
