@@ -110,7 +110,7 @@ def test_altimeter_after_impact(params):
 
 def test_soil_message_is_the_soil_of_the_params(params, drop):
     values = yaml.safe_load(drop.soil_text)
-    # Every soil.* value; an empty site profile (the default) is left out.
+    # Every soil.* value but the empty profile arrays (the linear default).
     assert set(values) == {n for n, v in params.as_dict().items()
                            if n.startswith("soil.") and v != ()}
     assert all(values[n] == params[n] for n in values)
