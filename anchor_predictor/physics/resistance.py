@@ -161,9 +161,8 @@ class PenetrationResistance:
         # One vector-valued spline: the five coefficients share their knots, so one
         # evaluation serves all of them.
         self._spline = CubicSpline(s, coeffs)
-        # Beyond: the coefficients at h0 and h0 + 1 m (affine in h between and beyond).
         self._value0 = np.array([float(getattr(at_0, f)) for f in _FIELDS])
-        self._value1 = np.array([float(getattr(at_1, f)) for f in _FIELDS])
+        self._slope = np.array([float(getattr(at_1, f)) for f in _FIELDS]) - self._value0
 
     def _profile_tables(self, h, depth_step):
         """Entering coefficients at mudline positions h, the profile-range spline and the
@@ -231,8 +230,7 @@ class PenetrationResistance:
             beyond = np.stack(np.broadcast_arrays(
                 *(getattr(self._combine(self._full, h), f) for f in _FIELDS)), -1)
         else:
-            beyond = (self._value0 + (self._value1 - self._value0)
-                      * (h - self._h0)[..., None])
+            beyond = self._value0 + self._slope * (h - self._h0)[..., None]
         if self._deep is not None:
             deep = self._deep(np.clip(d, self.length, self.switch_depth))
             beyond = np.where((d < self.switch_depth)[..., None], deep, beyond)
@@ -287,12 +285,11 @@ class PenetrationResistance:
             d_step = (switch - length) / d_intervals
             inv_d_step = 1.0 / d_step
         # Beyond: coefficients affine in h, value at h0 and slope per metre.
-        v0, v1 = self._value0, self._value1
+        v0, dv = self._value0, self._slope
         h0 = self._h0
-        lith0 = float(v0[column["lithostatic"]])
-        lith1 = float(v1[column["lithostatic"]]) - lith0
+        lith0, lith1 = float(v0[column["lithostatic"]]), float(dv[column["lithostatic"]])
         tot0 = float(v0[column["strength_normal"]] + v0[column["friction"]])
-        tot1 = float(v1[column["strength_normal"]] + v1[column["friction"]]) - tot0
+        tot1 = float(dv[column["strength_normal"]] + dv[column["friction"]])
         inertia_full = float(v0[column["inertia"]])
         added_full = float(v0[column["added_mass"]])
         p = self.params
