@@ -86,6 +86,10 @@ def test_profile_parameters_are_double_arrays_with_descriptors(side):
     for name in ("soil.strength_gradient", "soil.mudline_strength"):
         assert "Not used when soil.profile_depth is given" in by_name[name].description
     assert "strictly increasing from 0" in by_name["soil.profile_depth"].description
+    assert "strictly increasing, starting at 0" in \
+        by_name["soil.profile_depth"].additional_constraints
+    assert "as many values as soil.profile_depth" in \
+        by_name["soil.profile_density"].additional_constraints
 
 
 def test_soil_message_sets_the_three_arrays_atomically(side):

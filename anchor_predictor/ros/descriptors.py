@@ -28,6 +28,10 @@ CROSS_FIELD_RULES = {
     "anchor.mass": "must exceed the mass of water displaced (water.density x volume)",
     "anchor.volume": "anchor.mass must exceed water.density x this volume",
     "water.density": "anchor.mass must exceed this x the displaced volume",
+    "soil.profile_depth": "strictly increasing, starting at 0; as many values as "
+                          "soil.profile_strength (empty: the linear profile)",
+    "soil.profile_strength": "as many values as soil.profile_depth",
+    "soil.profile_density": "empty (soil.density) or as many values as soil.profile_depth",
 }
 
 
