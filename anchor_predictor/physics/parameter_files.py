@@ -1,9 +1,13 @@
-"""ROS 2 parameter files as flat mappings of dotted names (not yet validated).
+"""Parameter files: ROS 2 parameter YAML, as rcl reads it, to a validated parameter set.
 
-The reading half of :mod:`anchor_predictor.physics.parameters` (which re-exports these
-names): YAML with the float rules of rcl's parser, the ``/**`` and node sections merged,
-nested names flattened (``{soil: {density: 1}}`` -> ``soil.density``), the node's own
-settings told from model inputs. No rclpy import here.
+    anchor_predictor:          # or /** for any node
+      ros__parameters:
+        anchor: {mass: 100000.0, radius: 0.6, length: 15.3}
+        soil: {density: 2000.0, ...}
+
+Entries under ``/**`` and under the node's name are merged (the node's winning); nested
+mappings become dotted names (:func:`flatten`); the values are then checked by the one
+schema of :mod:`.parameters`. No rclpy import here: part of the pure library.
 """
 
 from __future__ import annotations
@@ -14,11 +18,7 @@ from typing import Any, Iterable, Mapping
 
 import yaml
 
-NODE_NAME = "anchor_predictor"
-
-
-class ParameterError(ValueError):
-    """A parameter value, name or file that the schema refuses (message is one line)."""
+from .parameters import NODE_NAME, ParameterError, Parameters, make_parameters
 
 
 def flatten(tree: Mapping[str, Any], prefix: str = "", *, max_depth: int | None = None,
@@ -122,3 +122,45 @@ def read_parameter_file(path: str | Path) -> dict[str, Any]:
     except OSError as exc:
         raise ParameterError(f"{path}: cannot read parameter file ({exc.strerror})") from None
     return parameters_from_yaml_text(text, source=str(path))
+
+
+def load_parameters(path: str | Path) -> Parameters:
+    """Read a ROS 2 parameter YAML file into a validated :class:`Parameters`.
+
+    Parameters
+    ----------
+    path : str or Path
+        A ROS 2 parameter file: ``anchor_predictor:`` or ``/**``, then
+        ``ros__parameters:`` with the dotted names of :data:`SCHEMA` (SI units, e.g.
+        ``anchor.mass`` in kg). The node's own ``node.*``, ``use_sim_time`` and
+        ``qos_overrides.*`` entries are ignored.
+
+    Returns
+    -------
+    Parameters
+        The validated set, schema defaults filled in.
+
+    Raises
+    ------
+    ParameterError
+        One line naming the parameter, the bad value and what is allowed, for
+        unreadable files, bad YAML, unknown or missing names and bad values.
+    """
+    return make_parameters(model_values(read_parameter_file(path)))
+
+
+def default_params_path() -> Path:
+    """The bundled ``config/params.yaml``: ament share dir, pip data dir or source tree."""
+    import sys
+    candidates = []
+    try:
+        from ament_index_python.packages import get_package_share_directory
+        candidates.append(Path(get_package_share_directory(NODE_NAME)) / "config")
+    except Exception:  # ament index absent or package not registered: try the others
+        pass
+    candidates.append(Path(sys.prefix) / "share" / NODE_NAME / "config")
+    candidates.append(Path(__file__).resolve().parents[2] / "config")
+    for folder in candidates:
+        if (folder / "params.yaml").is_file():
+            return folder / "params.yaml"
+    raise ParameterError("bundled config/params.yaml not found; pass --params-file")

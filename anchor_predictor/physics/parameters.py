@@ -1,33 +1,27 @@
-"""The one parameter schema of anchor_predictor, its validation and its file format.
+"""The one parameter schema of anchor_predictor and its validation.
 
 Every model input has a dotted name (``anchor.mass``), an SI unit, a physical range and,
 where the paper or docs/model.md fixes one, a default. The same schema serves the command line
 (parameter files), the ROS node (declared parameters with descriptors) and the soil topic,
 so a value is accepted or refused by exactly the same rule everywhere.
 
-Parameter files are ROS 2 parameter YAML::
-
-    anchor_predictor:          # or /** for any node
-      ros__parameters:
-        anchor: {mass: 100000.0, radius: 0.6, length: 15.3}
-        soil: {density: 2000.0, ...}
-
-The file format (YAML reading, flattening) is in :mod:`.parameter_files`; its names are
-re-exported here. No rclpy import here: this module is part of the pure library.
+Parameter files (ROS 2 parameter YAML) are read by :mod:`.parameter_files`. No rclpy import here: this module is part of the pure library.
 """
 
 from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any, Mapping
 
 from .numbers import finite_number
-from .parameter_files import (NODE_NAME, ROS_ONLY_PREFIXES, ParameterError,  # noqa: F401
-                              flatten, load_yaml, model_values, parameters_from_yaml_text,
-                              read_parameter_file)
 from .shape import displaced_volume
+
+NODE_NAME = "anchor_predictor"
+
+
+class ParameterError(ValueError):
+    """A parameter value, name or file that the schema refuses (message is one line)."""
 
 
 @dataclass(frozen=True)
@@ -330,43 +324,8 @@ def make_parameters(values: Mapping[str, Any]) -> Parameters:
     return Parameters(**{_field(name): value for name, value in values.items()})
 
 
-def load_parameters(path: str | Path) -> Parameters:
-    """Read a ROS 2 parameter YAML file into a validated :class:`Parameters`.
-
-    Parameters
-    ----------
-    path : str or Path
-        A ROS 2 parameter file: ``anchor_predictor:`` or ``/**``, then
-        ``ros__parameters:`` with the dotted names of :data:`SCHEMA` (SI units, e.g.
-        ``anchor.mass`` in kg). The node's own ``node.*``, ``use_sim_time`` and
-        ``qos_overrides.*`` entries are ignored.
-
-    Returns
-    -------
-    Parameters
-        The validated set, schema defaults filled in.
-
-    Raises
-    ------
-    ParameterError
-        One line naming the parameter, the bad value and what is allowed, for
-        unreadable files, bad YAML, unknown or missing names and bad values.
-    """
-    return make_parameters(model_values(read_parameter_file(path)))
-
-
-def default_params_path() -> Path:
-    """The bundled ``config/params.yaml``: ament share dir, pip data dir or source tree."""
-    import sys
-    candidates = []
-    try:
-        from ament_index_python.packages import get_package_share_directory
-        candidates.append(Path(get_package_share_directory(NODE_NAME)) / "config")
-    except Exception:  # ament index absent or package not registered: try the others
-        pass
-    candidates.append(Path(sys.prefix) / "share" / NODE_NAME / "config")
-    candidates.append(Path(__file__).resolve().parents[2] / "config")
-    for folder in candidates:
-        if (folder / "params.yaml").is_file():
-            return folder / "params.yaml"
-    raise ParameterError("bundled config/params.yaml not found; pass --params-file")
+# The file format (ROS 2 parameter YAML) lives in parameter_files; its names are part of
+# this module's interface, as they were before the split.
+from .parameter_files import (ROS_ONLY_PREFIXES, default_params_path, flatten,  # noqa: E402,F401
+                              load_parameters, load_yaml, model_values,
+                              parameters_from_yaml_text, read_parameter_file)
