@@ -1,5 +1,6 @@
 """The tracker's health: what happened to its inputs and predictions (counters, the
-problems shown on /diagnostics, the last error and reset), as diagnostic key values.
+problems shown on /diagnostics, the last error and reset), as diagnostic key values, and
+the status (level and message) it adds up to.
 
 :class:`Health` is the half of a :class:`~anchor_predictor.tracking.tracker.Tracker`
 that counts; the tracker is the half that measures. Methods ending in ``_locked`` run
@@ -12,17 +13,58 @@ from collections import OrderedDict
 
 from anchor_predictor.stamps import NS_PER_S
 
+from .altimeter import NO_RETURN, TOO_CLOSE
 from .inputs import HEIGHT, PARAMETER, SOIL, SPEED, InputRejected, Outcome
+from .pairing import not_paired_message
 from .requests import Result
-from .status import ERROR, WARN, fmt
+from .status import ERROR, OK, WARN, Status, fmt
 
 # A rejection shows in the status this long (node time, s) unless an accepted input of
 # the same kind clears it sooner: long enough for an operator to see it.
 REJECTION_HOLD_S = 5.0
+# The message (level WARN) while the last final depth lies below the site profile's last
+# point: the strength there is the profile's extrapolation (docs/model.md C11).
+BEYOND_PROFILE = ("final depth below the last point of the site profile (soil.profile_depth):"
+                  " the strength there is extrapolated")
 
 
 class Health:
-    """Counters and shown problems (see the module doc)."""
+    """Counters, shown problems and the status (see the module doc). :meth:`status`
+    reads the tracker's state: newest stamp, height, pairing wait, problem, rest."""
+
+    def status(self, now_ns: int | None = None) -> Status:
+        """Level, message and key values for /diagnostics at node time ``now_ns``."""
+        with self._cv:
+            age = (None if self._newest_stamp_ns is None or not now_ns
+                   else (now_ns - self._newest_stamp_ns) / NS_PER_S)
+            self._expire_rejections_locked(now_ns)
+            if self._pair_wait.expired(now_ns, self.settings.max_skew):
+                self._pair_wait.clear()
+                self._problem = not_paired_message(self.settings.max_skew)
+            shown = self._health_problem_locked()
+            if shown is not None:
+                level, message = shown
+            elif self._height is None:
+                level, message = WARN, "waiting for drop_height"
+            elif age is not None and age > self.settings.input_timeout:
+                level, message = WARN, ("inputs stale (older than node.input_timeout); "
+                                        "last prediction kept")
+            elif self._problem:
+                level, message = WARN, self._problem
+            elif self.last_result is not None and self.last_result.beyond_profile:
+                level, message = WARN, BEYOND_PROFILE
+            elif self.last_result is None:
+                level, message = OK, "waiting for the first prediction"
+            elif self._rest.at_rest:
+                level, message = OK, ("at rest in the soil: final state held (speed "
+                                      "within node.speed_noise for node.rest_time)")
+            elif self.last_result.request.in_soil:
+                level, message = OK, ("predicting in the soil (dead reckoning from the "
+                                      "last altimeter reading)")
+            else:
+                level, message = OK, "predicting"
+            values = self._health_values_locked(age)
+            return Status(level, message, values)
 
     def _init_health(self) -> None:
         self.last_impact_speed: float | None = None  # the last one predicted (latched)
@@ -38,6 +80,8 @@ class Health:
         self.rejected_by_kind = {HEIGHT: 0, SPEED: 0, SOIL: 0, PARAMETER: 0}
         self.out_of_order = 0
         self.resets = 0
+        # REP 117 readings (tracking/altimeter.py): -Inf or 0 below min_range; +Inf.
+        self.range_meanings = {TOO_CLOSE: 0, NO_RETURN: 0}
 
     def _reject_locked(self, exc: InputRejected, now_ns: int | None,
                        reset: str = "") -> Outcome:
@@ -91,11 +135,20 @@ class Health:
             ("state tip_depth (m)", fmt(r and r.request.tip_depth)),
             ("state speed (m/s)", fmt(r and r.request.speed)),
             ("state stamp (ns)", str(r.request.stamp_ns) if r else ""),
+            # Rest after the penetration (tracking/rest.py): the state held.
+            ("at_rest", "true" if self._rest.at_rest else "false"),
+            ("rest depth (m)", fmt(self._rest.depth if self._rest.at_rest else None)),
+            ("rest stamp (ns)", str(self._rest.sample.stamp_ns) if self._rest.at_rest
+             else ""),
             ("predictions_made", str(self.predictions_made)),
             ("requests_coalesced", str(self.requests_coalesced)),
             ("inputs_rejected", str(self.inputs_rejected)),
             *((f"rejected {k}", str(n)) for k, n in self.rejected_by_kind.items()),
+            # Of those, refused by the plausibility gates (tracking/gates.py).
+            *((f"implausible {k}", str(n)) for k, n in self._gates.refused.items()),
             ("inputs_out_of_order", str(self.out_of_order)),
+            ("ranges too close (-Inf)", str(self.range_meanings[TOO_CLOSE])),
+            ("ranges without return (+Inf)", str(self.range_meanings[NO_RETURN])),
             ("prediction_errors", str(self.prediction_errors)),
             ("resets", str(self.resets)),
             ("last_reset", self.last_reset),
