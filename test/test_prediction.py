@@ -118,14 +118,25 @@ def test_shear_dominance_grows_with_impact_speed(params):
     assert 0.4 < shares[0] < 0.6 and shares[-1] > 0.8
 
 
-def test_forces_balance_the_motion(params):
-    """m (g - du/dt) = N = normal + shear at every sample, (2.1)."""
-    r = predict(params, impact_speed=20)
-    p = r.profile
-    m, g = params.anchor_mass, params.gravity
-    assert np.allclose(m * (g - p.acceleration), p.normal_force + p.shear_force,
-                       rtol=1e-10, atol=1e-6)
-    assert np.array_equal(p.deceleration, -p.acceleration)
+@pytest.mark.parametrize("form", ["paper", "area_weighted"])
+def test_forces_balance_the_motion(params, form):
+    """The profile's forces and du/dt at its own states (d, u) are the model's, evaluated
+    independently: the reference solver's per-point quadrature of the tractions (2.14),
+    (2.15) and the added mass (none of resistance.py), with the added-mass reaction
+    M_a du/dt at the profile's du/dt in the normal part."""
+    from anchor_predictor.physics.reference_solver import DirectModel
+
+    p = params.updated({"model.traction_integral": form})
+    prof = predict(p, impact_speed=20).profile
+    direct = DirectModel(p)
+    n = len(prof.time)
+    for i in sorted({1, n // 8, n // 3, n // 2, (3 * n) // 4, n - 2, n - 1}):
+        d, u, a = float(prof.depth[i]), float(prof.speed[i]), float(prof.acceleration[i])
+        assert a == pytest.approx(direct.acceleration(d, u), rel=1e-6, abs=1e-6), i
+        normal0, shear = direct.static_forces(d, u)
+        normal = normal0 + direct.added_mass(d) * a
+        assert prof.normal_force[i] == pytest.approx(normal, rel=1e-6), i
+        assert prof.shear_force[i] == pytest.approx(shear, rel=1e-6), i
 
 
 def test_profile_grid_and_units(params):
