@@ -10,17 +10,22 @@ from anchor_predictor.ros.domain import (DEMO_FIRST, DEMO_LAST, FIRST, LAST, SAF
                                          claim_domain, domain_rotation)
 
 
-def test_rotation_visits_every_id_once():
-    count = LAST - FIRST + 1
-    start = FIRST + os.getpid() % count
-    assert domain_rotation(start) == [FIRST + (start - FIRST + k) % count
-                                      for k in range(count)]
-    assert domain_rotation(57, step=37)[1:] == [FIRST + (57 - FIRST + k * 37) % count
-                                               for k in range(1, count)]
-    for args in ((start,), (57, 37)):
-        assert sorted(domain_rotation(*args)) == list(range(FIRST, LAST + 1))
-    assert domain_rotation(DEMO_FIRST, first=DEMO_FIRST, last=DEMO_LAST) == list(
-        range(DEMO_FIRST, DEMO_LAST + 1))
+@pytest.mark.parametrize("step", [1, 37])
+def test_rotation_visits_every_id_once(step):
+    """Properties only: every id of the pool once, from the given start on, and runs
+    from distinct starts apart at every position (two claimers never try the same id
+    in lock-step)."""
+    pool = list(range(FIRST, LAST + 1))
+    runs = {start: domain_rotation(start, step=step) for start in pool}
+    for start, run in runs.items():
+        assert run[0] == start
+        assert len(run) == len(pool) and sorted(run) == pool
+    for a in pool:
+        for b in pool:
+            if a != b:
+                assert all(x != y for x, y in zip(runs[a], runs[b])), (a, b, step)
+    demo = domain_rotation(90, step=step, first=DEMO_FIRST, last=DEMO_LAST)
+    assert demo[0] == 90 and sorted(demo) == list(range(DEMO_FIRST, DEMO_LAST + 1))
 
 
 def test_domains_handed_out_avoid_the_ephemeral_port_range():
