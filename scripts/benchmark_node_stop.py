@@ -1,0 +1,82 @@
+#!/usr/bin/env python3
+"""Stop latency of the anchor_predictor node: seconds from SIGINT/SIGTERM to exit, for a
+node that is up ("ready" logged) and for one still loading rclpy, numpy and scipy.
+Exit status 1 if a stop of a node that is up takes 1 s or more (the figure test_node.py
+only bounds loosely, at 10 s, so that it cannot flap on a loaded machine).
+
+    .venv/bin/python scripts/benchmark_node_stop.py [--runs 5]
+
+Runs the node as its console script, on loopback only, in a ROS domain of its own
+(claimed like the demo's when ROS_DOMAIN_ID is unset).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import signal
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parent.parent
+os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+os.environ.pop("ROS_STATIC_PEERS", None)
+os.environ.setdefault("ROS_LOG_DIR", tempfile.mkdtemp(prefix="anchor_bench_roslog_"))
+sys.path.insert(0, str(REPO))
+from anchor_predictor.ros.demo import claim_domain  # noqa: E402
+
+_LOCK = None
+if not os.environ.get("ROS_DOMAIN_ID"):
+    domain, _LOCK = claim_domain()
+    os.environ["ROS_DOMAIN_ID"] = str(domain)
+NODE = Path(sys.executable).parent / "anchor_predictor_node"
+
+
+def stop_seconds(sig: int, when_up: bool, log: Path) -> tuple[float, int]:
+    with log.open("w") as out:
+        proc = subprocess.Popen([str(NODE), "--ros-args", "--params-file",
+                                 str(REPO / "config" / "params.yaml")],
+                                stdout=out, stderr=subprocess.STDOUT)
+        deadline = time.monotonic() + 60.0
+        if when_up:
+            while "ready:" not in log.read_text() and time.monotonic() < deadline:
+                time.sleep(0.01)
+            time.sleep(0.5)
+        else:
+            while time.monotonic() < deadline and proc.poll() is None:
+                with open(f"/proc/{proc.pid}/maps") as maps:
+                    if any("_rclpy_pybind11" in line for line in maps):
+                        break
+                time.sleep(0.001)
+        started = time.monotonic()
+        proc.send_signal(sig)
+        code = proc.wait(30.0)
+        return time.monotonic() - started, code
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--runs", type=int, default=5)
+    args = parser.parse_args()
+    worst_up = 0.0
+    with tempfile.TemporaryDirectory() as tmp:
+        for when_up in (True, False):
+            for sig in (signal.SIGINT, signal.SIGTERM):
+                results = [stop_seconds(sig, when_up, Path(tmp) / "node.log")
+                           for _ in range(args.runs)]
+                seconds = [s for s, _ in results]
+                codes = sorted({c for _, c in results})
+                print(f"{'up' if when_up else 'loading':8s} {sig.name:8s} stop: median "
+                      f"{statistics.median(seconds):.3f} s, max {max(seconds):.3f} s, "
+                      f"exit status {codes}")
+                if when_up:
+                    worst_up = max(worst_up, max(seconds))
+    return 0 if worst_up < 1.0 else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
