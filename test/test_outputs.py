@@ -2,6 +2,8 @@
 
 import subprocess
 import sys
+import time
+from pathlib import Path
 
 import pytest
 
@@ -48,11 +50,95 @@ def test_status_fields(name, full, hardware_id):
     assert outputs.diagnostics_stamp_ns(-5) == 0
 
 
-def test_output_topics_and_qos():
-    assert list(outputs.OUTPUTS) == ["profile", "final_depth", "impact_speed",
-                                     "/diagnostics"]
-    assert all(spec == outputs.LATCHED for _, spec in list(outputs.OUTPUTS.values())[:3])
-    assert outputs.OUTPUTS["/diagnostics"][1] == outputs.QosSpec(True, False, 10)
+def _absolute(topic: str, namespace: str) -> str:
+    return topic if topic.startswith("/") else f"{namespace}/{topic}"
+
+
+def test_the_node_publishes_exactly_the_outputs_with_their_qos(tmp_path):
+    """Over DDS, from a second node in another process: the node (in namespace /outq)
+    publishes on exactly the topics of OUTPUTS (besides the standard /rosout and
+    /parameter_events), each with its type and the reliability and durability of its
+    QoS (the history depth is not carried by discovery: the bag test below checks it)."""
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.qos import DurabilityPolicy, ReliabilityPolicy
+    from rclpy.signals import SignalHandlerOptions
+
+    from .test_node import NodeProcess
+
+    namespace = "/outq"
+    want = {_absolute(t, namespace): (msgtype, spec)
+            for t, (msgtype, spec) in outputs.OUTPUTS.items()}
+    proc = NodeProcess(tmp_path / "node.log", "-r", f"__ns:={namespace}")
+    context = Context()
+    rclpy.init(context=context, signal_handler_options=SignalHandlerOptions.NO)
+    observer = rclpy.create_node("outputs_observer", context=context)
+    try:
+        def graph():
+            if ("anchor_predictor", namespace) not in \
+                    observer.get_node_names_and_namespaces():
+                return {}, {t: [] for t in want}
+            by_node = dict(observer.get_publisher_names_and_types_by_node(
+                "anchor_predictor", namespace))
+            infos = {t: [i for i in observer.get_publishers_info_by_topic(t)
+                         if (i.node_name, i.node_namespace) == ("anchor_predictor",
+                                                                 namespace)]
+                     for t in want}
+            return by_node, infos
+
+        deadline = time.monotonic() + 30.0
+        while True:
+            by_node, infos = graph()
+            if (set(want) <= set(by_node) and all(infos.values())) \
+                    or time.monotonic() > deadline:
+                break
+            time.sleep(0.1)
+    finally:
+        observer.destroy_node()
+        rclpy.shutdown(context=context)
+        code, _ = proc.stop()
+    assert code == 0, proc.output()
+    assert set(by_node) - {"/rosout", "/parameter_events"} == set(want), by_node
+    for topic, (msgtype, spec) in want.items():
+        assert by_node[topic] == [msgtype], topic
+        (info,) = infos[topic]
+        assert info.topic_type == msgtype, topic
+        assert info.qos_profile.reliability == (
+            ReliabilityPolicy.RELIABLE if spec.reliable else ReliabilityPolicy.BEST_EFFORT), \
+            topic
+        assert info.qos_profile.durability == (
+            DurabilityPolicy.TRANSIENT_LOCAL if spec.transient_local
+            else DurabilityPolicy.VOLATILE), topic
+
+
+def test_the_replay_writes_exactly_the_outputs_with_their_qos(tmp_path):
+    """The replay's output bag, its metadata.yaml read as plain YAML: exactly the topics
+    of OUTPUTS (absolute), each with its type and one offered QoS profile of keep-last
+    history with the depth, reliability and durability of OUTPUTS."""
+    import yaml
+
+    from anchor_predictor import replay
+
+    sample = Path(__file__).resolve().parent.parent / "data" / "sample_installation" / "mcap"
+    assert replay.main([str(sample), "--out", str(tmp_path / "out")]) == 0
+    info = yaml.safe_load((tmp_path / "out" / "metadata.yaml").read_text())
+    topics = {t["topic_metadata"]["name"]: t["topic_metadata"]
+              for t in info["rosbag2_bagfile_information"]["topics_with_message_count"]}
+    want = {_absolute(t, ""): value for t, value in outputs.OUTPUTS.items()}
+    assert set(topics) == set(want)
+    for topic, (msgtype, spec) in want.items():
+        meta = topics[topic]
+        assert meta["type"] == msgtype, topic
+        qos = meta["offered_qos_profiles"]
+        if isinstance(qos, str):        # older rosbag2 metadata: a YAML string
+            qos = yaml.safe_load(qos)
+        (offered,) = qos
+        assert (offered["history"], offered["depth"]) in (("keep_last", spec.depth),
+                                                           (1, spec.depth)), topic
+        assert offered["reliability"] in (("reliable", 1) if spec.reliable
+                                          else ("best_effort", 2)), topic
+        assert offered["durability"] in (("transient_local", 1) if spec.transient_local
+                                         else ("volatile", 2)), topic
 
 
 def test_stamp_conversions_round_trip():
