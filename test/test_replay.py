@@ -8,6 +8,7 @@ runs the console script itself.
 
 from __future__ import annotations
 
+import re
 import shutil
 import subprocess
 import sys
@@ -382,20 +383,87 @@ def test_outputs_are_filled_exactly_as_the_node_fills_them(replayed, params):
 # -- summary, CSV, plot, the console script ----------------------------------------------
 
 
-def test_summary_csv_and_plot(tmp_path, capsys):
+_QUANTITY = re.compile(r"(-?\d+(?:\.\d+)?) (m/s|m|s)\b")
+
+
+def quantities(line: str) -> list[tuple[float, str]]:
+    """The (value, unit) pairs of a summary line, in order."""
+    return [(float(v), unit) for v, unit in _QUANTITY.findall(line)]
+
+
+def summary_sections(out: str) -> dict[str, list[str]]:
+    """The summary's lines by what they are about (loose keys, not the wording): a
+    prediction is a header line with its state and an indented line with its result."""
+    keys = {"inputs": "inputs", "predictions": "predictions", "final prediction": "final",
+            "above the mudline": "above", "after impact": "measured"}
+    sections, current = {}, None
+    for line in out.splitlines():
+        if line.startswith(" ") and current is not None:
+            sections[current].append(line)
+            continue
+        current = next((key for words, key in keys.items() if words in line), None)
+        if current is not None:
+            sections.setdefault(current, []).append(line)
+    return sections
+
+
+def test_summary_csv_and_plot(tmp_path, capsys, replayed, params, sample_soil):
+    """The summary's numbers and structure against independent truth: the input bag's
+    counts and stamps, the states this file derives from the inputs itself
+    (expected_states), the library's prediction from those states, and the output bag;
+    a rewording does not fail it, a wrong number does."""
     status, out, err = run_cli(capsys, SAMPLE / "mcap", "--csv", tmp_path / "p.csv",
                                "--plot", tmp_path / "p.png")
     assert status == 0
-    assert "inputs read: 320 (/drop_height 78, /speed 241, /soil 1)" in out
-    assert "predictions made: 166" in out
-    # The last state is dead-reckoned in the clay; the last one above the mudline too.
-    assert "final prediction (from the state stamped 12.045 s into the bag: tip 39.466 m " \
-           "below the mudline by dead reckoning, downward speed 0.000 m/s):\n" \
-           "  final tip depth 39.466 m, rest in 0.000 s\n" in out
-    assert "last prediction above the mudline (from the state stamped 7.698 s into the " \
-           "bag: height 1.443 m, downward speed 20.256 m/s):\n  final tip depth 39.325 m, " \
-           "impact speed 20.708 m/s" in out
-    assert "measured after impact" in out
+    inputs = read_all(SAMPLE / "mcap")
+    start_ns = min(raw.timestamp for raw, _ in inputs)
+    sections = summary_sections(out)
+    assert {"inputs", "predictions", "final", "above", "measured"} <= set(sections), out
+    # Inputs read: the total and one count per input topic, as the bag holds them.
+    (line,) = sections["inputs"]
+    per_topic = {t: int(n) for t, n in re.findall(r"(/\w+) (\d+)", line)}
+    counts = {}
+    for raw, _ in inputs:
+        counts[raw.topic] = counts.get(raw.topic, 0) + 1
+    assert per_topic == counts and int(re.search(r"\d+", line)[0]) == len(inputs)
+    # Predictions: as many as the output bag has final depths (one per state).
+    final_depths = [m.data for raw, m in read_all(replayed["mcap"])
+                    if raw.topic == "/final_depth"]
+    states = expected_states(inputs)
+    (line,) = sections["predictions"]
+    assert int(re.search(r"\d+", line)[0]) == len(final_depths) == len(states)
+    site = params.updated(sample_soil)
+
+    # The final prediction: from the last state, dead-reckoned in the clay.
+    head, result = sections["final"]
+    kind, _, s_stamp, depth, u, _ = states[-1]
+    assert kind == "soil"
+    (t, ts), (tip, tm), (speed, us) = quantities(head)
+    assert (ts, tm, us) == ("s", "m", "m/s")
+    assert t == pytest.approx((s_stamp - start_ns) / 1e9, abs=5e-4)
+    assert tip == pytest.approx(depth, abs=5e-4) and speed == pytest.approx(u, abs=5e-4)
+    expected = predict(site, tip_depth=depth, speed=u)
+    (final, fm), (rest, rs) = quantities(result)
+    assert (fm, rs) == ("m", "s")
+    assert final == pytest.approx(expected.final_depth, abs=5e-4) == final_depths[-1]
+    assert rest == pytest.approx(expected.time_to_rest, abs=5e-4)
+
+    # The last prediction above the mudline: the last altimeter state, earlier.
+    head, result = sections["above"]
+    kind, h_stamp, s_stamp, height, u, soiled = [s for s in states
+                                                 if s[0] == "altimeter"][-1]
+    assert soiled
+    (t_above, _), (h, hm), (speed, _) = quantities(head)
+    assert hm == "m" and t_above < t
+    assert t_above == pytest.approx((max(h_stamp, s_stamp) - start_ns) / 1e9, abs=5e-4)
+    assert h == pytest.approx(height, abs=5e-4) and speed == pytest.approx(u, abs=5e-4)
+    expected = predict(site, drop_height=height, speed=u)
+    got = quantities(result)
+    assert [unit for _, unit in got] == ["m", "m/s", "s", "s"]
+    want = (expected.final_depth, expected.impact_speed, expected.time_to_impact,
+            expected.time_to_rest)
+    for (value, _), truth in zip(got, want):
+        assert value == pytest.approx(truth, abs=5e-4), (got, want)
     rows = (tmp_path / "p.csv").read_text().splitlines()
     assert rows[0].split(",") == list(replay.PREDICTION_COLUMNS)
     assert len(rows) == 1 + 166
@@ -410,6 +478,10 @@ def test_summary_csv_and_plot(tmp_path, capsys):
     assert soil[0] == "bag_time_s,depth_m,measured_speed_m_s,predicted_speed_m_s"
     table = np.array([[float(v) for v in line.split(",")] for line in soil[1:]])
     assert len(table) > 30
+    # The measured-after-impact line: its sample count and rest depth are this file's.
+    (line,) = sections["measured"]
+    assert int(re.search(r"\d+", line)[0]) == len(table)
+    assert quantities(line)[-1] == (pytest.approx(table[-1, 1], abs=5e-3), "m")
     assert np.all(np.diff(table[:, 1]) > 0)            # deeper with time, to rest
     # Truth = model: the measured speed follows the prediction to within the noise.
     assert np.median(np.abs(table[:, 2] - table[:, 3])) < 0.3
