@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
 """Stop latency of the anchor_predictor node: seconds from SIGINT/SIGTERM to exit, for a
-node that is up ("ready" logged) and for one still loading rclpy, numpy and scipy.
-Exit status 1 if a stop of a node that is up takes 1 s or more (the figure test_node.py
-only bounds loosely, at 10 s, so that it cannot flap on a loaded machine).
+node that is up ("ready" logged) and for one still loading rclpy, numpy and scipy; and of
+``anchor-replay --play --loop`` on SIGINT while it plays. Exit status 1 if a stop of a
+node that is up takes 1 s or more, or one of the player 2 s or more (the figures that
+test_node.py and test_replay_live.py only bound loosely, at 10 s, so that they cannot
+flap on a loaded machine).
 
     .venv/bin/python scripts/benchmark_node_stop.py [--runs 5]
 
@@ -58,6 +60,18 @@ def stop_seconds(sig: int, when_up: bool, log: Path) -> tuple[float, int]:
         return time.monotonic() - started, code
 
 
+def player_stop_seconds() -> tuple[float, int]:
+    proc = subprocess.Popen([str(NODE.parent / "anchor-replay"),
+                             str(REPO / "data" / "sample_installation" / "mcap"), "--play",
+                             "--loop", "--wait", "0"], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    time.sleep(3.0)     # up and playing (a benchmark may assume; the test observes it)
+    started = time.monotonic()
+    proc.send_signal(signal.SIGINT)
+    proc.communicate(timeout=30.0)
+    return time.monotonic() - started, proc.returncode
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=5)
@@ -75,7 +89,11 @@ def main() -> int:
                       f"exit status {codes}")
                 if when_up:
                     worst_up = max(worst_up, max(seconds))
-    return 0 if worst_up < 1.0 else 1
+        results = [player_stop_seconds() for _ in range(args.runs)]
+        seconds = [s for s, _ in results]
+        print(f"player   SIGINT   stop: median {statistics.median(seconds):.3f} s, max "
+              f"{max(seconds):.3f} s, exit status {sorted({c for _, c in results})}")
+    return 0 if worst_up < 1.0 and max(seconds) < 2.0 else 1
 
 
 if __name__ == "__main__":

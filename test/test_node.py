@@ -507,6 +507,10 @@ def test_heave_of_hanging_anchor_is_no_error(side, params):
 # and its status is -9), not one that is slow. The tight figure (< 1 s) is measured and
 # printed by scripts/benchmark_node_stop.py.
 STOP_BOUND_S = 10.0
+# A signal while the node still loads is acted on once rclpy is initialised and the
+# node made (main carries on to spin_until, which returns at once): about 1.5-2.5 s on
+# the loaded VM (scripts/benchmark_node_stop.py), hence a bound of 30 s there.
+STARTUP_STOP_BOUND_S = 30.0
 
 
 def test_sigint_and_sigterm_exit_clean(tmp_path, side):
@@ -553,7 +557,7 @@ def _signal_while_loading(tmp_path: Path, command, sig, attempt: int):
             and time.monotonic() < deadline:
         time.sleep(0.001)
     sent_ns = time.time_ns()
-    code, _ = proc.stop(sig, timeout=STOP_BOUND_S)
+    code, _ = proc.stop(sig, timeout=STARTUP_STOP_BOUND_S)
     return code, proc.output(), sent_ns
 
 

@@ -10,6 +10,7 @@ offline replay's last.
 
 from __future__ import annotations
 
+import re
 import signal
 import subprocess
 import sys
@@ -220,14 +221,29 @@ def test_replaying_again_and_looping_reset_the_nodes_inputs(node, listener, offl
     assert "jumped back" in status["last_reset"]
 
 
-def test_play_stops_cleanly_on_sigint(node):
+# The player sees a stop within its 1 / clock_rate sleep and then waits 0.5 s for reliable
+# samples in flight: about 0.6 s. The bound is STOP_BOUND_S = 10 s, over 10x that on the
+# 2-core VM (up to 1.7x slower), so that it cannot flap; a player that ignores the signal
+# is killed at the bound and fails. The tight figure: scripts/benchmark_node_stop.py.
+STOP_BOUND_S = 10.0
+
+
+def test_play_stops_cleanly_on_sigint(node, listener):
+    """SIGINT while the player is observed playing (the node predicts from its
+    messages), not after a sleep that assumes it."""
+    listener.clear()
     process = subprocess.Popen([str(BIN / "anchor-replay"), str(SAMPLE), "--play",
                                 "--loop", "--wait", "0"], stdout=subprocess.PIPE,
                                stderr=subprocess.PIPE, text=True)
-    time.sleep(2.0)
-    sent = time.monotonic()
-    process.send_signal(signal.SIGINT)
-    out, err = process.communicate(timeout=10)
+    try:
+        assert listener.wait_for(lambda p, f, s: len(p) >= 3, 60.0), "nothing played"
+        assert process.poll() is None
+        process.send_signal(signal.SIGINT)
+        out, err = process.communicate(timeout=STOP_BOUND_S)
+    finally:
+        if process.poll() is None:
+            process.kill()
+            process.communicate()
     assert process.returncode == 0, err
-    assert time.monotonic() - sent < 2.0
-    assert "Traceback" not in err and "played" in out
+    assert "Traceback" not in err
+    assert int(re.search(r"played (\d+) messages", out)[1]) > 0, out
