@@ -6,6 +6,7 @@ round-trip), and bad parameter files to one-line messages with exit status 2.
 
 import csv
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -145,14 +146,41 @@ def test_module_form_gives_the_same_output():
 
 # --- text summary ------------------------------------------------------------------------
 
+_QUANTITY = re.compile(r"(-?\d+\.\d+) (m/s|m|s)\b")
+
+
+def case_summaries(out: str) -> list[list[tuple[float, str]]]:
+    """Per case (a block whose title line is not indented, other than the parameters),
+    the (value, unit) pairs of its summary lines above the profile table, in order: the
+    numbers and their structure, not the wording."""
+    cases = []
+    for block in out.split("\n\n"):
+        lines = block.splitlines()
+        if not lines or lines[0].startswith((" ", "Parameters")):
+            continue
+        summary = lines[1:next((i for i, ln in enumerate(lines) if "profile" in ln),
+                               len(lines))]
+        cases.append([(float(v), unit) for ln in summary for v, unit in
+                      _QUANTITY.findall(ln)])
+    return cases
+
+
+def assert_quantities(got, want):
+    """Printed to 3 decimals: within 5e-4 of the library's values, units as stated."""
+    assert [unit for _, unit in got] == [unit for _, unit in want], got
+    for (value, _), (truth, _) in zip(got, want):
+        assert value == pytest.approx(truth, abs=5e-4), (got, want)
+
+
 def test_text_summary_shows_the_results_with_units(params):
     proc = run("--impact-speed", 20)
     assert proc.returncode == 0 and proc.stderr == ""
     out = proc.stdout
     r = predict(params, impact_speed=20.0)
-    assert f"{r.final_depth:.3f} m" in out
-    assert f"{r.time_to_rest:.3f} s" in out
-    assert f"{r.max_speed:.3f} m/s at tip depth {r.depth_at_max_speed:.3f} m" in out
+    (case,) = case_summaries(out)
+    assert_quantities(case, [(r.impact_speed, "m/s"), (r.final_depth, "m"),
+                             (r.time_to_rest, "s"), (r.max_speed, "m/s"),
+                             (r.depth_at_max_speed, "m")])
     header = next(line for line in out.splitlines() if "time s" in line)
     for unit in ("depth m", "speed m/s", "decel m/s^2", "normal kN", "shear kN"):
         assert unit in header
@@ -170,10 +198,13 @@ def test_text_summary_of_a_drop_has_the_fall_and_a_phase_column(params):
     proc = run("--drop-height", 30, 60)
     assert proc.returncode == 0
     out = proc.stdout
-    for h in (30.0, 60.0):
+    cases = case_summaries(out)
+    assert len(cases) == 2
+    for h, case in zip((30.0, 60.0), cases):
         r = predict(params, drop_height=h)
-        assert f"time to impact      {r.time_to_impact:9.3f} s" in out
-        assert f"impact speed        {r.impact_speed:9.3f} m/s" in out
+        assert_quantities(case, [(r.time_to_impact, "s"), (r.impact_speed, "m/s"),
+                                 (r.final_depth, "m"), (r.time_to_rest, "s"),
+                                 (r.max_speed, "m/s"), (r.depth_at_max_speed, "m")])
     lines = out.splitlines()
     header = next(line for line in lines if "time s" in line)
     assert header.rstrip().endswith("phase")
