@@ -681,18 +681,17 @@ def test_diagnostics_status_is_computed_under_the_publishing_lock(tmp_path, para
 
 def test_worker_survives_a_failing_status_publish(in_process_node):
     """In process: /diagnostics publishing raises (not while stopping); the worker logs
-    it and serves the next request instead of dying silently."""
+    it and serves the next requests instead of dying silently: three heights, three
+    predictions, each waited for (observed), none assumed after a sleep."""
     node = in_process_node
 
     def broken(msg):
         raise RuntimeError("publish failed")
     node._diag_pub.publish = broken
-    for n, height in enumerate((20.0, 18.0), start=1):
+    for n, height in enumerate((20.0, 18.0, 16.0), start=1):
         now = node.get_clock().now().nanoseconds
         assert node.tracker.height(now, height, now).requested
         deadline = time.monotonic() + 10.0
         while node.tracker.predictions_made < n and time.monotonic() < deadline:
             time.sleep(0.01)
-        assert node.tracker.predictions_made == n
-    time.sleep(0.1)
-    assert node._worker.is_alive()
+        assert node.tracker.predictions_made == n, (n, node.tracker.last_error)
