@@ -490,7 +490,14 @@ def test_unexpected_exception_in_a_callback_is_counted_not_raised(in_process_nod
     assert node.tracker.rejected_by_kind["soil"] == 1
     assert node.tracker.rejected_by_kind["parameter"] >= 1
     assert "unexpected RuntimeError" in node.tracker.last_error
-    assert node._worker.is_alive()
+    # The node still serves: the tracker mended, a height gives a prediction.
+    del node.tracker.height
+    msg.header.stamp = node.get_clock().now().to_msg()
+    node._on_height(msg)
+    deadline = time.monotonic() + 10.0
+    while node.tracker.predictions_made < 1 and time.monotonic() < deadline:
+        time.sleep(0.01)
+    assert node.tracker.predictions_made == 1
 
 
 def test_heave_of_hanging_anchor_is_no_error(side, params):
