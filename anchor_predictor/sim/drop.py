@@ -147,13 +147,15 @@ class SimulatedDrop:
 
 
 def soil_message_text(params: Parameters) -> str:
-    """The ``soil`` topic text for a parameter set: YAML, every ``soil.*`` name to its value.
+    """The ``soil`` topic text for a parameter set: YAML, every ``soil.*`` name to its value
+    (lists for a site profile; an empty profile array, the linear default, is left out).
 
     Example: ``"soil.adhesion_factor: 0.4\\nsoil.density: 2000.0\\n..."``; the node
     applies it as a (here complete) soil update.
     """
-    values = {spec.name: params[spec.name] for spec in SCHEMA
-              if spec.name.startswith("soil.")}
+    values = {spec.name: list(value) if isinstance(value, tuple) else value
+              for spec in SCHEMA if spec.name.startswith("soil.")
+              for value in [params[spec.name]] if value != ()}
     return yaml.safe_dump(values, default_flow_style=False, sort_keys=True)
 
 
