@@ -384,10 +384,11 @@ class PredictorNode(Node):
 def main(args: list[str] | None = None) -> int:
     """Console script ``anchor_predictor_node``; exit status 0 on SIGINT/SIGTERM."""
     stop = runtime.init_with_stop_signals(args)
-    rclpy.logging.get_logger(NODE_NAME).info("rclpy initialised")  # start-up observable
     # The executor and the worker share the GIL; at the default 5 ms switch interval a
     # waiting thread can stall that long, which is most of the latency budget.
     sys.setswitchinterval(0.0005)
+    # Start-up observable (test_node.py): rclpy is up, the node not made yet.
+    rclpy.logging.get_logger(NODE_NAME).info("rclpy initialised")
     node = None
     status = 0
     try:
