@@ -290,14 +290,13 @@ def test_replay_api_records_match_the_output_bag(replayed, params):
 
 @pytest.mark.parametrize("storage", STORAGES)
 def test_output_bag_is_read_by_rosbags_and_rclpy(storage, replayed):
-    import importlib
-
     from rclpy.serialization import deserialize_message
+    from diagnostic_msgs.msg import DiagnosticArray
+    from std_msgs.msg import Float64
+    from trajectory_msgs.msg import JointTrajectory
 
-    # Every output topic's rclpy class, from its type name (whatever OUTPUTS holds).
-    classes = {topic: getattr(importlib.import_module(msgtype.rsplit("/", 1)[0].replace(
-        "/", ".")), msgtype.rsplit("/", 1)[1]) for topic, msgtype in
-        replay.OUTPUT_TYPES.items()}
+    classes = {"/profile": JointTrajectory, "/final_depth": Float64,
+               "/impact_speed": Float64, "/diagnostics": DiagnosticArray}
     with bags.BagReader(replayed[storage]) as reader:
         assert reader.storage == storage
         assert {t: i.msgtype for t, i in reader.topics.items()} == replay.OUTPUT_TYPES
@@ -312,7 +311,7 @@ def test_output_bag_is_read_by_rosbags_and_rclpy(storage, replayed):
                     [p.positions[0] for p in ours.points]
             elif raw.topic == "/diagnostics":
                 assert theirs.status[0].message == ours.status[0].message
-            elif raw.topic in ("/final_depth", "/impact_speed"):
+            else:
                 assert theirs.data == ours.data
             count += 1
         assert count == reader.message_count > 0
