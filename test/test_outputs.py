@@ -80,9 +80,9 @@ def test_the_node_publishes_exactly_the_outputs_with_their_qos(tmp_path):
                 return {}, {t: [] for t in want}
             by_node = dict(observer.get_publisher_names_and_types_by_node(
                 "anchor_predictor", namespace))
+            ours = ("anchor_predictor", namespace)
             infos = {t: [i for i in observer.get_publishers_info_by_topic(t)
-                         if (i.node_name, i.node_namespace) == ("anchor_predictor",
-                                                                 namespace)]
+                         if (i.node_name, i.node_namespace) == ours]
                      for t in want}
             return by_node, infos
 
@@ -133,8 +133,8 @@ def test_the_replay_writes_exactly_the_outputs_with_their_qos(tmp_path):
         if isinstance(qos, str):        # older rosbag2 metadata: a YAML string
             qos = yaml.safe_load(qos)
         (offered,) = qos
-        assert (offered["history"], offered["depth"]) in (("keep_last", spec.depth),
-                                                           (1, spec.depth)), topic
+        history = (offered["history"], offered["depth"])
+        assert history in (("keep_last", spec.depth), (1, spec.depth)), topic
         assert offered["reliability"] in (("reliable", 1) if spec.reliable
                                           else ("best_effort", 2)), topic
         assert offered["durability"] in (("transient_local", 1) if spec.transient_local
