@@ -32,6 +32,7 @@ ROS_MODULES = frozenset({"test_node.py", "test_replay_live.py", "test_node_demo.
                          "test_colcon.py"})
 # Single tests in otherwise pure modules that import rclpy (module::test name).
 ROS_TESTS = frozenset({
+    "test_outputs.py::test_the_node_publishes_exactly_the_outputs_with_their_qos",
     "test_replay.py::test_output_bag_is_read_by_rosbags_and_rclpy",
     "test_replay.py::test_outputs_are_filled_exactly_as_the_node_fills_them",
     "test_replay.py::test_play_of_an_unreadable_bag_is_a_clear_error",  # --play loads rclpy
