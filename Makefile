@@ -32,6 +32,7 @@ bench: $(STAMP)
 	$(PY) scripts/benchmark_model.py
 	$(PY) scripts/benchmark_replay.py
 	$(PY) scripts/benchmark_node_latency.py
+	$(PY) scripts/benchmark_node_stop.py
 
 clean:
 	rm -rf $(VENV) build install log out .pytest_cache
