@@ -38,15 +38,15 @@ def test_profile_contents_are_the_prediction_with_times_rounded_to_the_ns():
                                                   prediction.impact_speed)
 
 
-@pytest.mark.parametrize("name,full,hardware_id", [
-    ("anchor_predictor", None, "/anchor_predictor"),
-    ("anchor_predictor", "/vessel/anchor_predictor", "/vessel/anchor_predictor"),
-])
-def test_status_fields(name, full, hardware_id):
+@pytest.mark.parametrize("full", [None, "/vessel/anchor_predictor"])
+def test_status_fields(full):
+    # Named as diagnostic_updater names its tasks: the full node name, namespace included.
     status = Status(WARN, "waiting for drop_height", (("resets", "0"),))
-    fields = outputs.status_fields(status, name, full)
-    assert fields == (WARN, "anchor_predictor: prediction", "waiting for drop_height",
-                      hardware_id, [("resets", "0")])
+    fields = (outputs.status_fields(status) if full is None
+              else outputs.status_fields(status, full))
+    full = full or "/anchor_predictor"
+    assert fields == (WARN, f"{full}: prediction", "waiting for drop_height", full,
+                      [("resets", "0")])
     assert outputs.diagnostics_stamp_ns(-5) == 0
 
 
