@@ -616,8 +616,11 @@ def test_sim_time_stamps_and_backward_jump_resets(tmp_path, params):
         second = predict(params, drop_height=25.0, speed=0.0)
         assert other.wait_depth(second.final_depth, every=lambda: feed(looped, 25.0))
         assert other.spin_until(lambda: other.profiles[-1].header.stamp == looped, 5.0)
-        status = other.wait_status("predicting")
-        assert status is not None and int(values_of(status)["resets"]) >= 1
+        # The newest status that counts the reset (one published just before the
+        # looped inputs were handled would not yet): waited for, not taken as it comes.
+        status = other.wait_status("predicting",
+                                   check=lambda s: int(values_of(s)["resets"]) >= 1)
+        assert status is not None, other.diagnostics[-1]
         assert "jumped back" in values_of(status)["last_reset"]
         stamp, _ = other.diagnostics[-1]
         assert stamp.sec < 100, "diagnostics not stamped in bag time"
