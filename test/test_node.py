@@ -442,7 +442,11 @@ def test_bad_measurement_rejected_and_node_keeps_answering(side, node_proc, para
 
     status = side.wait_status(words, every=send_bad)
     assert status is not None and status.level == b"\x01", words
-    assert len(side.depths) == count, "a rejected input produced a prediction"
+    # A good state still in flight when the wait above ended may come in late; any
+    # other depth is a prediction from the rejected input (height 25 m, speed 3 m/s up).
+    late = side.depths[count:]
+    assert all(d == good.final_depth for d in late), ("a rejected input produced a "
+                                                      "prediction", late)
     assert words.split(":")[0] in node_proc.output()  # the log line
     # A refused sample changes nothing: a stale one once reset all inputs first.
     assert values_of(status)["resets"] == resets
