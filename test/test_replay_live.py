@@ -209,7 +209,9 @@ def test_replaying_again_and_looping_reset_the_nodes_inputs(node, listener, offl
     stamps = [s for s, _ in profiles]
     jumps = [i for i in range(1, len(stamps)) if stamps[i] < stamps[i - 1]]
     assert len(jumps) == 1
-    assert stamps.count(first.request.stamp_ns) == 2
+    # The pass after the rewind predicts the hanging anchor again. (The first pass's
+    # first height can meet a node whose clock still stands at the previous run's end.)
+    assert first.request.stamp_ns in stamps[jumps[0]:]
     assert all(made_offline(depth, finals[made] | offline_site_soil[made])
                for made, depth in profiles)
     # After the soil message every pass predicts exactly as the offline replay.
