@@ -37,7 +37,6 @@ from rclpy.duration import Duration  # noqa: E402
 from rclpy.exceptions import ParameterException  # noqa: E402
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor  # noqa: E402
 from rclpy.node import Node  # noqa: E402
-from rclpy.parameter import Parameter  # noqa: E402
 from rclpy.qos_overriding_options import QoSOverridingOptions  # noqa: E402
 from nav_msgs.msg import Path as PathMsg  # noqa: E402
 from rclpy._rclpy_pybind11 import RCLError  # noqa: E402
@@ -50,11 +49,12 @@ from anchor_predictor.cdr import joint_trajectory_cdr, path_cdr  # noqa: E402
 from anchor_predictor.physics.parameters import (NODE_NAME, ParameterError,  # noqa: E402
                                                  make_parameters, model_values)
 from anchor_predictor.physics.prediction import PredictionError  # noqa: E402
-from anchor_predictor.ros.callbacks import FLOAT_NAMES, OUR_NAMES  # noqa: E402
+from anchor_predictor.ros.callbacks import OUR_NAMES  # noqa: E402
 from anchor_predictor.ros.callbacks import ParameterCallbacks  # noqa: E402
 from anchor_predictor.ros.callbacks import guarded as _guarded  # noqa: E402
 from anchor_predictor.ros.band_worker import BandWorker  # noqa: E402
-from anchor_predictor.ros.descriptors import declarations  # noqa: E402
+from anchor_predictor.ros.descriptors import (as_declared_type, declarations,  # noqa: E402
+                                              format_value, model_parameter)
 from anchor_predictor.ros.messages import diagnostic_array  # noqa: E402
 from anchor_predictor.ros.qos import input_qos, qos_profile  # noqa: E402
 from anchor_predictor.ros.rejection_log import RejectionLog  # noqa: E402
@@ -71,7 +71,6 @@ from anchor_predictor.tracking import (HEIGHT, PARAMETER, SOIL, SPEED,  # noqa: 
 # rejection_log.reason_key) is logged at most this often (s); another reason at once.
 LOG_REPEAT_S = 2.0
 _OUR_NAMES = OUR_NAMES
-_FLOAT_NAMES = FLOAT_NAMES
 
 
 class PredictorNode(ParameterCallbacks, Node):
@@ -95,11 +94,13 @@ class PredictorNode(ParameterCallbacks, Node):
             settings = Settings.from_values(values)
         except ParameterError as exc:
             raise StartupError(f"parameter refused at start: {exc}") from None
-        # A params file may write 100000 for a float; store it as the double it is.
-        integers = [Parameter(n, Parameter.Type.DOUBLE, float(v)) for n, v in values.items()
-                    if n in _FLOAT_NAMES and isinstance(v, int)]
-        if integers:
-            self.set_parameters(integers)
+        # A params file may write 100000 for a float or [0, 5] for a double array (and
+        # an empty default declares as a byte array); store each as the double (array)
+        # it is.
+        retyped = [p for p in (as_declared_type(self.get_parameter(n)) for n in _OUR_NAMES)
+                   if p.type_ != self.get_parameter(p.name).type_]
+        if retyped:
+            self.set_parameters(retyped)
 
         self.tracker = Tracker(params, settings)
         self._diag_lock = threading.Lock()
@@ -197,8 +198,7 @@ class PredictorNode(ParameterCallbacks, Node):
         self._setting_kind = SOIL
         try:
             result = self.set_parameters_atomically(
-                [Parameter(name, Parameter.Type.DOUBLE, value)
-                 for name, value in changes.items()])
+                [model_parameter(name, value) for name, value in changes.items()])
         finally:
             self._setting_kind = PARAMETER
         if not result.successful:
@@ -206,7 +206,7 @@ class PredictorNode(ParameterCallbacks, Node):
             self._after_input(Outcome(False, SOIL, result.reason))
             return
         self.get_logger().info("soil updated: " + ", ".join(
-            f"{name} = {value:g}" for name, value in changes.items()))
+            f"{name} = {format_value(value)}" for name, value in changes.items()))
         self._publish_status()
 
     def _after_input(self, outcome: Outcome) -> None:
@@ -343,6 +343,8 @@ def main(args: list[str] | None = None) -> int:
     # The executor and the worker share the GIL; at the default 5 ms switch interval a
     # waiting thread can stall that long, which is most of the latency budget.
     sys.setswitchinterval(0.0005)
+    # Start-up observable (test_node.py): rclpy is up, the node not made yet.
+    rclpy.logging.get_logger(NODE_NAME).info("rclpy initialised")
     node = None
     status = 0
     try:

@@ -282,7 +282,8 @@ class Tracker(Health):
                                       prediction.time_to_rest,
                                       None if prediction.time_to_impact is None
                                       else float(prediction.time_to_impact),
-                                      prediction.max_speed, compute_s)
+                                      prediction.max_speed, compute_s,
+                                      bool(prediction.beyond_profile))
             return self.last_result
 
     def run_pending(self) -> tuple[Request, Prediction | None, str] | None:
