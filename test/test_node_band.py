@@ -127,3 +127,25 @@ def test_no_band_topics_without_varied_parameters(tmp_path):
         s.close()
         proc.stop()
         lock.close()
+
+
+def test_uncertainty_set_at_runtime_changes_the_band(side, band_params_file):
+    """ros2 param set (atomically: the lists must agree) re-runs the prediction; the band
+    of the new settings follows."""
+    from rclpy.parameter import Parameter
+
+    client = side.parameters()
+    result = side.call(client.set_parameters_atomically([
+        Parameter("uncertainty.parameters", Parameter.Type.STRING_ARRAY,
+                  ["soil.rate_parameter"]),
+        Parameter("uncertainty.cov", Parameter.Type.DOUBLE_ARRAY, [0.3]),
+        Parameter("uncertainty.samples", Parameter.Type.INTEGER, 1024)]))
+    assert result.result.successful, result.result.reason
+    params = load_parameters(band_params_file).updated({
+        "uncertainty.parameters": ["soil.rate_parameter"], "uncertainty.cov": [0.3],
+        "uncertainty.samples": 1024})
+    expected = predict_band(params, drop_height=14.0, speed=2.0)
+    assert side.wait_band(expected, every=lambda: side.publish_state(14.0, -2.0))
+    bad = side.call(client.set_parameters_atomically([
+        Parameter("uncertainty.cov", Parameter.Type.DOUBLE_ARRAY, [0.3, 0.2])]))
+    assert not bad.result.successful and "uncertainty.cov has 2 values" in bad.result.reason

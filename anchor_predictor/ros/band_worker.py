@@ -25,11 +25,8 @@ class BandWorker:
     """
 
     def __init__(self, node, frame_id, published, log):
-        qos = {t: qos_profile(spec) for t, (_, spec) in band_outputs.BAND_OUTPUTS.items()}
-        self._depth_pubs = [node.create_publisher(Float64, t, qos[t])
-                            for t in band_outputs.FINAL_DEPTH_TOPICS]
-        topic = band_outputs.PROFILE_BAND_TOPIC
-        self._profile_pub = node.create_publisher(JointTrajectory, topic, qos[topic])
+        self._node = node
+        self._depth_pubs = self._profile_pub = None
         self.slot = band_outputs.BandSlot()
         self._process = BandProcess()
         self._frame_id, self._published, self._log = frame_id, published, log
@@ -55,6 +52,7 @@ class BandWorker:
                 if done.band is None:
                     self._log(f"band failed: {done.error}")
                 else:
+                    self._create_publishers()
                     for pub, value in zip(self._depth_pubs,
                                           band_outputs.final_depths(done.band)):
                         pub.publish(Float64(data=value))
@@ -65,6 +63,16 @@ class BandWorker:
             except Exception as exc:  # noqa: BLE001 -- the band worker lives on
                 if not self._stopping:
                     self._log(f"band worker: unexpected {type(exc).__name__}: {exc}")
+
+    def _create_publishers(self) -> None:
+        """At the first band: a node that computes none offers no band topics."""
+        if self._profile_pub is not None:
+            return
+        qos = {t: qos_profile(spec) for t, (_, spec) in band_outputs.BAND_OUTPUTS.items()}
+        self._depth_pubs = [self._node.create_publisher(Float64, t, qos[t])
+                            for t in band_outputs.FINAL_DEPTH_TOPICS]
+        topic = band_outputs.PROFILE_BAND_TOPIC
+        self._profile_pub = self._node.create_publisher(JointTrajectory, topic, qos[topic])
 
     def close(self, timeout: float) -> None:
         self._stopping = True
