@@ -33,7 +33,8 @@ if str(REPO) not in sys.path:  # run as a script from a source tree
 from anchor_predictor.physics.parameters import (SCHEMA, ParameterSpec,  # noqa: E402
                                                  read_parameter_file)
 from anchor_predictor.tracking import outputs  # noqa: E402
-from anchor_predictor.tracking import tracker as tracking  # noqa: E402
+from anchor_predictor import tracking  # noqa: E402
+from anchor_predictor.tracking.health import REJECTION_HOLD_S  # noqa: E402
 
 REGENERATE = "python scripts/doc_tables.py"
 BLOCK = re.compile(r"(<!-- BEGIN generated: (?P<name>[a-z_]+) -->\n)(?P<body>.*?)"
@@ -52,10 +53,16 @@ def _table(header: list[str], rows: list[list[str]]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _number_or_text(value) -> str:
+    if isinstance(value, str):
+        return f"`{value}`"
+    if isinstance(value, (tuple, list)):
+        return "[" + ", ".join(f"{v:g}" for v in value) + "]"
+    return f"{value:g}"
+
+
 def _default(spec: ParameterSpec) -> str:
-    if spec.default is None:
-        return "required"
-    return f"`{spec.default}`" if isinstance(spec.default, str) else f"{spec.default:g}"
+    return "required" if spec.default is None else _number_or_text(spec.default)
 
 
 def _bundled() -> dict:
@@ -63,9 +70,7 @@ def _bundled() -> dict:
 
 
 def _value(value) -> str:
-    if value is None:
-        return "-"
-    return f"`{value}`" if isinstance(value, str) else f"{value:g}"
+    return "-" if value is None else _number_or_text(value)
 
 
 def parameters() -> str:
@@ -98,7 +103,11 @@ OUTPUT_MEANING = {
     outputs.FINAL_DEPTH_TOPIC: "predicted tip depth at rest (m)",
     outputs.IMPACT_SPEED_TOPIC: "predicted downward speed when the tip reaches the "
                                 "mudline (m/s); not published for a state in the soil",
-    outputs.DIAGNOSTICS_TOPIC: "one status, `<node name>" + outputs.STATUS_SUFFIX + "`",
+    outputs.PATH_TOPIC: "the profile as poses: one per point, position.z = minus the "
+                        "tip depth (z up), stamped state stamp + time_from_start",
+    outputs.DIAGNOSTICS_TOPIC: "one status, `<full node name>" + outputs.STATUS_SUFFIX
+                               + "` (e.g. `/anchor_predictor" + outputs.STATUS_SUFFIX
+                               + "`)",
 }
 
 
@@ -203,7 +212,7 @@ STATUS_SITUATIONS = (
     (_s_failed, "the model cannot predict from the state with these parameters (e.g. a "
                 "soil too weak to stop the anchor); until the next successful prediction"),
     (_s_rejected, "a bad input (`drop_height`, `speed`, `soil`, `parameter`); until the "
-                  f"next accepted input of that kind, at most {tracking.REJECTION_HOLD_S:g} "
+                  f"next accepted input of that kind, at most {REJECTION_HOLD_S:g} "
                   "s of node time"),
     (_s_waiting_height, "no height yet, or since a reset"),
     (_s_stale, "nothing fresh on any input"),

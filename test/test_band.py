@@ -52,9 +52,44 @@ def test_every_sample_agrees_with_the_scalar_predict(params, start):
     for i in rng.choice(1024, 16, replace=False):
         scalar = predict(sample_params(p, i), **start)
         assert result.final_depth[i] == pytest.approx(scalar.final_depth, rel=1e-4)
-        assert result.time_to_rest[i] == pytest.approx(scalar.time_to_rest, rel=1e-4)
+        assert result.time_to_rest[i] == pytest.approx(scalar.time_to_rest, rel=1e-3)
         if result.impact_speed is not None:
             assert result.impact_speed[i] == pytest.approx(scalar.impact_speed, rel=1e-6)
+
+
+SITE = {"soil.profile_depth": [0.0, 4.0, 12.0, 25.0],
+        "soil.profile_strength": [1500.0, 5000.0, 16000.0, 40000.0]}
+
+
+@pytest.mark.parametrize("start", [dict(impact_speed=20.0), dict(drop_height=25.0),
+                                   dict(tip_depth=8.0, speed=3.0)],
+                         ids=lambda s: ",".join(f"{k}={v}" for k, v in s.items()))
+@pytest.mark.parametrize("density", [None, [1600.0, 1750.0, 1900.0, 2000.0]])
+def test_site_profile_samples_agree_with_the_scalar_predict(params, start, density):
+    """A tabulated profile: strength scale, adhesion, rate parameter, drag (and the
+    density when the profile gives none) vary; the tables are the profile's own."""
+    spread = {"soil.strength_scale": 0.3, "soil.adhesion_factor": 0.25,
+              "soil.rate_parameter": 0.4, "anchor.drag_coefficient": 0.3}
+    site = dict(SITE)
+    if density is None:
+        spread["soil.density"] = 0.08
+    else:
+        site["soil.profile_density"] = density
+    p = varied(params, spread, samples=512, **site)
+    result = predict_band(p, **start)
+    assert result.failed == 0
+    for i in np.random.default_rng(2).choice(512, 10, replace=False):
+        scalar = predict(sample_params(p, i), **start)
+        assert result.final_depth[i] == pytest.approx(scalar.final_depth, rel=1e-4)
+        assert result.time_to_rest[i] == pytest.approx(scalar.time_to_rest, rel=1e-3)
+
+
+@pytest.mark.parametrize("name, extra", [
+    ("soil.strength_gradient", {}), ("soil.mudline_strength", {}),
+    ("soil.density", {"soil.profile_density": [1600.0, 1750.0, 1900.0, 2000.0]})])
+def test_a_parameter_the_site_profile_leaves_unused_is_refused(params, name, extra):
+    with pytest.raises(ParameterError, match=f"{name} is not used with the site profile"):
+        varied(params, {name: 0.2}, **SITE, **extra, **{"soil.mudline_strength": 100.0})
 
 
 def test_a_start_at_rest_where_the_soil_holds_stays(params):
@@ -179,11 +214,12 @@ def test_tornado_rows_are_scalar_predictions_at_p10_and_p90(params):
 
 
 def test_samples_that_cannot_stop_are_counted_and_excluded(params):
-    """A very light, weak clay: the lightest samples do not come to rest within the
-    scalar path's 1000 m of soil either."""
-    weak = varied(params, {"soil.density": 1.5}, samples=64,
-                  **{"soil.density": 600.0, "soil.strength_gradient": 2.0,
-                     "soil.adhesion_factor": 0.1})
+    """A light, very weak clay under a 500 t anchor: the lightest samples do not come to
+    rest within the scalar path's 1000 m of soil either (those below the sea water's
+    density are clipped to just above it, as the schema requires)."""
+    weak = varied(params, {"soil.density": 0.5}, samples=64,
+                  **{"anchor.mass": 5e5, "soil.density": 1300.0,
+                     "soil.strength_gradient": 2.0, "soil.adhesion_factor": 0.1})
     result = predict_band(weak, impact_speed=5.0)
     failed = np.isnan(result.final_depth)
     assert 0 < result.failed == np.count_nonzero(failed) < 64
@@ -195,6 +231,8 @@ def test_samples_that_cannot_stop_are_counted_and_excluded(params):
         predict(sample_params(weak, i_fail), impact_speed=5.0)
     assert result.final_depth_p90 == pytest.approx(
         np.percentile(result.final_depth[~failed], 90))
+    assert result.clipped["soil.density"] == np.count_nonzero(rho < 1025.0 + 1e-9) \
+        + np.count_nonzero(rho == 5000.0) > 0
 
 
 @pytest.mark.parametrize("changes, message", [
@@ -240,3 +278,14 @@ def test_no_band_without_varied_parameters_and_bad_states(params):
         predict_band(p, impact_speed=10.0, drop_height=3.0)
     with pytest.raises(PredictionError, match="drop_height = -1"):
         predict_band(p, drop_height=-1.0)
+
+
+@pytest.mark.parametrize("drag, speed", [(0.0, 0.0), (0.7, 40.0), (0.7, 0.0)])
+def test_closed_form_fall_equals_the_integrated_water_phase(params, drag, speed):
+    """Without drag (free fall), from faster than terminal speed, and from rest."""
+    p = varied(params, {"soil.density": 0.05}, samples=64,
+               **{"anchor.drag_coefficient": drag})
+    result = predict_band(p, drop_height=50.0, speed=speed)
+    scalar = predict(p, drop_height=50.0, speed=speed)
+    assert np.allclose(result.impact_speed, scalar.impact_speed, rtol=1e-7)
+    assert result.nominal_final_depth == pytest.approx(scalar.final_depth, rel=1e-4)

@@ -8,6 +8,7 @@ runs the console script itself.
 
 from __future__ import annotations
 
+import re
 import shutil
 import subprocess
 import sys
@@ -162,14 +163,19 @@ def expected_states(inputs):
     height and the tip depth dead-reckoned from that height is below the mudline, the
     soil state (tip depth, the newest sample's speed). The dead reckoning: the
     trapezoidal rule over the stamps of the samples newer than the height, from the
-    speed interpolated at the height's stamp. Nothing is coalesced offline: each new
-    state is one prediction. The sample has no gap and no zero range."""
+    speed interpolated at the height's stamp. Rest: once the soil state has come with
+    |vz| <= node.speed_noise (0.2 m/s) on every speed sample for node.rest_time (0.5 s
+    of stamps), that state is held and no new state follows (no new height comes after
+    it in the sample). Nothing is coalesced offline: each new state is one prediction.
+    The sample has no gap and no zero range."""
     states, height, got, soil = [], None, [], False
+    quiet_since, held = None, None
     for raw, m in inputs:
         if raw.topic == "/drop_height":
             height = (stamp(m.header), float(m.range))
         elif raw.topic == "/speed":
             got.append((stamp(m.header), max(-m.twist.linear.z, 0.0)))
+            vz = m.twist.linear.z
         else:
             soil = True
         if height is None:
@@ -194,6 +200,15 @@ def expected_states(inputs):
         if state is None:
             near = min(got, key=lambda s: abs(s[0] - t_h)) if got else None
             state = ("altimeter", t_h, near and near[0], h, near[1] if near else 0.0, soil)
+        if held is not None:
+            continue
+        if raw.topic == "/speed":
+            if state[0] == "soil" and abs(vz) <= 0.2:
+                quiet_since = got[-1][0] if quiet_since is None else quiet_since
+                if got[-1][0] - quiet_since >= 0.5e9:
+                    held = state
+            else:
+                quiet_since = None
         if not states or states[-1] != state:
             states.append(state)
     return states
@@ -248,7 +263,8 @@ def test_every_input_state_gets_exactly_the_library_prediction(storage, replayed
     assert next(impacts, None) is None
     assert used_heights == heights
     # Statuses, stamped in bag time: the last one counts every prediction and, the
-    # altimeter silent in the clay, says it predicts from dead reckoning.
+    # altimeter silent in the clay, says the anchor is at rest there, its final state
+    # (dead-reckoned) held.
     diags = by_topic["/diagnostics"]
     assert diags and all(raw.timestamp == stamp(m.header) for raw, m in diags)
     last_raw, last_msg = diags[-1]
@@ -259,9 +275,9 @@ def test_every_input_state_gets_exactly_the_library_prediction(storage, replayed
         raw.timestamp <= last_raw.timestamp for raw, _ in profiles) > len(profiles) - 25
     assert values["requests_coalesced"] == "0"
     assert float(values["compute_time (ms)"]) > 0    # timed, as in the node
-    assert last.level == 0 and last.message == ("predicting in the soil (dead reckoning "
-                                                "from the last altimeter reading)")
-    assert values["state source"] == "dead reckoning"
+    assert last.level == 0 and last.message.startswith("at rest in the soil")
+    assert values["state source"] == "dead reckoning" and values["at_rest"] == "true"
+    assert int(values["rest stamp (ns)"]) == states[-1][2]
     assert values["impact_speed (m/s)"] == f"{by_topic['/impact_speed'][-1][1].data:.4f}"
 
 
@@ -273,8 +289,8 @@ def test_replay_api_records_match_the_output_bag(replayed, params):
     profiles = [m for raw, m in read_all(replayed["mcap"]) if raw.topic == "/profile"]
     assert [stamp(m.header) for m in profiles] == [r.request.stamp_ns for r in run.records]
     # The last prediction is from the tip at rest in the clay, dead-reckoned over the
-    # 2.4 s of penetration and 2 s at rest: near the simulated truth (the IMU's noise
-    # and drift integrated, and the resting noise rectified by the heave rule).
+    # 2.4 s of penetration and the 0.5 s (node.rest_time) it takes to find it at rest,
+    # then held: near the simulated truth (the IMU's noise and drift integrated).
     with bags.BagReader(SAMPLE / "mcap") as reader:
         truth = float(reader.custom_data["truth_final_depth_m"])
     final = run.final
@@ -292,10 +308,12 @@ def test_output_bag_is_read_by_rosbags_and_rclpy(storage, replayed):
     from rclpy.serialization import deserialize_message
     from diagnostic_msgs.msg import DiagnosticArray
     from std_msgs.msg import Float64
+    from nav_msgs.msg import Path
     from trajectory_msgs.msg import JointTrajectory
 
     classes = {"/profile": JointTrajectory, "/final_depth": Float64,
-               "/impact_speed": Float64, "/diagnostics": DiagnosticArray}
+               "/impact_speed": Float64, "/predicted_path": Path,
+               "/diagnostics": DiagnosticArray}
     with bags.BagReader(replayed[storage]) as reader:
         assert reader.storage == storage
         assert {t: i.msgtype for t, i in reader.topics.items()} == replay.OUTPUT_TYPES
@@ -310,6 +328,11 @@ def test_output_bag_is_read_by_rosbags_and_rclpy(storage, replayed):
                     [p.positions[0] for p in ours.points]
             elif raw.topic == "/diagnostics":
                 assert theirs.status[0].message == ours.status[0].message
+            elif raw.topic == "/predicted_path":
+                assert [p.pose.position.z for p in theirs.poses] == \
+                    [p.pose.position.z for p in ours.poses]
+                assert [p.header.stamp.nanosec for p in theirs.poses] == \
+                    [p.header.stamp.nanosec for p in ours.poses]
             else:
                 assert theirs.data == ours.data
             count += 1
@@ -338,6 +361,7 @@ def test_outputs_are_filled_exactly_as_the_node_fills_them(replayed, params):
     messages as the output bag holds (compared after CDR round trips)."""
     from diagnostic_msgs.msg import DiagnosticArray
     from rclpy.serialization import deserialize_message
+    from nav_msgs.msg import Path
     from std_msgs.msg import Float64
     from trajectory_msgs.msg import JointTrajectory
 
@@ -351,25 +375,32 @@ def test_outputs_are_filled_exactly_as_the_node_fills_them(replayed, params):
     fake = SimpleNamespace(tracker=SimpleNamespace(settings=settings, stopped=False,
                                                    status=run.tracker.status),
                            _profile_pub=sink, _depth_pub=sink, _impact_pub=sink,
-                           _diag_pub=sink, _diag_lock=__import__("threading").Lock(),
+                           _path_pub=sink, _diag_pub=sink,
+                           _diag_lock=__import__("threading").Lock(),
                            _status_gate=StatusGate(), get_name=lambda: "anchor_predictor",
+                           _band=SimpleNamespace(values=lambda: ()),
                            get_fully_qualified_name=lambda: "/anchor_predictor",
                            _now_ns=lambda: run.end_ns)
     above = [r for r in run.records if not r.request.in_soil][-1]
     for record, points in ((above, 302), (run.records[-1], 201)):
         published.clear()
         node.PredictorNode._publish_prediction(fake, record.request, record.prediction)
+        # The node publishes profile and path as CDR bytes; the rest as rclpy messages.
         # rclpy's generated __eq__ compares every field (its CDR leaves padding undefined).
-        assert published[0] == deserialize_message(
+        profile, path = (deserialize_message(data, cls)
+                         for data, cls in zip(published[:2], (JointTrajectory, Path)))
+        assert profile == deserialize_message(
             replay.profile_cdr(record.request, record.prediction, settings.frame_id),
             JointTrajectory)
-        assert published[1] == deserialize_message(
+        assert path == deserialize_message(
+            replay.path_cdr(record.request, record.prediction, settings.frame_id), Path)
+        assert published[2] == deserialize_message(
             replay.float64_cdr(record.prediction.final_depth), Float64)
-        assert len(published[0].points) == points
+        assert len(profile.points) == len(path.poses) == points
         if record.request.in_soil:   # no impact speed from the soil: none published
-            assert len(published) == 2
+            assert len(published) == 3
         else:
-            assert published[2:] == [deserialize_message(
+            assert published[3:] == [deserialize_message(
                 replay.float64_cdr(record.prediction.impact_speed), Float64)]
     published.clear()
     node.PredictorNode._publish_status(fake, force=True)
@@ -382,34 +413,105 @@ def test_outputs_are_filled_exactly_as_the_node_fills_them(replayed, params):
 # -- summary, CSV, plot, the console script ----------------------------------------------
 
 
-def test_summary_csv_and_plot(tmp_path, capsys):
+_QUANTITY = re.compile(r"(-?\d+(?:\.\d+)?) (m/s|m|s)\b")
+
+
+def quantities(line: str) -> list[tuple[float, str]]:
+    """The (value, unit) pairs of a summary line, in order."""
+    return [(float(v), unit) for v, unit in _QUANTITY.findall(line)]
+
+
+def summary_sections(out: str) -> dict[str, list[str]]:
+    """The summary's lines by what they are about (loose keys, not the wording): a
+    prediction is a header line with its state and an indented line with its result."""
+    keys = {"inputs": "inputs", "predictions": "predictions", "final prediction": "final",
+            "above the mudline": "above", "after impact": "measured"}
+    sections, current = {}, None
+    for line in out.splitlines():
+        if line.startswith(" ") and current is not None:
+            sections[current].append(line)
+            continue
+        current = next((key for words, key in keys.items() if words in line), None)
+        if current is not None:
+            sections.setdefault(current, []).append(line)
+    return sections
+
+
+def test_summary_csv_and_plot(tmp_path, capsys, replayed, params, sample_soil):
+    """The summary's numbers and structure against independent truth: the input bag's
+    counts and stamps, the states this file derives from the inputs itself
+    (expected_states), the library's prediction from those states, and the output bag;
+    a rewording does not fail it, a wrong number does."""
     status, out, err = run_cli(capsys, SAMPLE / "mcap", "--csv", tmp_path / "p.csv",
                                "--plot", tmp_path / "p.png")
     assert status == 0
-    assert "inputs read: 320 (/drop_height 78, /speed 241, /soil 1)" in out
-    assert "predictions made: 166" in out
-    # The last state is dead-reckoned in the clay; the last one above the mudline too.
-    assert "final prediction (from the state stamped 12.045 s into the bag: tip 39.466 m " \
-           "below the mudline by dead reckoning, downward speed 0.000 m/s):\n" \
-           "  final tip depth 39.466 m, rest in 0.000 s\n" in out
-    assert "last prediction above the mudline (from the state stamped 7.698 s into the " \
-           "bag: height 1.443 m, downward speed 20.256 m/s):\n  final tip depth 39.325 m, " \
-           "impact speed 20.708 m/s" in out
-    assert "measured after impact" in out
+    inputs = read_all(SAMPLE / "mcap")
+    start_ns = min(raw.timestamp for raw, _ in inputs)
+    sections = summary_sections(out)
+    assert {"inputs", "predictions", "final", "above", "measured"} <= set(sections), out
+    # Inputs read: the total and one count per input topic, as the bag holds them.
+    (line,) = sections["inputs"]
+    per_topic = {t: int(n) for t, n in re.findall(r"(/\w+) (\d+)", line)}
+    counts = {}
+    for raw, _ in inputs:
+        counts[raw.topic] = counts.get(raw.topic, 0) + 1
+    assert per_topic == counts and int(re.search(r"\d+", line)[0]) == len(inputs)
+    # Predictions: as many as the output bag has final depths (one per state).
+    final_depths = [m.data for raw, m in read_all(replayed["mcap"])
+                    if raw.topic == "/final_depth"]
+    states = expected_states(inputs)
+    (line,) = sections["predictions"]
+    assert int(re.search(r"\d+", line)[0]) == len(final_depths) == len(states)
+    site = params.updated(sample_soil)
+
+    # The final prediction: from the last state, dead-reckoned in the clay.
+    head, result = sections["final"]
+    kind, _, s_stamp, depth, u, _ = states[-1]
+    assert kind == "soil"
+    (t, ts), (tip, tm), (speed, us) = quantities(head)
+    assert (ts, tm, us) == ("s", "m", "m/s")
+    assert t == pytest.approx((s_stamp - start_ns) / 1e9, abs=5e-4)
+    assert tip == pytest.approx(depth, abs=5e-4) and speed == pytest.approx(u, abs=5e-4)
+    expected = predict(site, tip_depth=depth, speed=u)
+    (final, fm), (rest, rs) = quantities(result)
+    assert (fm, rs) == ("m", "s")
+    assert final == pytest.approx(expected.final_depth, abs=5e-4) == final_depths[-1]
+    assert rest == pytest.approx(expected.time_to_rest, abs=5e-4)
+
+    # The last prediction above the mudline: the last altimeter state, earlier.
+    head, result = sections["above"]
+    kind, h_stamp, s_stamp, height, u, soiled = [s for s in states
+                                                 if s[0] == "altimeter"][-1]
+    assert soiled
+    (t_above, _), (h, hm), (speed, _) = quantities(head)
+    assert hm == "m" and t_above < t
+    assert t_above == pytest.approx((max(h_stamp, s_stamp) - start_ns) / 1e9, abs=5e-4)
+    assert h == pytest.approx(height, abs=5e-4) and speed == pytest.approx(u, abs=5e-4)
+    expected = predict(site, drop_height=height, speed=u)
+    got = quantities(result)
+    assert [unit for _, unit in got] == ["m", "m/s", "s", "s"]
+    want = (expected.final_depth, expected.impact_speed, expected.time_to_impact,
+            expected.time_to_rest)
+    for (value, _), truth in zip(got, want):
+        assert value == pytest.approx(truth, abs=5e-4), (got, want)
     rows = (tmp_path / "p.csv").read_text().splitlines()
     assert rows[0].split(",") == list(replay.PREDICTION_COLUMNS)
-    assert len(rows) == 1 + 166
+    assert len(rows) == 1 + 136
     table = [dict(zip(replay.PREDICTION_COLUMNS, row.split(","))) for row in rows[1:]]
     soil_rows = [r for r in table if r["source"] == "dead reckoning"]
-    assert len(soil_rows) == 86 and soil_rows == table[-86:]
+    assert len(soil_rows) == 56 and soil_rows == table[-56:]
     assert all(r["drop_height_m"] == r["impact_speed_m_s"] == r["time_to_impact_s"] == ""
                and float(r["tip_depth_m"]) > 0 for r in soil_rows)
     assert all(r["tip_depth_m"] == "" and float(r["impact_speed_m_s"]) > 0
-               for r in table[:-86])
+               for r in table[:-56])
     soil = (tmp_path / "p_speed_depth.csv").read_text().splitlines()
     assert soil[0] == "bag_time_s,depth_m,measured_speed_m_s,predicted_speed_m_s"
     table = np.array([[float(v) for v in line.split(",")] for line in soil[1:]])
     assert len(table) > 30
+    # The measured-after-impact line: its sample count and rest depth are this file's.
+    (line,) = sections["measured"]
+    assert int(re.search(r"\d+", line)[0]) == len(table)
+    assert quantities(line)[-1] == (pytest.approx(table[-1, 1], abs=5e-3), "m")
     assert np.all(np.diff(table[:, 1]) > 0)            # deeper with time, to rest
     # Truth = model: the measured speed follows the prediction to within the noise.
     assert np.median(np.abs(table[:, 2] - table[:, 3])) < 0.3
@@ -422,7 +524,7 @@ def test_console_script_runs(tmp_path):
     result = subprocess.run([str(script), str(SAMPLE / "sqlite3"), "--out",
                              str(tmp_path / "o")], capture_output=True, text=True, timeout=120)
     assert result.returncode == 0, result.stderr
-    assert "predictions written: 166" in result.stdout
+    assert "predictions written: 136" in result.stdout
     assert (tmp_path / "o" / "metadata.yaml").is_file()
 
 

@@ -22,10 +22,10 @@ import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.stats import norm, qmc
+from scipy.special import ndtri
 
-from . import ensemble
-from .parameters import ALL_SPECS, Parameters
+from . import ensemble, speed_band, water
+from .parameters import ALL_SPECS, Parameters, has_profile
 from .prediction import (MAX_DEPTH_M, MAX_HEIGHT_M, MAX_SPEED_M_S, MAX_TIME_S,
                          MAX_TIP_DEPTH_M, PredictionError, _finite)
 from .resistance import PenetrationResistance
@@ -38,10 +38,10 @@ GRID_POINTS = 101
 # scalar prediction (docs/uncertainty.md), well inside the 1e-4 required.
 RTOL = 1e-6
 ATOL = (1e-6, 1e-6)
-# The speed band is taken over the first samples only (a Sobol prefix of 2^12 points is
+# The speed band is taken over the first samples only (a Sobol prefix of 2^11 points is
 # itself balanced): its percentiles move by far less than the band is wide.
-BAND_SAMPLES = 4096
-Z10, Z90 = float(norm.ppf(0.1)), float(norm.ppf(0.9))
+BAND_SAMPLES = 2048
+Z10, Z90 = float(ndtri(0.1)), float(ndtri(0.9))   # standard normal quantiles
 
 
 @dataclass(frozen=True)
@@ -101,12 +101,15 @@ class BandPrediction:
 
 def sobol_normals(dimensions: int, samples: int, seed: int) -> np.ndarray:
     """(samples, dimensions) standard normal deviates from scrambled Sobol points."""
+    # Imported here: scipy.stats takes about a second to import, and only building an
+    # ensemble needs it (not the node's start, nor the scalar model).
+    from scipy.stats import qmc
     engine = qmc.Sobol(d=dimensions, scramble=True, rng=np.random.default_rng(seed))
     with warnings.catch_warnings():
         # Balance is exact for powers of two only; other sizes are still well spread.
         warnings.simplefilter("ignore", UserWarning)
         points = engine.random(samples)
-    return norm.ppf(points)
+    return ndtri(points)
 
 
 def lognormal(nominal: float, cov: float, z):
@@ -114,12 +117,17 @@ def lognormal(nominal: float, cov: float, z):
     return nominal * np.exp(math.sqrt(math.log1p(cov * cov)) * np.asarray(z, float))
 
 
-def _clip(name: str, values: np.ndarray) -> tuple[np.ndarray, int]:
+def _clip(params: Parameters, name: str, values: np.ndarray) -> tuple[np.ndarray, int]:
+    """Values clipped to the parameter's range, and how many were outside: the schema's
+    range, for soil.density also above water.density (the schema's rule across them)."""
     spec = ALL_SPECS[name]
     low = -np.inf if spec.minimum is None else spec.minimum
     high = np.inf if spec.maximum is None else spec.maximum
+    low_inclusive = spec.minimum_inclusive
+    if name == "soil.density" and params.water_density >= low:
+        low, low_inclusive = params.water_density, False
     out = np.clip(values, low, high)
-    if not spec.minimum_inclusive:
+    if not low_inclusive:
         out = np.where(out <= low, np.nextafter(low, np.inf), out)
     return out, int(np.count_nonzero(out != values))
 
@@ -137,14 +145,14 @@ class Ensemble:
         z = sobol_normals(len(names), n, params.uncertainty_seed)
         values, self.clipped = {}, {}
         for j, name in enumerate(names):
-            values[name], self.clipped[name] = _clip(name, lognormal(params[name], cov[j],
-                                                                     z[:, j]))
+            values[name], self.clipped[name] = _clip(params, name, lognormal(
+                params[name], cov[j], z[:, j]))
         # Tornado rows: parameter j at its P10 and P90, the others nominal; then nominal.
         m = len(names)
         self.tornado_values = []
         for j, name in enumerate(names):
-            low, high = (float(_clip(name, lognormal(params[name], cov[j],
-                                                     np.array([q])))[0][0])
+            low, high = (float(_clip(params, name, lognormal(params[name], cov[j],
+                                                             np.array([q])))[0][0])
                          for q in (Z10, Z90))
             self.tornado_values.append((name, low, high))
         extra = {name: np.full(2 * m + 1, params[name]) for name in names}
@@ -166,31 +174,35 @@ class Ensemble:
         k = self._value(v, "soil.strength_gradient", count)
         alpha = self._value(v, "soil.adhesion_factor", count)
         scale = self._value(v, "soil.strength_scale", count)
-        # C = scale (su0 [(1 - alpha) Cn_su + alpha (Cn + Cs)_su] + k [same]_k).
-        unit = {}
-        for key, s0, kk in (("su", 1.0, 0.0), ("k", 0.0, 1.0)):
-            for a in (0.0, 1.0):
-                unit[key, a] = PenetrationResistance(p.updated({
-                    "soil.mudline_strength": s0, "soil.strength_gradient": kk,
-                    "soil.adhesion_factor": a, "soil.strength_scale": 1.0,
-                    "uncertainty.parameters": [], "uncertainty.cov": []}))
-        bases = [unit["su", 0.0], unit["su", 1.0], unit["k", 0.0], unit["k", 1.0]]
-        w = np.stack([scale * su0 * (1 - alpha), scale * su0 * alpha,
-                      scale * k * (1 - alpha), scale * k * alpha], axis=1)
-        # Fewest tables: an orthogonal basis of the weights' column space (rank <= 4).
+        # C = scale (su0 [(1 - alpha) Cn_su + alpha (Cn + Cs)_su] + k [same]_k), each
+        # table of a unit coefficient; a site profile is one unit profile (scale 1).
+        unit = {"soil.strength_scale": 1.0, "uncertainty.parameters": [],
+                "uncertainty.cov": []}
+        if has_profile(p):
+            bases = [PenetrationResistance(p.updated({**unit, "soil.adhesion_factor": a}))
+                     for a in (0.0, 1.0)]
+            w = np.stack([scale * (1 - alpha), scale * alpha], axis=1)
+        else:
+            bases = [PenetrationResistance(p.updated({
+                **unit, "soil.mudline_strength": s0, "soil.strength_gradient": kk,
+                "soil.adhesion_factor": a}))
+                for s0, kk in ((1.0, 0.0), (0.0, 1.0)) for a in (0.0, 1.0)]
+            w = np.stack([scale * su0 * (1 - alpha), scale * su0 * alpha,
+                          scale * k * (1 - alpha), scale * k * alpha], axis=1)
+        # Fewest tables: an orthogonal basis of the weights' column space.
         _, sv, vt = np.linalg.svd(w, full_matrices=False)
-        rank = int(np.count_nonzero(sv > 1e-12 * max(sv[0], 1e-300)))
+        rank = max(1, int(np.count_nonzero(sv > 1e-12 * max(sv[0], 1e-300))))
         vt = vt[:rank]
-        polys = [ensemble.strength_polys(res) for res in bases]
-        strength = [tuple(sum(vt[j, b] * polys[b][part] for b in range(4))
-                          for part in range(3)) for j in range(rank)]
+        polys = [ensemble.range_polys(res).strength() for res in bases]
+        strength = [ensemble.combine(polys, vt[j]) for j in range(rank)]
         self.tables = ensemble.SoilTables(nominal, strength)
+        # A site density profile is not varied (check_uncertainty refuses soil.density).
         self.density_ratio = rho / p.soil_density
         self.strength_weights = w @ vt.T
         self.rate_parameter = self._value(v, "soil.rate_parameter", count)
-        water = WaterColumn.from_parameters(p)
-        self.submerged_weight = water.submerged_weight_n
-        self.effective_mass = water.effective_mass_kg
+        column = WaterColumn.from_parameters(p)
+        self.submerged_weight = column.submerged_weight_n
+        self.effective_mass = column.effective_mass_kg
         cd = self._value(v, "anchor.drag_coefficient", count)
         # 1/2 rho_w C_D pi R^2, as water.WaterColumn.
         self.drag_factor = 0.5 * p.water_density * cd * math.pi * p.anchor_radius ** 2
@@ -225,7 +237,7 @@ def run(ens: Ensemble, d0: float, u0: float):
     count = len(ens.rate_parameter)
     impact = None
     if d0 < 0.0:
-        impact, t_imp = ensemble.water_fall(-d0, u0, ens.submerged_weight,
+        impact, t_imp = water.fall_per_drag(-d0, u0, ens.submerged_weight,
                                             ens.effective_mass, ens.drag_factor)
         u_soil, d_soil = impact, np.zeros(count)
     else:
@@ -271,12 +283,12 @@ def predict_band(params: Parameters, *, impact_speed: float | None = None,
     m = min(n, BAND_SAMPLES)
     ids, dd, uu, aa = soil.points
     keep = ids < m
-    speeds = ensemble.speed_on_grid((ids[keep], dd[keep], uu[keep], aa[keep]), m, grid)
+    speeds = speed_band.speed_on_grid((ids[keep], dd[keep], uu[keep], aa[keep]), m, grid)
     if d0 < 0.0:
         above = grid < 0.0
-        water = ensemble.water_speed(grid[above][None, :] - d0, u0, ens.submerged_weight,
-                                     ens.effective_mass, ens.drag_factor[:m, None])
-        speeds[:, above] = water
+        speeds[:, above] = water.speed_per_drag(grid[above][None, :] - d0, u0,
+                                                ens.submerged_weight, ens.effective_mass,
+                                                ens.drag_factor[:m, None])
     band_ok = ok[:m]
     band = np.percentile(speeds[band_ok], PERCENTILES, axis=0) if band_ok.any() else \
         np.full((3, GRID_POINTS), np.nan)

@@ -17,9 +17,8 @@ gather of the shared tables at each sample's depth and a few multiply-adds.
 
 The soil phase is the scalar solver's Dormand-Prince 5(4) step, step control and events
 (stop at u = 0, restarts at full embedment and at the rate-law threshold), applied to all
-samples at once, each with its own step size. The water phase is the closed form of
-``water`` (drag varies per sample): u^2(s) = v_t^2 + (u_0^2 - v_t^2) exp(-2 k s) and the
-time t = (k s + ln((1 + u/v_t) / (1 + u_0/v_t))) / (k v_t), k = rho_w C_D A / (2 m_eff).
+samples at once, each with its own step size. The water phase of the ensemble is the
+closed form (``water.fall_per_drag``); the speed band comes from ``speed_band``.
 
 Units: m, s, m/s, N, kg.
 """
@@ -43,50 +42,94 @@ _SAFETY, _MIN_FACTOR, _MAX_FACTOR, _ERR_EXP = 0.9, 0.2, 10.0, -0.2
 _FIELDS = ("lithostatic", "inertia", "added_mass", "strength_normal", "friction")
 
 
-def _polys(res: PenetrationResistance):
-    """(spline coefficients (intervals, 4, 5), value at h = 0, slope in h) of the five
-    coefficients of one resistance, the last two for the fully embedded anchor."""
-    column = {f: i for i, f in enumerate(("lithostatic", "inertia", "strength_normal",
-                                          "friction", "added_mass"))}
-    order = [column[f] for f in _FIELDS]
-    c = np.moveaxis(res._spline.c, 0, 1)[:, :, order]
-    at0, at1 = res._combine(res._full, 0.0), res._combine(res._full, 1.0)
-    v0 = np.array([float(getattr(at0, f)) for f in _FIELDS])
-    v1 = np.array([float(getattr(at1, f)) for f in _FIELDS])
-    return c, v0, v1 - v0
+@dataclass(frozen=True)
+class RangePolys:
+    """The five coefficients of one resistance (in _FIELDS order) as piecewise cubics:
+    ``entering`` (intervals, 4, 5) in s = sqrt(d) on the geometry table's intervals,
+    ``deep`` (intervals, 4, 5) in d on the site-profile range [length, switch) (none for
+    the linear profile) and, beyond, the affine ``value + slope (d - switch)``."""
+
+    entering: np.ndarray
+    deep: np.ndarray
+    deep_start: float
+    deep_step: float
+    switch: float
+    value: np.ndarray
+    slope: np.ndarray
+
+    def strength(self) -> "RangePolys":
+        """The same ranges for C_n + C_s alone (a field axis of length 1)."""
+        def tot(a):
+            return a[..., 3:4] + a[..., 4:5]
+        return RangePolys(tot(self.entering), tot(self.deep), self.deep_start,
+                          self.deep_step, self.switch, tot(self.value), tot(self.slope))
 
 
-def strength_polys(res: PenetrationResistance):
-    """The (spline coefficients (intervals, 4), value at h = 0, slope) of C_n + C_s."""
-    c, v0, s0 = _polys(res)
-    return c[:, :, 3] + c[:, :, 4], v0[3] + v0[4], s0[3] + s0[4]
+def combine(polys: list, weights) -> "RangePolys":
+    """sum_b weights[b] polys[b]: the tables of a linear combination (same ranges)."""
+    first = polys[0]
+
+    def total(name):
+        return sum(w * getattr(p, name) for w, p in zip(weights, polys))
+    return RangePolys(total("entering"), total("deep"), first.deep_start, first.deep_step,
+                      first.switch, total("value"), total("slope"))
+
+
+_RES_ORDER = ("lithostatic", "inertia", "strength_normal", "friction", "added_mass")
+
+
+def range_polys(res: PenetrationResistance) -> RangePolys:
+    """The coefficient tables of a resistance, as its scalar path evaluates them."""
+    order = [_RES_ORDER.index(f) for f in _FIELDS]
+    entering = np.moveaxis(res._spline.c, 0, 1)[:, :, order]
+    switch = res.switch_depth
+    if res._deep is not None:
+        deep = np.moveaxis(res._deep.c, 0, 1)[:, :, order]
+        knots = res._deep.x
+        start, step = float(knots[0]), float(knots[1] - knots[0])
+    else:
+        deep, start, step = np.zeros((0, 4, len(_FIELDS))), switch, 1.0
+    # Beyond: value0 + slope (h - h0), h = d - R/2; at d = switch + x.
+    value0, slope = res._value0[order], res._slope[order]
+    value = value0 + slope * (switch - res.half_radius - res._h0)
+    return RangePolys(entering, deep, start, step, switch, value, slope)
 
 
 class SoilTables:
     """The shared coefficient tables: A, B, M_a of the nominal resistance (scaled per
     sample by the density ratio) and strength tables T_b (C_n + C_s combinations, weighted
-    per sample), as cubics in s = sqrt(tip depth) on the nominal spline's intervals.
-
-    One more row holds the fully embedded anchor, where each coefficient is affine in
-    h = s^2 - R/2, i.e. the cubic 0 s^3 + slope s^2 + 0 s + (value - slope R/2) in s
-    itself: every sample then costs one gather and one Horner scheme.
+    per sample), as cubics on the nominal tables' intervals: in s = sqrt(tip depth) while
+    the anchor enters, in d on a site profile's range, and one last row for beyond, where
+    each coefficient is affine in d (0 x^3 + 0 x^2 + slope x + value, x = d - switch).
+    Every sample then costs one index, one gather and one Horner scheme whatever its depth.
     """
 
     def __init__(self, nominal: PenetrationResistance, strength: list):
-        c0, v0, s0 = _polys(nominal)
-        half = nominal.half_radius
-        cols = [c0[:, :, :3]] + [c[:, :, None] for c, _, _ in strength]
-        table = np.concatenate(cols, axis=2)                      # (intervals, 4, F)
-        full0 = np.concatenate([v0[:3], [v for _, v, _ in strength]])
-        slope = np.concatenate([s0[:3], [sl for _, _, sl in strength]])
-        beyond = np.stack([np.zeros_like(slope), slope, np.zeros_like(slope),
-                           full0 - slope * half])[None]
-        table = np.concatenate([table, beyond], axis=0)
+        base = range_polys(nominal)
+        parts = [base] + list(strength)
+
+        def cat(name, axis):
+            return np.concatenate([getattr(base, name)[..., :3]]
+                                  + [getattr(p, name) for p in strength], axis=axis)
+
+        value, slope = cat("value", 0), cat("slope", 0)
+        zeros = np.zeros_like(slope)
+        s_l = nominal.table.s_grid[-1]
+        # Without a site profile the beyond row follows the entering rows in s: with
+        # w = s - s_L, d - length = 2 s_L w + w^2 (one index rule for every depth).
+        self.beyond_in_s = base.deep.shape[0] == 0
+        beyond = (np.stack([zeros, slope, 2.0 * s_l * slope, value]) if self.beyond_in_s
+                  else np.stack([zeros, zeros, slope, value]))[None]
+        table = np.concatenate([cat("entering", 2), cat("deep", 2), beyond], axis=0)
+        assert all(p.deep.shape[0] == base.deep.shape[0] for p in parts)
         self.fields = table.shape[2]
         # (power, field, interval): a gather per power gives contiguous (field, n) rows.
         self.coef = [np.ascontiguousarray(table[:, k, :].T) for k in range(4)]
         self.panels = nominal.table.panels
         self.ds = nominal.table.s_grid[-1] / self.panels
+        self.deep_rows = base.deep.shape[0]
+        self.deep_start, self.deep_step = base.deep_start, base.deep_step
+        self.switch = base.switch
         self.length = nominal.length
         self.reference_speed = nominal.reference_speed
         p = nominal.params
@@ -110,11 +153,28 @@ def acceleration(tables: SoilTables, density_ratio, strength_weights, rate_param
     (2.1) as (m + M_a) du/dt = m g - N_0 with R_f of (2.11)."""
     t = tables
     s = np.sqrt(np.maximum(d, 0.0))
-    i = (s * (1.0 / t.ds)).astype(np.intp)
-    # The last row (index panels) is the fully embedded anchor, a cubic in s itself.
-    beyond = d >= t.length
-    i = np.where(beyond, t.panels, np.minimum(i, t.panels - 1))
-    x = np.where(beyond, s, s - i * t.ds)
+    if t.beyond_in_s:
+        # Row i covers s in [i ds, (i + 1) ds); row ``panels`` all of s >= s_L.
+        i = np.minimum((s * (1.0 / t.ds)).astype(np.intp), t.panels)
+        x = s - i * t.ds
+        return _evaluate(t, i, x, density_ratio, strength_weights, rate_parameter, u)
+    # Rows: [0, panels) entering (x in s), then the profile range (x in d), then beyond.
+    i = np.minimum((s * (1.0 / t.ds)).astype(np.intp), t.panels - 1)
+    x = s - i * t.ds
+    beyond = d >= t.switch
+    if t.deep_rows:
+        deep = (d >= t.length) & ~beyond
+        j = np.clip(((d - t.deep_start) * (1.0 / t.deep_step)).astype(np.intp), 0,
+                    t.deep_rows - 1)
+        i = np.where(deep, t.panels + j, i)
+        x = np.where(deep, d - (t.deep_start + j * t.deep_step), x)
+    i = np.where(beyond, t.panels + t.deep_rows, i)
+    x = np.where(beyond, d - t.switch, x)
+    return _evaluate(t, i, x, density_ratio, strength_weights, rate_parameter, u)
+
+
+def _evaluate(t: SoilTables, i, x, density_ratio, strength_weights, rate_parameter, u):
+    """du/dt from the table rows i at the local coordinates x (see acceleration)."""
     c0, c1, c2, c3 = t.coef
     # Horner in place: temporaries of (fields, n) cost more than the arithmetic.
     v = c0.take(i, axis=1)
@@ -124,7 +184,10 @@ def acceleration(tables: SoilTables, density_ratio, strength_weights, rate_param
     v += c2.take(i, axis=1)
     v *= x
     v += c3.take(i, axis=1)
-    strength = np.einsum("fn,nf->n", v[3:], strength_weights)
+    # strength_weights is (tables, n): one multiply-add per table.
+    strength = v[3] * strength_weights[0]
+    for b in range(1, len(strength_weights)):
+        strength += v[3 + b] * strength_weights[b]
     u_ref = t.reference_speed
     rf = np.maximum(u * (1.0 / u_ref), 1.0)
     np.log(rf, out=rf)
@@ -192,12 +255,12 @@ def integrate_soil(tables: SoilTables, density_ratio, strength_weights, rate_par
     d = np.array(d0, float)
     u = np.array(u0, float)
     wr = np.array(density_ratio, float)
-    ws = np.ascontiguousarray(strength_weights, float)
+    ws = np.ascontiguousarray(np.asarray(strength_weights, float).T)  # (tables, n)
     lam = np.array(rate_parameter, float)
     t_max, d_max = np.array(t_max, float), np.array(d_max, float)
 
     def rhs(dd, uu, sel=slice(None)):
-        return acceleration(tables, wr[sel], ws[sel], lam[sel], dd, uu)
+        return acceleration(tables, wr[sel], ws[:, sel], lam[sel], dd, uu)
 
     a = rhs(d, u)
     rec = [(ids, d.copy(), u.copy(), a.copy())]
@@ -205,8 +268,9 @@ def integrate_soil(tables: SoilTables, density_ratio, strength_weights, rate_par
     rest = (u == 0.0) & (a <= 0.0)
     final_d[rest], final_t[rest] = d[rest], t[rest]
     keep = ~rest
-    ids, t, d, u, a, wr, ws, lam, t_max, d_max = (
-        x[keep] for x in (ids, t, d, u, a, wr, ws, lam, t_max, d_max))
+    ids, t, d, u, a, wr, lam, t_max, d_max = (
+        x[keep] for x in (ids, t, d, u, a, wr, lam, t_max, d_max))
+    ws = ws[:, keep]
     atol_d, atol_u = atol
     h = _initial_step(rhs, d, u, a, rtol, atol_d, atol_u)
     rejected = np.zeros(len(ids), bool)
@@ -215,27 +279,43 @@ def integrate_soil(tables: SoilTables, density_ratio, strength_weights, rate_par
     # Events (component, value, direction), as prediction's: index 0 (rest) ends it; the
     # others are the kinks where the scalar path restarts (full embedment, rate law).
     events = ((1, 0.0, -1), (0, length, +1), (1, u_ref, +1), (1, u_ref, -1))
+    if tables.switch > length:
+        # A site profile: the tail passes its last point, the tables end (C11).
+        events += ((0, tables.switch, +1),)
     A, B, E = _A, _B, _E
-    kd = np.empty((7, len(ids)))
-    ku = np.empty((7, len(ids)))
+    y = np.stack([d, u])               # (2, n): depth and speed
+    scale0 = np.array([[atol_d], [atol_u]])
     while len(ids):
         steps += 1
-        tiny = 10.0 * (np.nextafter(np.abs(t), np.inf) - np.abs(t))
-        bad = (t > t_max) | (d > d_max) | (h < tiny)
+        bad = (t > t_max) | (y[0] > d_max)
+        if steps % 16 == 0:
+            # A collapsed step (checked now and then: it takes many steps to get there).
+            bad |= h < 10.0 * np.spacing(np.abs(t))
         if steps > MAX_STEPS:
             bad[:] = True
-        kd, ku = kd[:, :len(ids)], ku[:, :len(ids)]
-        kd[0], ku[0] = u, a
+        n_act = len(ids)
+        # Stages k[j] = (dd/dt, du/dt) = (u, a), flat (7, 2 n) for one matmul per stage.
+        k = np.empty((7, 2, n_act))
+        k[0, 0], k[0, 1] = y[1], a
+        kf = k.reshape(7, 2 * n_act)
         for j in range(1, 6):
-            uu = u + h * (A[j, :j] @ ku[:j])
-            kd[j], ku[j] = uu, rhs(d + h * (A[j, :j] @ kd[:j]), uu)
-        dn = d + h * (B @ kd[:6])
-        un = u + h * (B @ ku[:6])
-        an = rhs(dn, un)
-        kd[6], ku[6] = un, an
-        sd = atol_d + np.maximum(np.abs(d), np.abs(dn)) * rtol
-        su = atol_u + np.maximum(np.abs(u), np.abs(un)) * rtol
-        err = np.sqrt(((h * (E @ kd) / sd) ** 2 + (h * (E @ ku) / su) ** 2) * 0.5)
+            yj = (A[j, :j] @ kf[:j]).reshape(2, n_act)
+            yj *= h
+            yj += y
+            k[j, 0], k[j, 1] = yj[1], rhs(yj[0], yj[1])
+        yn = (B @ kf[:6]).reshape(2, n_act)
+        yn *= h
+        yn += y
+        an = rhs(yn[0], yn[1])
+        k[6, 0], k[6, 1] = yn[1], an
+        sc = np.maximum(np.abs(y), np.abs(yn))
+        sc *= rtol
+        sc += scale0
+        ratio = (E @ kf).reshape(2, n_act)
+        ratio *= h
+        ratio /= sc
+        ratio *= ratio
+        err = np.sqrt(0.5 * (ratio[0] + ratio[1]))
         bad |= ~np.isfinite(err)
         ok = (err < 1.0) & ~bad
         with np.errstate(divide="ignore"):
@@ -248,15 +328,17 @@ def integrate_soil(tables: SoilTables, density_ratio, strength_weights, rate_par
         # Events within the accepted steps: the earliest ends the step at the crossing.
         xev, which = None, None
         for e, (comp, value, sign) in enumerate(events):
-            y_old, y_new = (u, un) if comp else (d, dn)
-            hit = ok & (sign * (y_old - value) < 0.0) & (0.0 <= sign * (y_new - value))
+            y_old, y_new = y[comp], yn[comp]
+            # sign (y_old - value) < 0 <= sign (y_new - value), as motion.integrate.
+            hit = ((y_old < value) & (y_new >= value) if sign > 0
+                   else (y_old > value) & (y_new <= value))
+            hit &= ok
             if not hit.any():
                 continue
             if xev is None:
-                xev, which = np.full(len(ids), 2.0), np.full(len(ids), -1)
+                xev, which = np.full(n_act, 2.0), np.full(n_act, -1)
             sel = np.flatnonzero(hit)
-            q = _dense_q(kd[:, sel] if comp == 0 else ku[:, sel])
-            x = _locate(q, y_old[sel], value, h[sel])
+            x = _locate(_dense_q(k[:, comp, sel]), y_old[sel], value, h[sel])
             better = x < xev[sel]
             xev[sel[better]] = x[better]
             which[sel[better]] = e
@@ -265,8 +347,8 @@ def integrate_soil(tables: SoilTables, density_ratio, strength_weights, rate_par
             # The state at the crossing, on the step's dense output (from the old state).
             sel = np.flatnonzero(which >= 0)
             x, he, ev = xev[sel], h[sel], which[sel]
-            de = d[sel] + he * _poly(_dense_q(kd[:, sel]), x)
-            ue = u[sel] + he * _poly(_dense_q(ku[:, sel]), x)
+            de = y[0, sel] + he * _poly(_dense_q(k[:, 0, sel]), x)
+            ue = y[1, sel] + he * _poly(_dense_q(k[:, 1, sel]), x)
             for e, (comp, value, _) in enumerate(events):
                 m = ev == e
                 if comp == 0:
@@ -274,28 +356,31 @@ def integrate_soil(tables: SoilTables, density_ratio, strength_weights, rate_par
                 else:
                     ue[m] = value
             crossing = (sel, t[sel] + x * he, de, ue, rhs(de, ue, sel), he, ev)
-        t = np.where(ok, t + h, t)
-        d = np.where(ok, dn, d)
-        u = np.where(ok, un, u)
-        a = np.where(ok, an, a)
+        # Accepted steps move on; the few rejected ones keep their state.
+        kept = np.flatnonzero(~ok)
+        t_old, y_old, a_old = t[kept], y[:, kept], a[kept]
+        t = t + h
+        y, a = yn, an
+        t[kept], y[:, kept], a[kept] = t_old, y_old, a_old
         stop = None
         if crossing is not None:
             sel, te, de, ue, ae, he, ev = crossing
-            t[sel], d[sel], u[sel], a[sel] = te, de, ue, ae
+            t[sel], y[0, sel], y[1, sel], a[sel] = te, de, ue, ae
             h_next[sel] = he  # the scalar path restarts with the full step
-            stop = np.zeros(len(ids), bool)
+            stop = np.zeros(n_act, bool)
             stop[sel[ev == 0]] = True
         h = h_next
         acc = np.flatnonzero(ok)
-        rec.append((ids[acc], d[acc], u[acc], a[acc]))
+        rec.append((ids[acc], y[0, acc], y[1, acc], a[acc]))
         done = bad if stop is None else (stop | bad)
         if stop is not None:
-            final_d[ids[stop]], final_t[ids[stop]] = d[stop], t[stop]
+            final_d[ids[stop]], final_t[ids[stop]] = y[0, stop], t[stop]
         failed[ids[bad]] = True
         if done.any():
             keep = ~done
-            ids, t, d, u, a, h, rejected, wr, ws, lam, t_max, d_max = (
-                x[keep] for x in (ids, t, d, u, a, h, rejected, wr, ws, lam, t_max, d_max))
+            ids, t, a, h, rejected, wr, lam, t_max, d_max = (
+                x[keep] for x in (ids, t, a, h, rejected, wr, lam, t_max, d_max))
+            y, ws = y[:, keep], ws[:, keep]
     points = tuple(np.concatenate(col) for col in zip(*rec))
     return SoilRun(final_d, final_t, failed, points)
 
@@ -314,72 +399,3 @@ def _initial_step(rhs, d, u, a, rtol, atol_d, atol_u):
         h1 = np.where(big <= 1e-15, np.maximum(1e-6, h0 * 1e-3),
                       (0.01 / np.maximum(big, 1e-300)) ** 0.2)
     return np.minimum(100 * h0, h1)
-
-
-def water_fall(height_m: float, u0: float, submerged_weight_n: float,
-               effective_mass_kg: float, drag_factor_kg_m):
-    """Impact speed (m/s) and time (s) of a fall of ``height_m`` from downward speed u0,
-    per drag factor 1/2 rho_w C_D A (kg/m, array): the closed form of ``water``."""
-    c = np.asarray(drag_factor_kg_m, float)
-    g = submerged_weight_n / effective_mass_kg
-    k = c / effective_mass_kg
-    if height_m == 0.0:
-        return np.full(c.shape, float(u0)), np.zeros(c.shape)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        vt = np.sqrt(g / k)
-        x0 = u0 / vt
-        xi = np.sqrt(1.0 + (x0 * x0 - 1.0) * np.exp(-2.0 * k * height_m))
-        t = (k * height_m + np.log((1.0 + xi) / (1.0 + x0))) / (k * vt)
-    free_u = math.sqrt(u0 * u0 + 2.0 * g * height_m)
-    no_drag = c == 0.0
-    u_imp = np.where(no_drag, free_u, xi * vt)
-    t = np.where(no_drag, (free_u - u0) / g, t)
-    return u_imp, t
-
-
-def water_speed(distance_m, u0: float, submerged_weight_n: float,
-                effective_mass_kg: float, drag_factor_kg_m):
-    """Speed (m/s) after falling ``distance_m`` (array, broadcast against the drag factors)."""
-    s = np.asarray(distance_m, float)
-    c = np.asarray(drag_factor_kg_m, float)
-    g = submerged_weight_n / effective_mass_kg
-    k = c / effective_mass_kg
-    with np.errstate(divide="ignore", invalid="ignore"):
-        vt2 = g / k
-        u2 = vt2 + (u0 * u0 - vt2) * np.exp(-2.0 * k * s)
-    return np.sqrt(np.where(c == 0.0, u0 * u0 + 2.0 * g * s, u2))
-
-
-def speed_on_grid(points: tuple, n: int, grid_m: np.ndarray) -> np.ndarray:
-    """Speed (m/s) of each sample at each grid depth, (n, len(grid)), from the step ends
-    of the soil phase: u^2/2 is cubic-Hermite-interpolated in depth, its slope being
-    du/dt (d(u^2/2)/dd = du/dt). A sample at rest above a grid depth has speed 0 there;
-    a grid depth above a sample's first soil point is NaN (the caller fills the water)."""
-    ids, d, u, a = points
-    order = np.argsort(ids, kind="stable")
-    ids, d, u, a = ids[order], d[order], u[order], a[order]
-    lo = min(float(d.min()), float(grid_m.min()))
-    span = max(float(d.max()), float(grid_m.max())) - lo + 1.0
-    keys = ids * span + (d - lo)
-    queries = (np.arange(n)[:, None] * span + (grid_m[None, :] - lo)).ravel()
-    pos = np.searchsorted(keys, queries, side="right") - 1
-    sample = np.repeat(np.arange(n), len(grid_m))
-    g = np.tile(grid_m, n)
-    out = np.zeros(len(queries))
-    before = (pos < 0) | (ids[np.maximum(pos, 0)] != sample)
-    nxt = np.minimum(pos + 1, len(ids) - 1)
-    inside = ~before & (pos + 1 < len(ids)) & (ids[nxt] == sample)
-    j = pos[inside]
-    d0, d1 = d[j], d[j + 1]
-    width = d1 - d0
-    moving = width > 0.0
-    xx = np.where(moving, (g[inside] - d0) / np.where(moving, width, 1.0), 0.0)
-    e0, e1 = 0.5 * u[j] ** 2, 0.5 * u[j + 1] ** 2
-    h00 = (1 + 2 * xx) * (1 - xx) ** 2
-    h10 = xx * (1 - xx) ** 2
-    h01 = xx * xx * (3 - 2 * xx)
-    h11 = xx * xx * (xx - 1)
-    e = h00 * e0 + h10 * width * a[j] + h01 * e1 + h11 * width * a[j + 1]
-    out[inside] = np.sqrt(2.0 * np.maximum(np.where(moving, e, e0), 0.0))
-    out[before] = np.nan
-    return out.reshape(n, len(grid_m))

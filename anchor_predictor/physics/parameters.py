@@ -1,30 +1,19 @@
-"""The one parameter schema of anchor_predictor, its validation and its file format.
+"""The one parameter schema of anchor_predictor and its validation.
 
 Every model input has a dotted name (``anchor.mass``), an SI unit, a physical range and,
 where the paper or docs/model.md fixes one, a default. The same schema serves the command line
 (parameter files), the ROS node (declared parameters with descriptors) and the soil topic,
 so a value is accepted or refused by exactly the same rule everywhere.
 
-Parameter files are ROS 2 parameter YAML::
-
-    anchor_predictor:          # or /** for any node
-      ros__parameters:
-        anchor: {mass: 100000.0, radius: 0.6, length: 15.3}
-        soil: {density: 2000.0, ...}
-
-No rclpy import here: this module is part of the pure library.
+Parameter files (ROS 2 parameter YAML) are read by :mod:`.parameter_files`. No rclpy import here: this module is part of the pure library.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import math
-import re
 from dataclasses import dataclass
-from pathlib import Path
-from typing import Any, Iterable, Mapping
-
-import yaml
+from typing import Any, Mapping, Sequence
 
 from .numbers import finite_number
 from .shape import displaced_volume
@@ -49,29 +38,67 @@ class ParameterSpec:
     maximum: float | None = None
     maximum_inclusive: bool = True
     choices: tuple[str, ...] | None = None
+    # An array parameter (a ROS 2 double array): a list of up to max_items numbers,
+    # each within the bounds above; canonical value a tuple of floats.
+    array: bool = False
+    max_items: int = 0
 
     @property
     def is_text(self) -> bool:
         return self.choices is not None
 
-    def allowed(self) -> str:
-        """Human description of the allowed values, e.g. ``a number > 0 (kg)``."""
-        if self.choices is not None:
-            return "one of " + ", ".join(repr(c) for c in self.choices)
+    def _bounds(self) -> str:
         parts = []
         if self.minimum is not None:
             parts.append(f"{'>=' if self.minimum_inclusive else '>'} {self.minimum:g}")
         if self.maximum is not None:
             parts.append(f"{'<=' if self.maximum_inclusive else '<'} {self.maximum:g}")
-        text = "a finite number" + (" " + " and ".join(parts) if parts else "")
+        return " and ".join(parts)
+
+    def allowed(self) -> str:
+        """Human description of the allowed values, e.g. ``a number > 0 (kg)``."""
+        if self.choices is not None:
+            return "one of " + ", ".join(repr(c) for c in self.choices)
+        bounds = self._bounds()
+        if self.array:
+            text = (f"a list of at most {self.max_items} finite numbers"
+                    + (f", each {bounds}" if bounds else ""))
+        else:
+            text = "a finite number" + (" " + bounds if bounds else "")
         return text + (f" ({self.unit})" if self.unit else "")
 
-    def validate(self, value: Any) -> float | str:
+    def validate(self, value: Any) -> float | str | tuple:
         """Return the value in its canonical type or raise ParameterError."""
         if self.choices is not None:
             if isinstance(value, str) and value in self.choices:
                 return value
             raise ParameterError(f"{self.name} = {value!r}: must be {self.allowed()}")
+        if self.array:
+            return self._validate_array(value)
+        return self._validate_number(value)
+
+    def _validate_array(self, value: Any) -> tuple:
+        if isinstance(value, (str, bytes, Mapping)) or not hasattr(value, "__len__"):
+            raise ParameterError(f"{self.name} = {short_repr(value)}: must be "
+                                 f"{self.allowed()}, not {type(value).__name__}")
+        items = list(value)
+        if len(items) > self.max_items:
+            raise ParameterError(f"{self.name}: {len(items)} values, must be "
+                                 f"{self.allowed()}")
+        out = []
+        for i, item in enumerate(items):
+            try:
+                out.append(self._validate_number(item))
+            except ParameterError:
+                kind = ("" if isinstance(item, (int, float)) and not isinstance(item, bool)
+                        else f", not {type(item).__name__}")
+                raise ParameterError(f"{self.name}[{i}] = {item!r}: each value must be a "
+                                     f"finite number {self._bounds()}"
+                                     f"{f' ({self.unit})' if self.unit else ''}{kind}"
+                                     ) from None
+        return tuple(out)
+
+    def _validate_number(self, value: Any) -> float:
         try:
             number = finite_number(value)
         except TypeError:
@@ -93,6 +120,20 @@ def _spec(name, unit, description, default=None, **limits) -> ParameterSpec:
     return ParameterSpec(name, unit, description, default, **limits)
 
 
+def short_repr(value: Any, limit: int = 60) -> str:
+    """repr of a value cut to about ``limit`` characters (a long profile stays one short
+    line in a message)."""
+    text = repr(list(value) if isinstance(value, tuple) else value)
+    return text if len(text) <= limit else text[:limit - 4] + " ...]"
+
+
+# Site profiles (docs/model.md C11): arrays of equal length; at most this many points.
+PROFILE_MAX_POINTS = 1000
+PROFILE_NAMES = ("soil.profile_depth", "soil.profile_strength", "soil.profile_density")
+PROFILE_UNUSED = ("When soil.profile_depth is given, soil.mudline_strength and "
+                  "soil.strength_gradient are not used.")
+
+
 SCHEMA: tuple[ParameterSpec, ...] = (
     # Upper (and some lower) bounds are far outside any installation, and keep the
     # arithmetic finite: an anchor of 1e300 m overflows the volume formula.
@@ -112,12 +153,28 @@ SCHEMA: tuple[ParameterSpec, ...] = (
     _spec("anchor.added_mass_coefficient", "", "Axial added-mass coefficient C_a in "
           "water (added mass C_a rho_w V). Calibrate for a given anchor.",
           default=0.02, minimum=0.0, maximum=10.0),
-    _spec("soil.density", "kg/m^3", "Bulk density rho_s of the seabed clay.",
+    _spec("soil.density", "kg/m^3", "Bulk density rho_s of the seabed clay. Not used "
+          "when soil.profile_density is given.",
           minimum=0.0, minimum_inclusive=False, maximum=5000.0),
-    _spec("soil.strength_gradient", "Pa/m", "Shear strength gradient k with depth (2.10).",
+    _spec("soil.strength_gradient", "Pa/m", "Shear strength gradient k with depth (2.10). "
+          "Not used when soil.profile_depth is given.",
           minimum=0.0, maximum=1e6),
     _spec("soil.mudline_strength", "Pa", "Undrained shear strength s_u0 at the mudline "
-          "(docs/model.md C9: K = R_f (s_u0 + k d)).", default=0.0, minimum=0.0, maximum=1e7),
+          "(docs/model.md C9: K = R_f (s_u0 + k d)). Not used when soil.profile_depth is "
+          "given.", default=0.0, minimum=0.0, maximum=1e7),
+    _spec("soil.profile_depth", "m", "Site profile: depths below the mudline of its "
+          "points, strictly increasing from 0; empty = the linear profile of "
+          "soil.mudline_strength and soil.strength_gradient. " + PROFILE_UNUSED,
+          default=(), minimum=0.0, maximum=1000.0, array=True,
+          max_items=PROFILE_MAX_POINTS),
+    _spec("soil.profile_strength", "Pa", "Site profile: undrained shear strength s_u at "
+          "each soil.profile_depth, linear between points; below the last point it "
+          "continues with the last segment's gradient (constant for one point).",
+          default=(), minimum=0.0, maximum=1e7, array=True, max_items=PROFILE_MAX_POINTS),
+    _spec("soil.profile_density", "kg/m^3", "Site profile: bulk density at each "
+          "soil.profile_depth, linear between points, the last value below; empty = "
+          "the constant soil.density.", default=(), minimum=0.0, minimum_inclusive=False,
+          maximum=5000.0, array=True, max_items=PROFILE_MAX_POINTS),
     _spec("soil.strength_scale", "", "Multiplier on the whole strength profile (linear "
           "or tabulated): K = R_f x scale x s_u(d) (docs/model.md C11). 1 = the design "
           "line; vary it for a site stronger or weaker than that.", default=1.0,
@@ -178,7 +235,8 @@ class ArraySpec(ParameterSpec):
         return f"a list of finite numbers > {self.minimum:g} and <= {self.maximum:g}"
 
     def validate(self, value: Any) -> tuple:
-        if isinstance(value, (str, bytes)) or not isinstance(value, (list, tuple)):
+        # Any sequence but text: rclpy returns double arrays as array.array.
+        if isinstance(value, (str, bytes)) or not isinstance(value, Sequence):
             raise ParameterError(f"{self.name} = {value!r}: must be {self.allowed()}")
         items = tuple(value)
         for item in items:
@@ -224,7 +282,16 @@ def check_uncertainty(params: "Parameters") -> None:
         raise ParameterError(f"uncertainty.cov has {len(cov)} values for {len(names)} "
                              "uncertainty.parameters: give one coefficient of variation "
                              "per varied parameter")
+    unused = set()
+    if has_profile(params):
+        unused |= {"soil.mudline_strength", "soil.strength_gradient"}
+    if params.soil_profile_density:
+        unused.add("soil.density")
     for name in names:
+        if name in unused:
+            raise ParameterError(f"uncertainty.parameters: {name} is not used with the "
+                                 "site profile (soil.profile_*): vary soil.strength_scale "
+                                 "(strength) instead")
         if not params[name] > 0.0:
             raise ParameterError(f"uncertainty.parameters: {name} = {params[name]!r} "
                                  "cannot be varied: a lognormal needs a nominal value > 0")
@@ -257,6 +324,9 @@ class Parameters:
     anchor_added_mass_coefficient: float = _default("anchor_added_mass_coefficient")
     soil_mudline_strength: float = _default("soil_mudline_strength")
     soil_strength_scale: float = _default("soil_strength_scale")
+    soil_profile_depth: tuple = _default("soil_profile_depth")
+    soil_profile_strength: tuple = _default("soil_profile_strength")
+    soil_profile_density: tuple = _default("soil_profile_density")
     soil_reference_strain_rate: float = _default("soil_reference_strain_rate")
     soil_plastic_radius_ratio: float = _default("soil_plastic_radius_ratio")
     water_density: float = _default("water_density")
@@ -297,8 +367,37 @@ assert _SCHEMA_FIELDS == {f.name for f in dataclasses.fields(Parameters)}, \
     "Parameters fields and SCHEMA disagree"
 
 
+def check_profile(params: "Parameters") -> None:
+    """The rules of a site profile (docs/model.md C11) across its three arrays."""
+    depth = params.soil_profile_depth
+    strength = params.soil_profile_strength
+    density = params.soil_profile_density
+    if len(strength) != len(depth):
+        raise ParameterError(
+            f"soil.profile_strength = {short_repr(strength)}: must have as many values as "
+            f"soil.profile_depth ({len(depth)}), has {len(strength)}")
+    if density and len(density) != len(depth):
+        raise ParameterError(
+            f"soil.profile_density = {short_repr(density)}: must be empty or have as many "
+            f"values as soil.profile_depth ({len(depth)}), has {len(density)}")
+    if depth and depth[0] != 0.0:
+        raise ParameterError(f"soil.profile_depth = {short_repr(depth)}: must start at 0 "
+                             "(the mudline)")
+    for i in range(1, len(depth)):
+        if not depth[i] > depth[i - 1]:
+            raise ParameterError(
+                f"soil.profile_depth = {short_repr(depth)}: must be strictly increasing "
+                f"({depth[i]:g} follows {depth[i - 1]:g})")
+
+
+def has_profile(params: "Parameters") -> bool:
+    """True when a site profile replaces the linear strength (docs/model.md C11)."""
+    return bool(params.soil_profile_depth)
+
+
 def check_consistency(params: "Parameters") -> None:
     """Rules that involve more than one parameter."""
+    check_profile(params)
     radius, length = params.anchor_radius, params.anchor_length
     if length <= radius:
         raise ParameterError(
@@ -312,6 +411,12 @@ def check_consistency(params: "Parameters") -> None:
             f"anchor.mass = {params.anchor_mass:g}: must exceed the mass of water it "
             f"displaces, {displaced:.6g} kg (water.density x volume {volume:.4g} m^3), "
             "or the anchor does not sink")
+    if params.soil_density <= params.water_density:
+        raise ParameterError(
+            f"soil.density = {params.soil_density:g}: must exceed water.density = "
+            f"{params.water_density:g} kg/m^3 (a seabed clay is water-saturated "
+            "sediment, denser than the sea water above it; bulk densities of marine "
+            "clays are about 1300-2000 kg/m^3)")
 
 
 def make_parameters(values: Mapping[str, Any]) -> Parameters:
@@ -330,130 +435,8 @@ def make_parameters(values: Mapping[str, Any]) -> Parameters:
     return Parameters(**{_field(name): value for name, value in values.items()})
 
 
-def flatten(tree: Mapping[str, Any], prefix: str = "", *, max_depth: int | None = None,
-            max_entries: int | None = None) -> dict[str, Any]:
-    """Nested mapping {anchor: {mass: 1}} -> {'anchor.mass': 1}; ParameterError for a
-    name that is not text, nesting deeper than ``max_depth`` levels below the top or more
-    than ``max_entries`` values (the bounds keep untrusted input cheap)."""
-    flat: dict[str, Any] = {}
-
-    def walk(node: Mapping, prefix: str, depth: int) -> None:
-        if max_depth is not None and depth > max_depth:
-            raise ParameterError(f"{prefix or 'message'}: nested too deeply")
-        for key, value in node.items():
-            if not isinstance(key, str):
-                raise ParameterError(f"{prefix}{key!r}: parameter names must be text")
-            name = prefix + key
-            if isinstance(value, Mapping):
-                walk(value, name + ".", depth + 1)
-            else:
-                flat[name] = value
-            if max_entries is not None and len(flat) > max_entries:
-                raise ParameterError(f"more than {max_entries} entries")
-
-    walk(tree, prefix, 0)
-    return flat
-
-
-class _Yaml12FloatLoader(yaml.SafeLoader):
-    """SafeLoader that also reads 1e5 and 1.0e5 as floats (YAML 1.2, as rcl's parameter
-    parser does); PyYAML's YAML 1.1 rules would make them strings."""
-
-
-_Yaml12FloatLoader.add_implicit_resolver(
-    "tag:yaml.org,2002:float",
-    re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
-                   |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
-                   |\.[0-9_]+(?:[eE][-+]?[0-9]+)?
-                   |[-+]?\.(?:inf|Inf|INF)
-                   |\.(?:nan|NaN|NAN))$""", re.X),
-    list("-+0123456789."))
-
-
-def load_yaml(text: str):
-    """Parse YAML text with the float rules of ROS 2 parameter files."""
-    return yaml.load(text, Loader=_Yaml12FloatLoader)
-
-
-def parameters_from_yaml_text(text: str, source: str = "<text>",
-                              node_names: Iterable[str] = (NODE_NAME,)) -> dict[str, Any]:
-    """The flat ``ros__parameters`` of a ROS 2 parameter YAML document (not yet validated).
-
-    Entries under ``/**`` and under any of ``node_names`` (with or without a leading
-    slash) are merged, the node's own entries winning, as rcl does.
-    """
-    try:
-        document = load_yaml(text)
-    except yaml.YAMLError as exc:
-        line = getattr(getattr(exc, "problem_mark", None), "line", None)
-        where = f" line {line + 1}" if line is not None else ""
-        raise ParameterError(f"{source}:{where} is not valid YAML "
-                             f"({getattr(exc, 'problem', exc)})") from None
-    if not isinstance(document, Mapping):
-        raise ParameterError(f"{source}: expected a mapping of node names to "
-                             "'ros__parameters'")
-    wanted = {"/**"} | {n.strip("/") for n in node_names} | {"/" + n.strip("/")
-                                                             for n in node_names}
-    merged: dict[str, Any] = {}
-    found = False
-    # "/**" first so that node-specific entries override it.
-    for key in sorted(document, key=lambda k: k != "/**"):
-        if key not in wanted:
-            continue
-        section = document[key]
-        if not isinstance(section, Mapping) or "ros__parameters" not in section:
-            raise ParameterError(f"{source}: '{key}' must contain 'ros__parameters'")
-        params = section["ros__parameters"]
-        if not isinstance(params, Mapping):
-            raise ParameterError(f"{source}: '{key}.ros__parameters' must be a mapping")
-        merged.update(flatten(params))
-        found = True
-    if not found:
-        raise ParameterError(f"{source}: no section for node '{NODE_NAME}' or '/**'")
-    return merged
-
-
-# ROS-level parameters a shared params file may carry for the node; not model inputs.
-ROS_ONLY_PREFIXES = ("use_sim_time", "node.", "qos_overrides.")
-
-
-def model_values(flat: Mapping[str, Any]) -> dict[str, Any]:
-    """Drop the node's own settings from a flat params mapping, keep model inputs."""
-    return {k: v for k, v in flat.items() if not k.startswith(ROS_ONLY_PREFIXES)}
-
-
-def read_parameter_file(path: str | Path) -> dict[str, Any]:
-    """The flat ``ros__parameters`` of a ROS 2 parameter YAML file (not yet validated);
-    ParameterError (one line) if it cannot be read or parsed."""
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise ParameterError(f"{path}: cannot read parameter file ({exc.strerror})") from None
-    return parameters_from_yaml_text(text, source=str(path))
-
-
-def load_parameters(path: str | Path) -> Parameters:
-    """Read a ROS 2 parameter YAML file into a validated :class:`Parameters`.
-
-    Raises ParameterError (one line, naming the parameter, the bad value and what is
-    allowed) for unreadable files, unknown or missing names and bad values.
-    """
-    return make_parameters(model_values(read_parameter_file(path)))
-
-
-def default_params_path() -> Path:
-    """The bundled ``config/params.yaml``: ament share dir, pip data dir or source tree."""
-    import sys
-    candidates = []
-    try:
-        from ament_index_python.packages import get_package_share_directory
-        candidates.append(Path(get_package_share_directory(NODE_NAME)) / "config")
-    except Exception:  # ament index absent or package not registered: try the others
-        pass
-    candidates.append(Path(sys.prefix) / "share" / NODE_NAME / "config")
-    candidates.append(Path(__file__).resolve().parents[2] / "config")
-    for folder in candidates:
-        if (folder / "params.yaml").is_file():
-            return folder / "params.yaml"
-    raise ParameterError("bundled config/params.yaml not found; pass --params-file")
+# The file format (ROS 2 parameter YAML) lives in parameter_files; its names are part of
+# this module's interface, as they were before the split.
+from .parameter_files import (ROS_ONLY_PREFIXES, default_params_path, flatten,  # noqa: E402,F401
+                              load_parameters, load_yaml, model_values,
+                              parameters_from_yaml_text, read_parameter_file)

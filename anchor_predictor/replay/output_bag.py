@@ -7,10 +7,13 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
+
 from anchor_predictor import bags
 from anchor_predictor.physics.parameters import NODE_NAME
 from anchor_predictor.physics.prediction import Prediction
 from anchor_predictor.tracking import Request, Status, outputs
+from anchor_predictor.tracking import band as band_outputs
 
 from .offline import absolute_topic
 
@@ -33,6 +36,35 @@ def profile_cdr(request: Request, prediction: Prediction, frame_id: str) -> byte
                                      c.speed, c.acceleration, c.time_from_start_ns)
 
 
+# The band's topics, declared at the first band (a replay without one has none).
+BAND_TYPES = {absolute_topic(topic): msgtype
+              for topic, (msgtype, _) in band_outputs.BAND_OUTPUTS.items()}
+BAND_QOS = {absolute_topic(topic): bags.rosbags_qos(spec)
+            for topic, (_, spec) in band_outputs.BAND_OUTPUTS.items()}
+
+
+def band_profile_cdr(request: Request, band, frame_id: str) -> bytes:
+    """/profile_band with the contents the node publishes (tracking.band), serialized:
+    per grid depth, the depth three times and the P10/P50/P90 speeds; no accelerations."""
+    types = bags.typestore().types
+    c = band_outputs.profile_band_contents(request, band, frame_id)
+    zero = types["builtin_interfaces/msg/Duration"](sec=0, nanosec=0)
+    empty = np.zeros(0)
+    points = [types["trajectory_msgs/msg/JointTrajectoryPoint"](
+        positions=np.array(p, float), velocities=np.array(v, float), accelerations=empty,
+        effort=empty, time_from_start=zero) for p, v in c.points()]
+    msg = types["trajectory_msgs/msg/JointTrajectory"](
+        header=bags.header_message(c.stamp_ns, c.frame_id), joint_names=c.joint_names,
+        points=points)
+    return bags.serialize(msg, "trajectory_msgs/msg/JointTrajectory")
+
+
+def path_cdr(request: Request, prediction: Prediction, frame_id: str) -> bytes:
+    """/predicted_path with the contents node.py publishes, serialized."""
+    c = outputs.profile_contents(request, prediction, frame_id)
+    return bags.path_cdr(c.stamp_ns, c.frame_id, c.path_stamps_ns(), c.path_z())
+
+
 def float64_cdr(value: float) -> bytes:
     """std_msgs/msg/Float64, serialized."""
     return bags.serialize(bags.typestore().types["std_msgs/msg/Float64"](data=float(value)),
@@ -43,7 +75,7 @@ def diagnostics_cdr(status: Status, now_ns: int) -> bytes:
     """/diagnostics with the contents node.py publishes (outputs.status_fields) for a
     node named anchor_predictor in the root namespace, stamped with the node clock."""
     types = bags.typestore().types
-    fields = outputs.status_fields(status, NODE_NAME)
+    fields = outputs.status_fields(status, "/" + NODE_NAME)
     array = types["diagnostic_msgs/msg/DiagnosticArray"](
         header=bags.header_message(outputs.diagnostics_stamp_ns(now_ns), ""),
         status=[types["diagnostic_msgs/msg/DiagnosticStatus"](
@@ -76,9 +108,22 @@ class OutputBag:
         final_depth, impact_speed = outputs.scalar_results(prediction)
         self.writer.write_raw("/profile", bag_time_ns,
                               profile_cdr(request, prediction, frame_id))
+        self.writer.write_raw("/predicted_path", bag_time_ns,
+                              path_cdr(request, prediction, frame_id))
         self.writer.write_raw("/final_depth", bag_time_ns, float64_cdr(final_depth))
         if impact_speed is not None:   # as the node: none from a state in the soil
             self.writer.write_raw("/impact_speed", bag_time_ns, float64_cdr(impact_speed))
+
+    def band(self, bag_time_ns: int, request: Request, band, frame_id: str) -> None:
+        """The band topics of one band (declared at the first)."""
+        if "/profile_band" not in self.writer.counts:
+            for topic, msgtype in BAND_TYPES.items():
+                self.writer.add_topic(topic, msgtype, [BAND_QOS[topic]])
+        for topic, value in zip(band_outputs.FINAL_DEPTH_TOPICS,
+                                band_outputs.final_depths(band)):
+            self.writer.write_raw(absolute_topic(topic), bag_time_ns, float64_cdr(value))
+        self.writer.write_raw("/profile_band", bag_time_ns,
+                              band_profile_cdr(request, band, frame_id))
 
     def status(self, now_ns: int, status: Status) -> None:
         self.writer.write_raw("/diagnostics", now_ns, diagnostics_cdr(status, now_ns))

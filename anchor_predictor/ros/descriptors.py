@@ -7,8 +7,9 @@ stated in ``additional_constraints``; an open end is +-inf. The node's on-set ca
 enforces the exact rule (``tracking.Tracker.check_parameters``), including the rules
 across parameters. Types are checked there too, with the schema's reason, which is why
 the descriptors allow dynamic typing: integers are turned into floats before that
-(``ros2 param set /anchor_predictor anchor.mass 100000`` works), anything else that is
-not a number is refused with a message naming the parameter.
+(``ros2 param set /anchor_predictor anchor.mass 100000`` works), integer arrays into
+double arrays (the site profile, ``soil.profile_*``), anything else that is not a
+number is refused with a message naming the parameter.
 """
 
 from __future__ import annotations
@@ -16,8 +17,10 @@ from __future__ import annotations
 import math
 
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, ParameterType
+from rclpy.parameter import Parameter
 
-from anchor_predictor.physics.parameters import SCHEMA, ParameterSpec
+from anchor_predictor.physics.parameters import (SCHEMA, UNCERTAINTY_SCHEMA, ArraySpec,
+                                                 IntegerSpec, ParameterSpec)
 from anchor_predictor.tracking import (FRAME_ID_DEFAULT, FRAME_ID_DESCRIPTION, FRAME_ID_NAME, SETTING_SPECS)
 
 CROSS_FIELD_RULES = {
@@ -26,6 +29,10 @@ CROSS_FIELD_RULES = {
     "anchor.mass": "must exceed the mass of water displaced (water.density x volume)",
     "anchor.volume": "anchor.mass must exceed water.density x this volume",
     "water.density": "anchor.mass must exceed this x the displaced volume",
+    "soil.profile_depth": "strictly increasing, starting at 0; as many values as "
+                          "soil.profile_strength (empty: the linear profile)",
+    "soil.profile_strength": "as many values as soil.profile_depth",
+    "soil.profile_density": "empty (soil.density) or as many values as soil.profile_depth",
 }
 
 
@@ -41,8 +48,17 @@ def descriptor(spec: ParameterSpec) -> ParameterDescriptor:
         additional_constraints="; ".join(constraints),
         dynamic_typing=True,
     )
-    if spec.is_text:
+    if isinstance(spec, ArraySpec):
+        result.type = (ParameterType.PARAMETER_STRING_ARRAY if spec.is_text
+                       else ParameterType.PARAMETER_DOUBLE_ARRAY)
+    elif isinstance(spec, IntegerSpec):
+        result.type = ParameterType.PARAMETER_INTEGER
+    elif spec.is_text:
         result.type = ParameterType.PARAMETER_STRING
+    elif spec.array:
+        # A site profile (docs/model.md C11): a double array; the element bounds and the
+        # rules across the three arrays are in the description and enforced on set.
+        result.type = ParameterType.PARAMETER_DOUBLE_ARRAY
     else:
         result.type = ParameterType.PARAMETER_DOUBLE
         if spec.minimum is not None or spec.maximum is not None:
@@ -62,14 +78,50 @@ def frame_id_descriptor() -> ParameterDescriptor:
 
 
 def all_specs() -> tuple[ParameterSpec, ...]:
-    """Model parameters, then the node's numeric settings."""
-    return SCHEMA + SETTING_SPECS
+    """Model parameters, the band's uncertainty.* settings, then the node's numeric
+    settings."""
+    return SCHEMA + UNCERTAINTY_SCHEMA + SETTING_SPECS
+
+
+ARRAY_NAMES = frozenset(s.name for s in SCHEMA if s.array)
+FLOAT_NAMES = frozenset(s.name for s in SCHEMA if not s.is_text and not s.array) | {
+    s.name for s in SETTING_SPECS}
+
+
+def as_declared_type(parameter: Parameter) -> Parameter:
+    """A number parameter as the double it is declared as: an integer becomes a double,
+    an integer array (``[0, 5]`` in a params file) or an empty array of another type (an
+    empty default) a double array; anything else unchanged, for the schema to judge."""
+    name, kind, value = parameter.name, parameter.type_, parameter.value
+    if name in FLOAT_NAMES and kind == Parameter.Type.INTEGER:
+        return Parameter(name, Parameter.Type.DOUBLE, float(value))
+    if name in ARRAY_NAMES and (kind == Parameter.Type.INTEGER_ARRAY or (
+            kind in (Parameter.Type.BYTE_ARRAY, Parameter.Type.BOOL_ARRAY,
+                     Parameter.Type.STRING_ARRAY) and len(value) == 0)):
+        return Parameter(name, Parameter.Type.DOUBLE_ARRAY, [float(v) for v in value])
+    return parameter
+
+
+def model_parameter(name: str, value) -> Parameter:
+    """The rclpy Parameter of a validated model value (a double or a double array)."""
+    if name in ARRAY_NAMES:
+        return Parameter(name, Parameter.Type.DOUBLE_ARRAY, [float(v) for v in value])
+    return Parameter(name, Parameter.Type.DOUBLE, value)
+
+
+def format_value(value) -> str:
+    """A model value for a log line: 2000 or [0, 3, 20]."""
+    if isinstance(value, (tuple, list)):
+        # Numbers as 2000, the names of uncertainty.parameters as they are.
+        return "[" + ", ".join(v if isinstance(v, str) else f"{v:g}" for v in value) + "]"
+    return f"{value:g}"
 
 
 def declarations(defaults: dict) -> list[tuple[str, object, ParameterDescriptor]]:
     """(name, default, descriptor) for every parameter the node declares; ``defaults``
-    maps dotted names to the declared default values."""
-    out = [(spec.name, defaults[spec.name], descriptor(spec)) for spec in all_specs()]
+    maps dotted names to the declared default values (arrays as lists)."""
+    out = [(spec.name, list(defaults[spec.name]) if spec.array else defaults[spec.name],
+            descriptor(spec)) for spec in all_specs()]
     out.append((FRAME_ID_NAME, defaults.get(FRAME_ID_NAME, FRAME_ID_DEFAULT),
                 frame_id_descriptor()))
     return out
