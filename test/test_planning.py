@@ -163,3 +163,24 @@ def test_cli_plot_is_a_png(tmp_path):
                   "--plot", str(out))
     assert result.returncode == 0, result.stderr
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.parametrize("name,value", [("plan.confidence", 0.0), ("plan.confidence", 1.0),
+                                        ("plan.confidence", math.nan),
+                                        ("plan.target_depth", -1.0)])
+def test_the_nodes_plan_settings_refuse_bad_values_by_name(name, value):
+    from anchor_predictor.physics.parameters import ParameterError
+    from anchor_predictor.tracking import Settings
+    with pytest.raises(ParameterError, match=name.replace(".", r"\.")):
+        Settings().updated({name: value})
+
+
+def test_a_site_file_with_a_plan_section_still_predicts(tmp_path, params):
+    """plan.* are the node's settings: anchor-predict and load_parameters ignore them."""
+    path = tmp_path / "site.yaml"
+    path.write_text(PARAMS_FILE.read_text()
+                    + "    plan:\n      target_depth: 35.0\n      confidence: 0.9\n")
+    assert load_parameters(path) == params
+    from anchor_predictor.tracking import load_config
+    _, settings, _ = load_config(path)
+    assert (settings.plan_target_depth, settings.plan_confidence) == (35.0, 0.9)

@@ -105,7 +105,7 @@ def parameters_from_yaml_text(text: str, source: str = "<text>",
 
 
 # ROS-level parameters a shared params file may carry for the node; not model inputs.
-ROS_ONLY_PREFIXES = ("use_sim_time", "node.", "qos_overrides.")
+ROS_ONLY_PREFIXES = ("use_sim_time", "node.", "plan.", "qos_overrides.")
 
 
 def model_values(flat: Mapping[str, Any]) -> dict[str, Any]:

@@ -77,6 +77,7 @@ class ParameterCallbacks:
         params, settings = self.tracker.check_parameters(changes)
         period = self.tracker.settings.diagnostic_period
         rerun = self.tracker.apply(params, settings, self._now_ns(), kind=self._setting_kind)
+        self._plan.update(params, settings)   # the drop plan, if these change it
         if settings.diagnostic_period != period:
             self._diag_timer.cancel()
             self.destroy_timer(self._diag_timer)

@@ -53,6 +53,7 @@ from anchor_predictor.ros.callbacks import OUR_NAMES  # noqa: E402
 from anchor_predictor.ros.callbacks import ParameterCallbacks  # noqa: E402
 from anchor_predictor.ros.callbacks import guarded as _guarded  # noqa: E402
 from anchor_predictor.ros.band_worker import BandWorker  # noqa: E402
+from anchor_predictor.ros.plan_worker import PlanWorker  # noqa: E402
 from anchor_predictor.ros.descriptors import (as_declared_type, declarations,  # noqa: E402
                                               format_value, model_parameter)
 from anchor_predictor.ros.messages import diagnostic_array  # noqa: E402
@@ -138,6 +139,10 @@ class PredictorNode(ParameterCallbacks, Node):
         # The band (uncertainty.parameters non-empty): a worker and latched topics.
         self._band = BandWorker(self, lambda: self.tracker.settings.frame_id,
                                 lambda: self._publish_status(force=True), self._worker_log)
+        # The drop plan (plan.target_depth > 0): recomputed when parameters change.
+        self._plan = PlanWorker(self, lambda: self._publish_status(force=True),
+                                self._worker_log)
+        self._plan.update(params, settings)
         self.get_logger().info(
             "ready: anchor.mass {:g} kg, anchor.length {:g} m, soil.strength_gradient {:g} "
             "Pa/m; subscribed to {}, {}, {}".format(
@@ -305,10 +310,10 @@ class PredictorNode(ParameterCallbacks, Node):
         with self._diag_lock:
             now = self._now_ns()
             status = self.tracker.status(now)
-            band_values = self._band.values()
-            if band_values:
-                status = dataclasses.replace(status, values=tuple(status.values)
-                                             + band_values)
+            extra = self._band.values() + self._plan.values(self.tracker.settings,
+                                                            self._hang_height())
+            if extra:
+                status = dataclasses.replace(status, values=tuple(status.values) + extra)
             if not self._status_gate.admit(status, force):
                 return
             array = diagnostic_array(outputs.status_fields(
@@ -319,6 +324,11 @@ class PredictorNode(ParameterCallbacks, Node):
                 if not self.tracker.stopped:
                     raise
 
+    def _hang_height(self) -> float | None:
+        """The measured height of the last state predicted from, while above the soil."""
+        result = self.tracker.last_result
+        return None if result is None else result.request.drop_height
+
     # -- life cycle --------------------------------------------------------------
 
     def close(self, timeout: float = 1.0) -> None:
@@ -326,6 +336,7 @@ class PredictorNode(ParameterCallbacks, Node):
         self.tracker.stop()
         self._worker.join(timeout)
         self._band.close(timeout)
+        self._plan.close(timeout)
         self.destroy_node()
 
 

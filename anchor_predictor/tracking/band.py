@@ -18,7 +18,6 @@ Band key values go on /diagnostics with the node's status (see :meth:`BandSlot.v
 
 from __future__ import annotations
 
-import threading
 import time
 from dataclasses import dataclass
 from typing import NamedTuple
@@ -27,6 +26,7 @@ import numpy as np
 
 from anchor_predictor.physics.band import BandPrediction, predict_band
 
+from .latest_slot import LatestSlot
 from .outputs import LATCHED, QosSpec
 from .requests import Request
 from .status import fmt
@@ -97,56 +97,20 @@ def compute_band(request: Request) -> BandDone:
     return BandDone(request.seq, band, error, time.perf_counter() - started)
 
 
-class BandSlot:
-    """One pending state for the band worker, replaced by every newer one (coalescing)."""
-
-    def __init__(self):
-        self._cv = threading.Condition()
-        self._pending: Request | None = None
-        self._stopped = False
-        self._computing = False
-        self.last: BandDone | None = None
-        self.coalesced = 0     # offered states replaced before the worker took them
-        self.computed = 0
+class BandSlot(LatestSlot):
+    """The band worker's slot: a state is offered only when a band is asked for."""
 
     def offer(self, request: Request) -> bool:
         """Offer the state of a published point prediction; False if no band is asked
         for (uncertainty.parameters empty)."""
         if not request.params.uncertainty_parameters:
             return False
-        with self._cv:
-            if self._pending is not None:
-                self.coalesced += 1
-            self._pending = request
-            self._cv.notify()
+        super().offer(request)
         return True
-
-    def take(self, timeout: float | None = None) -> Request | None:
-        """The newest state offered (waits); None once stopped (or on timeout)."""
-        with self._cv:
-            self._cv.wait_for(lambda: self._pending is not None or self._stopped, timeout)
-            if self._stopped or self._pending is None:
-                return None
-            request, self._pending = self._pending, None
-            self._computing = True
-            return request
-
-    def record(self, done: BandDone) -> None:
-        """A finished band (computed by :func:`compute_band`) becomes ``last``."""
-        with self._cv:
-            self.last = done
-            self._computing = False
-            self.computed += 1
-
-    def stop(self) -> None:
-        with self._cv:
-            self._stopped = True
-            self._cv.notify_all()
 
     def values(self) -> tuple[tuple[str, str], ...]:
         """Band key values for /diagnostics (empty before the first band)."""
-        with self._cv:
-            last, busy = self.last, self._computing
+        last, busy = self.snapshot()
         if last is None:
             return ()
         items = [("band_state", "computing" if busy else "idle"),

@@ -1,9 +1,11 @@
-"""The band computed in a process of its own, so that it never holds the node's GIL.
+"""The slow work (band, drop plan) computed in a process of its own, so that it never
+holds the node's GIL.
 
-The node's band worker thread hands a request to :class:`BandProcess` and waits (the
-wait releases the GIL); the child, ``python -m anchor_predictor.tracking.band_process``,
-computes ``predict_band`` (its ensembles cached across requests, as in-process) and
-answers. Messages are pickles with an 8-byte length prefix on the child's stdin and
+A worker thread (the band's, the plan's) hands a request to its :class:`BandProcess`
+and waits (the wait releases the GIL); the child, ``python -m
+anchor_predictor.tracking.band_process``, computes ``predict_band`` for a state request
+or ``plan_drop`` for a :class:`~.plan.PlanRequest` (its ensembles cached across
+requests, as in-process) and answers. Messages are pickles with an 8-byte length prefix on the child's stdin and
 stdout. No rclpy in the child: it imports the physics only.
 """
 
@@ -17,6 +19,7 @@ import subprocess
 import sys
 
 from .band import BandDone, compute_band
+from .plan import PlanDone, PlanRequest, compute_plan
 
 _LENGTH = struct.Struct("<Q")
 NICENESS = 19
@@ -57,6 +60,8 @@ class BandProcess:
             return _receive(proc.stdout)
         except (EOFError, OSError, ValueError) as exc:  # ValueError: closed under us
             self.close()
+            if isinstance(request, PlanRequest):
+                return PlanDone(request, None, f"plan process failed: {exc}", 0.0)
             return BandDone(request.seq, None, f"band process failed: {exc}", 0.0)
 
     def close(self, timeout: float = 0.5) -> None:
@@ -76,6 +81,13 @@ class BandProcess:
                 pass
 
 
+def compute(request) -> BandDone | PlanDone:
+    """Compute what ``request`` asks for: a drop plan or the band of a state."""
+    if isinstance(request, PlanRequest):
+        return compute_plan(request)
+    return compute_band(request)
+
+
 def serve(stdin=None, stdout=None) -> int:
     """The child's loop: a request in, its BandDone out, until stdin closes."""
     # Ctrl-C in a terminal reaches the whole process group: the node ends the child.
@@ -92,7 +104,7 @@ def serve(stdin=None, stdout=None) -> int:
             request = _receive(stdin)
         except EOFError:
             return 0
-        _send(stdout, compute_band(request))
+        _send(stdout, compute(request))
 
 
 if __name__ == "__main__":

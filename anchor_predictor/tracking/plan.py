@@ -1,5 +1,7 @@
 """The node's drop plan: the release height it recommends for ``plan.target_depth``.
 
+The settings ``plan.target_depth`` and ``plan.confidence`` are in :mod:`.settings`.
+
 No rclpy here. With ``plan.target_depth`` > 0 the node asks :func:`compute_plan`
 (``plan_drop``, docs/planning.md) for the smallest release height from which the tip
 ends at least that deep with probability ``plan.confidence`` over the site's
@@ -20,24 +22,12 @@ import math
 import time
 from dataclasses import dataclass
 
-from anchor_predictor.physics.parameters import Parameters, ParameterSpec
+from anchor_predictor.physics.parameters import Parameters
 from anchor_predictor.physics.planning import DropPlan, plan_drop
 
 from .outputs import LATCHED, QosSpec
 from .status import fmt
 
-TARGET_NAME, CONFIDENCE_NAME = "plan.target_depth", "plan.confidence"
-PLAN_SPECS: tuple[ParameterSpec, ...] = (
-    ParameterSpec(TARGET_NAME, "m", "Target final tip depth below the mudline for the "
-                  "recommended release height (recommended_drop_height); 0 = no plan.",
-                  0.0, minimum=0.0, maximum=1000.0),
-    # 0.9 rather than the library's 0.5: a go/no-go call on deck wants the depth that
-    # is reached nine times in ten, not a coin flip.
-    ParameterSpec(CONFIDENCE_NAME, "", "Probability with which the tip reaches at least "
-                  "plan.target_depth over the site's uncertainty.* block (deterministic "
-                  "without one).", 0.9, minimum=0.0, minimum_inclusive=False, maximum=1.0,
-                  maximum_inclusive=False),
-)
 RECOMMENDED_DROP_HEIGHT_TOPIC = "recommended_drop_height"
 PLAN_OUTPUTS: dict[str, tuple[str, QosSpec]] = {
     RECOMMENDED_DROP_HEIGHT_TOPIC: ("std_msgs/msg/Float64", LATCHED),

@@ -1,5 +1,6 @@
-"""The node's own settings (``node.*`` parameters) and the start configuration: the
-bundled ``config/params.yaml`` overlaid with the node's ``--params-file``."""
+"""The node's own settings (``node.*`` and ``plan.*`` parameters) and the start
+configuration: the bundled ``config/params.yaml`` overlaid with the node's
+``--params-file``."""
 
 from __future__ import annotations
 
@@ -55,7 +56,27 @@ SETTING_SPECS: tuple[ParameterSpec, ...] = (
 )
 
 
+# The drop plan (tracking.plan, docs/planning.md): what the node recommends a release
+# height for.
+PLAN_SPECS: tuple[ParameterSpec, ...] = (
+    ParameterSpec("plan.target_depth", "m", "Target final tip depth below the mudline for "
+                  "the recommended release height (recommended_drop_height); 0 = no plan.",
+                  0.0, minimum=0.0, maximum=1000.0),
+    # 0.9 rather than the library's 0.5: a go/no-go call on deck wants the depth that
+    # is reached nine times in ten, not a coin flip.
+    ParameterSpec("plan.confidence", "", "Probability with which the tip reaches at least "
+                  "plan.target_depth over the site's uncertainty.* block (the plan is "
+                  "deterministic without one).", 0.9, minimum=0.0, minimum_inclusive=False,
+                  maximum=1.0, maximum_inclusive=False),
+)
+SETTING_SPECS = SETTING_SPECS + PLAN_SPECS
 SETTING_SPECS_BY_NAME = {spec.name: spec for spec in SETTING_SPECS}
+# The groups of the node's own settings; a setting's field drops the node. prefix.
+SETTING_PREFIXES = ("node.", "plan.")
+
+
+def _setting_field(name: str) -> str:
+    return name[len("node."):] if name.startswith("node.") else name.replace(".", "_")
 
 
 FRAME_ID_NAME = "node.frame_id"
@@ -82,14 +103,17 @@ class Settings:
     height_noise: float = SETTING_SPECS_BY_NAME["node.height_noise"].default
     future_tolerance: float = SETTING_SPECS_BY_NAME["node.future_tolerance"].default
     rest_time: float = SETTING_SPECS_BY_NAME["node.rest_time"].default
+    plan_target_depth: float = SETTING_SPECS_BY_NAME["plan.target_depth"].default
+    plan_confidence: float = SETTING_SPECS_BY_NAME["plan.confidence"].default
     frame_id: str = FRAME_ID_DEFAULT
 
     def as_dict(self) -> dict[str, Any]:
         """Dotted ROS names to values."""
-        return {"node." + f.name: getattr(self, f.name) for f in fields(self)}
+        names = {_setting_field(n): n for n in [*SETTING_SPECS_BY_NAME, FRAME_ID_NAME]}
+        return {names[f.name]: getattr(self, f.name) for f in fields(self)}
 
     def updated(self, changes: Mapping[str, Any]) -> "Settings":
-        """A validated copy with ``changes`` (dotted ``node.*`` names) applied; raises
+        """A validated copy with ``changes`` (``node.*``, ``plan.*`` names) applied; raises
         ParameterError naming the value and the rule."""
         values = {}
         for name, value in changes.items():
@@ -104,7 +128,7 @@ class Settings:
                                          "place a message in an unnamed frame)")
                 values["frame_id"] = value
             elif name in SETTING_SPECS_BY_NAME:
-                values[name[len("node."):]] = SETTING_SPECS_BY_NAME[name].validate(value)
+                values[_setting_field(name)] = SETTING_SPECS_BY_NAME[name].validate(value)
             else:
                 known = ", ".join(list(SETTING_SPECS_BY_NAME) + [FRAME_ID_NAME])
                 raise ParameterError(f"{name}: unknown node setting (known: {known})")
@@ -112,8 +136,10 @@ class Settings:
 
     @classmethod
     def from_values(cls, values: Mapping[str, Any]) -> "Settings":
-        """Settings from a flat params mapping; entries not named ``node.*`` are ignored."""
-        return cls().updated({k: v for k, v in values.items() if k.startswith("node.")})
+        """Settings from a flat params mapping; entries not named ``node.*`` or
+        ``plan.*`` are ignored."""
+        return cls().updated({k: v for k, v in values.items()
+                              if k.startswith(SETTING_PREFIXES)})
 
 
 def bundled_defaults() -> dict[str, Any]:
@@ -153,5 +179,6 @@ def load_config(path: str | Path | None) -> tuple[Parameters, Settings, Path]:
     return make_parameters(model_values(flat)), Settings.from_values(flat), sources[-1]
 
 
-assert {"node." + f.name for f in fields(Settings)} == set(SETTING_SPECS_BY_NAME) | {FRAME_ID_NAME}, \
+assert {f.name for f in fields(Settings)} == {
+    _setting_field(n) for n in [*SETTING_SPECS_BY_NAME, FRAME_ID_NAME]}, \
     "Settings fields and SETTING_SPECS disagree"

@@ -47,7 +47,7 @@ from .inputs import HEIGHT, PARAMETER, SOIL, SPEED, InputRejected, Outcome, Samp
 from .pairing import PAIRED, WAITING, PairingWait, not_paired_message, pair_speed
 from .requests import Request, Result, timed_prediction
 from .rest import RestDetector
-from .settings import Settings
+from .settings import SETTING_PREFIXES, Settings
 from .soil_messages import parse_soil
 from .timing import check_stamp, clock_jumped_back, stamp_jumped_back
 
@@ -164,7 +164,7 @@ class Tracker(Health):
         with self._cv:
             params, settings = self.params, self.settings
         model = {k: v for k, v in changes.items() if k in ALL_SPECS}
-        node = {k: v for k, v in changes.items() if k.startswith("node.")}
+        node = {k: v for k, v in changes.items() if k.startswith(SETTING_PREFIXES)}
         try:
             if model:
                 values = params.as_dict()

@@ -1,0 +1,60 @@
+"""A one-item queue that keeps only the newest: the slow workers' coalescing rule.
+
+A worker that takes a while (the band, the drop plan) must never queue behind itself:
+an item offered while one waits replaces it (and is counted); the worker always takes
+the newest. No rclpy here.
+"""
+
+from __future__ import annotations
+
+import threading
+from typing import Any
+
+
+class LatestSlot:
+    """The newest item offered, for one worker thread (see the module doc)."""
+
+    def __init__(self):
+        self._cv = threading.Condition()
+        self._pending: Any = None
+        self._stopped = False
+        self._computing = False
+        self.last: Any = None   # the last result recorded
+        self.coalesced = 0      # items replaced before the worker took them
+        self.computed = 0
+
+    def offer(self, item: Any) -> None:
+        """Put ``item`` in the slot, replacing one still waiting."""
+        with self._cv:
+            if self._pending is not None:
+                self.coalesced += 1
+            self._pending = item
+            self._cv.notify()
+
+    def take(self, timeout: float | None = None) -> Any:
+        """Take the newest item offered (waits); None once stopped (or on timeout)."""
+        with self._cv:
+            self._cv.wait_for(lambda: self._pending is not None or self._stopped, timeout)
+            if self._stopped or self._pending is None:
+                return None
+            item, self._pending = self._pending, None
+            self._computing = True
+            return item
+
+    def record(self, result: Any) -> None:
+        """Make a finished result ``last``."""
+        with self._cv:
+            self.last = result
+            self._computing = False
+            self.computed += 1
+
+    def stop(self) -> None:
+        """Wake the worker for good: :meth:`take` returns None from now on."""
+        with self._cv:
+            self._stopped = True
+            self._cv.notify_all()
+
+    def snapshot(self) -> tuple[Any, bool]:
+        """Return (last result, a computation in progress), consistently."""
+        with self._cv:
+            return self.last, self._computing
