@@ -379,6 +379,8 @@ def test_outputs_are_filled_exactly_as_the_node_fills_them(replayed, params):
                            _diag_lock=__import__("threading").Lock(),
                            _status_gate=StatusGate(), get_name=lambda: "anchor_predictor",
                            _band=SimpleNamespace(values=lambda: ()),
+                           _plan=SimpleNamespace(values=lambda settings, hang: ()),
+                           _hang_height=lambda: None,
                            get_fully_qualified_name=lambda: "/anchor_predictor",
                            _now_ns=lambda: run.end_ns)
     above = [r for r in run.records if not r.request.in_soil][-1]
