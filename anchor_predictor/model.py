@@ -1,4 +1,5 @@
-"""Public Python API of the anchor penetration model (pure library, no ROS).
+"""
+Public Python API of the anchor penetration model (pure library, no ROS).
 
     from anchor_predictor.model import load_parameters, predict
     params = load_parameters("config/params.yaml")
@@ -24,12 +25,13 @@ fixes it; see the modules shape, flow, clay, resistance (the physics), motion (t
 solver), water (the free fall) and prediction (the driver).
 """
 
-from anchor_predictor.physics.parameters import (SCHEMA, ParameterError, Parameters, load_parameters,
-                         make_parameters)
-from anchor_predictor.physics.prediction import Prediction, PredictionError, Predictor, Profile, predict
+from anchor_predictor.physics.parameters import (SCHEMA, ParameterError, Parameters,
+                                                 load_parameters, make_parameters)
+from anchor_predictor.physics.prediction import (Prediction, PredictionError, Predictor, Profile,
+                                                 predict)
 from anchor_predictor.physics.band import BandPrediction, Tornado, predict_band
 from anchor_predictor.physics.planning import DropPlan, plan_drop
 
-__all__ = ["SCHEMA", "BandPrediction", "DropPlan", "ParameterError", "Parameters", "Prediction", "PredictionError",
-           "Predictor", "Profile", "Tornado", "load_parameters", "make_parameters", "predict",
-           "plan_drop", "predict_band"]
+__all__ = ["SCHEMA", "BandPrediction", "DropPlan", "ParameterError", "Parameters", "Prediction",
+           "PredictionError", "Predictor", "Profile", "Tornado", "load_parameters",
+           "make_parameters", "predict", "plan_drop", "predict_band"]

@@ -1,4 +1,5 @@
-"""The P10/P50/P90 band of a prediction under uncertain soil and water coefficients.
+"""
+The P10/P50/P90 band of a prediction under uncertain soil and water coefficients.
 
 Each parameter named in ``uncertainty.parameters`` is lognormal with its nominal value as
 median and the coefficient of variation of ``uncertainty.cov``: x = x_0 exp(sigma z),
@@ -62,8 +63,12 @@ class Tornado:
 
 @dataclass(frozen=True)
 class BandPrediction:
-    """Result of :func:`predict_band` (SI units; percentiles over the samples that came
-    to rest; p10 <= p50 <= p90 of each quantity on its own)."""
+    """
+    Result of :func:`predict_band` (SI units).
+
+    Result of :func:`predict_band` (SI units; percentiles over the samples that came
+    to rest; p10 <= p50 <= p90 of each quantity on its own).
+    """
 
     final_depth: np.ndarray            # m, per sample (NaN for a failed one)
     time_to_rest: np.ndarray           # s from the start state, per sample
@@ -95,12 +100,12 @@ class BandPrediction:
 
     @property
     def driver(self) -> str:
-        """The varied parameter with the largest tornado swing."""
+        """Return the varied parameter with the largest tornado swing."""
         return self.tornado[0].parameter
 
 
 def sobol_normals(dimensions: int, samples: int, seed: int) -> np.ndarray:
-    """(samples, dimensions) standard normal deviates from scrambled Sobol points."""
+    """Return (samples, dimensions) standard normal deviates from scrambled Sobol points."""
     # Imported here: scipy.stats takes about a second to import, and only building an
     # ensemble needs it (not the node's start, nor the scalar model).
     from scipy.stats import qmc
@@ -118,8 +123,12 @@ def lognormal(nominal: float, cov: float, z):
 
 
 def _clip(params: Parameters, name: str, values: np.ndarray) -> tuple[np.ndarray, int]:
-    """Values clipped to the parameter's range, and how many were outside: the schema's
-    range, for soil.density also above water.density (the schema's rule across them)."""
+    """
+    Clip values to the parameter's range and count those outside.
+
+    Values clipped to the parameter's range, and how many were outside: the schema's
+    range, for soil.density also above water.density (the schema's rule across them).
+    """
     spec = ALL_SPECS[name]
     low = -np.inf if spec.minimum is None else spec.minimum
     high = np.inf if spec.maximum is None else spec.maximum
@@ -210,7 +219,7 @@ class Ensemble:
 
 @functools.lru_cache(maxsize=8)
 def ensemble_for(params: Parameters) -> Ensemble:
-    """The cached :class:`Ensemble` of a parameter set."""
+    """Return the cached :class:`Ensemble` of a parameter set."""
     return Ensemble(params)
 
 
@@ -232,8 +241,12 @@ def _start_state(impact_speed, drop_height, tip_depth, speed) -> tuple[float, fl
 
 
 def run(ens: Ensemble, d0: float, u0: float):
-    """(final depth, time to rest, impact speed or None, soil run) of every row of the
-    ensemble (samples, then the tornado rows) from one start state."""
+    """
+    Run every row of the ensemble from one start state.
+
+    (final depth, time to rest, impact speed or None, soil run) of every row of the
+    ensemble (samples, then the tornado rows) from one start state.
+    """
     count = len(ens.rate_parameter)
     impact = None
     if d0 < 0.0:
@@ -260,7 +273,8 @@ def _pct(values: np.ndarray):
 def predict_band(params: Parameters, *, impact_speed: float | None = None,
                  drop_height: float | None = None, tip_depth: float | None = None,
                  speed: float | None = None) -> BandPrediction:
-    """The P10/P50/P90 band from one start state (keywords as ``prediction.predict``).
+    """
+    Return the P10/P50/P90 band from one start state (keywords as ``prediction.predict``).
 
     Needs ``uncertainty.parameters`` non-empty; the samples and tables are built once
     per parameter set and reused by later calls. Raises PredictionError for a bad state.

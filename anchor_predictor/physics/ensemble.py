@@ -1,4 +1,5 @@
-"""Vectorised ensemble integrator: many parameter samples of one anchor at once, in numpy.
+"""
+Vectorised ensemble integrator: many parameter samples of one anchor at once, in numpy.
 
 A second implementation of the physics of ``prediction`` (docs/model.md; Sharma 2019
 (2.1), (2.11), (2.15)) for samples that differ only in soil and water coefficients. The
@@ -25,7 +26,6 @@ Units: m, s, m/s, N, kg.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -44,10 +44,14 @@ _FIELDS = ("lithostatic", "inertia", "added_mass", "strength_normal", "friction"
 
 @dataclass(frozen=True)
 class RangePolys:
-    """The five coefficients of one resistance (in _FIELDS order) as piecewise cubics:
+    """
+    Coefficients of one resistance as piecewise cubics.
+
+    The five coefficients of one resistance (in _FIELDS order) as piecewise cubics:
     ``entering`` (intervals, 4, 5) in s = sqrt(d) on the geometry table's intervals,
     ``deep`` (intervals, 4, 5) in d on the site-profile range [length, switch) (none for
-    the linear profile) and, beyond, the affine ``value + slope (d - switch)``."""
+    the linear profile) and, beyond, the affine ``value + slope (d - switch)``.
+    """
 
     entering: np.ndarray
     deep: np.ndarray
@@ -58,7 +62,7 @@ class RangePolys:
     slope: np.ndarray
 
     def strength(self) -> "RangePolys":
-        """The same ranges for C_n + C_s alone (a field axis of length 1)."""
+        """Return the same ranges for C_n + C_s alone (a field axis of length 1)."""
         def tot(a):
             return a[..., 3:4] + a[..., 4:5]
         return RangePolys(tot(self.entering), tot(self.deep), self.deep_start,
@@ -79,7 +83,7 @@ _RES_ORDER = ("lithostatic", "inertia", "strength_normal", "friction", "added_ma
 
 
 def range_polys(res: PenetrationResistance) -> RangePolys:
-    """The coefficient tables of a resistance, as its scalar path evaluates them."""
+    """Return the coefficient tables of a resistance, as its scalar path evaluates them."""
     order = [_RES_ORDER.index(f) for f in _FIELDS]
     entering = np.moveaxis(res._spline.c, 0, 1)[:, :, order]
     switch = res.switch_depth
@@ -96,7 +100,10 @@ def range_polys(res: PenetrationResistance) -> RangePolys:
 
 
 class SoilTables:
-    """The shared coefficient tables: A, B, M_a of the nominal resistance (scaled per
+    """
+    Shared coefficient tables of the ensemble, as cubics on the nominal intervals.
+
+    The shared coefficient tables: A, B, M_a of the nominal resistance (scaled per
     sample by the density ratio) and strength tables T_b (C_n + C_s combinations, weighted
     per sample), as cubics on the nominal tables' intervals: in s = sqrt(tip depth) while
     the anchor enters, in d on a site profile's range, and one last row for beyond, where
@@ -138,8 +145,12 @@ class SoilTables:
 
 @dataclass
 class SoilRun:
-    """Result of :func:`integrate_soil`, per sample: final depth (m), time of rest (s),
-    failed (bool), and the accepted step ends (sample id, d, u, du/dt) in time order."""
+    """
+    Result of :func:`integrate_soil`, per sample.
+
+    Result of :func:`integrate_soil`, per sample: final depth (m), time of rest (s),
+    failed (bool), and the accepted step ends (sample id, d, u, du/dt) in time order.
+    """
 
     final_depth: np.ndarray
     time_to_rest: np.ndarray
@@ -149,8 +160,12 @@ class SoilRun:
 
 def acceleration(tables: SoilTables, density_ratio, strength_weights, rate_parameter,
                  d, u):
-    """du/dt (m/s^2) of samples at (d, u) (arrays; the weights are the samples' rows):
-    (2.1) as (m + M_a) du/dt = m g - N_0 with R_f of (2.11)."""
+    """
+    Return du/dt (m/s^2) of samples at (d, u), Sharma (2019) (2.1) and (2.11).
+
+    du/dt (m/s^2) of samples at (d, u) (arrays; the weights are the samples' rows):
+    (2.1) as (m + M_a) du/dt = m g - N_0 with R_f of (2.11).
+    """
     t = tables
     s = np.sqrt(np.maximum(d, 0.0))
     if t.beyond_in_s:
@@ -206,8 +221,12 @@ def _evaluate(t: SoilTables, i, x, density_ratio, strength_weights, rate_paramet
 
 
 def _dense_q(k):
-    """Q (n, 4) from the stages k (7, n) of one component: the dense output of a step
-    is y0 + h sum_j Q_j x^(j+1)."""
+    """
+    Return the dense-output coefficients Q (n, 4) of one component of a step.
+
+    Q (n, 4) from the stages k (7, n) of one component: the dense output of a step
+    is y0 + h sum_j Q_j x^(j+1).
+    """
     return k.T @ _P
 
 
@@ -241,7 +260,8 @@ def _locate(q, y_old, value, h):
 
 def integrate_soil(tables: SoilTables, density_ratio, strength_weights, rate_parameter,
                    d0, u0, t0, *, rtol: float, atol: tuple, t_max, d_max) -> SoilRun:
-    """Integrate every sample from (d0, u0) at t0 (arrays) to rest; see the module doc.
+    """
+    Integrate every sample from (d0, u0) at t0 (arrays) to rest; see the module doc.
 
     Per sample: the density ratio, the weights of the strength tables (n, F - 3) and
     lambda; t_max and d_max are absolute limits. A sample that exceeds one, stalls or

@@ -1,11 +1,13 @@
-"""The one parameter schema of anchor_predictor and its validation.
+"""
+The one parameter schema of anchor_predictor and its validation.
 
 Every model input has a dotted name (``anchor.mass``), an SI unit, a physical range and,
 where the paper or docs/model.md fixes one, a default. The same schema serves the command line
 (parameter files), the ROS node (declared parameters with descriptors) and the soil topic,
 so a value is accepted or refused by exactly the same rule everywhere.
 
-Parameter files (ROS 2 parameter YAML) are read by :mod:`.parameter_files`. No rclpy import here: this module is part of the pure library.
+Parameter files (ROS 2 parameter YAML) are read by :mod:`.parameter_files`. No rclpy import
+here: this module is part of the pure library.
 """
 
 from __future__ import annotations
@@ -121,8 +123,12 @@ def _spec(name, unit, description, default=None, **limits) -> ParameterSpec:
 
 
 def short_repr(value: Any, limit: int = 60) -> str:
-    """repr of a value cut to about ``limit`` characters (a long profile stays one short
-    line in a message)."""
+    """
+    Return the repr of a value cut to about ``limit`` characters.
+
+    repr of a value cut to about ``limit`` characters (a long profile stays one short
+    line in a message).
+    """
     text = repr(list(value) if isinstance(value, tuple) else value)
     return text if len(text) <= limit else text[:limit - 4] + " ...]"
 
@@ -254,7 +260,7 @@ class ArraySpec(ParameterSpec):
 
 
 def uncertainty_schema() -> tuple[ParameterSpec, ...]:
-    """The uncertainty.* entries; the variable names are those of SCHEMA that exist."""
+    """Return the uncertainty.* entries; the variable names are those of SCHEMA that exist."""
     variable = tuple(n for n in UNCERTAINTY_VARIABLE if n in SPECS)
     return (
         ArraySpec("uncertainty.parameters", "", "Model parameters varied for the "
@@ -303,7 +309,7 @@ def _field(name: str) -> str:
 
 
 def _default(field_name: str) -> float | str:
-    """The schema's default of a Parameters field (stated once, in SCHEMA)."""
+    """Return the schema's default of a Parameters field (stated once, in SCHEMA)."""
     (spec,) = [s for s in SCHEMA if _field(s.name) == field_name]
     return spec.default
 
@@ -356,7 +362,7 @@ class Parameters:
         return {name: self[name] for name in ALL_SPECS}
 
     def updated(self, changes: Mapping[str, Any]) -> "Parameters":
-        """A new validated set with ``changes`` (dotted names) applied; self is unchanged."""
+        """Return a new validated set with ``changes`` (dotted names) applied; self unchanged."""
         values = self.as_dict()
         values.update(changes)
         return make_parameters(values)
@@ -368,7 +374,7 @@ assert _SCHEMA_FIELDS == {f.name for f in dataclasses.fields(Parameters)}, \
 
 
 def check_profile(params: "Parameters") -> None:
-    """The rules of a site profile (docs/model.md C11) across its three arrays."""
+    """Check the rules of a site profile (docs/model.md C11) across its three arrays."""
     depth = params.soil_profile_depth
     strength = params.soil_profile_strength
     density = params.soil_profile_density
@@ -391,7 +397,7 @@ def check_profile(params: "Parameters") -> None:
 
 
 def has_profile(params: "Parameters") -> bool:
-    """True when a site profile replaces the linear strength (docs/model.md C11)."""
+    """Return True when a site profile replaces the linear strength (docs/model.md C11)."""
     return bool(params.soil_profile_depth)
 
 
@@ -420,10 +426,12 @@ def check_consistency(params: "Parameters") -> None:
 
 
 def make_parameters(values: Mapping[str, Any]) -> Parameters:
-    """Validate a flat mapping of dotted names; fill defaults; refuse unknown or missing.
+    """
+    Validate a flat mapping of dotted names; fill defaults; refuse unknown or missing.
 
     Values are checked by Parameters itself (each against its spec, then the rules
-    across parameters)."""
+    across parameters).
+    """
     unknown = [name for name in values if name not in ALL_SPECS]
     if unknown:
         raise ParameterError(f"{unknown[0]}: unknown parameter "

@@ -1,4 +1,7 @@
-"""Drop planning: the release height that reaches a target tip embedment with a stated
+"""
+Drop planning: the release height that reaches a target tip embedment.
+
+Drop planning: the release height that reaches a target tip embedment with a stated
 confidence, the inverse of a prediction (docs/planning.md).
 
 For a release at rest (or at ``start_speed``) with the tip H above the mudline, let
@@ -47,7 +50,8 @@ MARGIN_M = 0.5
 
 @dataclass(frozen=True)
 class DropPlan:
-    """Result of :func:`plan_drop` (SI units).
+    """
+    Result of :func:`plan_drop` (SI units).
 
     ``drop_height`` is None when the target cannot be reached at this confidence; then
     ``max_reachable_depth`` says how deep the tip gets from the highest release the
@@ -102,8 +106,12 @@ def _target(value) -> float:
 
 
 class _Quantile:
-    """D_q(H): the (1 - confidence) quantile of the final depth from a release at H, on
-    the full ensemble or (``coarse``) on its Sobol prefix; bands are kept by height."""
+    """
+    Quantile D_q(H) of the final depth from a release at H.
+
+    D_q(H): the (1 - confidence) quantile of the final depth from a release at H, on
+    the full ensemble or (``coarse``) on its Sobol prefix; bands are kept by height.
+    """
 
     def __init__(self, params: Parameters, q: float, start_speed: float):
         self.params, self.q, self.start_speed = params, q, start_speed
@@ -137,7 +145,10 @@ class _Quantile:
 
 def plan_drop(params: Parameters, target_depth: float, confidence: float = 0.5,
               start_speed: float = 0.0) -> DropPlan:
-    """The smallest release height H (m, tip above the mudline) from which the final
+    """
+    Return the smallest release height that reaches ``target_depth`` with ``confidence``.
+
+    The smallest release height H (m, tip above the mudline) from which the final
     tip depth reaches ``target_depth`` (m) with probability ``confidence`` over the
     parameters' uncertainty; the deterministic inverse without ``uncertainty.*``.
 
@@ -162,6 +173,7 @@ def plan_drop(params: Parameters, target_depth: float, confidence: float = 0.5,
     ------
     PredictionError
         For a bad target, confidence or start speed.
+
     """
     target, c = _target(target_depth), _confidence(confidence)
     try:
@@ -194,8 +206,12 @@ def plan_drop(params: Parameters, target_depth: float, confidence: float = 0.5,
 
 def _banded_root(quantile: _Quantile, target: float, coarse_top: float,
                  coarse_bottom: float) -> float:
-    """H with D_q(H) = target on the full ensemble: bracketed on the Sobol prefix, then
-    secant steps on the full ensemble (D_q is smooth and monotone in H)."""
+    """
+    Find H with D_q(H) = target on the full ensemble.
+
+    H with D_q(H) = target on the full ensemble: bracketed on the Sobol prefix, then
+    secant steps on the full ensemble (D_q is smooth and monotone in H).
+    """
     if coarse_bottom >= target:
         h0 = 0.0
     elif coarse_top <= target:

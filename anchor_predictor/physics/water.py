@@ -1,4 +1,7 @@
-"""Free fall of the anchor through the water column, from release (or a measured state)
+"""
+Free fall of the anchor through the water column.
+
+Free fall of the anchor through the water column, from release (or a measured state)
 to the instant its tip touches the mudline.
 
 Equation of motion (downward positive, SI units):
@@ -84,12 +87,16 @@ class WaterColumn:
 
 
 def fall_per_drag(height_m: float, u0: float, submerged_weight_n: float,
-               effective_mass_kg: float, drag_factor_kg_m):
-    """Impact speed (m/s) and time (s) of a fall of ``height_m`` from downward speed u0,
+                  effective_mass_kg: float, drag_factor_kg_m):
+    """
+    Return impact speed (m/s) and time (s) of a fall, per drag factor.
+
+    Impact speed (m/s) and time (s) of a fall of ``height_m`` from downward speed u0,
     per drag factor 1/2 rho_w C_D A (kg/m, array; the band's samples): the closed form
     u^2 = v_t^2 + (u0^2 - v_t^2) exp(-2 k s) and, integrating ds/u, the time
     t = (k s + ln((1 + u/v_t) / (1 + u0/v_t))) / (k v_t), k = drag / m_eff, valid above
-    and below v_t alike (no drag: free fall)."""
+    and below v_t alike (no drag: free fall).
+    """
     c = np.asarray(drag_factor_kg_m, float)
     g = submerged_weight_n / effective_mass_kg
     k = c / effective_mass_kg
@@ -108,7 +115,7 @@ def fall_per_drag(height_m: float, u0: float, submerged_weight_n: float,
 
 
 def speed_per_drag(distance_m, u0: float, submerged_weight_n: float,
-                effective_mass_kg: float, drag_factor_kg_m):
+                   effective_mass_kg: float, drag_factor_kg_m):
     """Speed (m/s) after falling ``distance_m`` (array, broadcast against the drag factors)."""
     s = np.asarray(distance_m, float)
     c = np.asarray(drag_factor_kg_m, float)
