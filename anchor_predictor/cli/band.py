@@ -1,4 +1,5 @@
-"""``anchor-predict --band``: the P10/P50/P90 band and the tornado of each case.
+"""
+``anchor-predict --band``: the P10/P50/P90 band and the tornado of each case.
 
 The varied parameters come from the parameter file (``uncertainty.parameters`` and
 ``uncertainty.cov``) or from ``--vary NAME=COV`` options, which replace them. The band
@@ -30,7 +31,7 @@ band (--band):
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """The --band and --vary options."""
+    """Add the --band and --vary options."""
     parser.add_argument(
         "--band", action="store_true",
         help="also compute the P10/P50/P90 band and the tornado of each case (see "
@@ -42,8 +43,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def band_parameters(params: Parameters, vary: Sequence[str] | None) -> Parameters:
-    """The parameter set with --vary applied; ParameterError for a bad option or when
-    nothing is varied."""
+    """
+    Return the parameter set with --vary applied.
+
+    The parameter set with --vary applied; ParameterError for a bad option or when
+    nothing is varied.
+    """
     if vary:
         names, covs = [], []
         for item in vary:
@@ -68,7 +73,7 @@ def band_parameters(params: Parameters, vary: Sequence[str] | None) -> Parameter
 
 def run_bands(params: Parameters, kind: str, values: Sequence[float],
               speed: float | None) -> list[BandPrediction]:
-    """One band per case value, from the same start states as the predictions."""
+    """Return one band per case value, from the same start states as the predictions."""
     if kind == "impact_speed":
         return [predict_band(params, impact_speed=v) for v in values]
     return [predict_band(params, drop_height=v, speed=speed) for v in values]
@@ -80,7 +85,7 @@ def _triple(p10, p50, p90):
 
 
 def band_record(result: BandPrediction) -> dict:
-    """The JSON object of one band (keys in EPILOG); finite numbers only."""
+    """Return the JSON object of one band (keys in EPILOG); finite numbers only."""
     r = result
     return {
         "final_depth_m": _triple(r.final_depth_p10, r.final_depth_p50, r.final_depth_p90),

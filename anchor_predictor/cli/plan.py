@@ -1,4 +1,5 @@
-"""``anchor-plan``: the release height that reaches a target tip embedment.
+"""
+``anchor-plan``: the release height that reaches a target tip embedment.
 
     anchor-plan [--params-file SITE.yaml] --target-depth D [--confidence C]
                 [--start-speed u] [--json] [--plot PNG]
@@ -50,7 +51,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def plan_record(plan: DropPlan) -> dict:
-    """The JSON object of a plan (SI units in the key names)."""
+    """Return the JSON object of a plan (SI units in the key names)."""
     return {
         "target_depth_m": plan.target_depth,
         "confidence": plan.confidence,
@@ -71,7 +72,7 @@ def plan_record(plan: DropPlan) -> dict:
 
 
 def format_plan(plan: DropPlan, params_path: Path) -> str:
-    """The text summary of a plan."""
+    """Return the text summary of a plan."""
     how = ("deterministic (no uncertainty.* block)" if plan.deterministic
            else f"{plan.confidence:.0%} confidence over "
                 + ", ".join(t.parameter for t in plan.band.tornado))

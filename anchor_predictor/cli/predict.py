@@ -1,4 +1,5 @@
-"""``anchor-predict``: predict an anchor installation from the command line.
+"""
+``anchor-predict``: predict an anchor installation from the command line.
 
     anchor-predict [--params-file FILE]
                    (--impact-speed U0 [U0 ...] | --drop-height H [H ...] [--speed u])
@@ -161,14 +162,14 @@ def _case_value(args) -> tuple[str, list[float]]:
 
 def run_predictions(params: Parameters, kind: str, values: Sequence[float],
                     speed: float | None) -> list[Prediction]:
-    """One prediction per case value (m/s for impact speeds, m for drop heights)."""
+    """Return one prediction per case value (m/s for impact speeds, m for drop heights)."""
     if kind == "impact_speed":
         return [predict(params, impact_speed=v) for v in values]
     return [predict(params, drop_height=v, speed=speed) for v in values]
 
 
 def case_record(kind: str, value: float, result: Prediction) -> dict:
-    """The JSON object of one case (see the --help epilog for the keys)."""
+    """Return the JSON object of one case (see the --help epilog for the keys)."""
     record: dict = {}
     if kind == "drop_height":
         record["drop_height_m"] = float(value)
@@ -191,7 +192,7 @@ def case_record(kind: str, value: float, result: Prediction) -> dict:
 
 def write_csv(path: Path, kind: str, values: Sequence[float],
               results: Sequence[Prediction]) -> None:
-    """All profiles in one CSV, one row per profile sample, the case in the first column."""
+    """Write all profiles to one CSV, one row per profile sample, the case in the first column."""
     case_column = "impact_speed_m_s" if kind == "impact_speed" else "drop_height_m"
     header = [case_column] + [key for key, _ in PROFILE_COLUMNS]
     if kind == "drop_height":
@@ -216,7 +217,8 @@ def _nearest(t: np.ndarray, targets: np.ndarray, offset: int) -> set[int]:
 
 
 def _table_rows(result: Prediction) -> list[int]:
-    """About TABLE_ROWS sample indices, evenly spaced in time within each phase.
+    """
+    About TABLE_ROWS sample indices, evenly spaced in time within each phase.
 
     The soil phase is what the table is for, so a fall gets only a few rows (its start
     included) and the soil phase keeps most of them, its impact and rest instants
@@ -342,7 +344,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             write_csv(args.csv, kind, values, results)
             print(f"{PROG}: wrote {args.csv}", file=sys.stderr)
         if args.plot is not None:
-            from anchor_predictor.plots import prediction as plots  # matplotlib only when a plot is asked for
+            # matplotlib only when a plot is asked for
+            from anchor_predictor.plots import prediction as plots
             plots.write_figure3(args.plot, kind, values, results, params,
                                 start_speed=args.speed, bands=bands)
             print(f"{PROG}: wrote {args.plot}", file=sys.stderr)

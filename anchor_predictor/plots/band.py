@@ -1,6 +1,10 @@
-"""The band in ``anchor-predict --band --plot``: the P10-P90 speed band on the
+"""
+The band in ``anchor-predict --band --plot``: speed band and tornado panels.
+
+The band in ``anchor-predict --band --plot``: the P10-P90 speed band on the
 speed-depth panel and a tornado panel (final depth with each varied parameter at its P10
-and P90, the others nominal). matplotlib only here and in the other plots modules."""
+and P90, the others nominal). matplotlib only here and in the other plots modules.
+"""
 
 from __future__ import annotations
 
@@ -25,8 +29,12 @@ def draw_speed_band(ax, bands: Sequence[BandPrediction], colours) -> None:
 
 
 def draw_tornado(ax, result: BandPrediction, label: str, letter: str = "c") -> None:
-    """Horizontal bars from the depth at each parameter's P10 to that at its P90,
-    around the nominal final depth; largest swing on top."""
+    """
+    Draw the tornado: bars from each parameter's P10 depth to its P90 depth.
+
+    Horizontal bars from the depth at each parameter's P10 to that at its P90,
+    around the nominal final depth; largest swing on top.
+    """
     rows = list(result.tornado)[::-1]
     y = np.arange(len(rows))
     nominal = result.nominal_final_depth

@@ -1,4 +1,5 @@
-"""PNG of ``anchor-plan --plot``: the final tip depth against the release height.
+"""
+PNG of ``anchor-plan --plot``: the final tip depth against the release height.
 
 With a band, the P10-P90 range and the P50 of the final depth (curves from the Sobol
 prefix the planner brackets with, the planned point from the full ensemble), the
@@ -38,7 +39,7 @@ def write_plan_plot(path: str | Path, params: Parameters, plan: DropPlan) -> Pat
     ax = fig.add_subplot(1, 1, 1)
     if params.uncertainty_parameters:
         coarse = params.updated({"uncertainty.samples": min(COARSE_SAMPLES,
-                                                             params.uncertainty_samples)})
+                                                            params.uncertainty_samples)})
         q = 1.0 - plan.confidence
         rows = []
         for h in heights:

@@ -1,4 +1,5 @@
-"""PNG figures for ``anchor-predict --plot``: the panels of Sharma (2019) Figure 3.
+"""
+PNG figures for ``anchor-predict --plot``: the panels of Sharma (2019) Figure 3.
 
 (a) speed against time, (b) speed against depth, one curve per case, with several
 drop heights (c) the final tip depth against the drop height, and with a site profile
@@ -31,7 +32,7 @@ def _label(kind: str, value: float) -> str:
 
 
 def _colours(values: Sequence[float]):
-    """One colour per case, ordered by case value so that the legend reads like a scale."""
+    """Return one colour per case, ordered by case value so the legend reads like a scale."""
     from matplotlib import colormaps
     if len(values) == 1:
         return ["tab:blue"]
@@ -57,7 +58,8 @@ def _title(params: Parameters, kind: str, start_speed: float | None) -> str:
 def write_figure3(path: str | Path, kind: str, values: Sequence[float],
                   results: Sequence[Prediction], params: Parameters,
                   start_speed: float | None = None, bands=None) -> Path:
-    """Write the PNG to ``path`` (parent folders are created) and return the path.
+    """
+    Write the PNG to ``path`` (parent folders are created) and return the path.
 
     ``kind`` is 'impact_speed' (values in m/s) or 'drop_height' (values in m); one
     :class:`Prediction` per value; ``bands`` (one BandPrediction per value, or None)

@@ -12,11 +12,15 @@ from anchor_predictor.stamps import NS_PER_S
 
 
 def write_plot(path: str | Path, run: ReplayRun) -> Path:
-    """PNG of an offline replay: (a) predicted final depth and (b) predicted impact
+    """
+    Write the PNG of an offline replay.
+
+    PNG of an offline replay: (a) predicted final depth and (b) predicted impact
     speed against time through the installation, (c) what was measured (tip depth and
     downward speed), and, where the recording measured speed after impact, (d) measured
     and predicted speed against depth in the clay (the paper's Figure 4a view). Time is
-    from the bag's start (s); depth is on a downward axis."""
+    from the bag's start (s); depth is on a downward axis.
+    """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
