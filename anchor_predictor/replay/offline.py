@@ -1,4 +1,5 @@
-"""Offline replay: a rosbag2 recording through the node's own tracker, in bag-time order.
+"""
+Offline replay: a rosbag2 recording through the node's own tracker, in bag-time order.
 
 The recorded ``/drop_height`` (sensor_msgs/Range), ``/speed`` (geometry_msgs/TwistStamped)
 and ``/soil`` (std_msgs/String) go through :class:`~anchor_predictor.tracking.Tracker`
@@ -79,8 +80,12 @@ class Problem:
 
 @dataclass(frozen=True)
 class Record:
-    """One prediction the replay made (``prediction`` None: the model refused the state,
-    ``error`` says why)."""
+    """
+    One prediction the replay made.
+
+    One prediction the replay made (``prediction`` None: the model refused the state,
+    ``error`` says why).
+    """
 
     bag_time_ns: int
     request: Request
@@ -123,8 +128,12 @@ class ReplayRun:
 
 
 class _Diagnostics:
-    """The node's /diagnostics rule: on every change of level or message, and every
-    ``node.diagnostic_period`` of node time (here bag time, from the bag's start)."""
+    """
+    The node's /diagnostics rule, on bag time.
+
+    The node's /diagnostics rule: on every change of level or message, and every
+    ``node.diagnostic_period`` of node time (here bag time, from the bag's start).
+    """
 
     def __init__(self, tracker: Tracker, sink, start_ns: int):
         self.tracker, self.sink = tracker, sink
@@ -147,8 +156,12 @@ class _Diagnostics:
 
 
 def _decode(raw: RawMessage, expected: str, run: ReplayRun):
-    """The message object, or None (recorded in ``run.skipped``) for a message of another
-    type or one that does not deserialize: the node would never receive it."""
+    """
+    Return the message object, or None for one the node would never receive.
+
+    The message object, or None (recorded in ``run.skipped``) for a message of another
+    type or one that does not deserialize: the node would never receive it.
+    """
     if raw.msgtype != expected:
         run.skipped.append(Problem(raw.where, raw.timestamp,
                                    f"type {raw.msgtype}, expected {expected}"))
@@ -161,7 +174,7 @@ def _decode(raw: RawMessage, expected: str, run: ReplayRun):
 
 
 def _feed(tracker: Tracker, kind: str, msg, now_ns: int) -> Outcome:
-    """One input into the tracker, with the fields node.py's callbacks pass."""
+    """Feed one input into the tracker, with the fields node.py's callbacks pass."""
     if kind == HEIGHT:
         return tracker.height(_stamp(msg.header), float(msg.range), now_ns,
                               float(msg.min_range), float(msg.max_range))
@@ -172,10 +185,13 @@ def _feed(tracker: Tracker, kind: str, msg, now_ns: int) -> Outcome:
 
 def replay(bag_path: str | Path, params: Parameters, settings: Settings | None = None,
            remaps: dict[str, str] | None = None, sink: OutputBag | None = None) -> ReplayRun:
-    """Replay a bag offline through the node's tracker; outputs go to ``sink`` (None:
-    only the returned :class:`ReplayRun`). Raises BagError for an unreadable bag and
-    ReplayError for a bag without drop heights; a bag that breaks off partway ends the
-    replay there with ``run.broken`` set."""
+    """
+    Replay a bag offline through the node's tracker.
+
+    Outputs go to ``sink`` (None: only the returned :class:`ReplayRun`). Raises BagError
+    for an unreadable bag and ReplayError for a bag without drop heights; a bag that breaks
+    off partway ends the replay there with ``run.broken`` set.
+    """
     remaps = remaps or {}
     with BagReader(bag_path) as reader:
         renamed, source = _renamed_topics(reader, remaps)

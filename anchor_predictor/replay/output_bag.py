@@ -1,4 +1,7 @@
-"""The replay's output bag: every output the node publishes, filled as the node fills it
+"""
+The replay's output bag: every output the node publishes, filled as the node fills it.
+
+The replay's output bag: every output the node publishes, filled as the node fills it
 (the contents come from :mod:`anchor_predictor.tracking.outputs`), written with rosbags at
 the bag time of the input that caused it, with the node's QoS recorded as offered.
 """
@@ -29,8 +32,7 @@ OUTPUT_QOS = {absolute_topic(topic): bags.rosbags_qos(spec)
 
 
 def profile_cdr(request: Request, prediction: Prediction, frame_id: str) -> bytes:
-    """/profile with the contents node.py publishes (outputs.profile_contents),
-    serialized."""
+    """Return /profile as node.py fills it (outputs.profile_contents), serialized."""
     c = outputs.profile_contents(request, prediction, frame_id)
     return bags.joint_trajectory_cdr(c.stamp_ns, c.frame_id, c.joint_names, c.depth,
                                      c.speed, c.acceleration, c.time_from_start_ns)
@@ -44,8 +46,12 @@ BAND_QOS = {absolute_topic(topic): bags.rosbags_qos(spec)
 
 
 def band_profile_cdr(request: Request, band, frame_id: str) -> bytes:
-    """/profile_band with the contents the node publishes (tracking.band), serialized:
-    per grid depth, the depth three times and the P10/P50/P90 speeds; no accelerations."""
+    """
+    Return /profile_band as the node fills it (tracking.band), serialized.
+
+    /profile_band with the contents the node publishes (tracking.band), serialized:
+    per grid depth, the depth three times and the P10/P50/P90 speeds; no accelerations.
+    """
     types = bags.typestore().types
     c = band_outputs.profile_band_contents(request, band, frame_id)
     zero = types["builtin_interfaces/msg/Duration"](sec=0, nanosec=0)
@@ -72,8 +78,12 @@ def float64_cdr(value: float) -> bytes:
 
 
 def diagnostics_cdr(status: Status, now_ns: int) -> bytes:
-    """/diagnostics with the contents node.py publishes (outputs.status_fields) for a
-    node named anchor_predictor in the root namespace, stamped with the node clock."""
+    """
+    Return /diagnostics as node.py fills it (outputs.status_fields), serialized.
+
+    /diagnostics with the contents node.py publishes (outputs.status_fields) for a
+    node named anchor_predictor in the root namespace, stamped with the node clock.
+    """
     types = bags.typestore().types
     fields = outputs.status_fields(status, "/" + NODE_NAME)
     array = types["diagnostic_msgs/msg/DiagnosticArray"](
@@ -115,7 +125,7 @@ class OutputBag:
             self.writer.write_raw("/impact_speed", bag_time_ns, float64_cdr(impact_speed))
 
     def band(self, bag_time_ns: int, request: Request, band, frame_id: str) -> None:
-        """The band topics of one band (declared at the first)."""
+        """Write the topics of one band, declared at the first."""
         if "/profile_band" not in self.writer.counts:
             for topic, msgtype in BAND_TYPES.items():
                 self.writer.add_topic(topic, msgtype, [BAND_QOS[topic]])
