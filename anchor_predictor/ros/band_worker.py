@@ -1,8 +1,12 @@
-"""The node's band: a worker thread of its own that has ``predict_band`` computed, in a
+"""
+The node's band: a worker thread of its own that has ``predict_band`` computed.
+
+The node's band: a worker thread of its own that has ``predict_band`` computed, in a
 child process (tracking.band_process: its own GIL and core), from the newest state whose
 point prediction was published, and the latched band topics (tracking.band describes
 them). The point prediction never waits for it: its worker only hands the state over
-(one slot, replaced by every newer state)."""
+(one slot, replaced by every newer state).
+"""
 
 from __future__ import annotations
 
@@ -18,7 +22,8 @@ from anchor_predictor.tracking.band_process import BandProcess
 
 
 class BandWorker:
-    """Publishers, slot and thread of the band for one node.
+    """
+    Publishers, slot and thread of the band for one node.
 
     ``frame_id`` returns the frame of the profile; ``published`` is called after every
     band (to publish the status); ``log`` reports a failure (one line).
@@ -35,7 +40,7 @@ class BandWorker:
         self._thread.start()
 
     def offer(self, request) -> None:
-        """The state of a point prediction just published (returns at once)."""
+        """Offer the state of a point prediction just published (returns at once)."""
         self.slot.offer(request)
 
     def values(self):

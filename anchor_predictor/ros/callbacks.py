@@ -1,4 +1,7 @@
-"""The node's callbacks that must never raise into the executor, and its parameter
+"""
+The node's callbacks that must never raise into the executor, and its parameter callbacks.
+
+The node's callbacks that must never raise into the executor, and its parameter
 callbacks (pre-set: integers to doubles and a refusal counted; on-set: the schema's
 check; post-set: applied), as a mixin of :class:`anchor_predictor.ros.node.PredictorNode`.
 """
@@ -20,9 +23,13 @@ OUR_NAMES = set(ALL_SPECS) | set(SETTING_SPECS_BY_NAME) | {FRAME_ID_NAME}
 
 
 def guarded(kind: str | None, fallback=lambda self, *args: None):
-    """A callback that never raises into the executor: an unexpected exception is
+    """
+    Make a callback that never raises into the executor.
+
+    A callback that never raises into the executor: an unexpected exception is
     logged and, for an input (``kind``; PARAMETER: the kind being set), counted as a
-    rejected input; the callback then returns ``fallback(self, *args)``."""
+    rejected input; the callback then returns ``fallback(self, *args)``.
+    """
     def wrap(method):
         @functools.wraps(method)
         def guarded(self, *args):
@@ -44,9 +51,13 @@ class ParameterCallbacks:
 
     @guarded(PARAMETER, fallback=lambda self, parameters: parameters)
     def _pre_set(self, parameters: list[Parameter]) -> list[Parameter]:
-        """Integers become doubles and integer arrays double arrays (as_declared_type); a
+        """
+        Convert integers to doubles and count a change that will be refused.
+
+        Integers become doubles and integer arrays double arrays (as_declared_type); a
         change that will be refused is counted and logged here, before rclpy's own range
-        check could refuse it unseen."""
+        check could refuse it unseen.
+        """
         out = [as_declared_type(p) for p in parameters]
         changes = self._changes(out)
         if changes and self._setting_kind == PARAMETER:

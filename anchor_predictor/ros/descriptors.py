@@ -1,4 +1,5 @@
-"""The parameter schema as ROS 2 parameter descriptors (model parameters and ``node.*``).
+"""
+The parameter schema as ROS 2 parameter descriptors (model parameters and ``node.*``).
 
 Each parameter gets its description with the unit and the allowed values, and a
 FloatingPointRange where the schema has bounds. ROS ranges are inclusive and have two
@@ -21,7 +22,8 @@ from rclpy.parameter import Parameter
 
 from anchor_predictor.physics.parameters import (SCHEMA, UNCERTAINTY_SCHEMA, ArraySpec,
                                                  IntegerSpec, ParameterSpec)
-from anchor_predictor.tracking import (FRAME_ID_DEFAULT, FRAME_ID_DESCRIPTION, FRAME_ID_NAME, SETTING_SPECS)
+from anchor_predictor.tracking import (FRAME_ID_DEFAULT, FRAME_ID_DESCRIPTION, FRAME_ID_NAME,
+                                       SETTING_SPECS)
 
 CROSS_FIELD_RULES = {
     "anchor.length": "must exceed anchor.radius",
@@ -37,7 +39,7 @@ CROSS_FIELD_RULES = {
 
 
 def descriptor(spec: ParameterSpec) -> ParameterDescriptor:
-    """The ParameterDescriptor of one schema entry."""
+    """Return the ParameterDescriptor of one schema entry."""
     unit = f" [{spec.unit}]" if spec.unit else ""
     constraints = [f"must be {spec.allowed()}"]
     if spec.name in CROSS_FIELD_RULES:
@@ -78,8 +80,7 @@ def frame_id_descriptor() -> ParameterDescriptor:
 
 
 def all_specs() -> tuple[ParameterSpec, ...]:
-    """Model parameters, the band's uncertainty.* settings, then the node's numeric
-    settings."""
+    """Return the model parameters, the band's uncertainty.* settings, then the node's settings."""
     return SCHEMA + UNCERTAINTY_SCHEMA + SETTING_SPECS
 
 
@@ -89,9 +90,13 @@ FLOAT_NAMES = frozenset(s.name for s in SCHEMA if not s.is_text and not s.array)
 
 
 def as_declared_type(parameter: Parameter) -> Parameter:
-    """A number parameter as the double it is declared as: an integer becomes a double,
+    """
+    Return a number parameter as the double it is declared as.
+
+    A number parameter as the double it is declared as: an integer becomes a double,
     an integer array (``[0, 5]`` in a params file) or an empty array of another type (an
-    empty default) a double array; anything else unchanged, for the schema to judge."""
+    empty default) a double array; anything else unchanged, for the schema to judge.
+    """
     name, kind, value = parameter.name, parameter.type_, parameter.value
     if name in FLOAT_NAMES and kind == Parameter.Type.INTEGER:
         return Parameter(name, Parameter.Type.DOUBLE, float(value))
@@ -103,14 +108,14 @@ def as_declared_type(parameter: Parameter) -> Parameter:
 
 
 def model_parameter(name: str, value) -> Parameter:
-    """The rclpy Parameter of a validated model value (a double or a double array)."""
+    """Return the rclpy Parameter of a validated model value (a double or a double array)."""
     if name in ARRAY_NAMES:
         return Parameter(name, Parameter.Type.DOUBLE_ARRAY, [float(v) for v in value])
     return Parameter(name, Parameter.Type.DOUBLE, value)
 
 
 def format_value(value) -> str:
-    """A model value for a log line: 2000 or [0, 3, 20]."""
+    """Return a model value for a log line: 2000 or [0, 3, 20]."""
     if isinstance(value, (tuple, list)):
         # Numbers as 2000, the names of uncertainty.parameters as they are.
         return "[" + ", ".join(v if isinstance(v, str) else f"{v:g}" for v in value) + "]"
@@ -118,8 +123,12 @@ def format_value(value) -> str:
 
 
 def declarations(defaults: dict) -> list[tuple[str, object, ParameterDescriptor]]:
-    """(name, default, descriptor) for every parameter the node declares; ``defaults``
-    maps dotted names to the declared default values (arrays as lists)."""
+    """
+    Return (name, default, descriptor) for every parameter the node declares.
+
+    (name, default, descriptor) for every parameter the node declares; ``defaults``
+    maps dotted names to the declared default values (arrays as lists).
+    """
     out = [(spec.name, list(defaults[spec.name]) if spec.array else defaults[spec.name],
             descriptor(spec)) for spec in all_specs()]
     out.append((FRAME_ID_NAME, defaults.get(FRAME_ID_NAME, FRAME_ID_DEFAULT),

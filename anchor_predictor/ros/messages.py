@@ -1,5 +1,9 @@
-"""rclpy messages of the node's outputs, filled from the plain contents of
-:mod:`anchor_predictor.tracking.outputs` (the replay fills its bag from the same)."""
+"""
+The rclpy messages of the node's outputs.
+
+rclpy messages of the node's outputs, filled from the plain contents of
+:mod:`anchor_predictor.tracking.outputs` (the replay fills its bag from the same).
+"""
 
 from __future__ import annotations
 
@@ -28,7 +32,7 @@ def duration_msg(ns: int) -> DurationMsg:
 
 
 def joint_trajectory(contents: outputs.ProfileContents) -> JointTrajectory:
-    """The ``profile`` JointTrajectory: one point per profile sample."""
+    """Return the ``profile`` JointTrajectory: one point per profile sample."""
     trajectory = JointTrajectory()
     trajectory.header.stamp = time_msg(contents.stamp_ns)
     trajectory.header.frame_id = contents.frame_id
@@ -46,8 +50,12 @@ def joint_trajectory(contents: outputs.ProfileContents) -> JointTrajectory:
 
 
 def band_trajectory(contents) -> JointTrajectory:
-    """The ``profile_band`` JointTrajectory (tracking.band.BandProfileContents): per
-    depth of the grid, the depth three times and the P10/P50/P90 speeds."""
+    """
+    Return the ``profile_band`` JointTrajectory (tracking.band.BandProfileContents).
+
+    The ``profile_band`` JointTrajectory (tracking.band.BandProfileContents): per
+    depth of the grid, the depth three times and the P10/P50/P90 speeds.
+    """
     trajectory = JointTrajectory()
     trajectory.header.stamp = time_msg(contents.stamp_ns)
     trajectory.header.frame_id = contents.frame_id
@@ -63,7 +71,7 @@ def band_trajectory(contents) -> JointTrajectory:
 
 
 def diagnostic_array(fields: outputs.StatusFields, now_ns: int) -> DiagnosticArray:
-    """The ``/diagnostics`` message of one status, stamped with the node clock."""
+    """Return the ``/diagnostics`` message of one status, stamped with the node clock."""
     array = DiagnosticArray()
     array.header.stamp = time_msg(outputs.diagnostics_stamp_ns(now_ns))
     array.status = [DiagnosticStatus(

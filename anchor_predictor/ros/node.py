@@ -1,4 +1,7 @@
-"""ROS 2 node ``anchor_predictor``: measured drop height, speed and soil in; predicted
+"""
+ROS 2 node ``anchor_predictor``: measured drop in, predicted installation out.
+
+ROS 2 node ``anchor_predictor``: measured drop height, speed and soil in; predicted
 profile, final depth and impact speed out, computed in one worker thread.
 
 A thin shell around :class:`anchor_predictor.tracking.tracker.Tracker` (validation, pairing,
@@ -159,8 +162,12 @@ class PredictorNode(ParameterCallbacks, Node):
         return self.get_clock().now().nanoseconds
 
     def _unexpected(self, kind: str | None, where: str, exc: Exception) -> None:
-        """An exception a callback did not expect: logged with its traceback, counted
-        as a rejected input of ``kind`` (None: no input), the status published."""
+        """
+        Handle an exception a callback did not expect.
+
+        An exception a callback did not expect: logged with its traceback, counted
+        as a rejected input of ``kind`` (None: no input), the status published.
+        """
         reason = f"unexpected {type(exc).__name__} in {where}: {exc}"
         try:
             if kind == PARAMETER:
@@ -325,7 +332,7 @@ class PredictorNode(ParameterCallbacks, Node):
                     raise
 
     def _hang_height(self) -> float | None:
-        """The measured height of the last state predicted from, while above the soil."""
+        """Return the measured height of the last state predicted from, while above the soil."""
         result = self.tracker.last_result
         return None if result is None else result.request.drop_height
 

@@ -1,8 +1,12 @@
-"""The node's drop plan: a worker thread of its own that has ``plan_drop`` computed in a
+"""
+The node's drop plan: a worker thread of its own that has ``plan_drop`` computed.
+
+The node's drop plan: a worker thread of its own that has ``plan_drop`` computed in a
 child process (tracking.band_process) whenever the parameters, the soil or the plan
 settings change, and the latched ``recommended_drop_height`` (tracking.plan describes
 it). The point prediction never waits for it; a change while a plan is computed
-replaces the waiting one (one slot)."""
+replaces the waiting one (one slot).
+"""
 
 from __future__ import annotations
 
@@ -18,7 +22,8 @@ from anchor_predictor.tracking.latest_slot import LatestSlot
 
 
 class PlanWorker:
-    """Slot, thread, child process and publisher of the plan for one node.
+    """
+    Slot, thread, child process and publisher of the plan for one node.
 
     ``published`` is called after every plan (to publish the status); ``log`` reports a
     failure (one line). The topic is created with the first plan, so that a node asked
@@ -37,8 +42,11 @@ class PlanWorker:
         self._thread.start()
 
     def update(self, params, settings) -> bool:
-        """Ask for the plan of these parameters and plan settings if they changed;
-        True if a plan was asked for."""
+        """
+        Ask for the plan of these parameters and plan settings if they changed.
+
+        Returns True if a plan was asked for.
+        """
         target, confidence = settings.plan_target_depth, settings.plan_confidence
         key = (params, target, confidence)
         if key == self._asked:
