@@ -1,11 +1,13 @@
-"""The band outputs of the node and the replay, and the node's one-slot band queue.
+"""
+The band outputs of the node and the replay, and the node's one-slot band queue.
 
 No rclpy here. When ``uncertainty.parameters`` is non-empty, every state the point
 prediction was made from is offered to a :class:`BandSlot`; a band worker takes the
 newest state offered (a computation in flight is never queued behind: the next one
 takes whatever is newest then) and computes ``predict_band`` from it, after the point
 prediction of that state has been published (the node in a process of its own,
-``band_process``, so that the band never holds the point prediction's GIL). The outputs (latched, like final_depth):
+``band_process``, so that the band never holds the point prediction's GIL). The outputs
+(latched, like final_depth):
 
 * ``final_depth_p10``, ``final_depth_p50``, ``final_depth_p90``: std_msgs/Float64 (m);
 * ``profile_band``: trajectory_msgs/JointTrajectory with joints anchor_tip_p10/p50/p90,
@@ -41,8 +43,12 @@ BAND_OUTPUTS: dict[str, tuple[str, QosSpec]] = {
 
 
 class BandProfileContents(NamedTuple):
-    """The fields of ``profile_band``: stamp (ns), frame_id, joint names, the depth grid
-    (m) and the speeds (3, grid) of P10, P50, P90 (m/s)."""
+    """
+    The fields of ``profile_band``.
+
+    The fields of ``profile_band``: stamp (ns), frame_id, joint names, the depth grid
+    (m) and the speeds (3, grid) of P10, P50, P90 (m/s).
+    """
 
     stamp_ns: int
     frame_id: str
@@ -57,14 +63,14 @@ class BandProfileContents(NamedTuple):
 
 
 def band_for(request: Request) -> BandPrediction:
-    """The band from a request's state (raises PredictionError)."""
+    """Return the band from a request's state (raises PredictionError)."""
     if request.tip_depth is not None:
         return predict_band(request.params, tip_depth=request.tip_depth, speed=request.speed)
     return predict_band(request.params, drop_height=request.drop_height, speed=request.speed)
 
 
 def final_depths(band: BandPrediction) -> tuple[float, float, float]:
-    """The three Float64 values, in FINAL_DEPTH_TOPICS order (m)."""
+    """Return the three Float64 values, in FINAL_DEPTH_TOPICS order (m)."""
     return (float(band.final_depth_p10), float(band.final_depth_p50),
             float(band.final_depth_p90))
 
@@ -87,8 +93,12 @@ class BandDone:
 
 
 def compute_band(request: Request) -> BandDone:
-    """predict_band for a request, timed (a measurement: perf_counter); a failure is
-    reported in the result, not raised."""
+    """
+    Compute predict_band for a request, timed.
+
+    predict_band for a request, timed (a measurement: perf_counter); a failure is
+    reported in the result, not raised.
+    """
     started = time.perf_counter()
     try:
         band, error = band_for(request), ""
@@ -101,8 +111,11 @@ class BandSlot(LatestSlot):
     """The band worker's slot: a state is offered only when a band is asked for."""
 
     def offer(self, request: Request) -> bool:
-        """Offer the state of a published point prediction; False if no band is asked
-        for (uncertainty.parameters empty)."""
+        """
+        Offer the state of a published point prediction.
+
+        Returns False if no band is asked for (uncertainty.parameters empty).
+        """
         if not request.params.uncertainty_parameters:
             return False
         super().offer(request)

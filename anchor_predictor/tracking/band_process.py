@@ -1,12 +1,15 @@
-"""The slow work (band, drop plan) computed in a process of its own, so that it never
+"""
+The slow work (band, drop plan) computed in a process of its own.
+
+The slow work (band, drop plan) computed in a process of its own, so that it never
 holds the node's GIL.
 
 A worker thread (the band's, the plan's) hands a request to its :class:`BandProcess`
 and waits (the wait releases the GIL); the child, ``python -m
 anchor_predictor.tracking.band_process``, computes ``predict_band`` for a state request
 or ``plan_drop`` for a :class:`~.plan.PlanRequest` (its ensembles cached across
-requests, as in-process) and answers. Messages are pickles with an 8-byte length prefix on the child's stdin and
-stdout. No rclpy in the child: it imports the physics only.
+requests, as in-process) and answers. Messages are pickles with an 8-byte length prefix on the
+child's stdin and stdout. No rclpy in the child: it imports the physics only.
 """
 
 from __future__ import annotations
@@ -89,7 +92,7 @@ def compute(request) -> BandDone | PlanDone:
 
 
 def serve(stdin=None, stdout=None) -> int:
-    """The child's loop: a request in, its BandDone out, until stdin closes."""
+    """Run the child's loop: a request in, its BandDone out, until stdin closes."""
     # Ctrl-C in a terminal reaches the whole process group: the node ends the child.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     # Below the node in CPU priority: on a busy machine the point prediction goes first.

@@ -1,4 +1,5 @@
-"""A one-item queue that keeps only the newest: the slow workers' coalescing rule.
+"""
+A one-item queue that keeps only the newest: the slow workers' coalescing rule.
 
 A worker that takes a while (the band, the drop plan) must never queue behind itself:
 an item offered while one waits replaces it (and is counted); the worker always takes

@@ -1,4 +1,5 @@
-"""The node's drop plan: the release height it recommends for ``plan.target_depth``.
+"""
+The node's drop plan: the release height it recommends for ``plan.target_depth``.
 
 The settings ``plan.target_depth`` and ``plan.confidence`` are in :mod:`.settings`.
 
@@ -45,7 +46,7 @@ class PlanRequest:
 
     @property
     def key(self) -> tuple:
-        """Requests with the same key have the same plan."""
+        """Return the key: requests with the same key have the same plan."""
         return (self.params, self.target_depth, self.confidence)
 
 
@@ -78,7 +79,8 @@ def recommended_height(done: PlanDone) -> float:
 
 def plan_values(done: PlanDone | None, target_depth: float, confidence: float,
                 hang_height_m: float | None, computing: bool) -> tuple[tuple[str, str], ...]:
-    """Return the plan's /diagnostics key values (empty while no plan is asked for).
+    """
+    Return the plan's /diagnostics key values (empty while no plan is asked for).
 
     ``hang_height_m`` is the newest measured drop height (None: none yet); it is shown
     against the recommendation, above (+) or below (-) it.

@@ -1,6 +1,10 @@
-"""The node's own settings (``node.*`` and ``plan.*`` parameters) and the start
+"""
+The node's own settings and the start configuration.
+
+The node's own settings (``node.*`` and ``plan.*`` parameters) and the start
 configuration: the bundled ``config/params.yaml`` overlaid with the node's
-``--params-file``."""
+``--params-file``.
+"""
 
 from __future__ import annotations
 
@@ -113,8 +117,12 @@ class Settings:
         return {names[f.name]: getattr(self, f.name) for f in fields(self)}
 
     def updated(self, changes: Mapping[str, Any]) -> "Settings":
-        """A validated copy with ``changes`` (``node.*``, ``plan.*`` names) applied; raises
-        ParameterError naming the value and the rule."""
+        """
+        Return a validated copy with ``changes`` applied.
+
+        A validated copy with ``changes`` (``node.*``, ``plan.*`` names) applied; raises
+        ParameterError naming the value and the rule.
+        """
         values = {}
         for name, value in changes.items():
             if name == FRAME_ID_NAME:
@@ -136,18 +144,26 @@ class Settings:
 
     @classmethod
     def from_values(cls, values: Mapping[str, Any]) -> "Settings":
-        """Settings from a flat params mapping; entries not named ``node.*`` or
-        ``plan.*`` are ignored."""
+        """
+        Return the settings from a flat params mapping.
+
+        Settings from a flat params mapping; entries not named ``node.*`` or
+        ``plan.*`` are ignored.
+        """
         return cls().updated({k: v for k, v in values.items()
                               if k.startswith(SETTING_PREFIXES)})
 
 
 def bundled_defaults() -> dict[str, Any]:
-    """The node's declared defaults: every model parameter and node setting with its
+    """
+    Return the node's declared defaults.
+
+    The node's declared defaults: every model parameter and node setting with its
     schema default (None: the schema has none), overlaid with the bundled
     ``config/params.yaml`` (names it does not declare are ignored), so that the node runs
     without --params-file on the Figure 3 anchor in Kaolin clay. Without a readable
-    bundled file, the schema defaults alone."""
+    bundled file, the schema defaults alone.
+    """
     values: dict[str, Any] = {s.name: s.default for s in SCHEMA + SETTING_SPECS}
     # uncertainty.*: lists as ROS declares arrays (an empty one is a valid default).
     values.update({s.name: list(s.default) if isinstance(s.default, tuple) else s.default
@@ -162,9 +178,13 @@ def bundled_defaults() -> dict[str, Any]:
 
 
 def load_config(path: str | Path | None) -> tuple[Parameters, Settings, Path]:
-    """Model parameters and node settings (``node.*``) as the node starts with them on
+    """
+    Load the model parameters and node settings as the node starts with them.
+
+    Model parameters and node settings (``node.*``) as the node starts with them on
     ``--params-file path``: the bundled ``config/params.yaml`` overlaid with the file at
-    ``path`` (if given); also the last file read. Raises ParameterError (one line)."""
+    ``path`` (if given); also the last file read. Raises ParameterError (one line).
+    """
     flat: dict = {}
     sources = []
     try:

@@ -1,4 +1,5 @@
-"""Measured state in, prediction requests out: the pure core of the ROS node.
+"""
+Measured state in, prediction requests out: the pure core of the ROS node.
 
 No rclpy here. The node (``anchor_predictor.ros.node``) and the bag replay feed the same
 :class:`Tracker` with plain values: stamps in integer nanoseconds (ROS or bag time),
@@ -56,7 +57,8 @@ SPEED_HISTORY = 100
 
 
 class Tracker(Health):
-    """Newest measured state, pairing, time-jump handling and request coalescing.
+    """
+    Newest measured state, pairing, time-jump handling and request coalescing.
 
     Thread-safe: inputs may arrive from any thread while a worker waits in
     :meth:`take`. One request at most is pending; a newer one replaces it and counts as
@@ -87,9 +89,13 @@ class Tracker(Health):
 
     def height(self, stamp_ns: int, range_m: Any, now_ns: int | None = None,
                min_range: float | None = None, max_range: float | None = None) -> Outcome:
-        """A drop height (sensor_msgs/Range ``range``, m above the mudline), read as
+        """
+        Take a drop height: sensor_msgs/Range ``range``, m above the mudline.
+
+        A drop height (sensor_msgs/Range ``range``, m above the mudline), read as
         REP 117 says (:mod:`.altimeter`): outside a declared span refused, -Inf (too
-        close) the height 0, +Inf (no return) ignored."""
+        close) the height 0, +Inf (no return) ignored.
+        """
         with self._cv:
             reset = self._clock_locked(now_ns)
             try:
@@ -123,7 +129,7 @@ class Tracker(Health):
                            reset=reset)
 
     def speed(self, stamp_ns: int, vz: Any, now_ns: int | None = None) -> Outcome:
-        """A vertical velocity (m/s, z up: ``twist.linear.z``)."""
+        """Take a vertical velocity (m/s, z up: ``twist.linear.z``)."""
         with self._cv:
             reset = self._clock_locked(now_ns)
             try:
@@ -157,10 +163,14 @@ class Tracker(Health):
     # -- parameters and soil -------------------------------------------------------
 
     def check_parameters(self, changes: Mapping[str, Any]) -> tuple[Parameters, Settings]:
-        """The parameter set and settings that ``changes`` (dotted names: model
+        """
+        Check the parameter set and settings that ``changes`` would give.
+
+        The parameter set and settings that ``changes`` (dotted names: model
         parameters and ``node.*``) would give; raises InputRejected (kind parameter)
         with the schema's reason. Names of neither kind are ignored (use_sim_time,
-        qos_overrides.*)."""
+        qos_overrides.*).
+        """
         with self._cv:
             params, settings = self.params, self.settings
         model = {k: v for k, v in changes.items() if k in ALL_SPECS}
@@ -177,12 +187,16 @@ class Tracker(Health):
         return params, settings
 
     def check_soil(self, text: Any) -> dict[str, float]:
-        """The changes of a soil message, validated against the current set exactly as a
-        parameter change is; raises InputRejected (kind soil)."""
+        """
+        Check the changes of a soil message against the current set.
+
+        The changes of a soil message, validated against the current set exactly as a
+        parameter change is; raises InputRejected (kind soil).
+        """
         return self._checked_soil(text)[0]
 
     def _checked_soil(self, text: Any) -> tuple[dict[str, float], Parameters]:
-        """The changes of a soil message and the parameter set they give."""
+        """Return the changes of a soil message and the parameter set they give."""
         changes = parse_soil(text)
         try:
             params, _ = self.check_parameters(changes)
@@ -192,9 +206,13 @@ class Tracker(Health):
 
     def apply(self, params: Parameters | None = None, settings: Settings | None = None,
               now_ns: int | None = None, kind: str = PARAMETER) -> bool:
-        """Install a validated parameter set and/or settings; a changed parameter set
+        """
+        Install a validated parameter set and/or settings.
+
+        Install a validated parameter set and/or settings; a changed parameter set
         re-runs the prediction from the current state. Returns True if a request is
-        pending because of it."""
+        pending because of it.
+        """
         with self._cv:
             self._rejections.pop(kind, None)
             if settings is not None:
@@ -205,9 +223,13 @@ class Tracker(Health):
             return self._schedule_locked("parameters", now_ns)
 
     def soil(self, text: Any, now_ns: int | None = None) -> Outcome:
-        """Validate and apply a soil message in one step (what the replay uses; the
+        """
+        Validate and apply a soil message in one step.
+
+        Validate and apply a soil message in one step (what the replay uses; the
         node goes through its parameter interface instead, so the change shows in its
-        parameters)."""
+        parameters).
+        """
         try:
             _, params = self._checked_soil(text)
         except InputRejected as exc:
@@ -224,10 +246,14 @@ class Tracker(Health):
     # -- time ----------------------------------------------------------------------
 
     def reset(self, reason: str) -> tuple[str, ...]:
-        """Forget the measured state (inputs, dead reckoning, rest state, gate
+        """
+        Forget the measured state and any pending request.
+
+        Forget the measured state (inputs, dead reckoning, rest state, gate
         references) and any pending request; counters, parameters and the last result
         stay. Returns the names of what held something and was cleared (empty: nothing
-        to clear)."""
+        to clear).
+        """
         with self._cv:
             return self._reset_locked(reason)
 
@@ -254,8 +280,12 @@ class Tracker(Health):
     # -- the worker's side ---------------------------------------------------------
 
     def take(self, timeout: float | None = None) -> Request | None:
-        """The pending request (taken: no longer pending), waiting up to ``timeout`` s
-        (None: until one comes or :meth:`stop`); None if there is none or stopped."""
+        """
+        Take the pending request, waiting up to ``timeout`` s.
+
+        The pending request (taken: no longer pending), waiting up to ``timeout`` s
+        (None: until one comes or :meth:`stop`); None if there is none or stopped.
+        """
         with self._cv:
             if not self._cv.wait_for(lambda: self._pending is not None or self._stopped,
                                      timeout):
@@ -287,8 +317,12 @@ class Tracker(Health):
             return self.last_result
 
     def run_pending(self) -> tuple[Request, Prediction | None, str] | None:
-        """Take and compute the pending request in the calling thread (replay, tests):
-        (request, prediction or None, error) or None when nothing is pending."""
+        """
+        Take and compute the pending request in the calling thread.
+
+        Take and compute the pending request in the calling thread (replay, tests):
+        (request, prediction or None, error) or None when nothing is pending.
+        """
         request = self.take(timeout=0)
         if request is None:
             return None
@@ -346,9 +380,13 @@ class Tracker(Health):
         return reason
 
     def _check_time(self, kind: str, stamp_ns: Any, now_ns: int | None) -> str:
-        """Refuse a bad, stale or future stamp; then, for one that passed, reset the
+        """
+        Refuse a bad, stale or future stamp; reset the inputs if it jumped back.
+
+        Refuse a bad, stale or future stamp; then, for one that passed, reset the
         inputs if it jumped back (:mod:`.timing`); returns the reset reason or "". The
-        age comes first: a stale sample is refused without wiping the state."""
+        age comes first: a stale sample is refused without wiping the state.
+        """
         check_stamp(kind, stamp_ns, now_ns, self.settings)
         reason = stamp_jumped_back(kind, stamp_ns, self._newest_stamp_ns, self.settings)
         if reason:
@@ -356,9 +394,13 @@ class Tracker(Health):
         return reason
 
     def _schedule_locked(self, trigger: str, now_ns: int | None) -> bool:
-        """Make the current state the pending request, if there is one: the dead-
+        """
+        Make the current state the pending request, if there is one.
+
+        Make the current state the pending request, if there is one: the dead-
         reckoned soil state when the tip is below the mudline and no height is newer
-        than the newest speed sample, else the paired height and speed."""
+        than the newest speed sample, else the paired height and speed.
+        """
         height = self._height
         if height is None or self._stopped:
             return False
