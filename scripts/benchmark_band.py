@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Speed benchmark of the band (issue 11): the vectorised ensemble against scalar predict.
+"""
+Speed benchmark of the band (issue 11): the vectorised ensemble against scalar predict.
 
 On the bundled config/params.yaml anchor, with six parameters varied (strength scale,
 strength gradient, adhesion, rate parameter, density, drag coefficient), times in one run:
@@ -44,9 +45,13 @@ VARIED = {"soil.strength_scale": 0.25, "soil.strength_gradient": 0.2,
 
 
 def best_time(call, repeat: int, warmup: int = 2, clock=time.perf_counter) -> float:
-    """Minimum time of ``call()`` (s) over ``repeat`` runs after ``warmup``: on a shared
+    """
+    Return the minimum time of ``call()`` (s) over ``repeat`` runs.
+
+    Minimum time of ``call()`` (s) over ``repeat`` runs after ``warmup``: on a shared
     machine other jobs only ever add time. ``clock`` is wall (perf_counter) or this
-    process's CPU time (process_time, which a loaded machine does not inflate)."""
+    process's CPU time (process_time, which a loaded machine does not inflate).
+    """
     for _ in range(warmup):
         call()
     times = []
@@ -105,8 +110,9 @@ def main(argv=None) -> int:
             text += f"  {clock} {times[name] * 1e3:8.2f} ms = {ratio:6.1f} scalar"
         if target is not None:
             ratio = cpu[name] / cpu["scalar"]
-            text += (f"   limit {LIMIT:g} (target {target:g}): "
-                     f"{'met' if ratio <= target else 'limit met' if ratio <= LIMIT else 'MISSED'}")
+            verdict = ('met' if ratio <= target else 'limit met' if ratio <= LIMIT
+                       else 'MISSED')
+            text += f"   limit {LIMIT:g} (target {target:g}): {verdict}"
         print(text)
 
     print()

@@ -1,5 +1,8 @@
 #!/usr/bin/env python3
-"""Load benchmark of the anchor_predictor node: drop_height and speed at 200 Hz each for
+"""
+Load benchmark of the anchor_predictor node.
+
+Load benchmark of the anchor_predictor node: drop_height and speed at 200 Hz each for
 10 s, end-to-end latency from the measurement stamp to the arrival of the profile that
 used it, predictions made and coalesced, and the node's memory (RSS) when it is up, after
 the warm-up load and at the end. Exit status 1 if p99 is not under 20 ms.
@@ -76,8 +79,12 @@ def _median_ms(function, repeat: int = 200) -> float:
 
 
 def stage_times() -> dict[str, float]:
-    """Median time (ms) of each stage of the node on one state of the benchmark's
-    drop (30 m falling at 10 m/s), in this process, one core."""
+    """
+    Return the median time (ms) of each stage of the node on one state.
+
+    Median time (ms) of each stage of the node on one state of the benchmark's
+    drop (30 m falling at 10 m/s), in this process, one core.
+    """
     from rclpy.serialization import serialize_message
     from anchor_predictor.cdr import joint_trajectory_cdr, path_cdr
     from anchor_predictor.model import load_parameters

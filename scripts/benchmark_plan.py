@@ -1,5 +1,8 @@
 #!/usr/bin/env python3
-"""Speed of drop planning (``plan_drop``), printed: the deterministic inverse on the
+"""
+Speed of drop planning (``plan_drop``), printed.
+
+Speed of drop planning (``plan_drop``), printed: the deterministic inverse on the
 bundled config/params.yaml and the 90 %-confidence plan on
 config/scenarios/figure3_uncertain.yaml with the default 16,384 samples, beside one
 ``predict_band`` call from the planned height in the same run (the unit the planner
@@ -40,7 +43,7 @@ def timed(call, repeat: int):
 
 
 def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3)
     args = parser.parse_args()
     site = load_parameters(REPO / "config" / "params.yaml")
