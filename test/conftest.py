@@ -1,6 +1,10 @@
-"""Test-wide ROS isolation: loopback discovery only, a ROS_DOMAIN_ID of this test
+"""
+Test-wide ROS isolation, set before anything imports rclpy.
+
+Test-wide ROS isolation: loopback discovery only, a ROS_DOMAIN_ID of this test
 process's own (locked so that concurrent test runs never share one), logs in a temporary
-folder. Set before anything imports rclpy; child processes inherit it."""
+folder. Set before anything imports rclpy; child processes inherit it.
+"""
 
 import os
 import tempfile
@@ -47,7 +51,7 @@ def pytest_configure(config):
 
 
 def _ros_deselected(config) -> bool:
-    """True when the -m expression refuses a test whose only marker is `ros`."""
+    """Return True when the -m expression refuses a test whose only marker is `ros`."""
     expression = config.getoption("markexpr", "") or ""
     if "ros" not in expression:
         return False

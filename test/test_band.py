@@ -1,6 +1,10 @@
-"""The P10/P50/P90 band (issue 11): the vectorised ensemble against the scalar predict per
+"""
+The P10/P50/P90 band (issue 11) against independent truth.
+
+The P10/P50/P90 band (issue 11): the vectorised ensemble against the scalar predict per
 sample, percentiles against scalar predictions at the parameters' own quantiles, seed
-stability, the speed band, the tornado, clipping, failures and the refusals."""
+stability, the speed band, the tornado, clipping, failures and the refusals.
+"""
 
 import math
 
@@ -35,13 +39,13 @@ def varied(params, spread: dict, samples=16384, seed=0, **changes):
 
 
 def sample_params(p, i):
-    """The parameter set of sample i, rebuilt from the ensemble's sampled values."""
+    """Return the parameter set of sample i, rebuilt from the ensemble's sampled values."""
     ens = band.ensemble_for(p)
     return p.updated({name: float(ens.values[name][i]) for name in p.uncertainty_parameters})
 
 
-@pytest.mark.parametrize("start", STARTS, ids=lambda s: ",".join(f"{k}={v}" for k, v in
-                                                                s.items()))
+@pytest.mark.parametrize("start", STARTS,
+                         ids=lambda s: ",".join(f"{k}={v}" for k, v in s.items()))
 def test_every_sample_agrees_with_the_scalar_predict(params, start):
     # A stronger mudline makes the slow in-soil states end close to where they start.
     p = varied(params, {**SEVERAL, "soil.mudline_strength": 0.5}, samples=1024,
@@ -66,8 +70,12 @@ SITE = {"soil.profile_depth": [0.0, 4.0, 12.0, 25.0],
                          ids=lambda s: ",".join(f"{k}={v}" for k, v in s.items()))
 @pytest.mark.parametrize("density", [None, [1600.0, 1750.0, 1900.0, 2000.0]])
 def test_site_profile_samples_agree_with_the_scalar_predict(params, start, density):
-    """A tabulated profile: strength scale, adhesion, rate parameter, drag (and the
-    density when the profile gives none) vary; the tables are the profile's own."""
+    """
+    Check the ensemble against the scalar predict on a tabulated profile.
+
+    A tabulated profile: strength scale, adhesion, rate parameter, drag (and the
+    density when the profile gives none) vary; the tables are the profile's own.
+    """
     spread = {"soil.strength_scale": 0.3, "soil.adhesion_factor": 0.25,
               "soil.rate_parameter": 0.4, "anchor.drag_coefficient": 0.3}
     site = dict(SITE)
@@ -106,10 +114,14 @@ def test_a_start_at_rest_where_the_soil_holds_stays(params):
 ])
 def test_one_parameter_percentiles_are_scalar_predictions_at_its_quantiles(
         params, name, cov, start):
-    """The final depth is monotone in each of these, so its P10/P50/P90 are the scalar
+    """
+    Check that one parameter's band is the scalar predictions at its quantiles.
+
+    The final depth is monotone in each of these, so its P10/P50/P90 are the scalar
     predictions at the parameter's own P90/P50/P10 (decreasing) within the Sobol
     sampling error: the empirical quantile of 16384 stratified points lies within a
-    couple of 1/N of the true one, which bounds the depth error below."""
+    couple of 1/N of the true one, which bounds the depth error below.
+    """
     p = varied(params, {name: cov})
     result = predict_band(p, **start)
     n = p.uncertainty_samples
@@ -178,8 +190,12 @@ def test_samples_outside_the_range_are_clipped_and_counted(params):
 
 
 def test_speed_band_is_the_scalar_profile_at_the_median(params):
-    """Speed at every depth falls with k, so the speed percentiles at a depth are the
-    speeds of the samples at k's own quantiles: P50 is the nominal profile."""
+    """
+    Check that the speed band is the scalar profile at the median.
+
+    Speed at every depth falls with k, so the speed percentiles at a depth are the
+    speeds of the samples at k's own quantiles: P50 is the nominal profile.
+    """
     p = varied(params, {"soil.strength_gradient": 0.2})
     result = predict_band(p, drop_height=20.0)
     nominal = predict(params, drop_height=20.0, samples=4001, water_samples=2001)
@@ -214,9 +230,13 @@ def test_tornado_rows_are_scalar_predictions_at_p10_and_p90(params):
 
 
 def test_samples_that_cannot_stop_are_counted_and_excluded(params):
-    """A light, very weak clay under a 500 t anchor: the lightest samples do not come to
+    """
+    Check that samples that cannot stop are counted and excluded.
+
+    A light, very weak clay under a 500 t anchor: the lightest samples do not come to
     rest within the scalar path's 1000 m of soil either (those below the sea water's
-    density are clipped to just above it, as the schema requires)."""
+    density are clipped to just above it, as the schema requires).
+    """
     weak = varied(params, {"soil.density": 0.5}, samples=64,
                   **{"anchor.mass": 5e5, "soil.density": 1300.0,
                      "soil.strength_gradient": 2.0, "soil.adhesion_factor": 0.1})

@@ -1,7 +1,11 @@
-"""The node's band (issue 11) as a real process over DDS: latched final_depth_p10/p50/p90
+"""
+The node's band (issue 11) as a real process over DDS.
+
+The node's band (issue 11) as a real process over DDS: latched final_depth_p10/p50/p90
 and profile_band equal predict_band of the measured state, band key values on
 /diagnostics, the newest state wins a burst (coalesced), no band without varied
-parameters."""
+parameters.
+"""
 
 from __future__ import annotations
 
@@ -130,8 +134,12 @@ def test_no_band_topics_without_varied_parameters(tmp_path):
 
 
 def test_uncertainty_set_at_runtime_changes_the_band(side, band_params_file):
-    """ros2 param set (atomically: the lists must agree) re-runs the prediction; the band
-    of the new settings follows."""
+    """
+    Check that uncertainty set at runtime changes the band.
+
+    ros2 param set (atomically: the lists must agree) re-runs the prediction; the band
+    of the new settings follows.
+    """
     from rclpy.parameter import Parameter
 
     client = side.parameters()

@@ -5,9 +5,10 @@ import textwrap
 
 import pytest
 
-from anchor_predictor.physics.parameters import (SCHEMA, SPECS, UNCERTAINTY_SCHEMA, ParameterError, Parameters,
-                                         default_params_path, load_parameters,
-                                         make_parameters, parameters_from_yaml_text)
+from anchor_predictor.physics.parameters import (SCHEMA, SPECS, UNCERTAINTY_SCHEMA,
+                                                 ParameterError, Parameters,
+                                                 default_params_path, load_parameters,
+                                                 make_parameters, parameters_from_yaml_text)
 
 from .helpers import PARAMS_FILE
 
@@ -70,9 +71,9 @@ def test_integers_are_numbers_but_booleans_are_not():
 @pytest.mark.parametrize("name,value,message", [
     ("anchor.mass", -5.0, "anchor.mass = -5.0: must be a finite number > 0 and <= 1e+07 (kg)"),
     ("anchor.mass", float("nan"), "anchor.mass = nan: must be a finite number > 0 and "
-                                "<= 1e+07 (kg)"),
+                                  "<= 1e+07 (kg)"),
     ("anchor.radius", 0.0, "anchor.radius = 0.0: must be a finite number >= 0.001 and "
-                         "<= 10 (m)"),
+                           "<= 10 (m)"),
     ("anchor.length", 1e300, "anchor.length = 1e+300: must be a finite number > 0 and "
                              "<= 500 (m)"),
     ("soil.reference_strain_rate", 1e-320, "soil.reference_strain_rate = 1e-320: must be "
@@ -106,7 +107,7 @@ def test_bad_values_give_one_line_messages(tmp_path, name, value, message):
     ("anchor_predictor: [1, 2", "is not valid YAML"),
     ("- 1\n- 2\n", "expected a mapping of node names"),
     ("some_node:\n  ros__parameters: {gravity: 9.8}\n", "no section for node "
-                                                         "'anchor_predictor' or '/**'"),
+                                                        "'anchor_predictor' or '/**'"),
     ("/**:\n  parameters: {}\n", "'/**' must contain 'ros__parameters'"),
     ("/**:\n  ros__parameters:\n    anchor: {mass: 1.0e5}\n",
      "anchor.radius: required parameter is missing (must be a finite number >= 0.001 and "
@@ -143,11 +144,12 @@ def test_schema_is_complete_and_documented():
 
 
 def test_physics_library_imports_without_ros():
-    """The model is a pure library: importing it (and using it) loads no rclpy."""
+    """Check that the model is a pure library: importing (and using) it loads no rclpy."""
     import subprocess
     import sys
     code = ("import sys; from anchor_predictor.model import load_parameters, predict; "
-            "import anchor_predictor.physics.water, anchor_predictor.cli.predict, anchor_predictor.tracking.tracker; "
+            "import anchor_predictor.physics.water, anchor_predictor.cli.predict, "
+            "anchor_predictor.tracking.tracker; "
             f"predict(load_parameters({str(PARAMS_FILE)!r}), drop_height=5.0); "
             "bad = [m for m in sys.modules if m.split('.')[0] in ('rclpy', 'rosbags')]; "
             "print(bad); sys.exit(1 if bad else 0)")

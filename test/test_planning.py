@@ -1,6 +1,10 @@
-"""Drop planning (anchor_predictor.physics.planning, anchor-plan) against independent truth:
+"""
+Drop planning (anchor_predictor.physics.planning, anchor-plan) against independent truth.
+
+Drop planning (anchor_predictor.physics.planning, anchor-plan) against independent truth:
 the forward prediction from the planned height, the parameters' own quantiles, the band
-recomputed at the plan, and the terminal-speed limit of the free fall."""
+recomputed at the plan, and the terminal-speed limit of the free fall.
+"""
 
 import json
 import math
@@ -21,8 +25,8 @@ from .helpers import PARAMS_FILE, REPO
 
 UNCERTAIN = REPO / "config" / "scenarios" / "figure3_uncertain.yaml"
 SCRIPT = Path(sys.executable).parent / "anchor-plan"
-COMMAND = [str(SCRIPT)] if SCRIPT.exists() else [sys.executable, "-m",
-                                                  "anchor_predictor.cli.plan"]
+COMMAND = ([str(SCRIPT)] if SCRIPT.exists()
+           else [sys.executable, "-m", "anchor_predictor.cli.plan"])
 
 
 @pytest.fixture(scope="module")
@@ -99,8 +103,12 @@ def test_bad_target_is_refused_by_name(params, target):
 
 
 def test_one_varied_parameter_plans_to_its_own_quantile(params):
-    """With the strength scale alone uncertain (the final depth falls as it grows), the
-    depth reached with 90 % confidence is the prediction at the scale's own P90."""
+    """
+    Check that one varied parameter plans to its own quantile.
+
+    With the strength scale alone uncertain (the final depth falls as it grows), the
+    depth reached with 90 % confidence is the prediction at the scale's own P90.
+    """
     cov = 0.3
     uncertain = params.updated({"uncertainty.parameters": ["soil.strength_scale"],
                                 "uncertainty.cov": [cov]})

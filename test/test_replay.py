@@ -1,4 +1,7 @@
-"""anchor-replay offline: the sample recording, library equality for every state, output
+"""
+Tests of anchor-replay offline.
+
+anchor-replay offline: the sample recording, library equality for every state, output
 bag readers, the node's message filling, CSV/plot, and the robustness cases.
 
 No ROS graph here (the live --play tests are in test_replay_live.py). The CLI runs
@@ -57,7 +60,7 @@ def params():
 
 @pytest.fixture(scope="module")
 def sample_soil():
-    """The soil the sample's /soil message carries (dotted names)."""
+    """Return the soil the sample's /soil message carries (dotted names)."""
     with bags.BagReader(SAMPLE / "mcap") as reader:
         raw = next(reader.messages(["/soil"]))
     return yaml.safe_load(bags.deserialize(raw).data)
@@ -84,7 +87,7 @@ def make_drop(params, **kwargs):
 
 @pytest.fixture(scope="module")
 def small_bag(params, tmp_path_factory):
-    """A short simulated installation in sqlite3, for the robustness variants."""
+    """Return a short simulated installation in sqlite3, for the robustness variants."""
     path = tmp_path_factory.mktemp("small") / "bag"
     bags.write_simulated_drop(make_drop(params), path)
     return path
@@ -92,9 +95,13 @@ def small_bag(params, tmp_path_factory):
 
 def rewrite(source: Path, target: Path, *, drop=(), rename=None, add=(), edit=None,
             storage="sqlite3") -> Path:
-    """Copy a bag, leaving out topics in ``drop``, renaming per ``rename``, with extra
+    """
+    Copy a bag with topics left out, renamed, added or edited.
+
+    Copy a bag, leaving out topics in ``drop``, renaming per ``rename``, with extra
     ``add`` = [(topic, msgtype, msgdef or None, [(bag_time, bytes)])] and ``edit``(raw)
-    returning replacement bytes (or None to keep)."""
+    returning replacement bytes (or None to keep).
+    """
     rename = rename or {}
     with bags.BagReader(source) as reader:
         messages = list(reader.messages())
@@ -157,7 +164,10 @@ def test_sample_recording_is_what_the_script_writes(tmp_path):
 
 
 def expected_states(inputs):
-    """The states the README's rules give, input after input, derived here on their own
+    """
+    Return the states the README's rules give, derived here on their own.
+
+    The states the README's rules give, input after input, derived here on their own
     (not through the tracker): the newest height paired with the speed nearest to it in
     stamp (none yet: hanging at rest), and, once a speed sample is newer than the newest
     height and the tip depth dead-reckoned from that height is below the mudline, the
@@ -167,7 +177,8 @@ def expected_states(inputs):
     |vz| <= node.speed_noise (0.2 m/s) on every speed sample for node.rest_time (0.5 s
     of stamps), that state is held and no new state follows (no new height comes after
     it in the sample). Nothing is coalesced offline: each new state is one prediction.
-    The sample has no gap and no zero range."""
+    The sample has no gap and no zero range.
+    """
     states, height, got, soil = [], None, [], False
     quiet_since, held = None, None
     for raw, m in inputs:
@@ -216,7 +227,7 @@ def expected_states(inputs):
 
 @pytest.mark.parametrize("storage", STORAGES)
 def test_every_input_state_gets_exactly_the_library_prediction(storage, replayed, params,
-                                                              sample_soil):
+                                                               sample_soil):
     inputs = read_all(SAMPLE / storage)
     heights = {stamp(m.header) for raw, m in inputs if raw.topic == "/drop_height"}
     soil_time = next(raw.timestamp for raw, _ in inputs if raw.topic == "/soil")
@@ -357,8 +368,12 @@ def test_mcap_output_is_read_by_mcap_ros2_support(replayed):
 
 
 def test_outputs_are_filled_exactly_as_the_node_fills_them(replayed, params):
-    """node.py's own publishing code, run on the replay's requests, gives the same
-    messages as the output bag holds (compared after CDR round trips)."""
+    """
+    Check that node.py's publishing code gives the output bag's messages.
+
+    node.py's own publishing code, run on the replay's requests, gives the same
+    messages as the output bag holds (compared after CDR round trips).
+    """
     from diagnostic_msgs.msg import DiagnosticArray
     from rclpy.serialization import deserialize_message
     from nav_msgs.msg import Path
@@ -417,13 +432,17 @@ _QUANTITY = re.compile(r"(-?\d+(?:\.\d+)?) (m/s|m|s)\b")
 
 
 def quantities(line: str) -> list[tuple[float, str]]:
-    """The (value, unit) pairs of a summary line, in order."""
+    """Return the (value, unit) pairs of a summary line, in order."""
     return [(float(v), unit) for v, unit in _QUANTITY.findall(line)]
 
 
 def summary_sections(out: str) -> dict[str, list[str]]:
-    """The summary's lines by what they are about (loose keys, not the wording): a
-    prediction is a header line with its state and an indented line with its result."""
+    """
+    Return the summary's lines by what they are about.
+
+    The summary's lines by what they are about (loose keys, not the wording): a
+    prediction is a header line with its state and an indented line with its result.
+    """
     keys = {"inputs": "inputs", "predictions": "predictions", "final prediction": "final",
             "above the mudline": "above", "after impact": "measured"}
     sections, current = {}, None
@@ -438,10 +457,14 @@ def summary_sections(out: str) -> dict[str, list[str]]:
 
 
 def test_summary_csv_and_plot(tmp_path, capsys, replayed, params, sample_soil):
-    """The summary's numbers and structure against independent truth: the input bag's
+    """
+    Check the summary's numbers and structure against independent truth.
+
+    The summary's numbers and structure against independent truth: the input bag's
     counts and stamps, the states this file derives from the inputs itself
     (expected_states), the library's prediction from those states, and the output bag;
-    a rewording does not fail it, a wrong number does."""
+    a rewording does not fail it, a wrong number does.
+    """
     status, out, err = run_cli(capsys, SAMPLE / "mcap", "--csv", tmp_path / "p.csv",
                                "--plot", tmp_path / "p.png")
     assert status == 0
@@ -614,7 +637,7 @@ def test_mixed_types_on_one_topic_name_each_bad_message(small_bag, tmp_path, cap
 
 
 def test_wrong_type_recorded_first_on_an_input_topic(small_bag, tmp_path, capsys):
-    """The Range connection comes second: its messages are still the node's input."""
+    """Check that a Range connection that comes second still gives the node's input."""
     f64 = bags.typestore().types["std_msgs/msg/Float64"](data=3.0)
     with bags.BagReader(small_bag) as reader:
         messages = list(reader.messages())
@@ -694,7 +717,7 @@ def test_bag_without_metadata_is_read_from_its_storage_file(small_bag, tmp_path,
 
 @pytest.mark.parametrize("storage", STORAGES)
 def test_truncated_bag_replays_up_to_the_break_or_says_why(params, tmp_path, capsys,
-                                                            storage):
+                                                           storage):
     bag = tmp_path / "whole"
     bags.write_simulated_drop(make_drop(params), bag, storage=storage)
     (data,) = [p for p in bag.iterdir() if p.suffix in (".db3", ".mcap")]
@@ -754,10 +777,14 @@ def test_remap_renames_recorded_topics(small_bag, tmp_path, capsys):
 
 
 def test_rewound_stamps_reset_the_inputs(params, tmp_path, capsys):
-    """A recording of a looped playback made without sim time: bag time runs on, the
+    """
+    Check that rewound stamps reset the inputs.
+
+    A recording of a looped playback made without sim time: bag time runs on, the
     header stamps start again. With an input timeout that lets old stamps in, the
     tracker resets at the jump and the second pass predicts as the first did; with the
-    default timeout the old stamps are refused as stale, as the node would."""
+    default timeout the old stamps are refused as stale, as the node would.
+    """
     one = tmp_path / "once"
     bags.write_simulated_drop(make_drop(params, seed=3), one)
     with bags.BagReader(one) as reader:
@@ -822,8 +849,12 @@ def test_partial_params_file_overlays_the_bundled_one(tmp_path, capsys, params):
 
 
 def test_a_write_failure_is_an_output_not_written(tmp_path, capsys, monkeypatch):
-    """Disk full while writing OUT: one error line naming the bag, no traceback, exit 1
-    (an output not written), nothing left behind."""
+    """
+    Check that a write failure is an output not written (exit 1).
+
+    Disk full while writing OUT: one error line naming the bag, no traceback, exit 1
+    (an output not written), nothing left behind.
+    """
     from rosbags.rosbag2 import Writer
 
     calls = []
@@ -853,9 +884,13 @@ def test_a_failure_to_finish_out_is_an_output_not_written(tmp_path, capsys, monk
 
 
 def test_speed_depth_series_is_the_trackers_dead_reckoning():
-    """The replay's measured speed against depth is integrated by the tracker's own rule
+    """
+    Check that the speed-depth series is the tracker's dead reckoning.
+
+    The replay's measured speed against depth is integrated by the tracker's own rule
     (tracking.dead_reckon): its depths in the clay are the in-soil states predicted
-    from, exactly, up to the rest."""
+    from, exactly, up to the rest.
+    """
     params, settings, _ = replay.load_config(None)
     run = replay.replay(SAMPLE / "mcap", params, settings)
     series = replay.soil_series(run)

@@ -1,6 +1,10 @@
-"""Offline replay with the band (issue 11): the output bag carries /final_depth_p10/p50/p90
+"""
+Offline replay with the band (issue 11).
+
+Offline replay with the band (issue 11): the output bag carries /final_depth_p10/p50/p90
 and /profile_band as the node fills them, at the bag times of their states, and the plot
-shows the band."""
+shows the band.
+"""
 
 import pytest
 
@@ -82,7 +86,7 @@ def test_plot_shows_the_band(tmp_path, capsys, band_params):
 
 
 def test_band_messages_are_filled_exactly_as_the_node_fills_them(band_params):
-    """The node's band message code on the replay's bands gives the bag's messages."""
+    """Check that the node's band message code on the replay's bands gives the bag's messages."""
     from rclpy.serialization import deserialize_message
     from trajectory_msgs.msg import JointTrajectory
 
