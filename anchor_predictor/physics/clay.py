@@ -1,4 +1,5 @@
-"""Rate-dependent clay on the anchor: Sharma (2019) equations (2.9)-(2.14), (2.17), (2.18).
+"""
+Rate-dependent clay on the anchor: Sharma (2019) equations (2.9)-(2.14), (2.17), (2.18).
 
 Conventions (docs/model.md): z is the position along the anchor in the source frame (m), h the
 position of the mudline in that frame (m), so a point at z lies at depth d = h - z below
@@ -24,7 +25,8 @@ def strain_rate(speed_m_s, radius_m: float):
 
 def rate_factor(speed_m_s, radius_m: float, rate_parameter: float,
                 reference_strain_rate_1_s: float):
-    """R_f = 1 + lambda max(ln(gamma_dot / gamma_dot_ref), 0), equation (2.11).
+    """
+    R_f = 1 + lambda max(ln(gamma_dot / gamma_dot_ref), 0), equation (2.11).
 
     Natural logarithm; rate effects only above the reference rate (docs/model.md C7). A
     speed of zero or below gives R_f = 1 (the solver's scalar path agrees).
@@ -42,7 +44,8 @@ def shear_strength(depth_m, factor: float, strength_gradient_pa_m: float,
 
 
 def stress_components(r_m, z_m, pressure_pa, strength_pa):
-    """(sigma_rr, sigma_zz, sigma_rz, sigma_thth) in Pa of the post-yield stress (2.12).
+    """
+    (sigma_rr, sigma_zz, sigma_rz, sigma_thth) in Pa of the post-yield stress (2.12).
 
     sigma = -p 1 + (K / sqrt 3) {(cos^2 - 2 sin^2) e_r e_r + e_th e_th
             + (sin^2 - 2 cos^2) k k - 3 sin cos (e_r k + k e_r)}, phi the polar angle.
@@ -61,7 +64,8 @@ def stress_components(r_m, z_m, pressure_pa, strength_pa):
 def radial_pressure_gradient(r_m, z_m, h_m: float, speed_m_s: float, dudt_m_s2: float,
                              radius_m: float, soil_density_kg_m3: float, factor: float,
                              strength_gradient_pa_m: float, mudline_strength_pa: float = 0.0):
-    """dp/dr (Pa/m) of equation (2.17), with K = R_f (s_u0 + k (h - z)), dK/dz = -R_f k.
+    """
+    dp/dr (Pa/m) of equation (2.17), with K = R_f (s_u0 + k (h - z)), dK/dz = -R_f k.
 
     dp/dr = -rho_s R^2 r / (4 r~^3) {du/dt - 3 z u^2 / r~^2 - R^2 u^2 / (2 r~^3)}
             - sqrt(3) r / r~^2 (2 K + z dK/dz).
@@ -78,7 +82,8 @@ def radial_pressure_gradient(r_m, z_m, h_m: float, speed_m_s: float, dudt_m_s2: 
 
 def pressure_bracket_terms(z_m, radius_m: float, plastic_radius_m: float,
                            body_radius_m):
-    """The z-functions of (2.18) for the surface r = F(z), each [f]_{r=F}^{r=r_p}.
+    """
+    Return the z-functions of (2.18) for the surface r = F(z), each [f]_{r=F}^{r=r_p}.
 
     Returns (added, inertia, log) such that (2.18) reads
     p_a = rho_s g (h - z) + rho_s (du/dt) added + rho_s u^2 inertia
@@ -102,7 +107,8 @@ def surface_pressure(z_m, h_m: float, speed_m_s: float, dudt_m_s2: float, radius
                      body_radius_m, plastic_radius_m: float, soil_density_kg_m3: float,
                      factor: float, strength_gradient_pa_m: float,
                      mudline_strength_pa: float = 0.0, gravity_m_s2: float = 9.81):
-    """Pressure p_a (Pa) on the anchor's surface r = F(z), equation (2.18) with docs/model.md C9.
+    """
+    Pressure p_a (Pa) on the anchor's surface r = F(z), equation (2.18) with docs/model.md C9.
 
     p_a = rho_s g (h - z) + [-rho_s R^2 u'/(4 r~) + rho_s (z R^2/(4 r~^3) + R^4/(32 r~^4)) u^2
           + sqrt(3) R_f (2 s_u0 + k (2h - 3z)) ln r~]_{r=F}^{r=r_p}
@@ -118,7 +124,8 @@ def surface_pressure(z_m, h_m: float, speed_m_s: float, dudt_m_s2: float, radius
 def profile_surface_pressure(z_m, far_field_pa, speed_m_s: float, dudt_m_s2: float,
                              radius_m: float, body_radius_m, plastic_radius_m: float,
                              density_kg_m3, factor: float, strength_pa, strength_slope_pa_m):
-    """Pressure p_a (Pa) on r = F(z) for a strength profile, (2.18) with docs/model.md C11.
+    """
+    Pressure p_a (Pa) on r = F(z) for a strength profile, (2.18) with docs/model.md C11.
 
     At the point z, at depth d = h - z, with s = s_u(d) (Pa), s' = ds_u/dd (Pa/m), the
     local density rho = rho(d) and the lithostatic far field sigma_v = g int_0^d rho:
@@ -137,7 +144,8 @@ def profile_surface_pressure(z_m, far_field_pa, speed_m_s: float, dudt_m_s2: flo
 
 
 def traction_weights(z_m, body_radius_m, slope):
-    """z-functions of the vertical traction (2.14) per unit pressure and per unit strength.
+    """
+    z-functions of the vertical traction (2.14) per unit pressure and per unit strength.
 
     (2.14): T = F'(2 s_rz F' - s_rr - s_zz F'^2) / (1 + F'^2)^(3/2) + alpha K / sqrt(1 + F'^2).
     With (2.12) this is T = p g_p + K g_n + alpha K g_s, where
@@ -163,8 +171,12 @@ def vertical_traction(z_m, h_m: float, speed_m_s: float, dudt_m_s2: float, radiu
                       soil_density_kg_m3: float, factor: float, strength_gradient_pa_m: float,
                       adhesion_factor: float, mudline_strength_pa: float = 0.0,
                       gravity_m_s2: float = 9.81):
-    """Upward vertical traction T (Pa) on the surface at z, equation (2.14) with (2.12)-(2.13)
-    and the pressure (2.18). Returns (normal part, shear part)."""
+    """
+    Compute the vertical traction T (Pa) on the surface, equation (2.14).
+
+    Upward vertical traction T (Pa) on the surface at z, equation (2.14) with (2.12)-(2.13)
+    and the pressure (2.18). Returns (normal part, shear part).
+    """
     z = np.asarray(z_m, float)
     return profile_vertical_traction(
         z, soil_density_kg_m3 * gravity_m_s2 * (h_m - z), speed_m_s, dudt_m_s2, radius_m,
@@ -177,8 +189,12 @@ def profile_vertical_traction(z_m, far_field_pa, speed_m_s: float, dudt_m_s2: fl
                               radius_m: float, body_radius_m, slope, plastic_radius_m: float,
                               density_kg_m3, factor: float, strength_pa, strength_slope_pa_m,
                               adhesion_factor: float):
-    """(normal, shear) parts of T (Pa), (2.14), for a strength profile (docs/model.md C11):
-    K = R_f s_u(d) at the point's depth; arguments as ``profile_surface_pressure``."""
+    """
+    Compute the vertical traction (2.14) for a strength profile.
+
+    (normal, shear) parts of T (Pa), (2.14), for a strength profile (docs/model.md C11):
+    K = R_f s_u(d) at the point's depth; arguments as ``profile_surface_pressure``.
+    """
     z = np.asarray(z_m, float)
     p = profile_surface_pressure(z, far_field_pa, speed_m_s, dudt_m_s2, radius_m,
                                  body_radius_m, plastic_radius_m, density_kg_m3, factor,

@@ -1,4 +1,5 @@
-"""Kinematics of the clay around the anchor, Sharma (2019) equations (2.4)-(2.7).
+"""
+Kinematics of the clay around the anchor, Sharma (2019) equations (2.4)-(2.7).
 
 Velocities are relative to the anchor, in the anchor's frame (r radial, z along the axis
 towards the tail, both in m); u is the anchor's downward speed (m/s), du/dt its rate

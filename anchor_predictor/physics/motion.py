@@ -1,4 +1,5 @@
-"""Integration of the equation of motion dd/dt = u, du/dt = a(d, u), with a stop event.
+"""
+Integration of the equation of motion dd/dt = u, du/dt = a(d, u), with a stop event.
 
 The method is the Dormand-Prince 5(4) pair with its 4th-order dense output, i.e. the
 tableau and step control of scipy's ``RK45`` (whose coefficients are read from scipy, not
@@ -39,7 +40,8 @@ class NoStopError(RuntimeError):
 
 @dataclass
 class Trajectory:
-    """Accepted steps of one integration and the event that ended it.
+    """
+    Accepted steps of one integration and the event that ended it.
 
     ``t``, ``d``, ``u``, ``a`` hold the step boundaries (the last one is the event);
     ``stages`` holds each step's 7 stage derivatives of (d, u), flat, and ``h`` its full
@@ -95,8 +97,11 @@ class Trajectory:
 
 
 def _dense_coefficients(stages, comp):
-    """Q_j = sum_i k_i P_ij, j = 0..3: the dense output is y0 + h sum_j Q_j x^(j+1).
-    (Row 1 of P is zero, as stage 2 has no weight in the solution.)"""
+    """
+    Q_j = sum_i k_i P_ij, j = 0..3: the dense output is y0 + h sum_j Q_j x^(j+1).
+
+    (Row 1 of P is zero, as stage 2 has no weight in the solution.)
+    """
     k1, _, k3, k4, k5, k6, k7 = stages[comp::2]
     p1, _, p3, p4, p5, p6, p7 = _PL
     return [k1 * p1[j] + k3 * p3[j] + k4 * p4[j] + k5 * p5[j] + k6 * p6[j] + k7 * p7[j]
@@ -111,8 +116,12 @@ def _dense_component(stages, comp, x):
 
 @dataclass(frozen=True)
 class Crossing:
-    """An event: state[component] (0 = d, 1 = u) crossing ``value`` in ``direction``
-    (+1 rising, -1 falling)."""
+    """
+    A crossing event of one state component.
+
+    An event: state[component] (0 = d, 1 = u) crossing ``value`` in ``direction``
+    (+1 rising, -1 falling).
+    """
 
     component: int
     value: float
@@ -123,7 +132,8 @@ def integrate(acceleration: Callable[[float, float], float], d0: float, u0: floa
               events: list, t_max: float, rtol: float = 1e-8,
               atol: tuple = (1e-6, 1e-6), d_max: float = math.inf,
               t0: float = 0.0, first_step: float | None = None) -> tuple[Trajectory, int]:
-    """Integrate from (d0, u0) at time t0 until the first of ``events`` (Crossings) occurs.
+    """
+    Integrate from (d0, u0) at time t0 until the first of ``events`` (Crossings) occurs.
 
     The crossing is located on the dense output by Newton's method with a bisection
     safeguard and becomes the last point of the trajectory. Returns the trajectory and
@@ -259,7 +269,8 @@ def _locate(stages, comp, value, y_old, h):
 
 def integrate_piecewise(acceleration, d0: float, u0: float, stop: Crossing,
                         breakpoints: list, t0: float = 0.0, **options) -> Trajectory:
-    """Integrate until ``stop``, restarting at each of ``breakpoints`` on the way.
+    """
+    Integrate until ``stop``, restarting at each of ``breakpoints`` on the way.
 
     Breakpoints are crossings where the right-hand side has a kink (a derivative
     jump); stepping across one costs rejected steps and accuracy, restarting on it

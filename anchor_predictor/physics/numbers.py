@@ -1,5 +1,9 @@
-"""The one rule for "a number" in this package: a real int or float, never a bool, and
-where it matters finite. Each caller words its own refusal (parameter, state, input)."""
+"""
+The one rule for "a number" in this package.
+
+The one rule for "a number" in this package: a real int or float, never a bool, and
+where it matters finite. Each caller words its own refusal (parameter, state, input).
+"""
 
 from __future__ import annotations
 
@@ -8,8 +12,12 @@ from typing import Any
 
 
 def real_number(value: Any) -> float:
-    """``value`` as a float; TypeError unless it is an int or float (bool is an int
-    subclass, but ``true`` is never a mass)."""
+    """
+    Return ``value`` as a float, refusing anything but an int or float.
+
+    ``value`` as a float; TypeError unless it is an int or float (bool is an int
+    subclass, but ``true`` is never a mass).
+    """
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise TypeError(f"{type(value).__name__} is not a number")
     return float(value)

@@ -1,4 +1,5 @@
-"""Parameter files: ROS 2 parameter YAML, as rcl reads it, to a validated parameter set.
+"""
+Parameter files: ROS 2 parameter YAML, as rcl reads it, to a validated parameter set.
 
     anchor_predictor:          # or /** for any node
       ros__parameters:
@@ -23,9 +24,13 @@ from .parameters import NODE_NAME, ParameterError, Parameters, make_parameters
 
 def flatten(tree: Mapping[str, Any], prefix: str = "", *, max_depth: int | None = None,
             max_entries: int | None = None) -> dict[str, Any]:
-    """Nested mapping {anchor: {mass: 1}} -> {'anchor.mass': 1}; ParameterError for a
+    """
+    Flatten a nested parameter mapping to dotted names.
+
+    Nested mapping {anchor: {mass: 1}} -> {'anchor.mass': 1}; ParameterError for a
     name that is not text, nesting deeper than ``max_depth`` levels below the top or more
-    than ``max_entries`` values (the bounds keep untrusted input cheap)."""
+    than ``max_entries`` values (the bounds keep untrusted input cheap).
+    """
     flat: dict[str, Any] = {}
 
     def walk(node: Mapping, prefix: str, depth: int) -> None:
@@ -47,8 +52,12 @@ def flatten(tree: Mapping[str, Any], prefix: str = "", *, max_depth: int | None 
 
 
 class _Yaml12FloatLoader(yaml.SafeLoader):
-    """SafeLoader that also reads 1e5 and 1.0e5 as floats (YAML 1.2, as rcl's parameter
-    parser does); PyYAML's YAML 1.1 rules would make them strings."""
+    """
+    YAML loader that reads floats as rcl does.
+
+    SafeLoader that also reads 1e5 and 1.0e5 as floats (YAML 1.2, as rcl's parameter
+    parser does); PyYAML's YAML 1.1 rules would make them strings.
+    """
 
 
 _Yaml12FloatLoader.add_implicit_resolver(
@@ -68,7 +77,8 @@ def load_yaml(text: str):
 
 def parameters_from_yaml_text(text: str, source: str = "<text>",
                               node_names: Iterable[str] = (NODE_NAME,)) -> dict[str, Any]:
-    """The flat ``ros__parameters`` of a ROS 2 parameter YAML document (not yet validated).
+    """
+    Return the flat ``ros__parameters`` of a ROS 2 parameter YAML document (not yet validated).
 
     Entries under ``/**`` and under any of ``node_names`` (with or without a leading
     slash) are merged, the node's own entries winning, as rcl does.
@@ -114,8 +124,12 @@ def model_values(flat: Mapping[str, Any]) -> dict[str, Any]:
 
 
 def read_parameter_file(path: str | Path) -> dict[str, Any]:
-    """The flat ``ros__parameters`` of a ROS 2 parameter YAML file (not yet validated);
-    ParameterError (one line) if it cannot be read or parsed."""
+    """
+    Read the flat ``ros__parameters`` of a ROS 2 parameter YAML file.
+
+    The flat ``ros__parameters`` of a ROS 2 parameter YAML file (not yet validated);
+    ParameterError (one line) if it cannot be read or parsed.
+    """
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8")
@@ -125,7 +139,8 @@ def read_parameter_file(path: str | Path) -> dict[str, Any]:
 
 
 def load_parameters(path: str | Path) -> Parameters:
-    """Read a ROS 2 parameter YAML file into a validated :class:`Parameters`.
+    """
+    Read a ROS 2 parameter YAML file into a validated :class:`Parameters`.
 
     Parameters
     ----------
@@ -137,7 +152,7 @@ def load_parameters(path: str | Path) -> Parameters:
 
     Returns
     -------
-    Parameters
+    params : Parameters
         The validated set, schema defaults filled in.
 
     Raises
@@ -145,12 +160,13 @@ def load_parameters(path: str | Path) -> Parameters:
     ParameterError
         One line naming the parameter, the bad value and what is allowed, for
         unreadable files, bad YAML, unknown or missing names and bad values.
+
     """
     return make_parameters(model_values(read_parameter_file(path)))
 
 
 def default_params_path() -> Path:
-    """The bundled ``config/params.yaml``: ament share dir, pip data dir or source tree."""
+    """Return the bundled ``config/params.yaml``: ament share dir, pip data dir or source tree."""
     import sys
     candidates = []
     try:

@@ -1,4 +1,5 @@
-"""Predictions: from a start state (at the mudline, in the water, or in the soil) to rest.
+"""
+Predictions: from a start state (at the mudline, in the water, or in the soil) to rest.
 
 The soil phase integrates Sharma (2019) equation (2.1) in the form of docs/model.md,
 (m + M_a) du/dt = m g - N_0 (resistance.PenetrationResistance), from the instant the tip
@@ -250,8 +251,12 @@ class Predictor:
 
 
 def _refine_maximum(traj: motion.Trajectory, j: int, acc) -> tuple[float, float]:
-    """(u, d) where du/dt = 0 inside step j (a root of the model's acceleration along the
-    dense output)."""
+    """
+    Return the maximum of the speed inside step j.
+
+    (u, d) where du/dt = 0 inside step j (a root of the model's acceleration along the
+    dense output).
+    """
     def accel(x):
         return acc(*traj.state_in_step(j, x))
 
@@ -268,7 +273,7 @@ def _refine_maximum(traj: motion.Trajectory, j: int, acc) -> tuple[float, float]
 
 @functools.lru_cache(maxsize=16)
 def predictor(params: Parameters) -> Predictor:
-    """The cached :class:`Predictor` for a parameter set (tables are built once)."""
+    """Return the cached :class:`Predictor` for a parameter set (tables are built once)."""
     return Predictor(params)
 
 
@@ -276,7 +281,8 @@ def predict(params: Parameters, *, impact_speed: float | None = None,
             drop_height: float | None = None, tip_depth: float | None = None,
             speed: float | None = None, samples: int = 201,
             water_samples: int = 101) -> Prediction:
-    """Predict the anchor's motion to rest from one start state.
+    """
+    Predict the anchor's motion to rest from one start state.
 
     Give exactly one of ``impact_speed``, ``drop_height`` or ``tip_depth``.
 
@@ -322,6 +328,7 @@ def predict(params: Parameters, *, impact_speed: float | None = None,
     References
     ----------
     Sharma (2019), J. Fluid Mech. Rapids, equations (2.1)-(2.18), read as docs/model.md.
+
     """
     return predictor(params).predict(impact_speed=impact_speed, drop_height=drop_height,
                                      tip_depth=tip_depth, speed=speed, samples=samples,

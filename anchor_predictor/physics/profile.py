@@ -1,4 +1,5 @@
-"""Site soil profiles: piecewise-linear strength and density with depth (docs/model.md C11).
+"""
+Site soil profiles: piecewise-linear strength and density with depth (docs/model.md C11).
 
 A profile is a list of points at depths D_0 = 0 < D_1 < ... < D_{n-1} (m below the
 mudline) with strengths S_k (Pa) and densities P_k (kg/m^3). On piece k, the depth range
@@ -50,7 +51,7 @@ class SoilProfile:
 
     @classmethod
     def from_parameters(cls, params: Parameters) -> "SoilProfile":
-        """The profile a parameter set describes (its site profile, else the linear one)."""
+        """Return the profile a parameter set describes (its site profile, else the linear one)."""
         scale = params.soil_strength_scale
         if not has_profile(params):
             one = np.zeros(1)
@@ -111,7 +112,8 @@ class SoilProfile:
 
 def convolution(profile: SoilProfile, cumulative, basis, z_tip: float, z_tail: float, h,
                 adhesion_factor: float, top_integrals=None):
-    """(A, B, C_n, C_s, M_a) of resistance.py at mudline positions h (m, 1-d array).
+    """
+    Return (A, B, C_n, C_s, M_a) of resistance.py at mudline positions h (m, 1-d array).
 
     ``cumulative(z)`` returns the cumulative geometry integrals from the tip z_s to z,
     named by ``basis`` along the last axis (resistance.surface_integrands);
@@ -152,8 +154,12 @@ def convolution(profile: SoilProfile, cumulative, basis, z_tip: float, z_tail: f
 
 
 def _piece_terms(profile: SoilProfile, col, k, h, integrals, adhesion_factor):
-    """The five sums' terms of piece k at h for basis integrals ``integrals`` (see
-    ``convolution``); k, h and the integrals' leading axis of equal length."""
+    """
+    Return the five sums' terms of one piece of the profile.
+
+    The five sums' terms of piece k at h for basis integrals ``integrals`` (see
+    ``convolution``); k, h and the integrals' leading axis of equal length.
+    """
     def part(name):
         return integrals[..., col[name]]
 

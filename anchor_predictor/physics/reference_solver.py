@@ -1,8 +1,9 @@
-"""A deliberately straightforward reference solver for the soil phase of the model.
+"""
+A deliberately straightforward reference solver for the soil phase of the model.
 
-Same model as :mod:`anchor_predictor.physics.prediction` (Sharma 2019 read as docs/model.md), computed
-the slow, obvious way so that the fast path (tabulated integrals in ``resistance.py``, a
-hand-written DOPRI5 in ``motion.py``) can be checked against it:
+Same model as :mod:`anchor_predictor.physics.prediction` (Sharma 2019 read as docs/model.md),
+computed the slow, obvious way so that the fast path (tabulated integrals in ``resistance.py``,
+a hand-written DOPRI5 in ``motion.py``) can be checked against it:
 
 * the right-hand side recomputes, at every evaluation, the surface integral (2.15) of the
   vertical traction and the added mass by adaptive quadrature (``scipy.integrate.quad``),
@@ -91,14 +92,16 @@ class DirectModel:
                 self.params.gravity * (overburden + rho * e + 0.5 * rho_slope * e * e))
 
     def _embedded_s_max(self, tip_depth_m: float) -> float:
-        """Upper limit of the substituted variable s for the embedded range z_s..min(L, h).
+        """
+        Upper limit of the substituted variable s for the embedded range z_s..min(L, h).
 
         With z = z_s + s^2 and h = d - R/2 = z_s + d, min(L, h) - z_s = min(length, d).
         """
         return math.sqrt(max(min(self.z_tail, tip_depth_m + self.z_tip) - self.z_tip, 0.0))
 
     def _surface(self, s: float) -> tuple[float, float, float, float]:
-        """(z, F, F', 2 pi F w dz/ds) at substituted position s: z = z_s + s^2, dz = 2 s ds.
+        """
+        (z, F, F', 2 pi F w dz/ds) at substituted position s: z = z_s + s^2, dz = 2 s ds.
 
         The substitution makes F ~ s and F' ~ 1/s at the tip, so the integrands below are
         bounded and smooth in s where they are not in z.
@@ -110,8 +113,12 @@ class DirectModel:
         return z, f, fp, TWO_PI * f * w * 2.0 * s
 
     def _traction(self, s: float, h: float, u: float, rate_factor: float):
-        """(normal, shear) parts of the vertical traction (2.14) at du/dt = 0, times the
-        surface measure (N per unit s)."""
+        """
+        Return the vertical traction (2.14) at du/dt = 0 per unit s.
+
+        (normal, shear) parts of the vertical traction (2.14) at du/dt = 0, times the
+        surface measure (N per unit s).
+        """
         p = self.params
         z, f, fp, measure = self._surface(s)
         strength, slope, rho, far_field = self.soil(h - z)
@@ -121,17 +128,25 @@ class DirectModel:
         return float(normal) * measure, float(shear) * measure
 
     def _added_mass_density(self, s: float, h: float) -> float:
-        """Integrand of M_a = 2 pi int rho(d) R^2/4 (1/r~_F - 1/r~_p) F' F / sqrt(1 + F'^2)
+        """
+        Return the integrand of the added mass M_a per unit s.
+
+        Integrand of M_a = 2 pi int rho(d) R^2/4 (1/r~_F - 1/r~_p) F' F / sqrt(1 + F'^2)
         (w) dz, per unit s (kg per unit s): the du/dt part of the pressure (2.18) projected
-        on the vertical by the normal's direction, with the local density (C11)."""
+        on the vertical by the normal's direction, with the local density (C11).
+        """
         z, f, fp, measure = self._surface(s)
         added, _, _ = clay.pressure_bracket_terms(z, self.radius, self.plastic_radius, f)
         rho = self.soil(h - z)[2]
         return rho * float(added) * fp / math.sqrt(1.0 + fp * fp) * measure
 
     def _quad(self, integrand, s_max: float, h: float) -> float:
-        """integral_0^s_max of integrand ds, split where the body crosses a profile point
-        (z = h - D_k: the strength gradient and the density gradient jump there)."""
+        """
+        Integrate over the embedded body, split at the profile points.
+
+        integral_0^s_max of integrand ds, split where the body crosses a profile point
+        (z = h - D_k: the strength gradient and the density gradient jump there).
+        """
         if s_max <= 0.0:
             return 0.0
         cuts = sorted(math.sqrt(h - depth - self.z_tip) for depth in self._kinks
@@ -166,9 +181,13 @@ class DirectModel:
         return normal, shear
 
     def forces(self, tip_depth_m: float, speed_m_s: float) -> tuple[float, float, float]:
-        """(du/dt in m/s^2, normal force N, shear force N) at (d, u), as
+        """
+        Return the acceleration and the resistance forces at (d, u).
+
+        (du/dt in m/s^2, normal force N, shear force N) at (d, u), as
         ``PenetrationResistance.forces``: the normal force includes the added-mass
-        reaction M_a du/dt."""
+        reaction M_a du/dt.
+        """
         normal0, shear = self.static_forces(tip_depth_m, speed_m_s)
         m_a = self.added_mass(tip_depth_m)
         p = self.params
@@ -189,9 +208,13 @@ class DirectModel:
 
 def solve(params: Parameters, impact_speed: float, max_time_s: float = 3600.0
           ) -> DirectResult:
-    """Integrate from the tip at the mudline moving down at ``impact_speed`` (m/s >= 0)
+    """
+    Integrate the soil phase from the mudline to rest.
+
+    Integrate from the tip at the mudline moving down at ``impact_speed`` (m/s >= 0)
     until the anchor rests. Raises RuntimeError if it has not come to rest by
-    ``max_time_s`` (s)."""
+    ``max_time_s`` (s).
+    """
     if not (math.isfinite(impact_speed) and impact_speed >= 0.0):
         raise ValueError(f"impact_speed = {impact_speed!r} m/s: must be a finite number >= 0")
     model = DirectModel(params)

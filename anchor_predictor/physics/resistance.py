@@ -1,4 +1,5 @@
-"""Soil resistance on the anchor, Sharma (2019) equation (2.15), tabulated for speed.
+"""
+Soil resistance on the anchor, Sharma (2019) equation (2.15), tabulated for speed.
 
 N = 2 pi * integral over the embedded surface z_s..min(L, h) of T F w dz, with T from
 (2.14), w = 1 in the paper's form and w = sqrt(1 + F'^2) in the area-weighted form
@@ -38,7 +39,8 @@ _BASIS = ("p", "pz", "p_inertia", "p_log", "p_log_z", "n", "nz", "s", "sz", "add
 
 
 def surface_integrands(z_m, radius_m: float, plastic_radius_m: float, area_weighted: bool):
-    """The geometry-only integrands of (2.15) at positions z (m), as a dict by basis name.
+    """
+    Return the geometry-only integrands of (2.15) at positions z (m), as a dict by basis name.
 
     With c = 2 pi F g_p w, e = 2 pi F g_n w, f = 2 pi F g_s w (clay.traction_weights):
     p = c, pz = c z, p_inertia = c [..u^2 term of (2.18)], p_log = c ln(r~_p/r~_F),
@@ -63,7 +65,8 @@ def surface_integrands(z_m, radius_m: float, plastic_radius_m: float, area_weigh
 
 @dataclass(frozen=True)
 class GeometryTable:
-    """Cumulative integrals of the basis integrands on a uniform grid in s = sqrt(z_u - z_s).
+    """
+    Cumulative integrals of the basis integrands on a uniform grid in s = sqrt(z_u - z_s).
 
     ``values[name][i]`` is integral_{z_s}^{z_s + s_i^2} integrand dz; s_i = i * ds,
     i = 0..panels, and the last node is the tail (s^2 = overall length).
@@ -116,7 +119,8 @@ _FIELDS = tuple(ResistanceCoefficients.__dataclass_fields__)
 
 
 class PenetrationResistance:
-    """Soil force model (2.15) for one parameter set, fast to evaluate at any (d, u).
+    """
+    Soil force model (2.15) for one parameter set, fast to evaluate at any (d, u).
 
     ``tip_depth`` d is the tip's depth below the mudline (m): the mudline sits at
     h = d - R/2 in the source frame (docs/model.md C3).
@@ -165,8 +169,12 @@ class PenetrationResistance:
         self._slope = np.array([float(getattr(at_1, f)) for f in _FIELDS]) - self._value0
 
     def _profile_tables(self, h, depth_step):
-        """Entering coefficients at mudline positions h, the profile-range spline and the
-        affine coefficients beyond it, for a site profile (docs/model.md C11)."""
+        """
+        Build the coefficient tables for a site profile (docs/model.md C11).
+
+        Entering coefficients at mudline positions h, the profile-range spline and the
+        affine coefficients beyond it, for a site profile (docs/model.md C11).
+        """
         p, prof = self.params, self.profile
         basis = CubicSpline(self.table.s_grid,
                             np.stack([self.table.values[n] for n in _BASIS], -1))
@@ -214,8 +222,12 @@ class PenetrationResistance:
         return ResistanceCoefficients(lith, inertia, strength, friction, added)
 
     def beyond_profile(self, tip_depth_m: float) -> bool:
-        """True when a site profile is given and the tip lies below its last point (the
-        strength there is the profile's extrapolation)."""
+        """
+        Return True when the tip lies below the site profile's last point.
+
+        True when a site profile is given and the tip lies below its last point (the
+        strength there is the profile's extrapolation).
+        """
         return self.profile.tabulated and tip_depth_m > self.profile.last_depth
 
     def coefficients(self, tip_depth_m) -> ResistanceCoefficients:
@@ -244,8 +256,12 @@ class PenetrationResistance:
                                 p.soil_reference_strain_rate)
 
     def forces(self, tip_depth_m, speed_m_s):
-        """Acceleration du/dt (m/s^2), normal and shear resistance (N) at (d, u), from (2.1):
-        (m + M_a) du/dt = m g - N_0, N = normal + shear = N_0 + M_a du/dt."""
+        """
+        Return the acceleration and the resistance forces at (d, u), from (2.1).
+
+        Acceleration du/dt (m/s^2), normal and shear resistance (N) at (d, u), from (2.1):
+        (m + M_a) du/dt = m g - N_0, N = normal + shear = N_0 + M_a du/dt.
+        """
         c = self.coefficients(tip_depth_m)
         u = np.asarray(speed_m_s, float)
         rf = self.rate_factor(u)
@@ -256,7 +272,8 @@ class PenetrationResistance:
         return accel, normal0 + c.added_mass * accel, shear
 
     def scalar_acceleration(self):
-        """A fast pure-Python du/dt(d, u) for the ODE solver; same model as ``forces``.
+        """
+        Return a fast pure-Python du/dt(d, u) for the ODE solver; same model as ``forces``.
 
         The same cubic splines as ``coefficients``, evaluated by hand (one index, four
         Horner polynomials); every lookup is bound to a local, since this runs several
@@ -265,8 +282,12 @@ class PenetrationResistance:
         column = {f: i for i, f in enumerate(_FIELDS)}
 
         def per_interval(c):
-            """(4, intervals, field) -> per field: interval i -> (c0, c1, c2, c3), value
-            = ((c0 t + c1) t + c2) t + c3; strength and friction summed."""
+            """
+            Return the spline coefficients per field and interval.
+
+            (4, intervals, field) -> per field: interval i -> (c0, c1, c2, c3), value
+            = ((c0 t + c1) t + c2) t + c3; strength and friction summed.
+            """
             def one(poly):
                 return list(zip(*poly.tolist()))
             fields = ("lithostatic", "inertia", "added_mass")

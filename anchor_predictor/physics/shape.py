@@ -1,4 +1,5 @@
-"""Geometry of the anchor: the Rankine ovoid of Sharma (2019), equation (2.8).
+"""
+Geometry of the anchor: the Rankine ovoid of Sharma (2019), equation (2.8).
 
 Frame (docs/model.md): the point source sits at z = 0 and z grows towards the tail; the tip is
 the stagnation point z_s = -R/2; the tail is at z = L = length - R/2 (docs/model.md C2).
@@ -21,7 +22,8 @@ def tail_position(radius_m: float, length_m: float) -> float:
 
 
 def ovoid_radius(z_m, radius_m: float):
-    """Body radius F(z) (m) of the Rankine ovoid, equation (2.8).
+    """
+    Body radius F(z) (m) of the Rankine ovoid, equation (2.8).
 
     F(z) = sqrt((R^2 - z^2 + z sqrt(z^2 + 2 R^2)) / 2); F(-R/2) = 0 and F -> R as
     z -> infinity. Values of z below the tip return 0.
@@ -32,7 +34,8 @@ def ovoid_radius(z_m, radius_m: float):
 
 
 def ovoid_slope(z_m, radius_m: float):
-    """dF/dz (dimensionless) of (2.8); singular like (z - z_s)^(-1/2) at the tip.
+    """
+    dF/dz (dimensionless) of (2.8); singular like (z - z_s)^(-1/2) at the tip.
 
     From 2 F F' = (-2 z + sqrt(z^2 + 2R^2) + z^2 / sqrt(z^2 + 2R^2)) / 2.
     """
@@ -43,7 +46,8 @@ def ovoid_slope(z_m, radius_m: float):
 
 
 def ovoid_volume(radius_m: float, length_m: float) -> float:
-    """Volume (m^3) of the Rankine ovoid from tip to tail: pi * integral of F^2 dz.
+    """
+    Volume (m^3) of the Rankine ovoid from tip to tail: pi * integral of F^2 dz.
 
     F^2 is a closed-form expression, so is its integral:
     int z sqrt(z^2 + 2R^2) dz = (z^2 + 2R^2)^(3/2) / 3.
@@ -58,8 +62,12 @@ def ovoid_volume(radius_m: float, length_m: float) -> float:
 
 
 def displaced_volume(radius_m: float, length_m: float, volume_m3: float = 0.0) -> float:
-    """Displaced volume V (m^3): ``volume_m3`` when it is > 0 (``anchor.volume``), else
-    the Rankine-ovoid volume tip to tail."""
+    """
+    Return the displaced volume V (m^3).
+
+    Displaced volume V (m^3): ``volume_m3`` when it is > 0 (``anchor.volume``), else
+    the Rankine-ovoid volume tip to tail.
+    """
     if volume_m3 > 0.0:
         return volume_m3
     return ovoid_volume(radius_m, length_m)

@@ -1,9 +1,13 @@
-"""The pure tracking layer between the physics and the ROS node (no rclpy, no rosbags):
+"""
+The pure tracking layer between the physics and the ROS node.
+
+The pure tracking layer between the physics and the ROS node (no rclpy, no rosbags):
 the node's settings (:mod:`.settings`), its inputs (:mod:`.inputs`, :mod:`.soil_messages`),
 dead reckoning below the mudline (:mod:`.dead_reckoning`), the tracker that turns measured
 state into prediction requests (:mod:`.tracker`, :mod:`.requests`), its health
 (:mod:`.health`, :mod:`.status`) and the contents of every output (:mod:`.outputs`).
-The names below are the layer's public interface."""
+The names below are the layer's public interface.
+"""
 
 from . import outputs
 from .dead_reckoning import DeadReckoning, dead_reckon

@@ -1,4 +1,7 @@
-"""What an altimeter's ``sensor_msgs/Range`` reading means (REP 117), as a tip height
+"""
+What an altimeter's ``sensor_msgs/Range`` reading means (REP 117).
+
+What an altimeter's ``sensor_msgs/Range`` reading means (REP 117), as a tip height
 above the mudline.
 
 * a finite ``range`` >= 0 is the height (m); when the sensor declares a span
@@ -26,8 +29,12 @@ MEASURED, TOO_CLOSE, NO_RETURN = "measured", "too close", "no return"
 
 def read_range(range_m: Any, min_range: float | None = None,
                max_range: float | None = None) -> tuple[float | None, str]:
-    """(height m or None for no return, meaning: MEASURED, TOO_CLOSE or NO_RETURN);
-    raises InputRejected (drop_height) naming the value and the rule."""
+    """
+    Read an altimeter range as a height and its meaning.
+
+    (height m or None for no return, meaning: MEASURED, TOO_CLOSE or NO_RETURN);
+    raises InputRejected (drop_height) naming the value and the rule.
+    """
     if isinstance(range_m, float) and math.isinf(range_m):
         return (None, NO_RETURN) if range_m > 0 else (0.0, TOO_CLOSE)
     value = finite(HEIGHT, "range", range_m, "m")

@@ -1,4 +1,7 @@
-"""Dead reckoning below the mudline (the altimeter has no echo there, the IMU goes on):
+"""
+Dead reckoning of the tip depth below the mudline.
+
+Dead reckoning below the mudline (the altimeter has no echo there, the IMU goes on):
 
 * from the newest accepted height H (stamp t_H) the tip depth is d = -H + the integral
   of the downward speed u from t_H, by the trapezoidal rule over the stamps of the
@@ -37,10 +40,14 @@ from .inputs import Sample
 
 def _dr_increment(height: Sample, last: Sample | None, before: Sample | None,
                   sample: Sample) -> tuple[float, float]:
-    """(depth gained in m, gap in s) from the last integrated instant to ``sample`` by
+    """
+    Return the depth gained and the gap up to ``sample`` (trapezoidal rule).
+
+    (depth gained in m, gap in s) from the last integrated instant to ``sample`` by
     the trapezoidal rule: from ``last`` (the last integrated sample), or for the first
     sample after the height from the height's instant, the speed there interpolated
-    from ``before`` (the newest sample at or before it; None: ``sample``'s own)."""
+    from ``before`` (the newest sample at or before it; None: ``sample``'s own).
+    """
     if last is not None:
         t0, u0 = last.stamp_ns, last.value
     else:
@@ -54,10 +61,14 @@ def _dr_increment(height: Sample, last: Sample | None, before: Sample | None,
 
 def dead_reckon(height: Sample, speeds: Sequence[Sample],
                 gap_limit_s: float) -> tuple[list[tuple[int, float, float]], bool]:
-    """The tracker's dead reckoning (module doc) from ``height`` over ``speeds``
+    """
+    Dead-reckon the tip depth from ``height`` over ``speeds`` (pure function).
+
+    The tracker's dead reckoning (module doc) from ``height`` over ``speeds``
     (accepted samples in stamp order, downward speeds after the heave rule) as a pure
     function: ([(stamp ns, tip depth m, speed m/s) at each sample newer than the
-    height], stopped by a gap longer than ``gap_limit_s``)."""
+    height], stopped by a gap longer than ``gap_limit_s``).
+    """
     depth, last, before, points = -height.value, None, None, []
     for sample in speeds:
         if sample.stamp_ns <= height.stamp_ns:
@@ -73,9 +84,13 @@ def dead_reckon(height: Sample, speeds: Sequence[Sample],
 
 
 class DeadReckoning:
-    """The dead reckoning that runs from one height over the speed samples after it:
+    """
+    The dead reckoning from one height over the speed samples after it.
+
+    The dead reckoning that runs from one height over the speed samples after it:
     ``depth`` (m) at the last integrated sample ``sample`` (None: none after the height
-    yet); ``stopped`` says why it stopped (a gap), until the next height."""
+    yet); ``stopped`` says why it stopped (a gap), until the next height.
+    """
 
     def __init__(self):
         self.height: Sample | None = None
@@ -90,13 +105,12 @@ class DeadReckoning:
 
     @property
     def in_soil(self) -> bool:
-        """Running, with the tip below the mudline."""
+        """Return True while running, with the tip below the mudline."""
         return self.running and self.depth > 0.0
 
     def restart(self, height: Sample | None, speeds: Sequence[Sample],
                 gap_limit_s: float) -> None:
-        """Start again from ``height`` (None: forgotten) over the kept ``speeds`` newer
-        than it."""
+        """Start again from ``height`` (None: forgotten) over the kept ``speeds`` newer than it."""
         self.height = height
         self.depth = 0.0 if height is None else -height.value
         self.sample = None
@@ -108,8 +122,12 @@ class DeadReckoning:
                 self.advance(speeds, i, gap_limit_s)
 
     def advance(self, speeds: Sequence[Sample], i: int, gap_limit_s: float) -> None:
-        """Integrate up to ``speeds[i]`` (trapezoidal rule); a gap longer than
-        ``gap_limit_s`` stops it."""
+        """
+        Integrate up to ``speeds[i]`` (trapezoidal rule).
+
+        Integrate up to ``speeds[i]`` (trapezoidal rule); a gap longer than
+        ``gap_limit_s`` stops it.
+        """
         height, sample = self.height, speeds[i]
         if height is None or self.stopped or sample.stamp_ns <= height.stamp_ns:
             return

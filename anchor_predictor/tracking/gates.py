@@ -1,4 +1,7 @@
-"""Plausibility gates: measurements the anchor cannot physically produce are refused as
+"""
+Plausibility gates on the tracker's inputs.
+
+Plausibility gates: measurements the anchor cannot physically produce are refused as
 inputs before they reach the state (docs/tracking_rules.md gives the defaults' reasons).
 
 * **Limits of the model's domain** (no earlier sample needed): a range above
@@ -62,8 +65,12 @@ class Gates:
     # -- heights -------------------------------------------------------------------
 
     def check_height(self, stamp_ns: int, value: float, settings: Settings) -> None:
-        """Raise InputRejected (drop_height) for a range out of the model's domain or a
-        change faster than the speed allows (module doc)."""
+        """
+        Refuse an implausible range (module doc).
+
+        Raise InputRejected (drop_height) for a range out of the model's domain or a
+        change faster than the speed allows (module doc).
+        """
         if value > MAX_HEIGHT_M:
             raise InputRejected(HEIGHT, f"range = {value!r} m: above {MAX_HEIGHT_M:g} m, "
                                         "the model's limit (deeper than any ocean); "
@@ -89,8 +96,12 @@ class Gates:
         self._heights.append(Sample(stamp_ns, value))
 
     def _speed_bound(self, ref: Sample, stamp_ns: int, settings: Settings) -> float:
-        """The fastest (m/s, either way) the tip can have moved since the height ``ref``
-        as measured (module doc)."""
+        """
+        Return the fastest the tip can have moved since the height ``ref``.
+
+        The fastest (m/s, either way) the tip can have moved since the height ``ref``
+        as measured (module doc).
+        """
         start = ref.stamp_ns - round(settings.max_skew * NS_PER_S)
         oldest_ns = stamp_ns - round(settings.input_timeout * NS_PER_S)
         v = 0.0
@@ -110,8 +121,12 @@ class Gates:
     # -- speeds --------------------------------------------------------------------
 
     def check_speed(self, stamp_ns: int, vz: float, settings: Settings) -> None:
-        """Raise InputRejected (speed) for a speed out of the model's domain or a change
-        faster than node.max_acceleration allows (module doc)."""
+        """
+        Refuse an implausible speed (module doc).
+
+        Raise InputRejected (speed) for a speed out of the model's domain or a change
+        faster than node.max_acceleration allows (module doc).
+        """
         if -vz > MAX_SPEED_M_S:
             raise InputRejected(SPEED, f"twist.linear.z = {vz!r} m/s: faster than "
                                        f"{MAX_SPEED_M_S:g} m/s downward, the model's "

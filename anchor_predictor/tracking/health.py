@@ -1,4 +1,7 @@
-"""The tracker's health: what happened to its inputs and predictions (counters, the
+"""
+The tracker's health: counters, problems and the status they add up to.
+
+The tracker's health: what happened to its inputs and predictions (counters, the
 problems shown on /diagnostics, the last error and reset), as diagnostic key values, and
 the status (level and message) it adds up to.
 
@@ -29,8 +32,11 @@ BEYOND_PROFILE = ("final depth below the last point of the site profile (soil.pr
 
 
 class Health:
-    """Counters, shown problems and the status (see the module doc). :meth:`status`
-    reads the tracker's state: newest stamp, height, pairing wait, problem, rest."""
+    """
+    Counters, shown problems and the status (see the module doc).
+
+    :meth:`status` reads the tracker's state: newest stamp, height, pairing wait, problem, rest.
+    """
 
     def status(self, now_ns: int | None = None) -> Status:
         """Level, message and key values for /diagnostics at node time ``now_ns``."""
@@ -116,7 +122,7 @@ class Health:
         return None
 
     def _health_values_locked(self, age: float | None) -> tuple[tuple[str, str], ...]:
-        """The diagnostic key values: the last result, the state it came from, counters."""
+        """Return the diagnostic key values: the last result, the state it came from, counters."""
         r = self.last_result
         return (
             ("final_depth (m)", fmt(r and r.final_depth)),

@@ -1,5 +1,9 @@
-"""What the tracker is fed and what it says back: input kinds, refusals, accepted samples
-and the outcome of one input."""
+"""
+What the tracker is fed and what it says back.
+
+What the tracker is fed and what it says back: input kinds, refusals, accepted samples
+and the outcome of one input.
+"""
 
 from __future__ import annotations
 
@@ -13,8 +17,12 @@ HEIGHT, SPEED, SOIL, PARAMETER = "drop_height", "speed", "soil", "parameter"
 
 
 class InputRejected(ValueError):
-    """An input the tracker refuses; ``kind`` is one of drop_height, speed, soil,
-    parameter and the message is one line naming the value and the rule."""
+    """
+    An input the tracker refuses.
+
+    An input the tracker refuses; ``kind`` is one of drop_height, speed, soil,
+    parameter and the message is one line naming the value and the rule.
+    """
 
     def __init__(self, kind: str, reason: str):
         super().__init__(f"{kind} rejected: {reason}")
@@ -24,8 +32,7 @@ class InputRejected(ValueError):
 
 @dataclass(frozen=True)
 class Sample:
-    """One accepted measurement: stamp (ns) and value (m for heights, m/s downward for
-    speeds)."""
+    """One accepted measurement: stamp (ns) and value (m for heights, m/s downward for speeds)."""
 
     stamp_ns: int
     value: float
@@ -33,8 +40,12 @@ class Sample:
 
 @dataclass(frozen=True)
 class Outcome:
-    """What became of one input: accepted (maybe with a new request), ignored, or
-    rejected with a reason."""
+    """
+    What became of one input.
+
+    What became of one input: accepted (maybe with a new request), ignored, or
+    rejected with a reason.
+    """
 
     accepted: bool
     kind: str

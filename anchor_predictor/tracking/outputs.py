@@ -1,4 +1,5 @@
-"""What the node publishes, as plain values: the one description of its outputs.
+"""
+What the node publishes, as plain values: the one description of its outputs.
 
 No rclpy and no rosbags here. The node (``anchor_predictor.ros.node``) wraps these contents
 into rclpy messages and publishes them; the offline replay (``anchor_predictor.replay``)
@@ -58,11 +59,15 @@ OUTPUTS: dict[str, tuple[str, QosSpec]] = {
 
 
 class ProfileContents(NamedTuple):
-    """The fields of the ``profile`` JointTrajectory: header stamp (ns, the newest
+    """
+    The fields of the ``profile`` JointTrajectory.
+
+    The fields of the ``profile`` JointTrajectory: header stamp (ns, the newest
     measurement used) and frame_id, the joint names, and per point the tip depth below
     the mudline (m), the downward speed (m/s) and acceleration (m/s^2) and
     time_from_start (integer ns, rounded, from the measured state), as arrays. From a
-    state in the soil the profile starts at the dead-reckoned tip depth (> 0)."""
+    state in the soil the profile starts at the dead-reckoned tip depth (> 0).
+    """
 
     stamp_ns: int
     frame_id: str
@@ -78,19 +83,27 @@ class ProfileContents(NamedTuple):
                         self.acceleration.tolist(), self.time_from_start_ns.tolist()))
 
     def path_stamps_ns(self) -> np.ndarray:
-        """``predicted_path``: each pose's stamp, the absolute predicted time (ns) = the
-        state's stamp + time_from_start."""
+        """
+        Return the stamps (ns) of the ``predicted_path`` poses.
+
+        ``predicted_path``: each pose's stamp, the absolute predicted time (ns) = the
+        state's stamp + time_from_start.
+        """
         return self.stamp_ns + self.time_from_start_ns
 
     def path_z(self) -> np.ndarray:
-        """``predicted_path``: each pose's position.z (m), z up (REP 103) = minus the tip
-        depth below the mudline (so above the mudline z > 0)."""
+        """
+        Return the position.z (m) of the ``predicted_path`` poses.
+
+        ``predicted_path``: each pose's position.z (m), z up (REP 103) = minus the tip
+        depth below the mudline (so above the mudline z > 0).
+        """
         return -self.depth
 
 
 def profile_contents(request: Request, prediction: Prediction,
                      frame_id: str) -> ProfileContents:
-    """What ``profile`` carries for a prediction made from ``request``."""
+    """Return what ``profile`` carries for a prediction made from ``request``."""
     profile = prediction.profile
     return ProfileContents(
         request.stamp_ns, frame_id, [JOINT_NAME], profile.depth, profile.speed,
@@ -98,9 +111,12 @@ def profile_contents(request: Request, prediction: Prediction,
 
 
 def scalar_results(prediction: Prediction) -> tuple[float, float | None]:
-    """(``final_depth`` m, ``impact_speed`` m/s): the two Float64 outputs. The impact
-    speed is None for a prediction from a state in the soil (the impact is past):
-    nothing is published on ``impact_speed`` then, and the latched last one stays."""
+    """
+    (``final_depth`` m, ``impact_speed`` m/s): the two Float64 outputs.
+
+    The impact speed is None for a prediction from a state in the soil (the impact is past):
+    nothing is published on ``impact_speed`` then, and the latched last one stays.
+    """
     impact = prediction.impact_speed
     return float(prediction.final_depth), None if impact is None else float(impact)
 
@@ -119,17 +135,21 @@ ROOT_FULL_NAME = "/" + NODE_NAME
 
 
 def status_name(full_name: str = ROOT_FULL_NAME) -> str:
-    """The status name of the node whose full name (namespace included) is
-    ``full_name``: "/ns/anchor_predictor: prediction"."""
+    """
+    Return the status name of the node ``full_name``.
+
+    The status name of the node whose full name (namespace included) is
+    ``full_name``: "/ns/anchor_predictor: prediction".
+    """
     return full_name + STATUS_SUFFIX
 
 
 def status_fields(status: Status, full_name: str = ROOT_FULL_NAME) -> StatusFields:
-    """The status of the node whose full name is ``full_name`` (also the hardware_id)."""
+    """Return the status of the node whose full name is ``full_name`` (also the hardware_id)."""
     return StatusFields(status.level, status_name(full_name), status.message, full_name,
                         list(status.values))
 
 
 def diagnostics_stamp_ns(now_ns: int) -> int:
-    """The DiagnosticArray header stamp: the node clock (0 before it runs)."""
+    """Return the DiagnosticArray header stamp: the node clock (0 before it runs)."""
     return max(now_ns, 0)

@@ -1,4 +1,5 @@
-"""Pairing a drop height with a speed sample, without flicker.
+"""
+Pairing a drop height with a speed sample, without flicker.
 
 * the height is paired with the accepted speed sample whose stamp is nearest to its own,
   if the two are at most ``node.max_skew`` apart (none accepted yet since the start or
@@ -33,8 +34,12 @@ def not_paired_message(max_skew: float) -> str:
 
 def pair_speed(height: Sample, speeds: Sequence[Sample],
                max_skew: float) -> tuple[Sample | None, str]:
-    """(the speed sample paired or None, PAIRED / WAITING / NOT_PAIRED) for ``height``
-    among ``speeds`` (accepted, in stamp order); (None, PAIRED) before any speed."""
+    """
+    Pair ``height`` with a speed sample.
+
+    (the speed sample paired or None, PAIRED / WAITING / NOT_PAIRED) for ``height``
+    among ``speeds`` (accepted, in stamp order); (None, PAIRED) before any speed.
+    """
     if not speeds:
         return None, PAIRED
     nearest = min(speeds, key=lambda s: abs(s.stamp_ns - height.stamp_ns))
@@ -56,8 +61,12 @@ class PairingWait:
         self.height = self.since_ns = None
 
     def wait(self, height: Sample, now_ns: int | None, max_skew: float) -> bool:
-        """True while ``height`` may still wait (starting the wait at ``now_ns`` if it
-        is a new one); False once the wait is over (then cleared)."""
+        """
+        Return True while ``height`` may still wait.
+
+        True while ``height`` may still wait (starting the wait at ``now_ns`` if it
+        is a new one); False once the wait is over (then cleared).
+        """
         if self.height is not height:
             self.height, self.since_ns = height, now_ns or None
         if self.expired(now_ns, max_skew):
@@ -66,6 +75,6 @@ class PairingWait:
         return True
 
     def expired(self, now_ns: int | None, max_skew: float) -> bool:
-        """A wait is pending and more than ``max_skew`` of node time has passed."""
+        """Return True if a wait is pending and more than ``max_skew`` of node time has passed."""
         return (self.height is not None and self.since_ns is not None and bool(now_ns)
                 and now_ns - self.since_ns > max_skew * NS_PER_S)

@@ -45,16 +45,20 @@ class Result:
 
 
 def predict_request(request: Request) -> Prediction:
-    """The library prediction for a request (raises PredictionError)."""
+    """Return the library prediction for a request (raises PredictionError)."""
     if request.tip_depth is not None:
         return predict(request.params, tip_depth=request.tip_depth, speed=request.speed)
     return predict(request.params, drop_height=request.drop_height, speed=request.speed)
 
 
 def timed_prediction(request: Request) -> tuple[Prediction, float]:
-    """The library prediction for a request and the seconds the model call took (the
+    """
+    Return the library prediction for a request and the time it took.
+
+    The library prediction for a request and the seconds the model call took (the
     diagnostics' compute_time; a measurement, not a decision, hence perf_counter).
-    Raises as :func:`predict_request`."""
+    Raises as :func:`predict_request`.
+    """
     started = time.perf_counter()
     prediction = predict_request(request)
     return prediction, time.perf_counter() - started

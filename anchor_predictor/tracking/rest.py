@@ -1,4 +1,7 @@
-"""Rest detection after the penetration: once the anchor has stopped in the soil, the
+"""
+Rest detection after the penetration.
+
+Rest detection after the penetration: once the anchor has stopped in the soil, the
 final state is held, so that the IMU's noise (rectified by the heave rule, and its
 drift) no longer moves the final depth.
 
@@ -49,8 +52,12 @@ class RestDetector:
 
     def update(self, stamp_ns: int, vz: float, in_soil: bool, sample: Sample | None,
                depth: float, settings: Settings) -> bool:
-        """One accepted speed sample (raw ``vz``, m/s z up) after the dead reckoning
-        advanced to ``sample``/``depth``; True if the anchor has just come to rest."""
+        """
+        Take one accepted speed sample; return True if the anchor has just come to rest.
+
+        One accepted speed sample (raw ``vz``, m/s z up) after the dead reckoning
+        advanced to ``sample``/``depth``; True if the anchor has just come to rest.
+        """
         if self.at_rest:
             return False
         if not in_soil or abs(vz) > settings.speed_noise:

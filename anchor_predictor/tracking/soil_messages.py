@@ -1,5 +1,9 @@
-"""The ``soil`` topic's messages: a JSON or YAML mapping of ``soil.*`` parameters, parsed
-and checked against the one schema."""
+"""
+The ``soil`` topic's messages.
+
+The ``soil`` topic's messages: a JSON or YAML mapping of ``soil.*`` parameters, parsed
+and checked against the one schema.
+"""
 
 from __future__ import annotations
 
@@ -20,8 +24,11 @@ SOIL_MAX_DEPTH = 4
 
 
 def _load_document(text: str) -> Any:
-    """The JSON or YAML document of a soil message; InputRejected for a syntax error.
-    Other parser exceptions (RecursionError on deep nesting, ...) pass through."""
+    """
+    Return the JSON or YAML document of a soil message; InputRejected for a syntax error.
+
+    Other parser exceptions (RecursionError on deep nesting, ...) pass through.
+    """
     try:
         # JSON first: YAML 1.1 would read the JSON number 2e3 as a string.
         return json.loads(text)
@@ -37,10 +44,14 @@ def _load_document(text: str) -> Any:
 
 
 def parse_soil(text: Any) -> dict[str, float]:
-    """The ``soil.*`` changes in a soil message (JSON or YAML mapping, nested
+    """
+    Parse the ``soil.*`` changes in a soil message.
+
+    The ``soil.*`` changes in a soil message (JSON or YAML mapping, nested
     ``{soil: {density: ...}}`` or dotted ``{soil.density: ...}``), each value checked
     against the schema; integers become floats. Raises InputRejected (kind soil).
-    Cross-field rules are checked when the changes are applied (check_parameters)."""
+    Cross-field rules are checked when the changes are applied (check_parameters).
+    """
     if not isinstance(text, str):
         raise InputRejected(SOIL, f"message data must be text, not {type(text).__name__}")
     if len(text) > SOIL_MAX_CHARS:

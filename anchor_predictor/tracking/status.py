@@ -10,8 +10,11 @@ OK, WARN, ERROR = 0, 1, 2
 
 @dataclass(frozen=True)
 class Status:
-    """Health in diagnostic_msgs terms: level OK/WARN/ERROR, one-line message, key
-    values (strings)."""
+    """
+    Health in diagnostic_msgs terms.
+
+    Level OK/WARN/ERROR, one-line message, key values (strings).
+    """
 
     level: int
     message: str
@@ -23,15 +26,19 @@ def fmt(value: float | None, digits: int = 4) -> str:
 
 
 class StatusGate:
-    """When a status goes out on /diagnostics (the node and the replay alike): when forced
+    """
+    When a status goes out on /diagnostics.
+
+    When a status goes out on /diagnostics (the node and the replay alike): when forced
     (the ``node.diagnostic_period`` tick) or when its level or message differs from the
-    last one that went out."""
+    last one that went out.
+    """
 
     def __init__(self):
         self._last: tuple[int, str] | None = None
 
     def admit(self, status: Status, force: bool = False) -> bool:
-        """True if ``status`` is to be published now (and is then the last one)."""
+        """Return True if ``status`` is to be published now (and is then the last one)."""
         key = (status.level, status.message)
         if not force and key == self._last:
             return False

@@ -1,4 +1,7 @@
-"""The tracker's rules for stamps and the node clock (stamps in integer ns):
+"""
+The tracker's rules for stamps and the node clock.
+
+The tracker's rules for stamps and the node clock (stamps in integer ns):
 
 * an input whose stamp is more than ``node.input_timeout`` older than the node clock
   is refused as stale; one more than ``node.future_tolerance`` ahead of it is refused
@@ -26,8 +29,12 @@ from .settings import Settings
 
 
 def check_stamp(kind: str, stamp_ns: Any, now_ns: int | None, settings: Settings) -> None:
-    """Raise InputRejected (``kind``) for a stamp that is no time, 0 (unstamped),
-    stale or from the future (module doc)."""
+    """
+    Refuse a stamp that is no time, unstamped, stale or from the future.
+
+    Raise InputRejected (``kind``) for a stamp that is no time, 0 (unstamped),
+    stale or from the future (module doc).
+    """
     if isinstance(stamp_ns, bool) or not isinstance(stamp_ns, int) or stamp_ns < 0:
         raise InputRejected(kind, f"header.stamp = {stamp_ns!r}: must be a time "
                                   "(integer ns >= 0)")
@@ -51,8 +58,12 @@ def check_stamp(kind: str, stamp_ns: Any, now_ns: int | None, settings: Settings
 
 def stamp_jumped_back(kind: str, stamp_ns: int, newest_ns: int | None,
                       settings: Settings) -> str:
-    """Why the inputs reset for a stamp older than the newest input by more than
-    node.time_jump_threshold ("" if it is not)."""
+    """
+    Return why the inputs reset for a stamp jumping back ("" if they do not).
+
+    Why the inputs reset for a stamp older than the newest input by more than
+    node.time_jump_threshold ("" if it is not).
+    """
     threshold_ns = settings.time_jump_threshold * NS_PER_S
     if newest_ns is not None and stamp_ns < newest_ns - threshold_ns:
         return (f"{kind} stamp {(newest_ns - stamp_ns) / NS_PER_S:.3f} s older than "
@@ -62,8 +73,12 @@ def stamp_jumped_back(kind: str, stamp_ns: int, newest_ns: int | None,
 
 def clock_jumped_back(now_ns: int | None, last_now_ns: int | None,
                       settings: Settings) -> str:
-    """Why the inputs reset for a node clock going back by more than
-    node.time_jump_threshold ("" if it does not)."""
+    """
+    Return why the inputs reset for a clock jumping back ("" if they do not).
+
+    Why the inputs reset for a node clock going back by more than
+    node.time_jump_threshold ("" if it does not).
+    """
     threshold_ns = settings.time_jump_threshold * NS_PER_S
     if now_ns and last_now_ns is not None and now_ns < last_now_ns - threshold_ns:
         return f"node clock jumped back by {(last_now_ns - now_ns) / NS_PER_S:.3f} s"
