@@ -1,4 +1,7 @@
-"""``anchor-replay --play``: a recording published into the ROS graph at its recorded
+"""
+``anchor-replay --play``: a recording published into the ROS graph with /clock.
+
+``anchor-replay --play``: a recording published into the ROS graph at its recorded
 timing with /clock, as ``ros2 bag play --clock`` does (rclpy publishers, rosbags reader).
 """
 
@@ -27,9 +30,13 @@ PROG = "anchor-replay"
 def play(bag_path: str | Path, *, rate: float = 1.0, loops: int = 1,
          remaps: dict[str, str] | None = None, clock_rate: float = 100.0,
          wait: float = 3.0, out: TextIO = sys.stdout, err: TextIO = sys.stderr) -> int:
-    """Publish the bag's messages at recorded timing / ``rate`` with /clock (bag time);
+    """
+    Publish the bag's messages at recorded timing with /clock; return the exit status.
+
+    Publish the bag's messages at recorded timing / ``rate`` with /clock (bag time);
     ``loops`` passes (0: until SIGINT or SIGTERM). Waits up to ``wait`` s for a
-    subscriber on each node input first. Returns the exit status."""
+    subscriber on each node input first. Returns the exit status.
+    """
     remaps = remaps or {}
     reader = BagReader(bag_path)
     stop = threading.Event()
@@ -121,7 +128,7 @@ def _play(node, reader: BagReader, stop: threading.Event, rate: float, loops: in
 
 
 def _message_class(msgtype: str):
-    """The rclpy message class of ``pkg/msg/Name``, or None if it is not installed."""
+    """Return the rclpy message class of ``pkg/msg/Name``, or None if it is not installed."""
     package, _, name = msgtype.partition("/msg/")
     try:
         return getattr(importlib.import_module(f"{package}.msg"), name)

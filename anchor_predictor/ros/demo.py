@@ -1,4 +1,7 @@
-"""The main job (``make demo``): the predictor node on a params file, the drop simulator
+"""
+The main job (``make demo``): node, drop simulator and monitor on this machine.
+
+The main job (``make demo``): the predictor node on a params file, the drop simulator
 and the console monitor, as three ROS 2 processes on this machine only; the monitor
 prints the prediction converging during a simulated drop and a summary, then all exit.
 
@@ -21,14 +24,18 @@ import time
 from pathlib import Path
 
 from anchor_predictor.ros import domain as ros_domain
-from anchor_predictor.physics.parameters import ParameterError, default_params_path, load_parameters
+from anchor_predictor.physics.parameters import (ParameterError, default_params_path,
+                                                 load_parameters)
 
 STOP_TIMEOUT_S = 5.0
 
 
 def claim_domain(first: int = ros_domain.DEMO_FIRST, last: int = ros_domain.DEMO_LAST):
-    """(domain id, open lock file): the first id in [first, last] no other run holds
-    (see ros_domain)."""
+    """
+    Claim a domain id for the demo.
+
+    (domain id, open lock file): the first id in [first, last] no other run holds (see ros_domain).
+    """
     return ros_domain.claim_domain(range(first, last + 1))
 
 
@@ -44,7 +51,7 @@ def _stop(process: subprocess.Popen) -> int:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="anchor_predictor_demo", description=__doc__.split(
-        "\n\n")[0], formatter_class=argparse.RawDescriptionHelpFormatter)
+        "\n\n")[1], formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--params-file", type=Path, default=None,
                         help="ROS 2 parameter file for the node and the simulator "
                              "(default: the bundled config/params.yaml)")

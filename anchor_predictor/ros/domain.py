@@ -1,4 +1,7 @@
-"""ROS_DOMAIN_ID claiming: one lock file per domain id, so that concurrent test runs,
+"""
+ROS_DOMAIN_ID claiming: one lock file per domain id.
+
+ROS_DOMAIN_ID claiming: one lock file per domain id, so that concurrent test runs,
 demos and benchmarks on one machine never share a domain.
 
 No rclpy import (nor anything that imports it): test/conftest.py uses this before rclpy
@@ -30,15 +33,22 @@ DEMO_FIRST, DEMO_LAST = 81, 101   # the demo
 
 def domain_rotation(start: int, step: int = 1, first: int = FIRST,
                     last: int = LAST) -> list[int]:
-    """Every id in [first, last] once, from ``start`` on in steps of ``step`` (coprime
-    with the number of ids), wrapping around."""
+    """
+    Return every id in [first, last] once, in steps of ``step``.
+
+    Every id in [first, last] once, from ``start`` on in steps of ``step`` (coprime
+    with the number of ids), wrapping around.
+    """
     count = last - first + 1
     return [first + (start - first + k * step) % count for k in range(count)]
 
 
 def claim_domain(candidates: Iterable[int]) -> tuple[int, TextIO]:
-    """(domain id, open lock file): the first of ``candidates`` no other claim holds.
-    Close the file to give the domain back. RuntimeError if all are taken."""
+    """
+    (domain id, open lock file): the first of ``candidates`` no other claim holds.
+
+    Close the file to give the domain back. RuntimeError if all are taken.
+    """
     LOCK_DIR.mkdir(exist_ok=True)
     for domain in candidates:
         handle = open(LOCK_DIR / f"{domain}.lock", "w")

@@ -1,4 +1,7 @@
-"""ROS 2 node ``drop_simulator``: publishes the sensor readings of one simulated
+"""
+ROS 2 node ``drop_simulator``: the sensor readings of one simulated drop.
+
+ROS 2 node ``drop_simulator``: publishes the sensor readings of one simulated
 installation in real time, as the vessel's sensors would, then exits.
 
 The readings come from :func:`anchor_predictor.sim.drop.simulate_drop` (hanging
@@ -41,7 +44,8 @@ from std_msgs.msg import String
 from anchor_predictor.sim import drop as sim
 from anchor_predictor.ros.qos import LATCHED_QOS as LATCHED
 from anchor_predictor.ros.runtime import init_with_stop_signals, spin_until
-from anchor_predictor.physics.parameters import ParameterError, default_params_path, load_parameters
+from anchor_predictor.physics.parameters import (ParameterError, default_params_path,
+                                                 load_parameters)
 from anchor_predictor.tracking import InputRejected, parse_soil
 
 # The simulated site: stiffer than the params file's Kaolin, with some mudline strength.
@@ -51,7 +55,7 @@ LINGER_S = 1.0  # after the last reading, so that reliable subscribers get the t
 
 
 class DropSimulator(Node):
-    """Publishes one :class:`~anchor_predictor.sim.drop.SimulatedDrop`."""
+    """Publish one :class:`~anchor_predictor.sim.drop.SimulatedDrop`."""
 
     def __init__(self, **kwargs):
         super().__init__("drop_simulator", **kwargs)

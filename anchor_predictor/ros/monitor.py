@@ -1,16 +1,19 @@
-"""ROS 2 node ``anchor_monitor``: prints the prediction as it converges during a drop,
+"""
+ROS 2 node ``anchor_monitor``: the prediction as it converges during a drop.
+
+ROS 2 node ``anchor_monitor``: prints the prediction as it converges during a drop,
 then a summary, then exits.
 
 Subscribes (relative names) to ``profile`` of the predictor (reliable, transient local;
-it carries the final depth and the impact speed too), ``/diagnostics`` for the predictor's counters and
-``drop_simulator/truth`` (the simulator's JSON truth, with the recording's end stamp).
+it carries the final depth and the impact speed too), ``/diagnostics`` for the predictor's
+counters and ``drop_simulator/truth`` (the simulator's JSON truth, with the recording's end stamp).
 It prints one line per prediction, at most one per ``print_period`` s of measurement
 time (the first, and every change of phase, always): the state predicted from (tip
 depth below the mudline, negative above it; in the soil the node's dead-reckoned one),
 its speed, the predicted final depth and impact speed (a prediction from the soil has
 none: the one predicted last from above the mudline stays, as on the latched topic)
-and the simulated phase at the state's stamp (hanging, falling, in soil), and the summary once the node
-clock passes the recording's end by ``settle_time`` s; without a simulator, after
+and the simulated phase at the state's stamp (hanging, falling, in soil), and the summary once
+the node clock passes the recording's end by ``settle_time`` s; without a simulator, after
 ``max_duration`` s. Exit status 0 if a prediction was received, 1 otherwise.
 """
 

@@ -1,6 +1,10 @@
-"""rclpy QoS profiles: the node's inputs, and :class:`~anchor_predictor.tracking.outputs.QosSpec`
+"""
+rclpy QoS profiles of the node's inputs and outputs.
+
+rclpy QoS profiles: the node's inputs, and :class:`~anchor_predictor.tracking.outputs.QosSpec`
 (the one description the node, the replay, the player, the simulator and the monitor
-share) as an rclpy ``QoSProfile``."""
+share) as an rclpy ``QoSProfile``.
+"""
 
 from __future__ import annotations
 
@@ -11,7 +15,7 @@ from anchor_predictor.tracking.outputs import QosSpec
 
 
 def qos_profile(spec: QosSpec) -> QoSProfile:
-    """The rclpy QoSProfile of a QosSpec (keep-last history)."""
+    """Return the rclpy QoSProfile of a QosSpec (keep-last history)."""
     return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=spec.depth,
                       reliability=ReliabilityPolicy.RELIABLE if spec.reliable
                       else ReliabilityPolicy.BEST_EFFORT,
@@ -26,10 +30,14 @@ INPUT_QOS = qos_profile(INPUT_SPEC)
 
 
 def input_qos() -> QoSProfile:
-    """A new profile of the inputs' QoS for each subscription: rclpy applies the
+    """
+    Return a new profile of the inputs' QoS for each subscription.
+
+    A new profile of the inputs' QoS for each subscription: rclpy applies the
     ``qos_overrides./<topic>.subscription.*`` parameters to the profile object it is
     given, in place, so one shared object would carry an override of one topic over
-    to every subscription created after it."""
+    to every subscription created after it.
+    """
     return qos_profile(INPUT_SPEC)
 
 

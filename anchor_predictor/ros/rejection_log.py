@@ -1,4 +1,5 @@
-"""Rate limiting of the node's rejection warnings by kind of reason, not by its text.
+"""
+Rate limiting of the node's rejection warnings by kind of reason, not by its text.
 
 A reason carries measured numbers ("stale: stamp 2.013 s older than the node clock"),
 so two rejections for the same cause rarely have the same text: keyed on the text, an
@@ -19,13 +20,17 @@ _NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
 
 
 def reason_key(reason: str) -> str:
-    """The kind of a reason: its text with every number replaced by '#'."""
+    """Return the kind of a reason: its text with every number replaced by '#'."""
     return _NUMBER.sub("#", reason)
 
 
 class RejectionLog:
-    """Decides which rejections are written to the log (see the module doc); the clock
-    is monotonic: rate limiting a log is no decision about the data."""
+    """
+    Decide which rejections are written to the log (see the module doc).
+
+    Decides which rejections are written to the log (see the module doc); the clock
+    is monotonic: rate limiting a log is no decision about the data.
+    """
 
     def __init__(self, repeat_s: float = 2.0, clock: Callable[[], float] = time.monotonic):
         self.repeat_s = repeat_s
@@ -34,7 +39,7 @@ class RejectionLog:
         self.suppressed = 0
 
     def admit(self, kind: str, reason: str) -> bool:
-        """True if the rejection of input ``kind`` for ``reason`` is to be logged now."""
+        """Return True if the rejection of input ``kind`` for ``reason`` is to be logged now."""
         key = (kind, reason_key(reason))
         now = self._clock()
         last = self._last.get(key)

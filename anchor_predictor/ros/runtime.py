@@ -1,4 +1,7 @@
-"""The life of this package's ROS processes: stop signals caught as a flag from the very
+"""
+The life of this package's ROS processes: stop signals, init and spinning.
+
+The life of this package's ROS processes: stop signals caught as a flag from the very
 start, rclpy initialised without its own handlers, and spinning until stopped.
 
 Importing this module loads no rclpy: the node installs the handlers before rclpy,
@@ -29,10 +32,14 @@ def _on_stop_signal(signum, frame):
 
 
 def install_stop_handlers(early: bool = False) -> threading.Event:
-    """SIGINT and SIGTERM set :data:`STOP` from now on (instead of raising
+    """
+    Install SIGINT and SIGTERM handlers that set :data:`STOP`; return it.
+
+    SIGINT and SIGTERM set :data:`STOP` from now on (instead of raising
     KeyboardInterrupt, which may land anywhere, even in a finalizer, and print a
     traceback); returns it. ``early``: the process is still loading, and a signal ends
-    it at once (status 0) until :func:`init_with_stop_signals`."""
+    it at once (status 0) until :func:`init_with_stop_signals`.
+    """
     global _loading
     _loading = early
     signal.signal(signal.SIGINT, _on_stop_signal)
@@ -41,8 +48,11 @@ def install_stop_handlers(early: bool = False) -> threading.Event:
 
 
 def init_with_stop_signals(args: list[str] | None) -> threading.Event:
-    """rclpy.init without rclpy's signal handlers; SIGINT and SIGTERM set the returned
-    event instead. Spin with :func:`spin_until`."""
+    """
+    rclpy.init without rclpy's signal handlers; SIGINT and SIGTERM set the returned event instead.
+
+    Spin with :func:`spin_until`.
+    """
     import rclpy
     from rclpy.signals import SignalHandlerOptions
 
@@ -54,7 +64,11 @@ def init_with_stop_signals(args: list[str] | None) -> threading.Event:
 
 def spin_until(executor, stop: threading.Event, done=lambda: False,
                period: float = 0.05) -> None:
-    """Spin until a stop signal, ``done()`` or an external shutdown; a signal is seen
-    within ``period`` s."""
+    """
+    Spin until a stop signal, ``done()`` or an external shutdown.
+
+    Spin until a stop signal, ``done()`` or an external shutdown; a signal is seen
+    within ``period`` s.
+    """
     while not stop.is_set() and not done() and executor.context.ok():
         executor.spin_once(timeout_sec=period)

@@ -1,4 +1,5 @@
-"""The node's services: ``~/reset`` (std_srvs/srv/Trigger) for the next drop.
+"""
+The node's services: ``~/reset`` (std_srvs/srv/Trigger) for the next drop.
 
 Clears the measured state (drop height, speed history, dead reckoning, the rest state
 and any pending request) through :meth:`Tracker.reset`; keeps the parameters, the

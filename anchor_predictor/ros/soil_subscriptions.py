@@ -1,4 +1,5 @@
-"""The node's ``soil`` subscriptions: every kind of publisher delivers, none is warned.
+"""
+The node's ``soil`` subscriptions: every kind of publisher delivers, none is warned.
 
 One subscription, best effort and volatile, matches every publisher (reliable or not,
 latched or not) and gets whatever is published while the node runs. A latched
@@ -47,8 +48,12 @@ class SoilSubscriptions:
                                         clock=Clock(clock_type=ClockType.STEADY_TIME))
 
     def _poll(self) -> None:
-        """Open the transient-local reader for a new latched publisher; close it when
-        its window is over."""
+        """
+        Open or close the transient-local reader of latched publishers.
+
+        Open the transient-local reader for a new latched publisher; close it when
+        its window is over.
+        """
         now = time.monotonic()
         publishers = self._node.get_publishers_info_by_topic(self._topic)
         latched = {bytes(p.endpoint_gid) for p in publishers

@@ -1,4 +1,5 @@
-"""Start-up refusals of the node: every one is a single FATAL line and exit status 2.
+"""
+Start-up refusals of the node: every one is a single FATAL line and exit status 2.
 
 rcl parses each ``--params-file`` itself in ``rclpy.init`` and, on a missing or malformed
 file, raises RCLError (a traceback and exit status 1 if uncaught); a parameter name the
@@ -25,12 +26,15 @@ ROS_PREFIXES = ("qos_overrides.",)
 
 
 class StartupError(RuntimeError):
-    """The node cannot start on the arguments or parameters it was given (the message
-    is one line)."""
+    """
+    The node cannot start on the arguments or parameters it was given.
+
+    The message is one line.
+    """
 
 
 def ros_arguments(argv: Iterable[str]) -> list[str]:
-    """The arguments inside ``--ros-args ... [--]`` sections of ``argv``."""
+    """Return the arguments inside ``--ros-args ... [--]`` sections of ``argv``."""
     out, inside = [], False
     for arg in argv:
         if arg == "--ros-args":
@@ -43,8 +47,12 @@ def ros_arguments(argv: Iterable[str]) -> list[str]:
 
 
 def node_full_name(ros_args: list[str], default_name: str = NODE_NAME) -> str:
-    """The node's full name after ``-r __node:=`` / ``-r __ns:=`` remaps in ros_args
-    (e.g. ``/ns/anchor_predictor``)."""
+    """
+    Return the node's full name after the remaps in ros_args.
+
+    The node's full name after ``-r __node:=`` / ``-r __ns:=`` remaps in ros_args
+    (e.g. ``/ns/anchor_predictor``).
+    """
     name, namespace = default_name, "/"
     for flag, value in zip(ros_args, ros_args[1:]):
         if flag not in ("-r", "--remap") or ":=" not in value:
@@ -59,13 +67,17 @@ def node_full_name(ros_args: list[str], default_name: str = NODE_NAME) -> str:
 
 
 def params_file_paths(ros_args: list[str]) -> list[str]:
-    """The files given with ``--params-file`` in ros_args, in order."""
+    """Return the files given with ``--params-file`` in ros_args, in order."""
     return [path for flag, path in zip(ros_args, ros_args[1:]) if flag == "--params-file"]
 
 
 def _section_matches(key: str, full_name: str) -> bool:
-    """rcl's rule for a params-file section: the node's full name, with ``*`` one name
-    and ``**`` any number of them; a key without a leading slash is relative to /."""
+    """
+    Check a params-file section against the node's full name (rcl's rule).
+
+    rcl's rule for a params-file section: the node's full name, with ``*`` one name
+    and ``**`` any number of them; a key without a leading slash is relative to /.
+    """
     pattern = "/" + key.lstrip("/")
     regex = "".join(".*" if part == "**" else "[^/]*" if part == "*" else re.escape(part)
                     for part in re.split(r"(\*\*|\*)", pattern))
@@ -73,8 +85,12 @@ def _section_matches(key: str, full_name: str) -> bool:
 
 
 def file_parameters(path: str | Path, full_name: str) -> dict[str, Any]:
-    """The flat ``ros__parameters`` that a params file gives the node ``full_name``;
-    StartupError (one line) if it is missing, unreadable or not a ROS 2 params file."""
+    """
+    Return the flat ``ros__parameters`` that a params file gives the node.
+
+    The flat ``ros__parameters`` that a params file gives the node ``full_name``;
+    StartupError (one line) if it is missing, unreadable or not a ROS 2 params file.
+    """
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8")
@@ -108,8 +124,12 @@ def file_parameters(path: str | Path, full_name: str) -> dict[str, Any]:
 
 
 def unknown_parameter(names: Iterable[str], known: Iterable[str]) -> str | None:
-    """The first name that is neither known nor a ROS one, with the closest known name
-    as a hint ("" if none is close); None if all are known."""
+    """
+    Return the first unknown parameter name and a hint, or None.
+
+    The first name that is neither known nor a ROS one, with the closest known name
+    as a hint ("" if none is close); None if all are known.
+    """
     known = sorted(known)
     for name in names:
         if name in known or name in ROS_NAMES or name.startswith(ROS_PREFIXES):
@@ -121,8 +141,12 @@ def unknown_parameter(names: Iterable[str], known: Iterable[str]) -> str | None:
 
 
 def check_params_files(argv: Iterable[str], known: Iterable[str]) -> None:
-    """Refuse (StartupError) a ``--params-file`` in ``argv`` that is missing, malformed
-    or gives the node a parameter it does not declare (``known``)."""
+    """
+    Refuse a bad ``--params-file`` in ``argv`` (StartupError).
+
+    Refuse (StartupError) a ``--params-file`` in ``argv`` that is missing, malformed
+    or gives the node a parameter it does not declare (``known``).
+    """
     ros_args = ros_arguments(argv)
     full_name = node_full_name(ros_args)
     known = set(known)
