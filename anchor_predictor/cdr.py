@@ -1,4 +1,7 @@
-"""CDR (XCDR1, little endian, as rmw and rosbags write it) of the two large outputs,
+"""
+CDR of the two large outputs, built with numpy.
+
+CDR (XCDR1, little endian, as rmw and rosbags write it) of the two large outputs,
 built with numpy: the ``profile`` JointTrajectory and the ``predicted_path`` Path.
 
 A profile of a few hundred points costs tens of microseconds this way instead of the
@@ -21,7 +24,7 @@ ENCAPSULATION = b"\x00\x01\x00\x00"
 
 
 def _string(text: str, offset: int) -> bytes:
-    """A CDR string (uint32 length with the NUL, bytes, NUL) at ``offset`` (4-aligned)."""
+    """Return a CDR string (uint32 length with the NUL, bytes, NUL) at ``offset`` (4-aligned)."""
     assert offset % 4 == 0
     raw = text.encode("utf-8") + b"\0"
     return struct.pack("<I", len(raw)) + raw
@@ -40,10 +43,14 @@ def _header(body: bytearray, stamp_ns: int, frame_id: str) -> None:
 
 
 def _point_layout(residue: int, joints: int):
-    """Layout of a JointTrajectoryPoint with ``joints`` values in positions, velocities
+    """
+    Return the layout of a JointTrajectoryPoint in CDR.
+
+    Layout of a JointTrajectoryPoint with ``joints`` values in positions, velocities
     and accelerations and an empty effort, starting at ``residue`` (0 or 4) modulo 8:
     byte offsets from its start of the three element counts, of the three arrays of
-    doubles, of time_from_start, and its length."""
+    doubles, of time_from_start, and its length.
+    """
     p, counts, doubles = 0, [], []
     for _ in range(3):
         counts.append(p)
@@ -60,7 +67,10 @@ def _point_layout(residue: int, joints: int):
 
 def joint_trajectory_cdr(stamp_ns: int, frame_id: str, joint_names: list[str],
                          positions, velocities, accelerations, times_ns) -> bytes:
-    """CDR of a trajectory_msgs/msg/JointTrajectory, byte for byte what
+    """
+    Serialize a trajectory_msgs/msg/JointTrajectory to CDR, built with numpy.
+
+    CDR of a trajectory_msgs/msg/JointTrajectory, byte for byte what
     ``serialize(msg, 'trajectory_msgs/msg/JointTrajectory')`` gives, built with numpy.
 
     Each point has ``positions``, ``velocities`` and ``accelerations`` (arrays of shape
@@ -109,9 +119,13 @@ def joint_trajectory_cdr(stamp_ns: int, frame_id: str, joint_names: list[str],
 
 
 def _pose_stamped_layout(residue: int, frame_id: bytes) -> tuple[bytes, int, int]:
-    """A geometry_msgs/PoseStamped template starting at ``residue`` (0 or 4) modulo 8,
+    """
+    Return a geometry_msgs/PoseStamped CDR template and its field offsets.
+
+    A geometry_msgs/PoseStamped template starting at ``residue`` (0 or 4) modulo 8,
     with zero stamp and position and the identity orientation: (bytes, offset of the
-    stamp, offset of position.z)."""
+    stamp, offset of position.z).
+    """
     body = bytearray(b"\0" * 8)                           # stamp: int32 sec, uint32 ns
     body.extend(struct.pack("<I", len(frame_id)) + frame_id)
     body.extend(b"\0" * ((-(residue + len(body))) % 8))   # doubles align to 8
@@ -121,9 +135,13 @@ def _pose_stamped_layout(residue: int, frame_id: bytes) -> tuple[bytes, int, int
 
 
 def path_cdr(stamp_ns: int, frame_id: str, stamps_ns, z) -> bytes:
-    """CDR of a nav_msgs/msg/Path in ``frame_id`` stamped ``stamp_ns``: one
+    """
+    Serialize a nav_msgs/msg/Path to CDR, built with numpy.
+
+    CDR of a nav_msgs/msg/Path in ``frame_id`` stamped ``stamp_ns``: one
     PoseStamped per element of ``stamps_ns`` (integer ns) and ``z`` (m), each in
-    ``frame_id``, at (0, 0, z) with the identity orientation."""
+    ``frame_id``, at (0, 0, z) with the identity orientation.
+    """
     stamps = np.asarray(stamps_ns, dtype=np.int64)
     zs = np.asarray(z, dtype="<f8")
     count = stamps.shape[0]

@@ -1,4 +1,5 @@
-"""Stamps: builtin_interfaces/Time (``sec``, ``nanosec``) and integer nanoseconds.
+"""
+Stamps: builtin_interfaces/Time (``sec``, ``nanosec``) and integer nanoseconds.
 
 The one conversion the node, the replay, the monitor and the bag writer share; no ROS
 import, so it works with rclpy messages and rosbags' types alike.

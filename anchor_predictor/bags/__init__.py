@@ -1,7 +1,11 @@
-"""rosbag2 recordings with the pure-Python ``rosbags`` library (no rclpy, no rosbag2):
+"""
+rosbag2 recordings with the pure-Python ``rosbags`` library (no rclpy, no rosbag2).
+
+rosbag2 recordings with the pure-Python ``rosbags`` library (no rclpy, no rosbag2):
 reading (:mod:`.reader`), writing (:mod:`.writer`), QoS records (:mod:`.qos`), messages
 built as CDR (:mod:`.messages`) and a simulated drop recorded as the node's inputs
-(:mod:`.recording`). The names below are the package's public interface."""
+(:mod:`.recording`). The names below are the package's public interface.
+"""
 
 from .messages import header_message, joint_trajectory_cdr, path_cdr, time_message
 from .qos import offered_spec, rosbags_qos

@@ -1,6 +1,10 @@
-"""Messages built for bags: headers and stamps (rosbags types); the profile's
+"""
+Messages built for bags: headers and stamps (rosbags types).
+
+Messages built for bags: headers and stamps (rosbags types); the profile's
 JointTrajectory and the predicted Path as CDR come from :mod:`anchor_predictor.cdr`
-(numpy only, which the node publishes too)."""
+(numpy only, which the node publishes too).
+"""
 
 from __future__ import annotations
 

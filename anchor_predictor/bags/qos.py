@@ -1,5 +1,9 @@
-"""QoS as a bag records it: :class:`~anchor_predictor.tracking.outputs.QosSpec` (the one
-description the node, the replay and the player share) to and from rosbags' ``Qos``."""
+"""
+QoS as a bag records it, to and from rosbags' ``Qos``.
+
+QoS as a bag records it: :class:`~anchor_predictor.tracking.outputs.QosSpec` (the one
+description the node, the replay and the player share) to and from rosbags' ``Qos``.
+"""
 
 from __future__ import annotations
 
@@ -15,7 +19,7 @@ DEFAULT_DEPTH = 10
 
 
 def rosbags_qos(spec: QosSpec) -> Qos:
-    """The rosbags record of ``spec`` for ``offered_qos_profiles`` (keep-last history)."""
+    """Return the rosbags record of ``spec`` for ``offered_qos_profiles`` (keep-last history)."""
     never = QosTime(0, 0)
     return Qos(QosHistory.KEEP_LAST, spec.depth,
                QosReliability.RELIABLE if spec.reliable else QosReliability.BEST_EFFORT,
@@ -25,8 +29,12 @@ def rosbags_qos(spec: QosSpec) -> Qos:
 
 
 def offered_spec(offered: Sequence[Qos]) -> QosSpec:
-    """The publisher QoS that replays the recorded offered profiles, as ``ros2 bag play``
-    adapts them: reliable and transient local only if every recorded publisher was."""
+    """
+    Return the publisher QoS that replays the recorded offered profiles.
+
+    The publisher QoS that replays the recorded offered profiles, as ``ros2 bag play``
+    adapts them: reliable and transient local only if every recorded publisher was.
+    """
     reliable = not offered or all(q.reliability == QosReliability.RELIABLE for q in offered)
     latched = bool(offered) and all(q.durability == QosDurability.TRANSIENT_LOCAL
                                     for q in offered)

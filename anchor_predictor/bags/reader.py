@@ -1,4 +1,5 @@
-"""Reading and writing rosbag2 recordings on the pure-Python ``rosbags`` library.
+"""
+Reading and writing rosbag2 recordings on the pure-Python ``rosbags`` library.
 
 No rclpy and no rosbag2 are needed: ``anchor-replay`` runs where ``ros2 bag`` is absent.
 Bags are rosbag2 directories (``metadata.yaml`` plus storage files) in ``sqlite3`` or
@@ -35,19 +36,24 @@ class BagError(RuntimeError):
 
 
 class BagWriteError(BagError):
-    """A bag being written that cannot be created, written to or finished (disk full,
-    permissions, storage errors): an output not written."""
+    """
+    A bag being written that cannot be created, written to or finished.
+
+    A bag being written that cannot be created, written to or finished (disk full,
+    permissions, storage errors): an output not written.
+    """
 
 
 @functools.lru_cache(maxsize=1)
 def typestore():
-    """The ROS 2 Jazzy message types of rosbags (built once)."""
+    """Return the ROS 2 Jazzy message types of rosbags (built once)."""
     return get_typestore(Stores.ROS2_JAZZY)
 
 
 @dataclass(frozen=True)
 class RawMessage:
-    """One recorded message, still serialized.
+    """
+    One recorded message, still serialized.
 
     ``timestamp`` is the bag time (ns, the recorder's receive time); ``index`` counts the
     messages of this topic before it, in bag order.
@@ -67,8 +73,12 @@ class RawMessage:
 
 @dataclass(frozen=True)
 class TopicInfo:
-    """A topic of a bag: its type (the first recorded, if several publishers used
-    different ones: ``msgtypes`` lists all), message count and recorded QoS profiles."""
+    """
+    A topic of a bag: its type, message count and recorded QoS profiles.
+
+    A topic of a bag: its type (the first recorded, if several publishers used
+    different ones: ``msgtypes`` lists all), message count and recorded QoS profiles.
+    """
 
     name: str
     msgtype: str
@@ -78,7 +88,8 @@ class TopicInfo:
 
 
 class BagReader:
-    """An open bag; use as a context manager.
+    """
+    An open bag; use as a context manager.
 
     ``topics`` maps each recorded topic name to its :class:`TopicInfo`; ``storage`` is
     ``sqlite3`` or ``mcap``; ``custom_data`` is the metadata's ``custom_data`` mapping;
@@ -147,7 +158,8 @@ class BagReader:
             self._reader.close()
 
     def messages(self, topics: Iterable[str] | None = None) -> Iterator[RawMessage]:
-        """The messages of ``topics`` (all when None) in bag-time order.
+        """
+        Return the messages of ``topics`` (all when None) in bag-time order.
 
         A storage that breaks off (truncated file, corrupt page or chunk) raises
         BagError naming the last message read.
@@ -177,7 +189,7 @@ class BagReader:
 
 
 def deserialize(message: RawMessage):
-    """The rosbags message object of a :class:`RawMessage`; BagError names it if corrupt."""
+    """Return the rosbags message object of a :class:`RawMessage`; BagError names it if corrupt."""
     try:
         return typestore().deserialize_cdr(message.data, message.msgtype)
     except Exception as exc:  # a corrupt payload can fail in many ways inside rosbags
@@ -205,7 +217,7 @@ def _storage_name(path: Path, reader: Reader) -> str:
 
 
 def is_bag_directory(path: Path) -> bool:
-    """True for a directory holding only what a rosbag2 writer puts there."""
+    """Return True for a directory holding only what a rosbag2 writer puts there."""
     if not path.is_dir():
         return False
     entries = list(path.iterdir())
@@ -213,5 +225,3 @@ def is_bag_directory(path: Path) -> bool:
         p.is_file() and (p.name == "metadata.yaml" or p.suffix in _STORAGE_SUFFIXES
                          or p.name.endswith(tuple(s + "-journal" for s in _STORAGE_SUFFIXES)))
         for p in entries)
-
-

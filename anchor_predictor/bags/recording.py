@@ -33,7 +33,8 @@ def write_simulated_drop(drop, path: str | Path, *, storage: str = "sqlite3",
                          seed: int = 0, custom_data: Mapping[str, str] | None = None,
                          height_frame: str = "anchor_altimeter",
                          speed_frame: str = "anchor_imu") -> dict[str, int]:
-    """Record a :class:`~anchor_predictor.sim.drop.SimulatedDrop` as a bag.
+    """
+    Record a :class:`~anchor_predictor.sim.drop.SimulatedDrop` as a bag.
 
     Each reading is written as ``ros2 bag record`` would receive it: bag time = the
     reading's stamp plus a transport latency drawn uniformly from ``latency_ns`` (ns),

@@ -15,7 +15,8 @@ from .reader import (BAG_VERSION, STORAGES, BagError, BagWriteError, _describe,
 
 
 class BagWriter:
-    """Write a new bag; use as a context manager.
+    """
+    Write a new bag; use as a context manager.
 
     The bag is written beside ``path`` in a temporary folder and moved into place when
     the ``with`` block ends without error, so an interrupted run leaves nothing half
@@ -76,8 +77,12 @@ class BagWriter:
         self.write_raw(topic, timestamp, serialize(message, conn.msgtype))
 
     def write_raw(self, topic: str, timestamp: int, data: bytes) -> None:
-        """Write already serialized CDR bytes at bag time ``timestamp`` (ns); raises
-        BagWriteError when the storage refuses (disk full, ...)."""
+        """
+        Write already serialized CDR bytes at bag time ``timestamp`` (ns).
+
+        Write already serialized CDR bytes at bag time ``timestamp`` (ns); raises
+        BagWriteError when the storage refuses (disk full, ...).
+        """
         try:
             self._writer.write(self._connections[topic], int(timestamp), data)
         except Exception as exc:
@@ -96,13 +101,13 @@ class BagWriter:
                 self._check_target()  # it may have appeared while we were writing
                 shutil.rmtree(self.path)
             (self._tmp / self.path.name).replace(self.path)
-        except BagError as exc:   # OUT appeared meanwhile: the output is not written
+        except BagError as error:   # OUT appeared meanwhile: the output is not written
             self._discard()
-            raise BagWriteError(str(exc)) from None
-        except Exception as exc:
+            raise BagWriteError(str(error)) from None
+        except Exception as error:
             self._discard()
             raise BagWriteError(f"{self.path}: cannot finish the bag "
-                                f"({_describe(exc)})") from None
+                                f"({_describe(error)})") from None
         self._discard()
 
     def _discard(self) -> None:

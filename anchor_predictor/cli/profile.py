@@ -1,4 +1,7 @@
-"""``anchor-profile``: site investigation data to a parameter-file fragment of a site
+"""
+``anchor-profile``: site investigation data to a site-profile parameter fragment.
+
+``anchor-profile``: site investigation data to a parameter-file fragment of a site
 profile (docs/site_profiles.md, docs/model.md C11).
 
     anchor-profile (--csv FILE | --ags4 FILE [--nkt N | --direct])
@@ -134,7 +137,7 @@ def _flow(values, digits: int) -> str:
 
 
 def fragment(series: SiteSeries, depth, strength, density, notes) -> str:
-    """The YAML text, checked by the schema's own rules for the three arrays."""
+    """Return the YAML text, checked by the schema's own rules for the three arrays."""
     checked = {name: SPECS[name].validate([float(v) for v in values]) for name, values in
                (("soil.profile_depth", np.round(depth, 3)),
                 ("soil.profile_strength", np.round(strength, 1)),

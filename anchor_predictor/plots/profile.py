@@ -1,4 +1,5 @@
-"""The site-profile panel of ``anchor-predict --plot`` (docs/model.md C11).
+"""
+The site-profile panel of ``anchor-predict --plot`` (docs/model.md C11).
 
 Undrained shear strength s_u (with ``soil.strength_scale``) against depth on a downward
 axis, the profile's points marked, its extrapolation below the last point dashed, and

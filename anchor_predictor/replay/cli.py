@@ -1,4 +1,5 @@
-"""``anchor-replay``: run the predictor over rosbag2 recordings, offline or live.
+"""
+``anchor-replay``: run the predictor over rosbag2 recordings, offline or live.
 
     anchor-replay BAG --out OUT [--params-file FILE] [--remap FROM:=TO ...]
                   [--storage sqlite3|mcap] [--force] [--csv PATH] [--plot PATH]
@@ -54,22 +55,6 @@ INPUT_TYPES = bags.INPUT_TYPES
 LIST_LIMIT = 12
 
 
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog=PROG, description="Run the anchor predictor over a rosbag2 recording: "
@@ -90,7 +75,8 @@ def build_parser() -> argparse.ArgumentParser:
     mode.add_argument("--params-file", type=Path, metavar="FILE",
                       help="ROS 2 parameter file as the node reads it (default: the "
                            "bundled config/params.yaml); node.* settings apply too")
-    mode.add_argument("--csv", type=Path, metavar="PATH", help="predictions against time (and measured "
+    mode.add_argument("--csv", type=Path, metavar="PATH",
+                      help="predictions against time (and measured "
                       "against predicted speed versus depth) as CSV")
     mode.add_argument("--plot", type=Path, metavar="PATH", help="the same as a PNG figure")
     live = parser.add_argument_group("live")

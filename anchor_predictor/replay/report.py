@@ -25,11 +25,15 @@ def _cell(value) -> str:
 
 
 def write_csv(path: str | Path, run: ReplayRun) -> list[Path]:
-    """One row per prediction (``PREDICTION_COLUMNS``; bag time from the bag's start;
+    """
+    Write the predictions as CSV, one row per prediction; return the files written.
+
+    One row per prediction (``PREDICTION_COLUMNS``; bag time from the bag's start;
     ``source`` altimeter or dead reckoning; a state in the soil has ``tip_depth_m`` and
     no ``drop_height_m``, and its prediction no impact speed or time to impact);
     where the recording measured speed after impact, also ``<stem>_speed_depth.csv``
-    (depth, measured and predicted downward speed). Returns the files written."""
+    (depth, measured and predicted downward speed). Returns the files written.
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     with path.open("w", newline="", encoding="utf-8") as handle:

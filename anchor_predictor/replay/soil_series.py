@@ -1,4 +1,7 @@
-"""What a recording measured after impact: downward speed against dead-reckoned tip depth,
+"""
+What a recording measured after impact, beside the prediction.
+
+What a recording measured after impact: downward speed against dead-reckoned tip depth,
 beside the prediction made from the last state above the mudline (the paper's Figure 4a
 view).
 """
@@ -17,13 +20,17 @@ from .offline import Record, ReplayRun
 
 @dataclass(frozen=True)
 class SoilSeries:
-    """Measured downward speed against tip depth after impact (Figure 4a of the paper),
+    """
+    Measured downward speed against tip depth after impact, with the prediction.
+
+    Measured downward speed against tip depth after impact (Figure 4a of the paper),
     with the prediction made from the last state above the mudline.
 
     The tip depth is not measured in the soil: it is the integral of the measured
     downward speed from the last altimeter reading above the mudline, where the depth
-    is minus that height, by the tracker's rule (tracking.dead_reckon). The series runs from the first sample at or below the mudline
-    to the first one at rest (downward speed <= 0)."""
+    is minus that height, by the tracker's rule (tracking.dead_reckon). The series runs from
+    the first sample at or below the mudline to the first one at rest (downward speed <= 0).
+    """
 
     time_s: np.ndarray            # since the bag's start
     depth_m: np.ndarray
@@ -34,7 +41,7 @@ class SoilSeries:
 
 
 def soil_series(run: ReplayRun) -> SoilSeries | None:
-    """The measured speed after impact, or None when the recording holds none."""
+    """Return the measured speed after impact, or None when the recording holds none."""
     above = [(s, h) for s, h in run.heights if h > 0.0]
     if not above or len(run.speeds) < 2:
         return None

@@ -1,4 +1,5 @@
-"""A synthetic installation: the sensor readings of one simulated anchor drop.
+"""
+A synthetic installation: the sensor readings of one simulated anchor drop.
 
 Pure library (no rclpy). The project's drop simulator node publishes what this module
 returns, and ``scripts/make_sample_bag.py`` records it into the bundled sample bag, so
@@ -85,7 +86,8 @@ _TRUTH_WATER_SAMPLES = 2001
 
 @dataclass(frozen=True)
 class SensorEvent:
-    """One reading, as the simulator publishes it.
+    """
+    One reading, as the simulator publishes it.
 
     ``topic`` is one of ``drop_height`` (value: tip height above the mudline, m),
     ``speed`` (value: vertical velocity, m/s, z up) or ``soil`` (value: YAML text).
@@ -98,7 +100,8 @@ class SensorEvent:
 
 @dataclass(frozen=True)
 class SimulatedDrop:
-    """Readings and truth of one simulated installation (SI units, stamps in ns).
+    """
+    Readings and truth of one simulated installation (SI units, stamps in ns).
 
     Arrays of readings are in time order. ``true_*`` arrays are the noise-free values at
     the same stamps: tip height above the mudline (m, negative once in the soil) at the
@@ -131,7 +134,11 @@ class SimulatedDrop:
         return (self.end_ns - self.start_ns) * 1e-9
 
     def events(self) -> Iterator[SensorEvent]:
-        """All readings as :class:`SensorEvent` in stamp order (ties: soil, height, speed)."""
+        """
+        Return all readings as :class:`SensorEvent` in stamp order.
+
+        Ties: soil, height, speed.
+        """
         rows = [(self.soil_stamp_ns, 0, TOPIC_SOIL, self.soil_text)]
         rows += [(int(s), 1, TOPIC_HEIGHT, float(v))
                  for s, v in zip(self.height_stamps_ns, self.heights)]
@@ -142,15 +149,18 @@ class SimulatedDrop:
             yield SensorEvent(stamp, topic, value)
 
     def __len__(self) -> int:
-        """Number of readings (messages) in the recording."""
+        """Return the number of readings (messages) in the recording."""
         return 1 + len(self.heights) + len(self.speed_stamps_ns)
 
 
 def soil_message_text(params: Parameters) -> str:
-    """The ``soil`` topic text for a parameter set: YAML, every ``soil.*`` name to its value
+    r"""
+    Return the ``soil`` topic text for a parameter set.
+
+    The ``soil`` topic text for a parameter set: YAML, every ``soil.*`` name to its value
     (lists for a site profile; an empty profile array, the linear default, is left out).
 
-    Example: ``"soil.adhesion_factor: 0.4\\nsoil.density: 2000.0\\n..."``; the node
+    Example: ``"soil.adhesion_factor: 0.4\nsoil.density: 2000.0\n..."``; the node
     applies it as a (here complete) soil update.
     """
     values = {spec.name: list(value) if isinstance(value, tuple) else value
@@ -160,8 +170,12 @@ def soil_message_text(params: Parameters) -> str:
 
 
 def _truth(params: Parameters, drop_height: float):
-    """Depth d(t) and downward speed u(t) splines from release (t = 0) to rest, and the
-    prediction they come from."""
+    """
+    Return the depth and speed splines from release to rest, and their prediction.
+
+    Depth d(t) and downward speed u(t) splines from release (t = 0) to rest, and the
+    prediction they come from.
+    """
     result = predict(params, drop_height=drop_height, speed=0.0,
                      samples=_TRUTH_SAMPLES, water_samples=_TRUTH_WATER_SAMPLES)
     prof = result.profile
@@ -178,7 +192,8 @@ def simulate_drop(params: Parameters, drop_height: float = 30.0, *,
                   rest_time: float = 2.0, soil_time: float = 0.05,
                   imu_offset: float = 0.003, after_impact: str = "silent",
                   start_ns: int = 0, seed: int = 0) -> SimulatedDrop:
-    """Simulate one installation and return its sensor readings (see the module doc).
+    """
+    Simulate one installation and return its sensor readings (see the module doc).
 
     Arguments (SI units): ``params`` are the truth (anchor, soil, water);
     ``drop_height`` m, tip above the mudline at release; ``altimeter_rate`` and
@@ -223,7 +238,7 @@ def simulate_drop(params: Parameters, drop_height: float = 30.0, *,
     omega = 2.0 * math.pi / heave_period
 
     def true_state(t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Tip depth (m, down) and vertical velocity (m/s, z up) at recording times t."""
+        """Return tip depth (m, down) and vertical velocity (m/s, z up) at recording times t."""
         phase = omega * (t - t_release)
         hang_depth = -(drop_height + heave_amplitude * (np.cos(phase) - 1.0))
         hang_vz = -heave_amplitude * omega * np.sin(phase)

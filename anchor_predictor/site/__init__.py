@@ -1,3 +1,7 @@
-"""Site investigation data to site profiles (docs/site_profiles.md): CSV tables and AGS4
+"""
+Site investigation data to site profiles (docs/site_profiles.md).
+
+Site investigation data to site profiles (docs/site_profiles.md): CSV tables and AGS4
 files read into depth series (``sources``), simplified to piecewise-linear profiles
-(``simplify``). Pure library: no ROS, no plotting."""
+(``simplify``). Pure library: no ROS, no plotting.
+"""

@@ -1,5 +1,5 @@
-"""Piecewise-linear simplification of a depth series (a dense CPT trace) with a bound on
-its error.
+"""
+Piecewise-linear simplification of a depth series (a dense CPT trace) with a bound on its error.
 
 Top-down greedy insertion (the Ramer-Douglas-Peucker refinement ordered by error): start
 from the first and last points; repeatedly add the data point where the current
@@ -18,8 +18,12 @@ import numpy as np
 
 @dataclass(frozen=True)
 class Simplified:
-    """Indices of the kept points (increasing) and the maximum absolute deviation of the
-    piecewise-linear profile through them from every data point (series unit)."""
+    """
+    The kept points of a simplification and its maximum deviation.
+
+    Indices of the kept points (increasing) and the maximum absolute deviation of the
+    piecewise-linear profile through them from every data point (series unit).
+    """
 
     indices: np.ndarray
     max_error: float
@@ -32,8 +36,12 @@ def deviation(x: np.ndarray, y: np.ndarray, indices: np.ndarray) -> np.ndarray:
 
 def simplify(x, y, max_points: int | None = None, tolerance: float | None = None
              ) -> Simplified:
-    """Keep at most ``max_points`` points (>= 2) and stop early once the deviation is
-    <= ``tolerance`` (>= 0); x strictly increasing. With neither, keep every point."""
+    """
+    Simplify a depth series to a piecewise-linear profile.
+
+    Keep at most ``max_points`` points (>= 2) and stop early once the deviation is
+    <= ``tolerance`` (>= 0); x strictly increasing. With neither, keep every point.
+    """
     x, y = np.asarray(x, float), np.asarray(y, float)
     n = x.size
     if n <= 2 or (max_points is None and tolerance is None):

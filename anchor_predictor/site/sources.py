@@ -1,4 +1,5 @@
-"""Site data as depth series in SI units: a CSV table, or an AGS4 file (python-ags4).
+"""
+Site data as depth series in SI units: a CSV table, or an AGS4 file (python-ags4).
 
 CSV: a header row naming each column with its unit, ``depth (m)``, ``depth [m]`` or
 ``depth_m``; a strength column (``strength``, ``s_u``, ``su``, ``cu``) in Pa, kPa or MPa;
@@ -77,7 +78,7 @@ def _kind(name: str) -> str | None:
 
 
 def read_csv(path: str | Path) -> SiteSeries:
-    """A CSV table (see the module doc) as a SiteSeries."""
+    """Return a CSV table (see the module doc) as a SiteSeries."""
     path = Path(path)
     try:
         rows = list(csv.reader(path.read_text(encoding="utf-8-sig").splitlines()))
