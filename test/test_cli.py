@@ -1,4 +1,5 @@
-"""``anchor-predict`` run as a user runs it: the installed console script, in a subprocess.
+"""
+``anchor-predict`` run as a user runs it: the installed console script, in a subprocess.
 
 Outputs are held to the library's ``predict`` for the same inputs, exactly (JSON floats
 round-trip), and bad parameter files to one-line messages with exit status 2.
@@ -20,7 +21,8 @@ from anchor_predictor.physics.parameters import SCHEMA
 from .helpers import PARAMS_FILE, REPO
 
 SCRIPT = Path(sys.executable).parent / "anchor-predict"
-COMMAND = [str(SCRIPT)] if SCRIPT.exists() else [sys.executable, "-m", "anchor_predictor.cli.predict"]
+COMMAND = ([str(SCRIPT)] if SCRIPT.exists()
+           else [sys.executable, "-m", "anchor_predictor.cli.predict"])
 
 SUMMARY_KEYS = {"impact_speed_m_s", "final_depth_m", "time_to_rest_s", "max_speed_m_s",
                 "depth_at_max_speed_m", "beyond_profile", "profile"}
@@ -151,9 +153,13 @@ _QUANTITY = re.compile(r"(-?\d+\.\d+) (m/s|m|s)\b")
 
 
 def case_summaries(out: str) -> list[list[tuple[float, str]]]:
-    """Per case (a block whose title line is not indented, other than the parameters),
+    """
+    Return the (value, unit) pairs of each case's summary lines.
+
+    Per case (a block whose title line is not indented, other than the parameters),
     the (value, unit) pairs of its summary lines above the profile table, in order: the
-    numbers and their structure, not the wording."""
+    numbers and their structure, not the wording.
+    """
     cases = []
     for block in out.split("\n\n"):
         lines = block.splitlines()
@@ -167,7 +173,7 @@ def case_summaries(out: str) -> list[list[tuple[float, str]]]:
 
 
 def assert_quantities(got, want):
-    """Printed to 3 decimals: within 5e-4 of the library's values, units as stated."""
+    """Assert the printed values (3 decimals) are within 5e-4 of the library's, units as stated."""
     assert [unit for _, unit in got] == [unit for _, unit in want], got
     for (value, _), (truth, _) in zip(got, want):
         assert value == pytest.approx(truth, abs=5e-4), (got, want)

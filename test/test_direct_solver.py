@@ -1,4 +1,5 @@
-"""The straightforward solver (per-point quadrature + solve_ivp) against the fast path.
+"""
+The straightforward solver (per-point quadrature + solve_ivp) against the fast path.
 
 Agreement here checks the tabulation of resistance.py and the hand-written DOPRI5 of
 motion.py against an implementation that shares only the per-point physics (clay, shape).
@@ -53,12 +54,16 @@ def test_agreement_with_mudline_strength_and_another_geometry(base, changes):
 @pytest.mark.parametrize("depth, speed", [(0.05, 2.0), (0.3, 5.0), (2.0, 10.0),
                                           (10.0, 20.0), (15.3, 3.0), (25.0, 0.1)])
 def test_forces_agree_with_the_tables(base, form, depth, speed):
-    """Pointwise: entering (d < length, cumulative tables), at full embedment, beyond;
+    """
+    Check that the forces agree with the tables, pointwise.
+
+    Pointwise: entering (d < length, cumulative tables), at full embedment, beyond;
     below and above the rate-law threshold 2 R gamma_ref = 0.204 m/s.
 
     Within a few centimetres of the tip the forces are tiny and the cubic splines of the
     tables are only good to ~1e-5 relative there, hence the absolute floor of 1e-9 of the
-    weight (1 mN here) on the forces."""
+    weight (1 mN here) on the forces.
+    """
     params = base.updated({"model.traction_integral": form})
     accel, normal, shear = direct_solver.DirectModel(params).forces(depth, speed)
     t_accel, t_normal, t_shear = (float(v) for v in

@@ -1,5 +1,9 @@
-"""The documentation cannot drift from the code: generated tables are current, links
-resolve, the README stays short, and what the code cites exists in the repository."""
+"""
+The documentation cannot drift from the code.
+
+The documentation cannot drift from the code: generated tables are current, links
+resolve, the README stays short, and what the code cites exists in the repository.
+"""
 
 import importlib.util
 import re
@@ -35,7 +39,7 @@ def test_every_generated_table_is_in_the_docs():
 
 
 def test_a_changed_schema_makes_the_check_fail(monkeypatch):
-    """The check can fail: a unit changed in the schema changes the rendered table."""
+    """Check that the check can fail: a unit changed in the schema changes the rendered table."""
     tables = _doc_tables()
     spec = tables.SCHEMA[0]
     changed = (spec.__class__(spec.name, "g", spec.description, spec.default,
@@ -102,7 +106,7 @@ def test_every_cited_model_label_exists():
 
 
 def test_input_topics_documented_as_the_node_subscribes():
-    """The inputs table of docs/ros_interface.md names the node's subscriptions."""
+    """Check that the inputs table of docs/ros_interface.md names the node's subscriptions."""
     helpers = ("monitor.py", "drop_simulator.py", "demo.py")   # not the node
     node_source = "".join(p.read_text(encoding="utf-8")
                           for p in (REPO / "anchor_predictor" / "ros").rglob("*.py")
@@ -114,7 +118,7 @@ def test_input_topics_documented_as_the_node_subscribes():
 
 
 def test_readme_example_is_the_real_output():
-    """The README's anchor-predict run is what the command prints now."""
+    """Check that the README's anchor-predict run is what the command prints now."""
     import subprocess
     import sys
     readme = (REPO / "README.md").read_text(encoding="utf-8")

@@ -1,4 +1,5 @@
-"""The anchor_predictor node as a real process over DDS on loopback.
+"""
+The anchor_predictor node as a real process over DDS on loopback.
 
 conftest.py gives this test process its own locked ROS_DOMAIN_ID, loopback-only
 discovery and a temporary ROS_LOG_DIR; the node processes inherit them. The test side
@@ -52,8 +53,12 @@ TEST_TIMEOUT_S = 30.0
 
 
 def claim_other_domain() -> tuple[int, object]:
-    """Another ROS_DOMAIN_ID, locked like conftest.py's for this process: the others in
-    its pool (ros_domain.FIRST..LAST) tried in strides of 37 from this process's own."""
+    """
+    Claim another ROS_DOMAIN_ID for this process.
+
+    Another ROS_DOMAIN_ID, locked like conftest.py's for this process: the others in
+    its pool (ros_domain.FIRST..LAST) tried in strides of 37 from this process's own.
+    """
     mine = int(os.environ["ROS_DOMAIN_ID"])
     return claim_domain(domain_rotation(mine, step=37)[1:])
 
@@ -158,8 +163,12 @@ class Side:
         return stamp
 
     def spin_until(self, predicate, timeout: float = 10.0, every=None, period=0.25):
-        """Spin until predicate() is true (call every() each ``period`` s meanwhile);
-        returns predicate()'s last value."""
+        """
+        Spin until predicate() is true; return its last value.
+
+        Spin until predicate() is true (call every() each ``period`` s meanwhile);
+        returns predicate()'s last value.
+        """
         deadline = time.monotonic() + timeout
         next_call = 0.0
         while True:
@@ -179,8 +188,12 @@ class Side:
             lambda: self.depths and self.depths[-1] == expected, timeout, every))
 
     def wait_status(self, words: str, timeout: float = 10.0, every=None, check=None):
-        """The newest status of this side's node whose message contains ``words`` (and
-        for which check(status) holds), None if none came."""
+        """
+        Wait for the newest status of this side's node whose message contains ``words``.
+
+        The newest status of this side's node whose message contains ``words`` (and
+        for which check(status) holds), None if none came.
+        """
         hardware_id = self.node.get_namespace().rstrip("/") + "/anchor_predictor"
 
         def found():
@@ -292,9 +305,13 @@ def test_best_effort_and_reliable_publishers_both_accepted(side, params):
 
 
 def test_dead_reckoning_in_the_soil_once_the_altimeter_is_silent(side, params):
-    """Heights, then only speeds, as in a penetration: the node predicts from the tip
+    """
+    Check dead reckoning in the soil once the altimeter is silent.
+
+    Heights, then only speeds, as in a penetration: the node predicts from the tip
     depth dead-reckoned from the last height (the test's own trapezoid), publishes no
-    impact speed for those states and keeps the latched one."""
+    impact speed for those states and keeps the latched one.
+    """
     ns = 1_000_000_000
     # A new drop: the earlier tests' state on this node would make a jump from a hanging
     # anchor to 20 m/s implausible (node.max_acceleration), as it should.
@@ -349,8 +366,7 @@ def test_dead_reckoning_in_the_soil_once_the_altimeter_is_silent(side, params):
         late.close()
 
 
-def test_parameter_change_reruns_prediction_and_bad_values_refused(side, node_proc,
-                                                                  params):
+def test_parameter_change_reruns_prediction_and_bad_values_refused(side, node_proc, params):
     side.publish_state(22.0, -3.0)
     assert side.wait_depth(predict(params, drop_height=22.0, speed=3.0).final_depth,
                            every=lambda: side.publish_state(22.0, -3.0))
@@ -461,8 +477,12 @@ def test_bad_measurement_rejected_and_node_keeps_answering(side, node_proc, para
 
 @pytest.fixture
 def in_process_node():
-    """A PredictorNode in this process, in a domain of its own (its outputs must not
-    reach the node process's tests)."""
+    """
+    Yield a PredictorNode in this process, in a domain of its own.
+
+    A PredictorNode in this process, in a domain of its own (its outputs must not
+    reach the node process's tests).
+    """
     from anchor_predictor.ros.node import PredictorNode
     domain, lock = claim_other_domain()
     context = Context()
@@ -478,8 +498,12 @@ def in_process_node():
 
 
 def test_unexpected_exception_in_a_callback_is_counted_not_raised(in_process_node):
-    """In process: a callback whose tracker raises something unforeseen logs it, counts
-    a rejected input of that kind, and returns (the executor would otherwise die)."""
+    """
+    Check that an unexpected exception in a callback is counted, not raised.
+
+    In process: a callback whose tracker raises something unforeseen logs it, counts
+    a rejected input of that kind, and returns (the executor would otherwise die).
+    """
     node = in_process_node
 
     def broken(*args, **kwargs):
@@ -555,7 +579,7 @@ RCLPY_UP = re.compile(r"\[INFO\] \[(\d+)\.(\d+)\] \[anchor_predictor\]: rclpy in
 
 
 def _maps_rclpy(pid: int) -> bool:
-    """Whether process ``pid`` has mapped rclpy's C extension (rclpy's import begun)."""
+    """Return whether process ``pid`` has mapped rclpy's C extension (rclpy's import begun)."""
     try:
         with open(f"/proc/{pid}/maps") as maps:
             return any("_rclpy_pybind11" in line for line in maps)
@@ -564,8 +588,12 @@ def _maps_rclpy(pid: int) -> bool:
 
 
 def _signal_while_loading(tmp_path: Path, command, sig, attempt: int):
-    """Start the node, wait until it has begun loading rclpy (its C extension mapped,
-    seen in /proc), send ``sig``; (exit status, output, wall time of the signal, ns)."""
+    """
+    Send ``sig`` to the node while it loads rclpy.
+
+    Start the node, wait until it has begun loading rclpy (its C extension mapped,
+    seen in /proc), send ``sig``; (exit status, output, wall time of the signal, ns).
+    """
     proc = NodeProcess(tmp_path / f"node_early_{sig.name}_{attempt}.log",
                        "-r", "__ns:=/early", command=command)
     deadline = time.monotonic() + 60.0
@@ -583,12 +611,17 @@ def _signal_while_loading(tmp_path: Path, command, sig, attempt: int):
     [sys.executable, "-m", "anchor_predictor.ros.node"],  # as the demo runs it
 ], ids=["script", "module"])
 def test_signal_during_startup_exits_clean(tmp_path, command, sig):
-    """A signal while rclpy, numpy and scipy load ends the node with status 0 and no
-    traceback. That it landed then is checked, not assumed: the signal was sent once
-    rclpy's import had begun and before the node logged "rclpy initialised" (the log
-    line's wall-clock stamp is later than the signal's). On a loaded machine the test
-    side may be descheduled past that window: up to three attempts, each one of which
-    must exit clean, and at least one must have landed in the window."""
+    """
+    Check that a signal while rclpy, numpy and scipy load ends the node cleanly (status 0).
+
+    A signal while rclpy, numpy and scipy load ends the node with status 0 and no traceback.
+
+    That it landed then is checked, not assumed: the signal was sent once rclpy's import had begun
+    and before the node logged "rclpy initialised" (the log line's wall-clock stamp is later than
+    the signal's). On a loaded machine the test side may be descheduled past that window: up to
+    three attempts, each one of which must exit clean, and at least one must have landed in the
+    window.
+    """
     landed = []
     for attempt in range(3):
         code, output, sent_ns = _signal_while_loading(tmp_path, command, sig, attempt)
@@ -660,12 +693,16 @@ def test_two_runs_in_two_domains_do_not_see_each_other(tmp_path, side, params):
 
 
 def test_diagnostics_status_is_computed_under_the_publishing_lock(tmp_path, params):
-    """Over DDS: the statuses on /diagnostics never go back in time, though the worker
+    """
+    Check that the diagnostics status is computed under the publishing lock.
+
+    Over DDS: the statuses on /diagnostics never go back in time, though the worker
     (after each prediction) and the executor (every 10 ms here, and on each rejected
     input) publish them concurrently. Alternating good and bad inputs change the
     status message each time, so both threads publish; in consecutive messages the
     counters predictions_made and inputs_rejected and the header stamp never
-    decrease."""
+    decrease.
+    """
     proc = NodeProcess(tmp_path / "node_diag.log", "-r", "__ns:=/diagrace",
                        "-p", "node.diagnostic_period:=0.01")
     other = Side("diagrace_test", namespace="/diagrace")
@@ -699,9 +736,13 @@ def test_diagnostics_status_is_computed_under_the_publishing_lock(tmp_path, para
 
 
 def test_worker_survives_a_failing_status_publish(in_process_node):
-    """In process: /diagnostics publishing raises (not while stopping); the worker logs
+    """
+    Check that the worker survives a failing status publish.
+
+    In process: /diagnostics publishing raises (not while stopping); the worker logs
     it and serves the next requests instead of dying silently: three heights, three
-    predictions, each waited for (observed), none assumed after a sleep."""
+    predictions, each waited for (observed), none assumed after a sleep.
+    """
     node = in_process_node
 
     def broken(msg):

@@ -1,8 +1,12 @@
-"""The node with a site profile (docs/model.md C11), as a real process over DDS: the
+"""
+The node with a site profile (docs/model.md C11), as a real process over DDS.
+
+The node with a site profile (docs/model.md C11), as a real process over DDS: the
 profile as double-array parameters with descriptors, the soil message carrying the three
 arrays (atomically), the beyond_profile WARN on /diagnostics, refusals.
 
-The node runs in the namespace /site, so that it never meets test_node's node."""
+The node runs in the namespace /site, so that it never meets test_node's node.
+"""
 
 from __future__ import annotations
 

@@ -55,10 +55,14 @@ def _absolute(topic: str, namespace: str) -> str:
 
 
 def test_the_node_publishes_exactly_the_outputs_with_their_qos(tmp_path):
-    """Over DDS, from a second node in another process: the node (in namespace /outq)
+    """
+    Check that the node publishes exactly the outputs, with their QoS.
+
+    Over DDS, from a second node in another process: the node (in namespace /outq)
     publishes on exactly the topics of OUTPUTS (besides the standard /rosout and
     /parameter_events), each with its type and the reliability and durability of its
-    QoS (the history depth is not carried by discovery: the bag test below checks it)."""
+    QoS (the history depth is not carried by discovery: the bag test below checks it).
+    """
     import rclpy
     from rclpy.context import Context
     from rclpy.qos import DurabilityPolicy, ReliabilityPolicy
@@ -112,9 +116,13 @@ def test_the_node_publishes_exactly_the_outputs_with_their_qos(tmp_path):
 
 
 def test_the_replay_writes_exactly_the_outputs_with_their_qos(tmp_path):
-    """The replay's output bag, its metadata.yaml read as plain YAML: exactly the topics
+    """
+    Check that the replay writes exactly the outputs, with their QoS.
+
+    The replay's output bag, its metadata.yaml read as plain YAML: exactly the topics
     of OUTPUTS (absolute), each with its type and one offered QoS profile of keep-last
-    history with the depth, reliability and durability of OUTPUTS."""
+    history with the depth, reliability and durability of OUTPUTS.
+    """
     import yaml
 
     from anchor_predictor import replay

@@ -1,5 +1,9 @@
-"""The per-point physics against independent truth: the shape (2.8), the flow (2.4)-(2.7),
-the stresses (2.12), the traction (2.14) and the pressure (2.17)-(2.18)."""
+"""
+The per-point physics against independent truth.
+
+The per-point physics against independent truth: the shape (2.8), the flow (2.4)-(2.7),
+the stresses (2.12), the traction (2.14) and the pressure (2.17)-(2.18).
+"""
 
 import math
 
@@ -115,8 +119,12 @@ def test_closed_form_pressure_equals_integral_of_the_radial_gradient(z):
 
 
 def test_radial_pressure_gradient_follows_from_momentum_balance():
-    """(2.17) from (2.16): d(s_rr)/dr + d(s_rz)/dz + (s_rr - s_thth)/r = rho_s a_r, with
-    the stresses (2.12), K = R_f (s_u0 + k (h - z)) and the acceleration (2.7)."""
+    """
+    Check that the radial pressure gradient follows from the momentum balance.
+
+    (2.17) from (2.16): d(s_rr)/dr + d(s_rz)/dz + (s_rr - s_thth)/r = rho_s a_r, with
+    the stresses (2.12), K = R_f (s_u0 + k (h - z)) and the acceleration (2.7).
+    """
     h, u, dudt, eps = 10.0, 18.0, -7.5, 1e-5
     rho, rf, k, su0 = (SOIL["soil_density_kg_m3"], SOIL["factor"],
                        SOIL["strength_gradient_pa_m"], SOIL["mudline_strength_pa"])

@@ -1,5 +1,9 @@
-"""Predictions from the mudline: docs/model.md's reference table, the paper's section-3 claims,
-the solver against scipy, and the API's contract."""
+"""
+Predictions from the mudline.
+
+Predictions from the mudline: docs/model.md's reference table, the paper's section-3 claims,
+the solver against scipy, and the API's contract.
+"""
 
 import math
 
@@ -76,8 +80,12 @@ def test_faster_impact_goes_deeper_and_stops_earlier(params):
 
 @pytest.mark.parametrize("u0", [10.0, 20.0, 30.0])
 def test_shear_exceeds_normal_over_most_of_the_run(params, u0):
-    """Section 3: shear and normal resistance are comparable, the former greater, for
-    the most part of the run."""
+    """
+    Check that shear exceeds normal resistance over most of the run.
+
+    Section 3: shear and normal resistance are comparable, the former greater, for
+    the most part of the run.
+    """
     r = predict(params, impact_speed=u0, samples=801)
     prof = r.profile
     moving = prof.speed > 0.05 * r.max_speed
@@ -89,11 +97,16 @@ def test_shear_exceeds_normal_over_most_of_the_run(params, u0):
 
 @pytest.mark.parametrize("u0", [10.0, 20.0, 30.0])
 def test_rate_enhancement_peaks_with_speed(params, u0):
-    """Section 3 also says both resistances peak at peak speed. That cannot hold
-    literally: N = m (g - du/dt) equals m g at peak speed and must exceed it for the
-    anchor to stop, so the total peaks at the peak deceleration (late in docs/model.md's
-    reference motion). What does peak at peak speed is the rate enhancement R_f of the
-    strength: the shear resistance relative to its static value at the same depth."""
+    """
+    Check what peaks at peak speed: the rate enhancement R_f, not both resistances.
+
+    Section 3 also says both resistances peak at peak speed.
+
+    That cannot hold literally: N = m (g - du/dt) equals m g at peak speed and must exceed it for
+    the anchor to stop, so the total peaks at the peak deceleration (late in docs/model.md's
+    reference motion). What does peak at peak speed is the rate enhancement R_f of the strength:
+    the shear resistance relative to its static value at the same depth.
+    """
     r = predict(params, impact_speed=u0, samples=801)
     prof = r.profile
     i_peak = int(np.argmax(prof.speed))
@@ -105,9 +118,13 @@ def test_rate_enhancement_peaks_with_speed(params, u0):
 
 
 def test_shear_dominance_grows_with_impact_speed(params):
-    """At low impact speeds the claim 'shear greater for the most part' is marginal: the
+    """
+    Check that the shear's dominance grows with the impact speed.
+
+    At low impact speeds the claim 'shear greater for the most part' is marginal: the
     share of the moving run with shear > normal is about one half at U0 = 0 and grows
-    with the impact speed (the rate effect acts on the strength, not the pressure)."""
+    with the impact speed (the rate effect acts on the strength, not the pressure).
+    """
     shares = []
     for u0 in (0.0, 5.0, 10.0, 20.0, 30.0):
         r = predict(params, impact_speed=u0, samples=801)
@@ -120,10 +137,14 @@ def test_shear_dominance_grows_with_impact_speed(params):
 
 @pytest.mark.parametrize("form", ["paper", "area_weighted"])
 def test_forces_balance_the_motion(params, form):
-    """The profile's forces and du/dt at its own states (d, u) are the model's, evaluated
+    """
+    Check that the profile's forces balance its motion.
+
+    The profile's forces and du/dt at its own states (d, u) are the model's, evaluated
     independently: the reference solver's per-point quadrature of the tractions (2.14),
     (2.15) and the added mass (none of resistance.py), with the added-mass reaction
-    M_a du/dt at the profile's du/dt in the normal part."""
+    M_a du/dt at the profile's du/dt in the normal part.
+    """
     from anchor_predictor.physics.reference_solver import DirectModel
 
     p = params.updated({"model.traction_integral": form})
@@ -169,7 +190,11 @@ def test_solver_matches_scipy_solve_ivp_on_the_same_right_hand_side(params):
 
 
 def test_dopri_solves_a_linear_oscillator_exactly():
-    """d'' = -w^2 d from rest at d = 1: u = -w sin(w t) reaches 0 again at t = pi / w."""
+    """
+    Check that the DOPRI5 solver solves a linear oscillator exactly.
+
+    d'' = -w^2 d from rest at d = 1: u = -w sin(w t) reaches 0 again at t = pi / w.
+    """
     w = 2.0
     traj, index = motion.integrate(lambda d, u: -w * w * d, 1.0, 0.0,
                                    [motion.Crossing(1, 0.0, +1)], t_max=10.0,
@@ -260,8 +285,12 @@ def test_max_speed_and_its_depth_match_an_event_on_zero_acceleration(params):
     {"anchor.mass": 1e7, "soil.strength_gradient": 0.0, "soil.density": 1025.001},
 ])
 def test_extreme_allowed_parameters_end_with_a_result_or_a_clear_error(params, changes):
-    """Every value the schema accepts either predicts to rest or raises PredictionError
-    (no hang: a stalled step size or a non-finite acceleration is reported)."""
+    """
+    Check that extreme allowed parameters end with a result or a clear error.
+
+    Every value the schema accepts either predicts to rest or raises PredictionError
+    (no hang: a stalled step size or a non-finite acceleration is reported).
+    """
     p = params.updated(changes)
     for start in (dict(impact_speed=30.0), dict(drop_height=50.0), dict(impact_speed=0.0)):
         try:
@@ -283,8 +312,12 @@ def test_start_limits_and_deep_starts(params):
 
 
 def test_a_slender_anchor_is_resolved_at_the_nose():
-    """The table's panels follow the slenderness: R = 1 cm on 15 m matches quadrature
-    (with a fixed 256 panels the nose forces were 1e-3 off)."""
+    """
+    Check that a slender anchor is resolved at the nose.
+
+    The table's panels follow the slenderness: R = 1 cm on 15 m matches quadrature
+    (with a fixed 256 panels the nose forces were 1e-3 off).
+    """
     from .test_resistance import direct_force
     p = load_parameters(PARAMS_FILE).updated({"anchor.radius": 0.01, "anchor.mass": 50.0})
     res = PenetrationResistance(p)

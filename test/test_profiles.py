@@ -1,5 +1,9 @@
-"""Site soil profiles (docs/model.md C11): schema rules, the profile itself, the strength
-term of (2.18), the tabulated fast path against the linear model and the plain solver."""
+"""
+Site soil profiles (docs/model.md C11).
+
+Site soil profiles (docs/model.md C11): schema rules, the profile itself, the strength
+term of (2.18), the tabulated fast path against the linear model and the plain solver.
+"""
 
 import math
 import textwrap
@@ -119,9 +123,13 @@ def test_profile_interpolates_and_extrapolates_as_specified(base):
 
 @pytest.mark.parametrize("z", [-0.25, 0.0, 0.4, 2.0, 8.0])
 def test_strength_term_is_the_integral_of_2_17_with_the_local_gradient(z):
-    """(2.17) at fixed z depends on K and dK/dz there only; with K = R_f s_u(h - z) the
+    """
+    Check the strength term against the integral of (2.17) with the local gradient.
+
+    (2.17) at fixed z depends on K and dK/dz there only; with K = R_f s_u(h - z) the
     pressure is sqrt3 R_f (2 s_u - z s_u') ln r~ (C11), checked against the linear
-    (2.17) of a line tangent to the profile at that depth."""
+    (2.17) of a line tangent to the profile at that depth.
+    """
     radius, h, u, dudt, rp, rf = 0.6, 10.0, 18.0, -7.5, 2.4, 1.3
     prof = SoilProfile.from_parameters(load_parameters(PARAMS_FILE).updated(LAYERED))
     d = h - z
@@ -218,8 +226,12 @@ def test_beyond_profile_reports_an_extrapolated_final_depth(base):
 
 
 def test_a_stiffer_layer_stops_the_anchor_near_it(base):
-    """A soft crust over a layer 20x stronger: the tip comes to rest in the layer, and
-    a stronger layer (strength_scale) gives a shallower rest."""
+    """
+    Check that a stiffer layer stops the anchor near it.
+
+    A soft crust over a layer 20x stronger: the tip comes to rest in the layer, and
+    a stronger layer (strength_scale) gives a shallower rest.
+    """
     crust = {"soil.profile_depth": [0.0, 10.0, 10.5],
              "soil.profile_strength": [1000.0, 2000.0, 200000.0]}
     soft = predict(base.updated(crust), impact_speed=10.0)

@@ -1,5 +1,9 @@
-"""Release to rest: the free fall through the water against its closed form, and
-re-prediction from any measured state along a predicted profile."""
+"""
+Release to rest: the water phase and re-prediction from measured states.
+
+Release to rest: the free fall through the water against its closed form, and
+re-prediction from any measured state along a predicted profile.
+"""
 
 import math
 
@@ -20,20 +24,26 @@ def params():
 
 def test_water_coefficients_from_parameters(params):
     col = WaterColumn.from_parameters(params)
-    volume = shape.displaced_volume(params.anchor_radius, params.anchor_length, params.anchor_volume)
+    volume = shape.displaced_volume(params.anchor_radius, params.anchor_length,
+                                    params.anchor_volume)
     assert volume == pytest.approx(16.745, rel=1e-3)  # Rankine ovoid, R = 0.6, 15.3 m
     assert col.submerged_weight_n == pytest.approx((1e5 - 1025 * volume) * 9.81)
     assert col.effective_mass_kg == pytest.approx(1e5 + 0.02 * 1025 * volume)
     assert col.drag_factor_kg_m == pytest.approx(0.5 * 1025 * 0.7 * math.pi * 0.36)
     explicit = params.updated({"anchor.volume": 12.0})
-    assert shape.displaced_volume(explicit.anchor_radius, explicit.anchor_length, explicit.anchor_volume) == 12.0
+    assert shape.displaced_volume(explicit.anchor_radius, explicit.anchor_length,
+                                  explicit.anchor_volume) == 12.0
 
 
 @pytest.mark.parametrize("height", [0.5, 10.0, 40.0, 150.0])
 @pytest.mark.parametrize("start_speed", [0.0, 8.0, 45.0, 70.0])
 def test_water_phase_matches_closed_form(params, height, start_speed):
-    """u^2 = v_t^2 + (u0^2 - v_t^2) exp(-rho_w C_D A s / m_eff) at the mudline, to 1e-6;
-    covers starts below and above the terminal speed (44.8 m/s here)."""
+    """
+    Check the water phase against its closed form.
+
+    u^2 = v_t^2 + (u0^2 - v_t^2) exp(-rho_w C_D A s / m_eff) at the mudline, to 1e-6;
+    covers starts below and above the terminal speed (44.8 m/s here).
+    """
     col = WaterColumn.from_parameters(params)
     r = predict(params, drop_height=height, speed=start_speed)
     expected = float(col.speed_after_distance(start_speed, height))
@@ -110,8 +120,12 @@ def _restart(params, depth, speed):
                                    dict(drop_height=3.0, speed=30.0),
                                    dict(impact_speed=15.0)])
 def test_repredicting_from_any_sample_agrees(params, start):
-    """Take sample states along a profile (water and soil), predict again from each: the
-    final depth and the remaining time agree with the first prediction to 1e-4."""
+    """
+    Check that re-predicting from any sample agrees.
+
+    Take sample states along a profile (water and soil), predict again from each: the
+    final depth and the remaining time agree with the first prediction to 1e-4.
+    """
     first = predict(params, **start, samples=61, water_samples=30)
     prof = first.profile
     for i in range(0, len(prof.time), 3):
@@ -139,9 +153,13 @@ def test_no_drag_falls_freely(params):
 
 
 def test_water_phase_depends_only_on_what_the_limits_statement_says(params):
-    """water.py states the free fall uses m, V, rho_w, C_D, C_a, R and g, and leaves out the
+    """
+    Check that the water phase depends only on what the limits statement says.
+
+    water.py states the free fall uses m, V, rho_w, C_D, C_a, R and g, and leaves out the
     line, tilt, wake and current. So no soil parameter changes the impact, and the
-    statement is there for the user to read."""
+    statement is there for the user to read.
+    """
     base = predict(params, drop_height=40.0)
     soft = predict(params.updated({"soil.strength_gradient": 500.0, "soil.density": 1500.0,
                                    "soil.adhesion_factor": 0.2}), drop_height=40.0)

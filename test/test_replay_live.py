@@ -1,4 +1,5 @@
-"""anchor-replay --play into a running anchor_predictor_node with use_sim_time:=true.
+"""
+anchor-replay --play into a running anchor_predictor_node with use_sim_time:=true.
 
 Real processes over DDS on loopback: conftest.py gives this test process its own
 locked ROS_DOMAIN_ID, loopback-only discovery and a temporary ROS_LOG_DIR, and the node
@@ -106,16 +107,20 @@ def finals_by_stamp(run) -> dict[int, set[float]]:
 
 @pytest.fixture(scope="module")
 def offline():
-    """The offline replay of the sample: the run and its final depths by stamp."""
+    """Return the offline replay of the sample: the run and its final depths by stamp."""
     run = replay.replay(SAMPLE, *replay.load_config(None)[:2])
     return run, finals_by_stamp(run)
 
 
 @pytest.fixture(scope="module")
 def offline_site_soil(offline):
-    """Final depths by stamp of an offline replay that starts on the sample's own soil:
+    """
+    Return the final depths by stamp of an offline replay on the sample's own soil.
+
+    Final depths by stamp of an offline replay that starts on the sample's own soil:
     a reset forgets the measurements, not the parameters a soil message has set, so a
-    node replaying the bag again starts from the soil the first pass left."""
+    node replaying the bag again starts from the soil the first pass left.
+    """
     params, settings, _ = replay.load_config(None)
     run = replay.replay(SAMPLE, offline[0].tracker.params, settings)
     assert run.tracker.params != params
@@ -231,8 +236,12 @@ STOP_BOUND_S = 10.0
 
 
 def test_play_stops_cleanly_on_sigint(node, listener):
-    """SIGINT while the player is observed playing (the node predicts from its
-    messages), not after a sleep that assumes it."""
+    """
+    Check that the player stops cleanly on SIGINT.
+
+    SIGINT while the player is observed playing (the node predicts from its
+    messages), not after a sleep that assumes it.
+    """
     listener.clear()
     process = subprocess.Popen([str(BIN / "anchor-replay"), str(SAMPLE), "--play",
                                 "--loop", "--wait", "0"], stdout=subprocess.PIPE,

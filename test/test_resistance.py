@@ -83,7 +83,7 @@ def test_geometry_quadrature_converges(area_weighted):
     from anchor_predictor.physics.resistance import surface_integrands
     for name in ("p", "p_log", "n", "s", "added"):
         exact, _ = quad(lambda s: float(surface_integrands(-radius / 2 + s * s, radius,
-                                                            4 * radius, area_weighted)[name])
+                                                           4 * radius, area_weighted)[name])
                         * 2 * s, 0.0, math.sqrt(length), epsabs=0, epsrel=1e-12, limit=400)
         assert fine[name] == pytest.approx(exact, rel=1e-10)
         errors = [abs(r[name] - exact) for r in rough]
@@ -91,7 +91,7 @@ def test_geometry_quadrature_converges(area_weighted):
 
 
 def test_table_interpolation_converges_with_panels(params):
-    """The spline in s converges: 64 -> 256 panels shrinks the error against 1024."""
+    """Check that the spline in s converges: 64 -> 256 panels shrinks the error against 1024."""
     d = np.linspace(0.01, 15.2, 97)
     ref = PenetrationResistance(params, panels=1024).coefficients(d)
     errs = []

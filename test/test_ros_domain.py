@@ -12,9 +12,13 @@ from anchor_predictor.ros.domain import (DEMO_FIRST, DEMO_LAST, FIRST, LAST, SAF
 
 @pytest.mark.parametrize("step", [1, 37])
 def test_rotation_visits_every_id_once(step):
-    """Properties only: every id of the pool once, from the given start on, and runs
+    """
+    Check that the rotation visits every id once.
+
+    Properties only: every id of the pool once, from the given start on, and runs
     from distinct starts apart at every position (two claimers never try the same id
-    in lock-step)."""
+    in lock-step).
+    """
     pool = list(range(FIRST, LAST + 1))
     runs = {start: domain_rotation(start, step=step) for start in pool}
     for start, run in runs.items():
@@ -29,8 +33,12 @@ def test_rotation_visits_every_id_once(step):
 
 
 def test_domains_handed_out_avoid_the_ephemeral_port_range():
-    """DDS uses UDP ports from 7400 + 250 * domain; ids above 101 reach the Linux
-    ephemeral range (32768..). Tests and demo each have their own pool within 1..101."""
+    """
+    Check that the domains handed out avoid the ephemeral port range.
+
+    DDS uses UDP ports from 7400 + 250 * domain; ids above 101 reach the Linux
+    ephemeral range (32768..). Tests and demo each have their own pool within 1..101.
+    """
     tests, demo = set(range(FIRST, LAST + 1)), set(range(DEMO_FIRST, DEMO_LAST + 1))
     assert not tests & demo and 0 not in tests | demo
     assert max(tests | demo) <= SAFE_LAST == 101

@@ -1,5 +1,9 @@
-"""``anchor-profile``: CSV and AGS4 site data to a site-profile fragment, run as a user
-runs it; the AGS4 files are written by python-ags4 itself."""
+"""
+``anchor-profile``: CSV and AGS4 site data to a site-profile fragment.
+
+``anchor-profile``: CSV and AGS4 site data to a site-profile fragment, run as a user
+runs it; the AGS4 files are written by python-ags4 itself.
+"""
 
 import subprocess
 import sys
@@ -31,7 +35,7 @@ def soil_of(text):
 
 
 def write_ags4(path, scpt_rows, extra=None, bden=True):
-    """An AGS4 file with PROJ, LOCA, SCPG and SCPT groups, by python-ags4."""
+    """Write an AGS4 file with PROJ, LOCA, SCPG and SCPT groups, by python-ags4."""
     from python_ags4 import AGS4
 
     def group(headings, units, types, rows):
@@ -58,10 +62,14 @@ def write_ags4(path, scpt_rows, extra=None, bden=True):
 
 
 def test_small_cpt_case_is_hand_checked(tmp_path):
-    """q_t 0.112 .. 0.142 MPa at 0.5 .. 2 m, bulk density 1.6 Mg/m3, N_kt = 15:
+    """
+    Check a small CPT case against s_u computed by hand.
+
+    q_t 0.112 .. 0.142 MPa at 0.5 .. 2 m, bulk density 1.6 Mg/m3, N_kt = 15:
     sigma_v0 = 9.81 x 1600 x d = 15696 d Pa, s_u = (q_t - sigma_v0) / 15:
     0.5 m: (112000 - 7848) / 15 = 6943.47; 1.0 m: (122000 - 15696) / 15 = 7086.93;
-    1.5 m: (132000 - 23544) / 15 = 7230.40; 2.0 m: (142000 - 31392) / 15 = 7373.87 Pa."""
+    1.5 m: (132000 - 23544) / 15 = 7230.40; 2.0 m: (142000 - 31392) / 15 = 7373.87 Pa.
+    """
     rows = [["CPT01", "1", f"{d:.2f}", f"{q:.4f}", "1.60"]
             for d, q in ((0.5, 0.112), (1.0, 0.122), (1.5, 0.132), (2.0, 0.142))]
     path = write_ags4(tmp_path / "site.ags", rows)
@@ -79,7 +87,7 @@ def test_small_cpt_case_is_hand_checked(tmp_path):
 
 
 def test_dense_cpt_trace_is_simplified_within_the_stated_error(tmp_path):
-    """A 2 cm CPT trace of a three-segment truth plus noise -> 8 points."""
+    """Check that a 2 cm CPT trace of a three-segment truth plus noise gives 8 points."""
     rng = np.random.default_rng(7)
     depth = np.round(np.arange(0.02, 30.0, 0.02), 2)
     truth_qt = np.interp(depth, [0, 3, 4, 30], [0.05, 0.12, 0.45, 1.2])  # MPa

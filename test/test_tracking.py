@@ -233,7 +233,8 @@ def test_soil_text_forms_and_rejections(tracker, params):
 
 def test_yaml_alias_bomb_refused_quickly():
     text = "a: &a {soil.density: 1.0}\n" + "".join(
-        f"b{i}: &b{i} {{x: *{'a' if i == 0 else f'b{i - 1}'}, y: *{'a' if i == 0 else f'b{i - 1}'}}}\n"
+        f"b{i}: &b{i} {{x: *{'a' if i == 0 else f'b{i - 1}'}, "
+        f"y: *{'a' if i == 0 else f'b{i - 1}'}}}\n"
         for i in range(30))
     with pytest.raises(InputRejected):
         parse_soil(text)
@@ -279,9 +280,13 @@ MS = 1_000_000
 
 
 def trapezoid(h0, t_h, samples):
-    """Tip depth after ``samples`` [(stamp ns, downward speed)] newer than a height h0 at
+    """
+    Return the tip depth by the trapezoidal rule, computed here on its own.
+
+    Tip depth after ``samples`` [(stamp ns, downward speed)] newer than a height h0 at
     t_h, by the README's rule, computed here on its own (no earlier sample: the speed
-    at t_h is the first sample's)."""
+    at t_h is the first sample's).
+    """
     depth, (t0, u0) = -h0, (t_h, samples[0][1])
     for t, u in samples:
         depth += 0.5 * (u0 + u) * (t - t0) / S
@@ -436,10 +441,14 @@ def test_zero_range_is_at_or_below_the_mudline(tracker):
 
 
 def test_simulated_drop_dead_reckons_alike_with_a_silent_or_a_zero_altimeter(params):
-    """The simulator's two altimeters below the mudline (same seed, so the same IMU
+    """
+    Check that a silent and a zero altimeter dead-reckon alike.
+
+    The simulator's two altimeters below the mudline (same seed, so the same IMU
     readings and the same heights above): silent, or 0 at its normal rate. The 0
     readings change nothing, so both give the same soil states, and the last one, at
-    rest, is near the simulated final depth."""
+    rest, is near the simulated final depth.
+    """
     from anchor_predictor.sim import drop as drop_simulation
 
     soil_states = {}
@@ -530,9 +539,13 @@ def test_a_clock_reset_is_reported_also_by_a_refused_input(params):
 
 @pytest.mark.parametrize("rate_hz", [20, 100, 200])
 def test_silent_altimeter_warns_no_fresh_height_at_any_imu_rate(params, rate_hz):
-    """The README's WARN for a silent altimeter while the speeds come on: at 100 Hz and
+    """
+    Check that a silent altimeter warns "no fresh height" at any IMU rate.
+
+    The README's WARN for a silent altimeter while the speeds come on: at 100 Hz and
     more the kept speed history no longer reaches back to the height's stamp, which
-    once showed as "not paired" instead."""
+    once showed as "not paired" instead.
+    """
     tracker = Tracker(params, Settings(input_timeout=1.0))
     assert tracker.height(T0, 20.0, T0).requested
     step = S // rate_hz
@@ -544,8 +557,12 @@ def test_silent_altimeter_warns_no_fresh_height_at_any_imu_rate(params, rate_hz)
 
 
 def test_dead_reckon_is_the_trackers_dead_reckoning(params):
-    """The pure function the replay's speed-depth series uses gives the tracker's soil
-    states: heave rule, interpolation at the height, trapezoids, a gap stops it."""
+    """
+    Check that dead_reckon is the tracker's dead reckoning.
+
+    The pure function the replay's speed-depth series uses gives the tracker's soil
+    states: heave rule, interpolation at the height, trapezoids, a gap stops it.
+    """
     from anchor_predictor.tracking import Sample, dead_reckon
     tracker = Tracker(params, Settings(input_timeout=1.0, max_skew=0.05))
     speeds = [(-0.05, 0.3), (0.02, 1.0), (0.07, 3.0), (0.12, 4.5), (0.17, 0.2),

@@ -1,6 +1,10 @@
-"""The tracker's plausibility gates (issue 9, defects 2 and 12): outliers a sensor can
+"""
+The tracker's plausibility gates (issue 9, defects 2 and 12).
+
+The tracker's plausibility gates (issue 9, defects 2 and 12): outliers a sensor can
 send but an anchor cannot produce are refused, counted and never integrated; a genuine
-fall and impact pass."""
+fall and impact pass.
+"""
 
 import pytest
 
@@ -20,9 +24,13 @@ def params():
 
 
 def run_drop(tracker, drop, extra=()):
-    """Feed a simulated drop (and ``extra`` (stamp, topic, value) events, inserted in
+    """
+    Feed a simulated drop as the replay does; return the outcomes and results.
+
+    Feed a simulated drop (and ``extra`` (stamp, topic, value) events, inserted in
     stamp order) as the replay does: node time = the stamp. Returns the outcomes of the
-    extra events and every finished prediction's result."""
+    extra events and every finished prediction's result.
+    """
     events = [(e.stamp_ns, e.topic, e.value, False) for e in drop.events()]
     events += [(s, t, v, True) for s, t, v in extra]
     events.sort(key=lambda e: e[0])
@@ -48,8 +56,12 @@ def values(status):
 
 @pytest.mark.parametrize("spike", [-100.0, -400.0])
 def test_a_speed_spike_after_impact_is_refused_and_never_integrated(params, spike):
-    """Issue 9 defect 2: one twist.linear.z = -100 (or -400) sample 0.6 s after impact
-    moved the dead-reckoned final depth by metres. Refused, the run is the clean one."""
+    """
+    Check that a speed spike after impact is refused and never integrated.
+
+    Issue 9 defect 2: one twist.linear.z = -100 (or -400) sample 0.6 s after impact
+    moved the dead-reckoned final depth by metres. Refused, the run is the clean one.
+    """
     drop = drop_simulation.simulate_drop(params, 30.0, seed=1, start_ns=T0)
     clean = Tracker(params)
     run_drop(clean, drop)
@@ -86,8 +98,12 @@ def test_a_range_jump_is_refused_and_the_next_good_range_accepted(params):
 
 
 def test_a_height_may_change_as_fast_as_the_measured_speed_allows(params):
-    """The height gate follows the IMU: 2.5 m in 0.1 s passes at 25 m/s measured, and
-    the same change with the anchor measured hanging still does not."""
+    """
+    Check that a height may change as fast as the measured speed allows.
+
+    The height gate follows the IMU: 2.5 m in 0.1 s passes at 25 m/s measured, and
+    the same change with the anchor measured hanging still does not.
+    """
     settings = Settings()
     falling, hanging = Tracker(params, settings), Tracker(params, settings)
     for tracker, vz in ((falling, -25.0), (hanging, 0.0)):
@@ -100,8 +116,12 @@ def test_a_height_may_change_as_fast_as_the_measured_speed_allows(params):
 
 
 def test_without_an_imu_the_heights_themselves_bound_the_speed(params):
-    """No speed topic: a free fall from rest seen only by the altimeter at 10 Hz is
-    followed (the speed the last two heights imply bounds the next change)."""
+    """
+    Check that without an IMU the heights themselves bound the speed.
+
+    No speed topic: a free fall from rest seen only by the altimeter at 10 Hz is
+    followed (the speed the last two heights imply bounds the next change).
+    """
     tracker = Tracker(params)
     g = 9.81
     for k in range(30):                               # 3 s of free fall, 44 m
@@ -111,8 +131,12 @@ def test_without_an_imu_the_heights_themselves_bound_the_speed(params):
 
 
 def test_old_references_do_not_gate(params):
-    """A reference older than node.input_timeout is not compared with: after a silent
-    second the anchor may be anywhere."""
+    """
+    Check that old references do not gate.
+
+    A reference older than node.input_timeout is not compared with: after a silent
+    second the anchor may be anywhere.
+    """
     tracker = Tracker(params)
     tracker.speed(T0, 0.0, T0)
     tracker.height(T0, 30.0, T0)
@@ -128,10 +152,14 @@ def test_old_references_do_not_gate(params):
                                                (30.0, (50.0, 200.0))])
 @pytest.mark.parametrize("seed", range(6))
 def test_simulated_drops_pass_the_gates(config, drop_height, rates, seed):
-    """A genuine fall and impact, with the simulator's noise (altimeter 0.05 m, IMU
+    """
+    Check that simulated drops pass the gates.
+
+    A genuine fall and impact, with the simulator's noise (altimeter 0.05 m, IMU
     0.03 m/s white + 0.01 m/s/sqrt(s) drift), seeds 0-5: zero refusals, for the bundled
     anchor and the Tyro 86 penetrator (the hardest deceleration of the bundled
-    configurations), from 30 and 150 m, at the default rates and at 50/200 Hz."""
+    configurations), from 30 and 150 m, at the default rates and at 50/200 Hz.
+    """
     params = load_parameters(config)
     drop = drop_simulation.simulate_drop(params, drop_height, seed=seed, start_ns=T0,
                                          altimeter_rate=rates[0], imu_rate=rates[1])
@@ -146,9 +174,13 @@ def test_simulated_drops_pass_the_gates(config, drop_height, rates, seed):
     ("height", 1e6, "above 12000 m"), ("height", 12000.5, "above 12000 m"),
     ("speed", -1e6, "faster than 500 m/s"), ("speed", -500.5, "faster than 500 m/s")])
 def test_values_outside_the_models_domain_are_refused_as_inputs(params, kind, value, words):
-    """Issue 9 defect 12: a 1e6 m range (no span declared) or a 1e6 m/s speed gave
+    """
+    Check that values outside the model's domain are refused as inputs.
+
+    Issue 9 defect 12: a 1e6 m range (no span declared) or a 1e6 m/s speed gave
     ERROR "prediction failed"; it is an input refused (WARN), as the first sample too,
-    and the model is never asked."""
+    and the model is never asked.
+    """
     tracker = Tracker(params)
     outcome = getattr(tracker, kind)(T0, value, T0)
     assert not outcome.accepted and words in outcome.reason

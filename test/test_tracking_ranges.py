@@ -1,6 +1,10 @@
-"""REP 117 altimeter readings in the tracker (issue 9 defect 8): -Inf is "too close to
+"""
+REP 117 altimeter readings in the tracker (issue 9 defect 8).
+
+REP 117 altimeter readings in the tracker (issue 9 defect 8): -Inf is "too close to
 measure" (the tip at the mudline, or within min_range of it), +Inf "no return"; a range
-of 0 from a sensor with min_range > 0 is the -Inf case."""
+of 0 from a sensor with min_range > 0 is the -Inf case.
+"""
 
 import math
 
@@ -68,8 +72,12 @@ def test_minus_inf_in_the_soil_changes_nothing(params):
 
 
 def test_plus_inf_is_no_return_ignored_not_refused(params):
-    """Before: "+Inf: must be finite", refused (WARN). Now ignored and counted: no
-    height, so the state and its freshness are unchanged, no warning of its own."""
+    """
+    Before: "+Inf: must be finite", refused (WARN).
+
+    Now ignored and counted: no height, so the state and its freshness are unchanged, no warning of
+    its own.
+    """
     tracker = Tracker(params)
     tracker.speed(T0, -0.01, T0)
     tracker.height(T0, 30.0, T0, 0.3, 100.0)

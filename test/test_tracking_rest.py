@@ -18,7 +18,7 @@ def params():
 
 
 def feed(tracker, drop):
-    """Every reading, node time = the stamp; the (stamp, final depth) of each result."""
+    """Feed every reading (node time = the stamp); return (stamp, final depth) per result."""
     finals = []
     for event in drop.events():
         now = event.stamp_ns
@@ -36,10 +36,14 @@ def feed(tracker, drop):
 
 @pytest.mark.parametrize("seed", range(3))
 def test_the_final_depth_stops_moving_at_rest(params, seed):
-    """Issue 9 defect 5: zero-mean 0.03 m/s IMU noise moved the at-rest prediction by
+    """
+    Check that the final depth stops moving at rest.
+
+    Issue 9 defect 5: zero-mean 0.03 m/s IMU noise moved the at-rest prediction by
     0.76 m over 60 s. At rest (speed within node.speed_noise for node.rest_time in the
     soil) the final state is held: after 60 s at rest the final depth is the one of the
-    moment rest was detected, near the simulated final depth, and /diagnostics says so."""
+    moment rest was detected, near the simulated final depth, and /diagnostics says so.
+    """
     drop = drop_simulation.simulate_drop(params, 30.0, seed=seed, start_ns=T0,
                                          rest_time=60.0)
     tracker = Tracker(params)
@@ -60,9 +64,13 @@ def test_the_final_depth_stops_moving_at_rest(params, seed):
 
 
 def test_without_rest_detection_the_noise_would_move_it(params):
-    """The premise, measured: without rest holding (node.rest_time longer than the
+    """
+    Check that without rest detection the noise would move the final depth.
+
+    The premise, measured: without rest holding (node.rest_time longer than the
     recording) the final depth keeps moving over those 60 s (the heave rule rectifies
-    the noise, the drift adds up), while held it does not move at all."""
+    the noise, the drift adds up), while held it does not move at all.
+    """
     drop = drop_simulation.simulate_drop(params, 30.0, seed=0, start_ns=T0, rest_time=60.0)
     tracker = Tracker(params, Settings(rest_time=60.0))   # rest never reached in time
     finals = feed(tracker, drop)
@@ -94,8 +102,12 @@ def test_a_new_drop_and_a_reset_start_over(params):
 
 
 def test_rest_needs_the_penetration_and_a_quiet_run(params):
-    """A hanging anchor with a quiet IMU is not at rest (not in the soil), and a single
-    sample outside the band restarts the wait."""
+    """
+    Check that rest needs the penetration and a quiet run.
+
+    A hanging anchor with a quiet IMU is not at rest (not in the soil), and a single
+    sample outside the band restarts the wait.
+    """
     tracker = Tracker(params)
     tracker.height(T0, 30.0, T0)
     for k in range(40):

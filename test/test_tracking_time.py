@@ -1,5 +1,9 @@
-"""The tracker and time (issue 9, defects 3 and 4): a sample from the future, and the
-pairing of a height with the speed sample stamped at the same instant."""
+"""
+The tracker and time (issue 9, defects 3 and 4).
+
+The tracker and time (issue 9, defects 3 and 4): a sample from the future, and the
+pairing of a height with the speed sample stamped at the same instant.
+"""
 
 import pytest
 
@@ -18,9 +22,13 @@ def params():
 
 
 def test_a_height_from_the_future_is_refused_and_does_not_blank_the_topic(params):
-    """Issue 9 defect 3: a range of 25 m stamped 0.9 s ahead was accepted (two
+    """
+    Check that a height from the future is refused and does not blank the topic.
+
+    Issue 9 defect 3: a range of 25 m stamped 0.9 s ahead was accepted (two
     predictions from it), became the newest height, and the next 8 good heights were
-    dropped as out of order. Refused; every good height after it is predicted from."""
+    dropped as out of order. Refused; every good height after it is predicted from.
+    """
     tracker = Tracker(params)
     made = []
     for k in range(20):
@@ -50,8 +58,12 @@ def test_a_speed_from_the_future_is_refused_and_later_speeds_are_not_out_of_orde
 
 
 def test_within_the_future_tolerance_a_stamp_is_accepted(params):
-    """Clocks a little apart (here 200 ms ahead, under the 0.25 s default: a sim-time
-    /clock published at 40 Hz and played at rate 4 lags 100 ms) are normal."""
+    """
+    Check that within the future tolerance a stamp is accepted.
+
+    Clocks a little apart (here 200 ms ahead, under the 0.25 s default: a sim-time
+    /clock published at 40 Hz and played at rate 4 lags 100 ms) are normal.
+    """
     tracker = Tracker(params)
     assert Settings().future_tolerance == 0.25
     assert tracker.height(T0 + 200 * MS, 30.0, T0).accepted
@@ -65,11 +77,15 @@ def flips(levels):
 
 @pytest.mark.parametrize("period_ms", [51, 60, 100])
 def test_same_instant_stamps_pair_without_flicker(params, period_ms):
-    """Issue 9 defect 4: both sensors stamped at the same instant, the height handled
+    """
+    Check that same-instant stamps pair without flicker.
+
+    Issue 9 defect 4: both sensors stamped at the same instant, the height handled
     first and paired with the previous IMU sample (51 ms > node.max_skew = 50 ms back):
     24 WARN/OK flips in 5 s although every prediction was made. The height waits for
     the speed sample of its instant: no flip, and every height is predicted from with
-    the speed of its own instant."""
+    the speed of its own instant.
+    """
     tracker = Tracker(params)
     levels, paired = [], []
     k = 0
@@ -99,9 +115,13 @@ def test_same_instant_stamps_pair_without_flicker(params, period_ms):
 
 
 def test_the_wait_is_bounded_by_max_skew_of_node_time(params):
-    """An IMU that stopped: the waiting height turns "not paired" (WARN) once
+    """
+    Check that the wait is bounded by max_skew of node time.
+
+    An IMU that stopped: the waiting height turns "not paired" (WARN) once
     node.max_skew of node time has passed since it arrived, on /diagnostics even without
-    another input; before that the status is unchanged."""
+    another input; before that the status is unchanged.
+    """
     tracker = Tracker(params, Settings(max_skew=0.05))
     tracker.speed(T0, -0.01, T0)
     tracker.height(T0, 30.0, T0)
