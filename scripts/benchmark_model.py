@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Speed benchmark of the model: the project's solver against the straightforward one.
+"""
+Speed benchmark of the model: the project's solver against the straightforward one.
 
 Times, on the bundled config/params.yaml anchor (Sharma 2019 Figure 3):
 
@@ -46,7 +47,8 @@ TARGET_RELEASE_RATIO = 1.5
 
 
 def median_time(call, repeat: int, warmup: int) -> float:
-    """Median wall time of ``call()`` in seconds, after ``warmup`` untimed calls.
+    """
+    Median wall time of ``call()`` in seconds, after ``warmup`` untimed calls.
 
     The garbage collector is paused while timing so that a collection triggered by an
     earlier allocation does not land in one repetition and skew the spread.
@@ -67,8 +69,12 @@ def median_time(call, repeat: int, warmup: int) -> float:
 
 
 def table_build_time(params, repeat: int = 5) -> float:
-    """Median time (s) to build a Predictor from nothing: the geometry table's cache is
-    cleared first, so this is what a new parameter set costs."""
+    """
+    Return the median time (s) to build a Predictor from nothing.
+
+    Median time (s) to build a Predictor from nothing: the geometry table's cache is
+    cleared first, so this is what a new parameter set costs.
+    """
     times = []
     for _ in range(repeat):
         resistance.geometry_table.cache_clear()

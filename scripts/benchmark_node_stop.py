@@ -1,5 +1,8 @@
 #!/usr/bin/env python3
-"""Stop latency of the anchor_predictor node: seconds from SIGINT/SIGTERM to exit, for a
+"""
+Stop latency of the anchor_predictor node and of ``anchor-replay --play --loop``.
+
+Stop latency of the anchor_predictor node: seconds from SIGINT/SIGTERM to exit, for a
 node that is up ("ready" logged) and for one still loading rclpy, numpy and scipy; and of
 ``anchor-replay --play --loop`` on SIGINT while it plays. Exit status 1 if a stop of a
 node that is up takes 1 s or more, or one of the player 2 s or more (the figures that
@@ -73,7 +76,7 @@ def player_stop_seconds() -> tuple[float, int]:
 
 
 def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument("--runs", type=int, default=5)
     args = parser.parse_args()
     worst_up = 0.0

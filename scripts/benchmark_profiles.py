@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Speed of site-profile predictions against linear-profile ones, in the same run.
+"""
+Speed of site-profile predictions against linear-profile ones, in the same run.
 
 On the bundled config/params.yaml anchor (Sharma 2019 Figure 3), a prediction from the
 mudline at 20 m/s to rest:
@@ -38,8 +39,12 @@ TARGET_WARM = 1.5
 
 
 def site_profile(params, points: int = 20, bottom: float = 60.0):
-    """A 20-point profile: strength about the linear one with layered wiggles, density
-    growing with depth."""
+    """
+    Return a 20-point site profile with layered wiggles.
+
+    A 20-point profile: strength about the linear one with layered wiggles, density
+    growing with depth.
+    """
     depth = np.linspace(0.0, bottom, points)
     strength = 2000.0 + 1500.0 * depth + 3000.0 * np.sin(depth / 3.0) ** 2
     density = 1600.0 + 6.0 * depth
@@ -84,7 +89,7 @@ def warm(params):
 
 
 def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser = argparse.ArgumentParser(description=__doc__.strip().split("\n")[0])
     parser.add_argument("--repeat", type=int, default=200)
     args = parser.parse_args()
     linear = load_parameters(default_params_path())

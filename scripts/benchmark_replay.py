@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Throughput of the offline replay (``anchor-replay BAG --out OUT``) on the sample bag.
+"""
+Throughput of the offline replay (``anchor-replay BAG --out OUT``) on the sample bag.
 
 For each storage of data/sample_installation, times a whole offline replay as the
 command line runs it once its modules are loaded: open the bag, feed every input
@@ -36,7 +37,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from anchor_predictor import bags
+from anchor_predictor import bags  # noqa: E402
 
 from anchor_predictor import replay  # noqa: E402
 from anchor_predictor.model import predict  # noqa: E402
@@ -62,7 +63,7 @@ def timed(call, repeat: int) -> list[float]:
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument("--repeat", type=int, default=9)
     args = parser.parse_args(argv)
     params, settings, _ = replay.load_config(None)

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Render the documentation tables that restate code, from the code itself.
+"""
+Render the documentation tables that restate code, from the code itself.
 
 Each table sits in a markdown file between the marker lines
 
@@ -74,7 +75,7 @@ def _value(value) -> str:
 
 
 def parameters() -> str:
-    """The model parameters: the schema, and the bundled config/params.yaml values."""
+    """Return the model parameters: the schema, and the bundled config/params.yaml values."""
     bundled = _bundled()
     rows = [[f"`{s.name}`", s.unit or "-", _default(s), _value(bundled.get(s.name)),
              s.allowed(), s.description] for s in SCHEMA]
@@ -83,7 +84,7 @@ def parameters() -> str:
 
 
 def settings() -> str:
-    """The node's own settings (node.*), and use_sim_time."""
+    """Return the node's own ``node.*`` settings, and use_sim_time."""
     bundled = _bundled()
     rows = [[f"`{s.name}`", s.unit or "-", _default(s), _value(bundled.get(s.name)),
              s.allowed(), s.description] for s in tracking.SETTING_SPECS]
@@ -118,7 +119,7 @@ def _qos(spec: outputs.QosSpec) -> str:
 
 
 def output_topics() -> str:
-    """Every topic the node publishes (and the replay writes), from outputs.OUTPUTS."""
+    """Return every topic the node publishes (and the replay writes), from outputs.OUTPUTS."""
     missing = set(outputs.OUTPUTS) - set(OUTPUT_MEANING)
     if missing:
         raise SystemExit(f"scripts/doc_tables.py: say what {sorted(missing)} carries in "
@@ -246,7 +247,7 @@ def statuses() -> str:
 
 
 def status_keys() -> str:
-    """The key names of the status values, in order (``rejected <kind>`` per kind)."""
+    """Return the key names of the status values, in order (``rejected <kind>`` per kind)."""
     t, now = _s_rejected()
     keys = [key for key, _ in t.status(now).values]
     return ", ".join(f"`{k}`" for k in keys) + "\n"
@@ -276,13 +277,13 @@ def render(text: str) -> str:
 
 
 def stale_files() -> list[Path]:
-    """The doc files whose generated blocks differ from what the code renders now."""
+    """Return the doc files whose generated blocks differ from what the code renders now."""
     return [p for p in doc_files() if p.is_file()
             and render(p.read_text(encoding="utf-8")) != p.read_text(encoding="utf-8")]
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument("--check", action="store_true",
                         help="change nothing; exit 1 if a block is out of date")
     args = parser.parse_args(argv)

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Write the bundled sample installation recording, data/sample_installation/.
+"""
+Write the bundled sample installation recording, data/sample_installation/.
 
 A synthetic installation from the project's drop simulator
 (``anchor_predictor.sim.drop``), recorded as ``ros2 bag record`` would record the
@@ -27,7 +28,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from anchor_predictor import bags
+from anchor_predictor import bags  # noqa: E402
 
 from anchor_predictor.sim import drop as drop_simulation  # noqa: E402
 from anchor_predictor.physics.parameters import default_params_path, load_parameters  # noqa: E402
@@ -78,11 +79,11 @@ message arrives and with the site's soil after it. Seeds: noise {seed}, latency
 ```bash
 anchor-replay data/sample_installation/mcap --out /tmp/replayed --plot /tmp/replay.png
 ```
-"""
+"""  # noqa: E501 (the markdown table rows are one line each)
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument("--out", type=Path, default=ROOT / "data" / "sample_installation")
     parser.add_argument("--force", action="store_true", help="replace existing bags")
     args = parser.parse_args(argv)
