@@ -124,6 +124,8 @@ def main() -> int:
     parser.add_argument("--duration", type=float, default=10.0, help="s of load")
     parser.add_argument("--warmup", type=float, default=2.0, help="s of load before")
     parser.add_argument("--json", action="store_true", help="print JSON only")
+    parser.add_argument("--params-file", type=Path, default=REPO / "config" / "params.yaml",
+                        help="node parameters (e.g. with uncertainty.* for the band)")
     args = parser.parse_args()
     sys.setswitchinterval(0.0005)  # as the node does: the receiving thread must not wait
 
@@ -131,7 +133,7 @@ def main() -> int:
     log = tempfile.NamedTemporaryFile("w", prefix="anchor_bench_node_", suffix=".log",
                                       delete=False)
     node_proc = subprocess.Popen([str(script), "--ros-args", "--params-file",
-                                  str(REPO / "config" / "params.yaml")],
+                                  str(args.params_file)],
                                  stdout=log, stderr=subprocess.STDOUT)
     rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
     node = rclpy.create_node("anchor_benchmark")
@@ -241,6 +243,10 @@ def main() -> int:
         "node_rss_mib_end": round(rss_end, 1),
         "node_exit_status": code,
     }
+    if "bands_computed" in after:   # a band asked for (uncertainty.parameters)
+        result["bands_computed"] = int(after["bands_computed"]) - int(
+            before.get("bands_computed") or 0)
+        result["band_compute_ms_last"] = float(after["band_compute_time (ms)"])
     result.update(stage_times())
     stages = sum(result[k] for k in ("stage_ms_input_handling", "stage_ms_prediction",
                                      "stage_ms_build_profile_and_path"))

@@ -16,6 +16,7 @@ Run: ``anchor_predictor_node --ros-args --params-file config/params.yaml``.
 
 from __future__ import annotations
 
+import dataclasses
 import gc
 import sys
 import threading
@@ -51,6 +52,8 @@ from anchor_predictor.physics.prediction import PredictionError  # noqa: E402
 from anchor_predictor.ros.callbacks import OUR_NAMES  # noqa: E402
 from anchor_predictor.ros.callbacks import ParameterCallbacks  # noqa: E402
 from anchor_predictor.ros.callbacks import guarded as _guarded  # noqa: E402
+from anchor_predictor.ros.band_worker import BandWorker  # noqa: E402
+from anchor_predictor.ros.plan_worker import PlanWorker  # noqa: E402
 from anchor_predictor.ros.descriptors import (as_declared_type, declarations,  # noqa: E402
                                               format_value, model_parameter)
 from anchor_predictor.ros.messages import diagnostic_array  # noqa: E402
@@ -133,6 +136,13 @@ class PredictorNode(ParameterCallbacks, Node):
                                              self._periodic_status)
         self._worker = threading.Thread(target=self._work, name="anchor_predictor_worker")
         self._worker.start()
+        # The band (uncertainty.parameters non-empty): a worker and latched topics.
+        self._band = BandWorker(self, lambda: self.tracker.settings.frame_id,
+                                lambda: self._publish_status(force=True), self._worker_log)
+        # The drop plan (plan.target_depth > 0): recomputed when parameters change.
+        self._plan = PlanWorker(self, lambda: self._publish_status(force=True),
+                                self._worker_log)
+        self._plan.update(params, settings)
         self.get_logger().info(
             "ready: anchor.mass {:g} kg, anchor.length {:g} m, soil.strength_gradient {:g} "
             "Pa/m; subscribed to {}, {}, {}".format(
@@ -260,6 +270,8 @@ class PredictorNode(ParameterCallbacks, Node):
                 self._worker_log(f"publishing failed: {exc}")
         self.tracker.done(request, prediction, compute_s=compute_s)
         self._publish_status()
+        # After the point prediction is out: the band worker takes the newest state.
+        self._band.offer(request)
 
     def _worker_log(self, text: str) -> None:
         if not self.tracker.stopped:
@@ -298,6 +310,10 @@ class PredictorNode(ParameterCallbacks, Node):
         with self._diag_lock:
             now = self._now_ns()
             status = self.tracker.status(now)
+            extra = self._band.values() + self._plan.values(self.tracker.settings,
+                                                            self._hang_height())
+            if extra:
+                status = dataclasses.replace(status, values=tuple(status.values) + extra)
             if not self._status_gate.admit(status, force):
                 return
             array = diagnostic_array(outputs.status_fields(
@@ -308,12 +324,19 @@ class PredictorNode(ParameterCallbacks, Node):
                 if not self.tracker.stopped:
                     raise
 
+    def _hang_height(self) -> float | None:
+        """The measured height of the last state predicted from, while above the soil."""
+        result = self.tracker.last_result
+        return None if result is None else result.request.drop_height
+
     # -- life cycle --------------------------------------------------------------
 
     def close(self, timeout: float = 1.0) -> None:
         """Stop and join the worker, then destroy the node."""
         self.tracker.stop()
         self._worker.join(timeout)
+        self._band.close(timeout)
+        self._plan.close(timeout)
         self.destroy_node()
 
 
