@@ -10,7 +10,8 @@ Each table sits in a markdown file between the marker lines
 and is rendered here from the source of truth: the parameter schema
 (``anchor_predictor.physics.parameters.SCHEMA``), the node settings
 (``anchor_predictor.tracking`` ``SETTING_SPECS``, ``node.frame_id``), the output contract
-(``anchor_predictor.tracking.outputs.OUTPUTS``) and the diagnostic statuses, which are
+(``anchor_predictor.tracking.outputs.OUTPUTS``, and the on-demand topics of
+``tracking.band.BAND_OUTPUTS`` and ``tracking.plan.PLAN_OUTPUTS``) and the diagnostic statuses, which are
 produced by driving the pure ``Tracker`` into each situation and reading its ``status()``.
 
     python scripts/doc_tables.py           # rewrite the blocks in README.md and docs/*.md
@@ -33,6 +34,8 @@ if str(REPO) not in sys.path:  # run as a script from a source tree
 from anchor_predictor.physics.parameters import (SCHEMA, ParameterSpec,  # noqa: E402
                                                  read_parameter_file)
 from anchor_predictor.tracking import outputs  # noqa: E402
+from anchor_predictor.tracking import band as band_outputs  # noqa: E402
+from anchor_predictor.tracking import plan as plan_outputs  # noqa: E402
 from anchor_predictor import tracking  # noqa: E402
 from anchor_predictor.tracking.health import REJECTION_HOLD_S  # noqa: E402
 
@@ -117,14 +120,36 @@ def _qos(spec: outputs.QosSpec) -> str:
             + f", depth {spec.depth}")
 
 
-def output_topics() -> str:
-    """Every topic the node publishes (and the replay writes), from outputs.OUTPUTS."""
-    missing = set(outputs.OUTPUTS) - set(OUTPUT_MEANING)
+# The topics created on demand, outside OUTPUTS: what each carries, and when it exists.
+BAND_WHEN = "created at the first band (`uncertainty.parameters` non-empty); "
+OPTIONAL_MEANING = {
+    **{topic: BAND_WHEN + f"P{topic[-2:]} of the predicted tip depth at rest (m)"
+       for topic in band_outputs.FINAL_DEPTH_TOPICS},
+    band_outputs.PROFILE_BAND_TOPIC: BAND_WHEN + "per depth of the band's grid: "
+                                     "positions the depth (m, 3 times), velocities the "
+                                     "P10/P50/P90 speeds (m/s); joints "
+                                     + "/".join(band_outputs.BAND_JOINTS),
+    plan_outputs.RECOMMENDED_DROP_HEIGHT_TOPIC: "created when `plan.target_depth` > 0: "
+                                                "release height of the tip above the "
+                                                "mudline (m) for the plan; NaN when "
+                                                "unreachable or the plan is switched off",
+}
+
+
+def _rows(contract: dict, meaning: dict) -> list[list[str]]:
+    missing = set(contract) - set(meaning)
     if missing:
-        raise SystemExit(f"scripts/doc_tables.py: say what {sorted(missing)} carries in "
-                         "OUTPUT_MEANING")
-    rows = [[f"`{topic}`", f"`{kind}`", _qos(qos), OUTPUT_MEANING[topic]]
-            for topic, (kind, qos) in outputs.OUTPUTS.items()]
+        raise SystemExit(f"scripts/doc_tables.py: say what {sorted(missing)} carries")
+    return [[f"`{topic}`", f"`{kind}`", _qos(qos), meaning[topic]]
+            for topic, (kind, qos) in contract.items()]
+
+
+def output_topics() -> str:
+    """Every topic the node publishes (and the replay writes): outputs.OUTPUTS, then the
+    on-demand band and plan topics (band.BAND_OUTPUTS, plan.PLAN_OUTPUTS)."""
+    rows = (_rows(outputs.OUTPUTS, OUTPUT_MEANING)
+            + _rows(band_outputs.BAND_OUTPUTS, OPTIONAL_MEANING)
+            + _rows(plan_outputs.PLAN_OUTPUTS, OPTIONAL_MEANING))
     return _table(["topic (out)", "type", "QoS", "carries"], rows)
 
 
@@ -204,7 +229,7 @@ def _s_not_paired():
     t = _tracker()
     t.speed(1 * NS, 0.0, now_ns=1 * NS)
     t.height(1 * NS + NS // 5, 30.0, now_ns=1 * NS + NS // 5)
-    return t, 1 * NS + NS // 5
+    return t, 1 * NS + 3 * NS // 10     # node.max_skew after the height: the wait is over
 
 
 # (situation, when): in the order the status method decides.
@@ -220,8 +245,11 @@ STATUS_SITUATIONS = (
                          "dead-reckoned tip is still above the mudline"),
     (_s_dead_reckoning_stopped, "a gap in the speed samples stopped the dead reckoning; "
                                 "until the next height"),
-    (_s_not_paired, "no speed sample near the (fresh) height's stamp; a stale height shows "
-                    "as `no fresh drop_height` above, whatever the IMU rate"),
+    (_s_not_paired, "no speed sample within `node.max_skew` of the (fresh) height's stamp, "
+                    "once `node.max_skew` of node time has passed since the height (or a "
+                    "later speed sample came and none is that near); before that the "
+                    "height waits silently. A stale height shows as `no fresh "
+                    "drop_height` above"),
     (_s_waiting_prediction, "a state is pending, no prediction has finished yet"),
     (_s_predicting, "the last prediction is from a paired altimeter height and speed"),
     (_s_in_soil, "the last prediction is from a dead-reckoned state in the soil: normal "
