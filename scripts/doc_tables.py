@@ -8,11 +8,12 @@ Each table sits in a markdown file between the marker lines
     <!-- END generated: NAME -->
 
 and is rendered here from the source of truth: the parameter schema
-(``anchor_predictor.physics.parameters.SCHEMA``), the node settings
+(``anchor_predictor.physics.parameters.SCHEMA``), the band's settings
+(``UNCERTAINTY_SCHEMA``), the node settings
 (``anchor_predictor.tracking`` ``SETTING_SPECS``, ``node.frame_id``), the output contract
 (``anchor_predictor.tracking.outputs.OUTPUTS``, and the on-demand topics of
-``tracking.band.BAND_OUTPUTS`` and ``tracking.plan.PLAN_OUTPUTS``) and the diagnostic statuses, which are
-produced by driving the pure ``Tracker`` into each situation and reading its ``status()``.
+``tracking.band.BAND_OUTPUTS`` and ``tracking.plan.PLAN_OUTPUTS``) and the diagnostic
+statuses, which are produced by driving the pure ``Tracker`` into each situation and reading its ``status()``.
 
     python scripts/doc_tables.py           # rewrite the blocks in README.md and docs/*.md
     python scripts/doc_tables.py --check   # exit 1 if any block differs (what test_docs does)
@@ -31,8 +32,8 @@ REPO = Path(__file__).resolve().parents[1]
 if str(REPO) not in sys.path:  # run as a script from a source tree
     sys.path.insert(0, str(REPO))
 
-from anchor_predictor.physics.parameters import (SCHEMA, ParameterSpec,  # noqa: E402
-                                                 read_parameter_file)
+from anchor_predictor.physics.parameters import (SCHEMA, UNCERTAINTY_SCHEMA,  # noqa: E402
+                                                 ParameterSpec, read_parameter_file)
 from anchor_predictor.tracking import outputs  # noqa: E402
 from anchor_predictor.tracking import band as band_outputs  # noqa: E402
 from anchor_predictor.tracking import plan as plan_outputs  # noqa: E402
@@ -85,6 +86,31 @@ def parameters() -> str:
                    "meaning"], rows)
 
 
+def site_profile() -> str:
+    """The site-profile parameters of the schema (soil.profile_*, soil.strength_scale)."""
+    bundled = _bundled()
+    rows = [[f"`{s.name}`", s.unit or "-", _default(s), _value(bundled.get(s.name)),
+             s.allowed(), s.description] for s in SCHEMA
+            if s.name.startswith("soil.profile_") or s.name == "soil.strength_scale"]
+    return _table(["name", "unit", "default", "config/params.yaml", "allowed", "meaning"],
+                  rows)
+
+
+def plan_settings() -> str:
+    """The node's drop-plan settings (plan.*) of SETTING_SPECS."""
+    rows = [[f"`{s.name}`", s.unit or "-", _default(s), s.allowed(), s.description]
+            for s in tracking.SETTING_SPECS if s.name.startswith("plan.")]
+    return _table(["name", "unit", "default", "allowed", "meaning"], rows)
+
+
+def uncertainty() -> str:
+    """The band's settings (uncertainty.*): not in SCHEMA, but carried with the model."""
+    bundled = _bundled()
+    rows = [[f"`{s.name}`", _default(s), _value(bundled.get(s.name)), s.allowed(),
+             s.description] for s in UNCERTAINTY_SCHEMA]
+    return _table(["name", "default", "config/params.yaml", "allowed", "meaning"], rows)
+
+
 def settings() -> str:
     """The node's own settings (node.*), and use_sim_time."""
     bundled = _bundled()
@@ -125,14 +151,15 @@ BAND_WHEN = "created at the first band (`uncertainty.parameters` non-empty); "
 OPTIONAL_MEANING = {
     **{topic: BAND_WHEN + f"P{topic[-2:]} of the predicted tip depth at rest (m)"
        for topic in band_outputs.FINAL_DEPTH_TOPICS},
-    band_outputs.PROFILE_BAND_TOPIC: BAND_WHEN + "per depth of the band's grid: "
-                                     "positions the depth (m, 3 times), velocities the "
-                                     "P10/P50/P90 speeds (m/s); joints "
-                                     + "/".join(band_outputs.BAND_JOINTS),
-    plan_outputs.RECOMMENDED_DROP_HEIGHT_TOPIC: "created when `plan.target_depth` > 0: "
-                                                "release height of the tip above the "
-                                                "mudline (m) for the plan; NaN when "
-                                                "unreachable or the plan is switched off",
+    band_outputs.PROFILE_BAND_TOPIC: (BAND_WHEN + "per depth of the band's grid: "
+                                      "positions the depth (m, 3 times), velocities the "
+                                      "P10/P50/P90 speeds (m/s); joints "
+                                      + "/".join(band_outputs.BAND_JOINTS)),
+    plan_outputs.RECOMMENDED_DROP_HEIGHT_TOPIC: ("created with the first plan "
+                                                 "(`plan.target_depth` > 0): release "
+                                                 "height of the tip above the mudline (m) "
+                                                 "for the plan; NaN when unreachable or "
+                                                 "the plan is switched off"),
 }
 
 
@@ -283,6 +310,9 @@ def status_keys() -> str:
 TABLES = {
     "parameters": parameters,
     "settings": settings,
+    "uncertainty": uncertainty,
+    "site_profile": site_profile,
+    "plan_settings": plan_settings,
     "output_topics": output_topics,
     "statuses": statuses,
     "status_keys": status_keys,

@@ -126,3 +126,13 @@ def test_readme_example_is_the_real_output():
     assert run.returncode == 0, run.stderr
     assert run.stdout == shown, ("README's anchor-predict output is not what it prints "
                                  "now: paste the new output")
+
+
+def test_output_table_lists_the_on_demand_topics():
+    """The generated output table has every topic of OUTPUTS, BAND_OUTPUTS and
+    PLAN_OUTPUTS with its type: the band and plan topics are created outside OUTPUTS."""
+    from anchor_predictor.tracking import band, outputs, plan
+    table = _doc_tables().output_topics()
+    for contract in (outputs.OUTPUTS, band.BAND_OUTPUTS, plan.PLAN_OUTPUTS):
+        for topic, (kind, _) in contract.items():
+            assert f"| `{topic}` | `{kind}` |" in table, topic
