@@ -13,7 +13,8 @@ and is rendered here from the source of truth: the parameter schema
 (``anchor_predictor.tracking`` ``SETTING_SPECS``, ``node.frame_id``), the output contract
 (``anchor_predictor.tracking.outputs.OUTPUTS``, and the on-demand topics of
 ``tracking.band.BAND_OUTPUTS`` and ``tracking.plan.PLAN_OUTPUTS``) and the diagnostic
-statuses, which are produced by driving the pure ``Tracker`` into each situation and reading its ``status()``.
+statuses, which are produced by driving the pure ``Tracker`` into each situation and
+reading its ``status()``.
 
     python scripts/doc_tables.py           # rewrite the blocks in README.md and docs/*.md
     python scripts/doc_tables.py --check   # exit 1 if any block differs (what test_docs does)
