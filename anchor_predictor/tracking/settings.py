@@ -36,7 +36,7 @@ SETTING_SPECS: tuple[ParameterSpec, ...] = (
     ParameterSpec("node.diagnostic_period", "s", "Period of the /diagnostics status "
                   "(it is also published on every change of level or message).", 1.0,
                   minimum=0.01, maximum=60.0),
-    # Gates and rest (docs/tracking_rules.md gives the reasons for the defaults).
+    # Gates and rest (docs/ros_interface.md, "Input rules", gives the reasons).
     ParameterSpec("node.max_acceleration", "m/s^2", "Largest physically possible "
                   "acceleration of the anchor: a speed change faster than this (plus "
                   "node.speed_noise) is an outlier and refused; it also bounds the height "

@@ -7,7 +7,7 @@ heights and speeds as floats, soil updates as text. The tracker validates every 
 pairs height with speed, notices backward time jumps, keeps the one newest prediction
 request (counting the ones it supersedes) and reports health.
 
-Rules (also in docs/tracking_rules.md):
+Rules (also in docs/ros_interface.md, "Input rules"):
 
 * a prediction needs a drop height; the newest accepted height is paired with the
   accepted speed sample whose stamp is nearest to the height's, if the two stamps are
