@@ -2,7 +2,8 @@
 Plausibility gates on the tracker's inputs.
 
 Plausibility gates: measurements the anchor cannot physically produce are refused as
-inputs before they reach the state (docs/ros_interface.md, "Input rules", gives the defaults' reasons).
+inputs before they reach the state (docs/ros_interface.md, "Input rules", gives the
+defaults' reasons).
 
 * **Limits of the model's domain** (no earlier sample needed): a range above
   ``MAX_HEIGHT_M`` (12 km: no seabed is that deep, the deepest ocean is about 11 km) and a
