@@ -444,7 +444,16 @@ def make_parameters(values: Mapping[str, Any]) -> Parameters:
 
 
 # The file format (ROS 2 parameter YAML) lives in parameter_files; its names are part of
-# this module's interface, as they were before the split.
-from .parameter_files import (ROS_ONLY_PREFIXES, default_params_path, flatten,  # noqa: E402,F401
-                              load_parameters, load_yaml, model_values,
-                              parameters_from_yaml_text, read_parameter_file)
+# this module's interface, as they were before the split. Resolved on first use
+# (PEP 562), since parameter_files itself imports this module.
+_FILE_NAMES = frozenset({"ROS_ONLY_PREFIXES", "default_params_path", "flatten",
+                         "load_parameters", "load_yaml", "model_values",
+                         "parameters_from_yaml_text", "read_parameter_file"})
+
+
+def __getattr__(name: str):
+    """Return a name of the file format from parameter_files."""
+    if name in _FILE_NAMES:
+        from . import parameter_files
+        return getattr(parameter_files, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
