@@ -1,0 +1,22 @@
+"""Site learning: calibrate soil and anchor parameters from earlier drops (issue 12).
+
+A pure layer above physics, tracking and replay (no rclpy, no matplotlib): records of
+drops from recordings or tables (:mod:`.records`), the error model (:mod:`.noise`), the
+weighted least-squares fit with its identifiability rule (:mod:`.fit`), the calibrated
+file, JSON, leave-one-out and next-drop band (:mod:`.report`), and synthetic drops with
+known parameters (:mod:`.synthetic`). The command line is ``anchor-calibrate``
+(:mod:`anchor_predictor.cli.calibrate`); the method is in docs/calibration.md.
+"""
+
+from .fit import FITTABLE, CalibrationError, DropFit, FitResult, compare, fit
+from .noise import Noise, NoiseError
+from .records import (DropRecord, RecordError, parse_drop_argument, read_table,
+                      record_from_bag, record_from_run)
+from .report import (DepthBand, as_json, calibrated_document, leave_one_out,
+                     predicted_depth, summary_lines, write_calibrated)
+
+__all__ = ["FITTABLE", "CalibrationError", "DepthBand", "DropFit", "DropRecord",
+           "FitResult", "Noise", "NoiseError", "RecordError", "as_json",
+           "calibrated_document", "compare", "fit", "leave_one_out", "parse_drop_argument",
+           "predicted_depth", "read_table", "record_from_bag", "record_from_run",
+           "summary_lines", "write_calibrated"]

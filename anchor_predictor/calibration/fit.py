@@ -1,0 +1,324 @@
+"""Weighted least squares of the model on recorded drops (``scipy.optimize.least_squares``).
+
+Residuals (measured minus predicted), whitened by the error model of :mod:`.noise`:
+
+* final depth: surveyed minus predicted final tip depth (over ``noise.depth``);
+* water phase: downward speed at each measured height, the prediction released at rest
+  from the record's release height;
+* impact: speed at the mudline;
+* soil: downward speed at each dead-reckoned depth (past the predicted rest the
+  predicted speed is 0).
+
+The speed residuals of a drop are whitened together (shared IMU bias and dead-reckoning
+error, errors-in-variables through the slope du/dd); the covariance is built from the
+slopes of a reference prediction and held fixed during a solve: first the site
+parameters, then (second pass) the first pass's estimates.
+
+The fit works on scaled unknowns z = theta / scale (scale: the site value, or a stated
+typical value where that is 0), bounded by the schema's range of each parameter. The
+covariance is (J^T J)^-1 of the whitened residuals at the optimum (multiplied by the
+reduced chi-square when ``error_scale="chi2"`` and that exceeds 1), from which the
+standard errors and the correlation matrix follow.
+
+Identifiability rule (docs/calibration.md): a fitted parameter is identifiable from the
+data when (a) it does not end at a bound of its range, (b) the column-scaled Jacobian
+has full column rank (singular values above RANK_RTOL of the largest) and (c) its
+relative standard error SE / |value| (SE / scale for a value of 0) is at most
+MAX_RELATIVE_SE. Parameters failing it are not reported: they are fixed at the site
+value, the others are refitted, and the result says which and why.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Sequence
+
+import numpy as np
+from scipy.optimize import least_squares
+
+from anchor_predictor.physics.parameters import SPECS, ParameterError, Parameters
+from anchor_predictor.physics.prediction import PredictionError, predict
+
+from .noise import Noise, Whitener
+from .records import DropRecord
+
+FITTABLE = ("soil.strength_scale", "soil.rate_parameter", "soil.adhesion_factor",
+            "soil.strength_gradient", "soil.mudline_strength", "anchor.drag_coefficient",
+            "anchor.added_mass_coefficient")
+# Scale of a parameter whose site value is 0 (only the mudline strength can be 0 and
+# still be fitted meaningfully; the others get a unit-order scale).
+TYPICAL = {"soil.mudline_strength": 1000.0, "soil.strength_gradient": 1000.0}
+MAX_RELATIVE_SE = 0.25
+RANK_RTOL = 1e-8
+BOUND_RTOL = 1e-6
+# Profile resolution of the predictions compared with the measurements.
+SAMPLES, WATER_SAMPLES = 801, 401
+
+
+class CalibrationError(ValueError):
+    """A calibration that cannot be made (one-line message)."""
+
+
+@dataclass
+class DropFit:
+    """One drop's comparison at a parameter set (arrays like the record's)."""
+
+    name: str
+    measured_final_depth: float | None
+    predicted_final_depth: float
+    predicted_impact_speed: float | None
+    water_residual: np.ndarray      # m/s, measured - predicted
+    impact_residual: float | None   # m/s
+    soil_residual: np.ndarray       # m/s
+    water_slope: np.ndarray         # 1/s, du/dd of the prediction at the points
+    impact_slope: float | None
+    soil_slope: np.ndarray
+    prediction: object = field(repr=False, default=None)
+
+    @property
+    def final_residual(self) -> float | None:
+        if self.measured_final_depth is None:
+            return None
+        return self.measured_final_depth - self.predicted_final_depth
+
+    @property
+    def path_residual(self) -> np.ndarray:
+        """Speed residuals along the path: water, impact, soil (the whitening order)."""
+        impact = [] if self.impact_residual is None else [self.impact_residual]
+        return np.concatenate([self.water_residual, impact, self.soil_residual])
+
+    def whitener(self, noise: Noise) -> Whitener:
+        impact = [] if self.impact_slope is None else [self.impact_slope]
+        return Whitener(noise, self.water_slope, np.concatenate([impact, self.soil_slope]))
+
+    def summary(self) -> dict:
+        def rms(a):
+            return float(np.sqrt(np.mean(a ** 2))) if a.size else None
+        return {"name": self.name, "measured_final_depth_m": self.measured_final_depth,
+                "predicted_final_depth_m": self.predicted_final_depth,
+                "final_depth_residual_m": self.final_residual,
+                "predicted_impact_speed_m_s": self.predicted_impact_speed,
+                "impact_speed_residual_m_s": self.impact_residual,
+                "water_speed_rms_residual_m_s": rms(self.water_residual),
+                "soil_speed_rms_residual_m_s": rms(self.soil_residual),
+                "water_points": int(self.water_residual.size),
+                "soil_points": int(self.soil_residual.size)}
+
+
+def _slope(prof, mask, depths, right=0.0):
+    """du/dd = a / u of the profile part ``mask`` at ``depths`` (1/s)."""
+    u = prof.speed[mask]
+    slope = prof.acceleration[mask] / np.maximum(u, 1e-3)
+    return np.interp(depths, prof.depth[mask], slope, right=right)
+
+
+def compare(params: Parameters, record: DropRecord) -> DropFit:
+    """The model on ``params`` against one record (PredictionError if it cannot)."""
+    pred = predict(params, samples=SAMPLES, water_samples=WATER_SAMPLES, **record.start)
+    prof = pred.profile
+    soil = prof.phase == "soil"
+    water = ~soil
+    water_res = water_slope = np.empty(0)
+    if record.water_height.size:
+        # Depth grows with time in the water: interpolate speed in depth.
+        predicted = np.interp(-record.water_height, prof.depth[water], prof.speed[water])
+        water_res = record.water_speed - predicted
+        water_slope = _slope(prof, water, -record.water_height)
+    impact_res = impact_slope = None
+    if record.measured_impact_speed is not None and pred.impact_speed is not None:
+        impact_res = record.measured_impact_speed - pred.impact_speed
+        impact_slope = float(_slope(prof, soil, 0.0))
+    soil_res = soil_slope = np.empty(0)
+    if record.soil_depth.size:
+        predicted = np.interp(record.soil_depth, prof.depth[soil], prof.speed[soil],
+                              right=0.0)
+        soil_res = record.soil_speed - predicted
+        soil_slope = _slope(prof, soil, record.soil_depth, right=-1e3)
+    return DropFit(record.name, record.final_depth, pred.final_depth, pred.impact_speed,
+                   water_res, impact_res, soil_res, water_slope, impact_slope, soil_slope,
+                   pred)
+
+
+def whitened(fits: Sequence[DropFit], noise: Noise,
+             whiteners: Sequence[Whitener]) -> np.ndarray:
+    """All residuals of all drops, whitened, in a fixed order (per drop: the final depth
+    over its noise, then the whitened path)."""
+    parts = []
+    for f, w in zip(fits, whiteners):
+        if f.final_residual is not None:
+            parts.append(np.array([f.final_residual / noise.depth]))
+        parts.append(w(f.path_residual))
+    return np.concatenate(parts) if parts else np.empty(0)
+
+
+def scale_of(name: str, base: Parameters) -> float:
+    value = float(base[name])
+    return abs(value) if value != 0.0 else TYPICAL.get(name, 1.0)
+
+
+def bounds_of(name: str, scale: float) -> tuple[float, float]:
+    spec = SPECS[name]
+    low = spec.minimum if spec.minimum is not None else -np.inf
+    high = spec.maximum if spec.maximum is not None else np.inf
+    if not spec.minimum_inclusive:
+        low = low + 1e-6 * scale
+    if not spec.maximum_inclusive:
+        high = high - 1e-6 * scale
+    return low / scale, high / scale
+
+
+@dataclass
+class FitResult:
+    """Estimates and their uncertainty (names in ``names`` order, SI units)."""
+
+    names: list[str]                 # asked for, in --fit order
+    estimate: dict[str, float]       # final values (site value for unidentified ones)
+    standard_error: dict[str, float | None]
+    correlation: np.ndarray          # in names order (nan for unidentified ones)
+    covariance: np.ndarray
+    identifiable: dict[str, bool]
+    reasons: dict[str, str]          # why a parameter is not identifiable
+    params: Parameters               # base with the identified values
+    base: Parameters
+    before: list[DropFit]
+    after: list[DropFit]
+    chi2: float
+    dof: int
+    evaluations: int
+    raw_estimate: dict[str, float] = field(default_factory=dict)  # first, joint fit
+
+    @property
+    def fitted(self) -> dict[str, float | None]:
+        return {n: (self.estimate[n] if self.identifiable[n] else None) for n in self.names}
+
+
+def _objective(names, scales, base, records, noise, whiteners, counter):
+    size = sum(w.size for w in whiteners) + sum(r.final_depth is not None for r in records)
+
+    def residuals(z):
+        counter[0] += 1
+        values = {n: float(zi * s) for n, zi, s in zip(names, z, scales)}
+        try:
+            params = base.updated(values)
+            return whitened([compare(params, r) for r in records], noise, whiteners)
+        except (PredictionError, ParameterError):
+            # A parameter set the model refuses: a large, finite misfit.
+            return np.full(size, 1e6)
+    return residuals
+
+
+def _solve(names, base, start, records, noise, counter, passes=2):
+    """least_squares on scaled unknowns from ``start``; the whitening is rebuilt from
+    the previous pass's estimate between passes."""
+    scales = np.array([scale_of(n, base) for n in names])
+    low, high = np.array([bounds_of(n, s) for n, s in zip(names, scales)]).T
+    z = np.clip(np.array([float(start[n]) for n in names]) / scales, low, high)
+    reference = start
+    for _ in range(passes):
+        whiteners = [f.whitener(noise) for f in (compare(reference, r) for r in records)]
+        fun = _objective(names, scales, base, records, noise, whiteners, counter)
+        sol = least_squares(fun, z, bounds=(low, high), method="trf", diff_step=1e-5,
+                            x_scale=1.0, xtol=1e-10, ftol=1e-10, gtol=1e-10, max_nfev=200)
+        z = sol.x
+        try:
+            reference = base.updated({n: float(zi * s) for n, zi, s in zip(names, z, scales)})
+        except ParameterError:
+            break
+    return sol, scales, low, high, whiteners
+
+
+def fit(base: Parameters, records: Sequence[DropRecord], names: Sequence[str],
+        noise: Noise = Noise(), error_scale: str = "fixed") -> FitResult:
+    """Fit ``names`` to ``records`` from the site parameters ``base`` (see module doc)."""
+    names = list(names)
+    for n in names:
+        if n not in FITTABLE:
+            raise CalibrationError(f"--fit {n}: cannot be fitted (fittable: "
+                                   f"{', '.join(FITTABLE)})")
+        if n not in SPECS:
+            raise CalibrationError(f"--fit {n}: not in this parameter schema")
+    if len(set(names)) != len(names):
+        raise CalibrationError("--fit: a parameter is named twice")
+    if error_scale not in ("fixed", "chi2"):
+        raise CalibrationError(f"error scale {error_scale!r}: must be fixed or chi2")
+    if not records:
+        raise CalibrationError("no drops to calibrate on")
+    m = sum(r.count for r in records)
+    if m < len(names):
+        raise CalibrationError(f"{m} measurements for {len(names)} fitted parameters: "
+                               "give more drops (or embedments) or fit fewer parameters")
+    try:
+        before = [compare(base, r) for r in records]
+    except PredictionError as exc:
+        raise CalibrationError(f"the site parameters cannot predict a drop: {exc}") from None
+    counter = [0]
+    free, reasons, raw = list(names), {}, {}
+    while True:
+        sol, scales, low, high, whiteners = _solve(free, base, base, records, noise,
+                                                   counter)
+        if not raw:
+            raw = {n: float(z * s) for n, z, s in zip(free, sol.x, scales)}
+        cov_z, rank, svals = _covariance(sol.jac)
+        chi2 = float(np.sum(sol.fun ** 2))
+        dof = max(m - len(free), 1)
+        if error_scale == "chi2":
+            cov_z = cov_z * max(1.0, chi2 / dof)
+        new = _unidentified(free, sol.x, scales, low, high, cov_z, rank, len(svals))
+        if not new:
+            break
+        # One at a time: the worst (a bound first, then the largest relative standard
+        # error) leaves, since it inflates the others' errors through the correlation.
+        worst = max(new, key=lambda n: new[n][0])
+        reasons[worst] = new[worst][1]
+        free = [n for n in free if n != worst]
+        if not free:
+            break
+    estimate = {n: float(base[n]) for n in names}
+    se: dict[str, float | None] = {n: None for n in names}
+    cov = np.full((len(names), len(names)), np.nan)
+    if free:
+        values = sol.x * scales
+        estimate.update({n: float(v) for n, v in zip(free, values)})
+        cov_free = cov_z * np.outer(scales, scales)
+        idx = [names.index(n) for n in free]
+        cov[np.ix_(idx, idx)] = cov_free
+        se.update({n: float(math.sqrt(max(cov_free[i, i], 0.0))) for i, n in enumerate(free)})
+    else:
+        chi2 = float(np.sum(whitened(before, noise, [f.whitener(noise) for f in before]) ** 2))
+        dof = m
+    sd = np.sqrt(np.diag(cov))
+    corr = cov / np.outer(sd, sd)
+    params = base.updated({n: estimate[n] for n in free})
+    after = [compare(params, r) for r in records]
+    return FitResult(names, estimate, se, corr, cov, {n: n in free for n in names},
+                     reasons, params, base, before, after, chi2, dof, counter[0], raw)
+
+
+def _covariance(jac: np.ndarray):
+    """(J^T J)^-1 by SVD (pseudo-inverse past the rank), its rank and singular values."""
+    _, s, vt = np.linalg.svd(jac, full_matrices=False)
+    keep = s > RANK_RTOL * (s[0] if s.size else 0.0)
+    inv = np.where(keep, 1.0 / np.where(keep, s, 1.0) ** 2, 0.0)
+    return (vt.T * inv) @ vt, int(keep.sum()), s
+
+
+def _unidentified(names, z, scales, low, high, cov_z, rank, n) -> dict[str, tuple]:
+    """{name: (severity, reason)} of the parameters the identifiability rule refuses."""
+    out = {}
+    for i, name in enumerate(names):
+        width = high[i] - low[i] if np.isfinite(high[i] - low[i]) else 1.0
+        if min(z[i] - low[i], high[i] - z[i]) <= BOUND_RTOL * max(width, 1.0):
+            side = "lower" if z[i] - low[i] <= high[i] - z[i] else "upper"
+            out[name] = (math.inf, f"ends at the {side} bound of its range "
+                                   f"({z[i] * scales[i]:g})")
+            continue
+        rse = math.sqrt(max(cov_z[i, i], 0.0)) / (abs(z[i]) if z[i] else 1.0)
+        if rse > MAX_RELATIVE_SE:
+            out[name] = (rse, f"relative standard error {100 * rse:.0f} % > "
+                              f"{100 * MAX_RELATIVE_SE:.0f} %")
+    if rank < n and not out:
+        # A null direction of the Jacobian: every parameter in it is unconstrained.
+        out = {name: (1e300, "the data do not constrain it (rank-deficient Jacobian)")
+               for name in names}
+    return out

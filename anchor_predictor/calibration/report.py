@@ -1,0 +1,194 @@
+"""What a calibration gives back: the calibrated site file, the JSON object, the text
+summary, the prediction of a next drop with its uncertainty, and leave-one-out.
+
+The calibrated file is the site file with the identified values and an ``uncertainty.*``
+block (the band settings of the schema, docs/uncertainty.md) whose coefficients of
+variation are the posterior standard errors over the values. The schema's band varies
+each parameter independently (lognormal), so the posterior correlations are not carried
+into the band; they are reported (``correlation``) and used by :func:`predicted_depth`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+import yaml
+
+from anchor_predictor.physics import parameters as schema
+from anchor_predictor.physics.parameters import NODE_NAME, Parameters, load_yaml
+from anchor_predictor.physics.prediction import predict
+
+from .fit import FitResult, fit
+from .noise import Noise
+from .records import DropRecord
+
+Z90 = 1.2815515655446004   # standard normal quantile of 0.9: P10/P90 = mean -/+ Z90 sd
+
+
+def uncertainty_names() -> tuple[str, ...]:
+    """Parameters the schema's band can vary (empty: this schema has no uncertainty.*)."""
+    if "uncertainty.parameters" not in getattr(schema, "ALL_SPECS", {}):
+        return ()
+    return tuple(getattr(schema, "UNCERTAINTY_VARIABLE", ()))
+
+
+def posterior_cov(result: FitResult) -> dict[str, float]:
+    """{name: SE / value} of the identified parameters the band can vary (value > 0)."""
+    allowed = uncertainty_names()
+    return {n: result.standard_error[n] / result.estimate[n] for n in result.names
+            if result.identifiable[n] and n in allowed and result.estimate[n] > 0.0}
+
+
+def calibrated_document(site_file: str | Path, result: FitResult) -> dict:
+    """The site file's YAML document with the fitted values and the uncertainty block."""
+    document = load_yaml(Path(site_file).read_text(encoding="utf-8"))
+    keys = [k for k in document if isinstance(document.get(k), dict)
+            and "ros__parameters" in document[k]]
+    own = [k for k in keys if k.strip("/") == NODE_NAME]
+    section = document[(own or keys)[0]]["ros__parameters"]
+    for name in result.names:
+        if result.identifiable[name]:
+            group, _, leaf = name.partition(".")
+            section.setdefault(group, {})[leaf] = float(result.estimate[name])
+    cov = posterior_cov(result)
+    if cov and uncertainty_names():
+        block = section.setdefault("uncertainty", {})
+        prior = dict(zip(block.get("parameters", []) or [], block.get("cov", []) or []))
+        prior.update(cov)
+        block["parameters"] = list(prior)
+        block["cov"] = [float(v) for v in prior.values()]
+    return document
+
+
+def write_calibrated(site_file: str | Path, result: FitResult, out: str | Path) -> None:
+    """Write the calibrated site file (a ROS 2 parameter file the node reads)."""
+    header = ["# Calibrated by anchor-calibrate from " + str(site_file),
+              "# fitted: " + ", ".join(
+                  f"{n} = {result.estimate[n]:.6g} +/- {result.standard_error[n]:.2g}"
+                  if result.identifiable[n] else f"{n} not identifiable (site value kept)"
+                  for n in result.names)]
+    if not uncertainty_names():
+        header.append("# (this schema has no uncertainty.* block: no band settings written)")
+    text = yaml.safe_dump(calibrated_document(site_file, result), sort_keys=False,
+                          default_flow_style=False)
+    Path(out).write_text("\n".join(header) + "\n" + text, encoding="utf-8")
+
+
+@dataclass(frozen=True)
+class DepthBand:
+    """A predicted final depth with its parameter uncertainty (linearised, m)."""
+
+    final_depth: float
+    standard_error: float
+
+    @property
+    def p10(self) -> float:
+        return self.final_depth - Z90 * self.standard_error
+
+    @property
+    def p90(self) -> float:
+        return self.final_depth + Z90 * self.standard_error
+
+
+def predicted_depth(result: FitResult, record: DropRecord) -> DepthBand:
+    """Final depth of ``record``'s start on the fitted parameters, with the standard error
+    from the posterior covariance (delta method: g^T C g, g by central differences)."""
+    params = result.params
+    depth = predict(params, **record.start).final_depth
+    free = [n for n in result.names if result.identifiable[n]]
+    if not free:
+        return DepthBand(depth, 0.0)
+    idx = [result.names.index(n) for n in free]
+    cov = result.covariance[np.ix_(idx, idx)]
+    grad = np.empty(len(free))
+    for i, name in enumerate(free):
+        step = 1e-3 * max(abs(result.estimate[name]), 1e-6)
+        hi = predict(params.updated({name: result.estimate[name] + step}), **record.start)
+        lo = predict(params.updated({name: result.estimate[name] - step}), **record.start)
+        grad[i] = (hi.final_depth - lo.final_depth) / (2 * step)
+    return DepthBand(depth, float(math.sqrt(max(grad @ cov @ grad, 0.0))))
+
+
+def leave_one_out(base: Parameters, records: Sequence[DropRecord], names: Sequence[str],
+                  noise: Noise = Noise(), error_scale: str = "fixed") -> list[dict]:
+    """Refit without each drop that has a surveyed embedment; predict it."""
+    rows = []
+    for i, held in enumerate(records):
+        if held.final_depth is None:
+            continue
+        rest = [r for j, r in enumerate(records) if j != i]
+        result = fit(base, rest, names, noise, error_scale)
+        band = predicted_depth(result, held)
+        rows.append({"name": held.name, "measured_final_depth_m": held.final_depth,
+                     "predicted_final_depth_m": band.final_depth,
+                     "error_m": band.final_depth - held.final_depth,
+                     "standard_error_m": band.standard_error,
+                     "p10_m": band.p10, "p90_m": band.p90,
+                     "site_prediction_m": predict(base, **held.start).final_depth,
+                     "fitted": result.fitted})
+    return rows
+
+
+def _clean(value):
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def as_json(result: FitResult, loo: list[dict] | None = None) -> dict:
+    """Everything as one JSON-serialisable object (see the CLI doc for the keys)."""
+    corr = [[_clean(float(v)) for v in row] for row in result.correlation]
+    drops = []
+    for b, a in zip(result.before, result.after):
+        row = a.summary()
+        row["site_predicted_final_depth_m"] = b.predicted_final_depth
+        row["site_final_depth_residual_m"] = b.final_residual
+        drops.append(row)
+    out = {"fitted": result.fitted, "standard_error": result.standard_error,
+           "correlation": corr, "identifiable": result.identifiable,
+           "not_identifiable_because": result.reasons,
+           "site_values": {n: float(result.base[n]) for n in result.names},
+           "joint_estimate": result.raw_estimate,
+           "chi2": result.chi2, "degrees_of_freedom": result.dof,
+           "model_evaluations": result.evaluations, "drops": drops,
+           "uncertainty_cov": posterior_cov(result)}
+    if loo is not None:
+        out["leave_one_out"] = loo
+    return out
+
+
+def summary_lines(result: FitResult) -> list[str]:
+    """A readable report of the fit."""
+    lines = [f"{'parameter':<30} {'site':>11} {'fitted':>11} {'std err':>10} {'rel':>7}"]
+    for n in result.names:
+        site = float(result.base[n])
+        if result.identifiable[n]:
+            value, se = result.estimate[n], result.standard_error[n]
+            rel = f"{100 * se / abs(value):6.1f}%" if value else "   -"
+            lines.append(f"{n:<30} {site:>11.5g} {value:>11.5g} {se:>10.3g} {rel:>7}")
+        else:
+            lines.append(f"{n:<30} {site:>11.5g} {'--':>11} {'--':>10} {'':>7}  "
+                         "NOT IDENTIFIABLE")
+    if len(result.names) > 1:
+        lines.append("correlation (fit order): " + "; ".join(
+            " ".join("  nan" if not np.isfinite(v) else f"{v:+.2f}" for v in row)
+            for row in result.correlation))
+    lines.append(f"chi2 {result.chi2:.1f} for {result.dof} degrees of freedom, "
+                 f"{result.evaluations} model evaluations")
+    lines.append(f"{'drop':<28} {'surveyed':>9} {'site':>9} {'fitted':>9} {'resid':>8} "
+                 f"{'water rms':>9} {'soil rms':>9}")
+    for b, a in zip(result.before, result.after):
+        s = a.summary()
+
+        def f(v, fmt):
+            return format(v, fmt) if v is not None else "-"
+        lines.append(f"{a.name:<28} {f(a.measured_final_depth, '9.3f')} "
+                     f"{b.predicted_final_depth:9.3f} {a.predicted_final_depth:9.3f} "
+                     f"{f(a.final_residual, '+8.3f')} "
+                     f"{f(s['water_speed_rms_residual_m_s'], '9.3f')} "
+                     f"{f(s['soil_speed_rms_residual_m_s'], '9.3f')}")
+    return lines

@@ -1,0 +1,89 @@
+"""Synthetic installations with known parameters, for the truth tests, the coverage
+study and the bundled synthetic field (``scripts/make_synthetic_field.py``).
+
+A drop is simulated by :func:`anchor_predictor.sim.drop.simulate_drop` (the model on
+the true parameters, altimeter and IMU noise on), recorded as a rosbag2 bag WITHOUT a
+``/soil`` message (a field recording carries only the sensors, and a soil message would
+override the calibrated soil on replay), replayed through the node's tracker and turned
+into a :class:`~.records.DropRecord`; the surveyed embedment is the true final depth
+plus Gaussian survey noise.
+"""
+
+from __future__ import annotations
+
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from anchor_predictor.physics.parameters import Parameters
+from anchor_predictor.physics.prediction import predict
+from anchor_predictor.sim import drop as drop_simulation
+
+from .records import DropRecord, record_from_bag
+
+# Sensor settings of the synthetic drops (those of the bundled sample installation but
+# a shorter hang, to keep the bags small).
+SENSORS = dict(altimeter_rate=10.0, imu_rate=20.0, altimeter_noise=0.05,
+               speed_noise=0.03, speed_drift=0.01, heave_amplitude=0.15,
+               heave_period=8.0, hang_time=2.0, rest_time=1.0, imu_offset=0.047)
+NOISE_FREE = dict(SENSORS, altimeter_noise=0.0, speed_noise=0.0, speed_drift=0.0,
+                  heave_amplitude=0.0)
+
+
+class _SensorsOnly:
+    """A simulated drop's events without the soil message (duck-types SimulatedDrop for
+    :func:`anchor_predictor.bags.write_simulated_drop`)."""
+
+    def __init__(self, drop):
+        self.drop = drop
+
+    def events(self):
+        return (e for e in self.drop.events() if e.topic != drop_simulation.TOPIC_SOIL)
+
+
+def write_drop_bag(truth: Parameters, drop_height: float, path: str | Path, *,
+                   seed: int = 0, sensors: dict | None = None, storage: str = "mcap",
+                   custom_data: dict | None = None, force: bool = False):
+    """Simulate one drop on ``truth`` and record its sensors at ``path``; returns the
+    :class:`~anchor_predictor.sim.drop.SimulatedDrop` (its truth)."""
+    from anchor_predictor.bags import write_simulated_drop
+
+    drop = drop_simulation.simulate_drop(truth, drop_height, seed=seed,
+                                         **(sensors or SENSORS))
+    write_simulated_drop(_SensorsOnly(drop), path, storage=storage, force=force,
+                         seed=seed + 1, custom_data=custom_data)
+    return drop
+
+
+def simulated_record(truth: Parameters, site: Parameters, drop_height: float, *,
+                     seed: int = 0, sensors: dict | None = None,
+                     survey_noise: float = 0.2, embedment: bool = True,
+                     folder: str | Path | None = None) -> tuple[DropRecord, float]:
+    """(record as the calibration reads it from the bag, true final depth m).
+
+    The bag is written under ``folder`` (a temporary one if None) and replayed on the
+    ``site`` parameters, as a crew would replay it before calibrating."""
+    rng = np.random.default_rng([seed, 99])
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(folder or tmp) / f"drop_{drop_height:g}m_seed{seed}"
+        drop = write_drop_bag(truth, drop_height, path, seed=seed, sensors=sensors,
+                              force=True)
+        surveyed = drop.final_depth + (rng.normal(0.0, survey_noise) if survey_noise else 0.0)
+        record = record_from_bag(path, site, final_depth=surveyed if embedment else None)
+    return record, drop.final_depth
+
+
+def table_records(truth: Parameters, starts, *, seed: int = 0, depth_noise: float = 0.2,
+                  kind: str = "drop_height") -> tuple[list[DropRecord], list[float]]:
+    """Final-depth-only records (as a --table gives them) for the starts (drop heights
+    in m or impact speeds in m/s): the true final depth plus Gaussian noise."""
+    rng = np.random.default_rng([seed, 7])
+    records, truths = [], []
+    for i, value in enumerate(starts):
+        depth = predict(truth, **{kind: float(value)}).final_depth
+        noisy = depth + (rng.normal(0.0, depth_noise) if depth_noise else 0.0)
+        records.append(DropRecord(f"{kind}={value:g}#{i}", final_depth=noisy,
+                                  **{kind: float(value)}))
+        truths.append(depth)
+    return records, truths

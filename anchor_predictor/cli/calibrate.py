@@ -1,0 +1,138 @@
+"""``anchor-calibrate``: calibrate a site's parameters from earlier drops.
+
+    anchor-calibrate --params-file SITE.yaml --fit NAME [NAME ...]
+                     (--drop BAG[=EMBEDMENT_M] ... | --table DROPS.csv)
+                     [--out CALIBRATED.yaml] [--json] [--plot PNG] [--loo]
+                     [noise options] [--error-scale fixed|chi2]
+
+Recordings (``--drop``) are replayed offline through the node's own tracker, as
+``anchor-replay`` does (no ROS graph), on the site file; the water-phase speed against
+height, the impact speed, the in-soil speed against dead-reckoned depth and the
+surveyed embedment (if given) are fitted by weighted least squares
+(anchor_predictor.calibration; method, error model and identifiability rule in
+docs/calibration.md). Exit status 0 success, 2 a usage error or unusable input, 1 an
+output that cannot be written.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Sequence
+
+from anchor_predictor.calibration import (FITTABLE, CalibrationError, Noise, NoiseError,
+                                          RecordError, as_json, fit, leave_one_out,
+                                          parse_drop_argument, read_table, record_from_bag,
+                                          summary_lines, write_calibrated)
+from anchor_predictor.calibration.fit import MAX_RELATIVE_SE
+from anchor_predictor.calibration.noise import DEFAULTS, UNITS
+from anchor_predictor.physics.parameters import ParameterError, default_params_path
+from anchor_predictor.tracking import load_config
+
+PROG = "anchor-calibrate"
+NOISE_HELP = {
+    "speed": "white noise of each IMU speed sample",
+    "bias": "IMU speed error common to a drop (integrated accelerometer bias)",
+    "height": "white noise of each altimeter reading",
+    "dead_reckoning": "dead-reckoned depth error common to a drop's soil points",
+    "depth_walk": "dead-reckoned depth error varying from point to point",
+    "depth": "surveyed final embedment (and --table final depths)",
+}
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog=PROG, description="Calibrate soil and anchor parameters from recorded drops "
+        "(rosbag2 bags replayed by the node's tracker) or a table of final depths, and "
+        "write a calibrated site file.",
+        epilog=f"Fittable: {', '.join(FITTABLE)}. Identifiability: a parameter is "
+        f"reported only if it is not at a bound, the Jacobian has full rank, and its "
+        f"standard error is at most {100 * MAX_RELATIVE_SE:.0f} %% of its value; "
+        "otherwise it is kept at the site value (warning) and the rest is refitted.")
+    p.add_argument("--params-file", type=Path, default=None,
+                   help="site parameter file (ROS 2 YAML; default the bundled one)")
+    p.add_argument("--fit", nargs="+", required=True, metavar="NAME",
+                   help="parameters to estimate")
+    src = p.add_mutually_exclusive_group(required=True)
+    src.add_argument("--drop", action="append", metavar="BAG[=EMBEDMENT_M]",
+                     help="a recorded installation and its surveyed final tip embedment "
+                          "(m); repeat for each drop")
+    src.add_argument("--table", type=Path, metavar="DROPS.csv",
+                     help="CSV: final_depth_m with impact_speed_m_s or drop_height_m")
+    p.add_argument("--out", type=Path, help="write the calibrated site file here")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--plot", type=Path, metavar="PNG",
+                   help="measured vs predicted speed-depth before/after, final depths")
+    p.add_argument("--loo", action="store_true",
+                   help="leave-one-out: refit without each drop and predict it")
+    p.add_argument("--error-scale", choices=("fixed", "chi2"), default="fixed",
+                   help="fixed: the stated noise is the truth (default); chi2: scale the "
+                        "covariance by the reduced chi-square when above 1")
+    for name, default in DEFAULTS.items():
+        p.add_argument("--" + name.replace("_", "-") + "-noise", type=float, default=default,
+                       dest=name + "_noise", metavar=UNITS[name].replace("/", "_"),
+                       help=f"1 sigma, {UNITS[name]}: {NOISE_HELP[name]} "
+                            f"(default {default:g})")
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return _run(args)
+    except (ParameterError, CalibrationError, RecordError, NoiseError) as exc:
+        print(f"{PROG}: error: {exc}", file=sys.stderr)
+        return 2
+
+
+def _run(args) -> int:
+    site_file = args.params_file or default_params_path()
+    params, settings, _ = load_config(args.params_file)
+    noise = Noise(**{n: getattr(args, n + "_noise") for n in DEFAULTS})
+    if args.table is not None:
+        records = read_table(args.table)
+    else:
+        records = []
+        for item in args.drop:
+            bag, embedment = parse_drop_argument(item)
+            records.append(record_from_bag(bag, params, settings, embedment))
+    result = fit(params, records, args.fit, noise, args.error_scale)
+    for name, reason in result.reasons.items():
+        print(f"{PROG}: warning: {name} is not identifiable from these drops ({reason}); "
+              f"no value reported, the site value {result.base[name]:g} is kept",
+              file=sys.stderr)
+    loo = leave_one_out(params, records, args.fit, noise, args.error_scale) \
+        if args.loo else None
+    try:
+        if args.out is not None:
+            write_calibrated(site_file, result, args.out)
+        if args.plot is not None:
+            from anchor_predictor.plots.calibration import plot_calibration
+            plot_calibration(result, records, args.plot)
+    except OSError as exc:
+        print(f"{PROG}: error: cannot write {exc.filename}: {exc.strerror}", file=sys.stderr)
+        return 1
+    if args.json:
+        print(json.dumps(as_json(result, loo), allow_nan=False))
+        return 0
+    print("\n".join(summary_lines(result)))
+    if loo is not None:
+        print("leave-one-out (refit without the drop, predict its final depth):")
+        print(f"{'drop':<28} {'surveyed':>9} {'predicted':>9} {'error':>8} "
+              f"{'P10':>8} {'P90':>8} {'site':>8}")
+        for row in loo:
+            print(f"{row['name']:<28} {row['measured_final_depth_m']:9.3f} "
+                  f"{row['predicted_final_depth_m']:9.3f} {row['error_m']:+8.3f} "
+                  f"{row['p10_m']:8.3f} {row['p90_m']:8.3f} {row['site_prediction_m']:8.3f}")
+        if loo:
+            rms = (sum(r["error_m"] ** 2 for r in loo) / len(loo)) ** 0.5
+            print(f"leave-one-out rms error {rms:.3f} m over {len(loo)} drops")
+    if args.out is not None:
+        print(f"wrote {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

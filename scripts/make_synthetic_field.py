@@ -1,0 +1,123 @@
+#!/usr/bin/env python3
+"""Write the bundled synthetic field, data/synthetic_field/: four recorded drops.
+
+Synthetic: each drop is the project's drop simulator (``anchor_predictor.sim.drop``) on
+a TRUE seabed and anchor that differ from the site file (data/synthetic_field/site.yaml,
+the bundled config/params.yaml's values) by tens of percent, recorded as the node's
+sensor inputs (``/drop_height``, ``/speed``; no ``/soil`` message) in mcap bags labelled
+synthetic in their metadata, with a surveyed tip embedment (the true final depth plus a
+0.2 m survey error, rounded to 0.1 m) in embedments.csv and the README. Deterministic.
+
+    .venv/bin/python scripts/make_synthetic_field.py [--out data/synthetic_field] [--force]
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import shutil
+import sys
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from anchor_predictor.calibration.synthetic import SENSORS, write_drop_bag  # noqa: E402
+from anchor_predictor.physics.parameters import SPECS, default_params_path, load_parameters  # noqa: E402
+
+# The truth of the field (the site file says 1500 Pa/m, 0.2, 0.4, 0.7).
+TRUTH = {"soil.strength_gradient": 1950.0, "soil.rate_parameter": 0.15,
+         "soil.adhesion_factor": 0.3, "anchor.drag_coefficient": 0.9}
+DROPS = [("drop1", 20.0, 11), ("drop2", 45.0, 12), ("drop3", 30.0, 13), ("drop4", 35.0, 14)]
+SURVEY_NOISE = 0.2   # m
+SURVEY_SEED = 2026
+START_NS = 1_780_000_000_000_000_000
+
+README = """\
+# Synthetic field: four recorded drops (synthetic)
+
+**Synthetic data.** Not field recordings: made by `scripts/make_synthetic_field.py` with
+the project's drop simulator (`anchor_predictor.sim.drop`); the bag metadata says so
+(`custom_data: synthetic: 'true'`). For `anchor-calibrate` examples and `make
+calibrate-demo` (docs/calibration.md).
+
+The site file is `site.yaml` (the bundled config/params.yaml's model values). The true
+seabed and anchor of the field differ from it by tens of percent:
+
+| parameter | site file | truth |
+|---|---|---|
+{truth_rows}
+
+Each bag holds the node's sensor inputs as `ros2 bag record` would (mcap): `/drop_height`
+(altimeter {altimeter_rate:g} Hz, noise {altimeter_noise:g} m, silent below the mudline)
+and `/speed` (IMU {imu_rate:g} Hz, noise {speed_noise:g} m/s plus drift {speed_drift:g}
+m/s/sqrt(s)); no `/soil` message. The anchor hangs {hang_time:g} s heaving
+{heave_amplitude:g} m before the release.
+
+| drop | drop height (m) | true impact speed (m/s) | true final depth (m) | surveyed embedment (m) |
+|---|---|---|---|---|
+{drop_rows}
+
+The surveyed embedments (true final depth + {survey:g} m survey error, rounded to 0.1 m)
+are in `embedments.csv`. Calibrate on the first three and predict the fourth:
+
+```bash
+anchor-calibrate --params-file data/synthetic_field/site.yaml \\
+  --fit soil.strength_gradient soil.rate_parameter soil.adhesion_factor anchor.drag_coefficient \\
+{drop_args}
+  --out /tmp/calibrated.yaml --plot /tmp/calibration.png --loo
+```
+"""
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=Path, default=ROOT / "data" / "synthetic_field")
+    parser.add_argument("--force", action="store_true", help="replace existing bags")
+    args = parser.parse_args(argv)
+    site = load_parameters(default_params_path())
+    truth = site.updated(TRUTH)
+    args.out.mkdir(parents=True, exist_ok=True)
+    shutil.copyfile(default_params_path(), args.out / "site.yaml")
+    rng = np.random.default_rng(SURVEY_SEED)
+    rows = []
+    for i, (name, height, seed) in enumerate(DROPS):
+        custom = {"synthetic": "true",
+                  "description": "Synthetic anchor installation from anchor_predictor's "
+                                 "drop simulator (scripts/make_synthetic_field.py); not a "
+                                 "field record.",
+                  "generator": "anchor_predictor.sim.drop.simulate_drop",
+                  "simulation": json.dumps(dict(SENSORS, drop_height=height, seed=seed),
+                                           sort_keys=True),
+                  "truth": json.dumps(TRUTH, sort_keys=True)}
+        drop = write_drop_bag(truth, height, args.out / name, seed=seed, force=args.force,
+                              custom_data=custom, sensors=dict(SENSORS, start_ns=START_NS
+                                                               + i * 3_600_000_000_000))
+        surveyed = round(drop.final_depth + rng.normal(0.0, SURVEY_NOISE), 1)
+        rows.append((name, height, drop.impact_speed, drop.final_depth, surveyed))
+    with open(args.out / "embedments.csv", "w", newline="", encoding="utf-8") as f:
+        writer = csv.writer(f)
+        writer.writerow(["bag", "drop_height_m", "surveyed_embedment_m"])
+        for name, height, _, _, surveyed in rows:
+            writer.writerow([name, f"{height:g}", f"{surveyed:.1f}"])
+    truth_rows = "\n".join(f"| `{n}` ({SPECS[n].unit or '-'}) | {site[n]:g} | {v:g} |"
+                           for n, v in TRUTH.items())
+    drop_rows = "\n".join(f"| {n} | {h:g} | {u:.3f} | {d:.3f} | {s:.1f} |"
+                          for n, h, u, d, s in rows)
+    drop_args = "\n".join(f"  --drop data/synthetic_field/{n}={s:.1f} \\"
+                          for n, _, _, _, s in rows[:3])
+    (args.out / "README.md").write_text(README.format(
+        truth_rows=truth_rows, drop_rows=drop_rows, drop_args=drop_args,
+        survey=SURVEY_NOISE, **SENSORS), encoding="utf-8")
+    size = sum(p.stat().st_size for p in args.out.rglob("*") if p.is_file())
+    print(f"wrote {args.out}: {len(rows)} drops, {size / 1024:.0f} KiB")
+    for row in rows:
+        print("  %s: H %.0f m, impact %.3f m/s, final %.3f m, surveyed %.1f m" % row)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
