@@ -30,6 +30,7 @@ value, the others are refitted, and the result says which and why.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from typing import Sequence
@@ -40,7 +41,7 @@ from scipy.optimize import least_squares
 from anchor_predictor.physics.parameters import SPECS, ParameterError, Parameters
 from anchor_predictor.physics.prediction import PredictionError, predict
 
-from .noise import Noise, Whitener
+from .noise import Noise, PathPoints, Whitener
 from .records import DropRecord
 
 FITTABLE = ("soil.strength_scale", "soil.rate_parameter", "soil.adhesion_factor",
@@ -88,10 +89,6 @@ class DropFit:
         impact = [] if self.impact_residual is None else [self.impact_residual]
         return np.concatenate([self.water_residual, impact, self.soil_residual])
 
-    def whitener(self, noise: Noise) -> Whitener:
-        impact = [] if self.impact_slope is None else [self.impact_slope]
-        return Whitener(noise, self.water_slope, np.concatenate([impact, self.soil_slope]))
-
     def summary(self) -> dict:
         def rms(a):
             return float(np.sqrt(np.mean(a ** 2))) if a.size else None
@@ -138,6 +135,28 @@ def compare(params: Parameters, record: DropRecord) -> DropFit:
     return DropFit(record.name, record.final_depth, pred.final_depth, pred.impact_speed,
                    water_res, impact_res, soil_res, water_slope, impact_slope, soil_slope,
                    pred)
+
+
+RELEASE_STEP = 0.1   # m, finite-difference step of the release-height sensitivity
+
+
+def build_whitener(params: Parameters, record: DropRecord, noise: Noise) -> Whitener:
+    """The whitening of ``record``'s speed residuals, from the slopes and release-height
+    sensitivities of the prediction on ``params`` (see :mod:`.noise`)."""
+    ref = compare(params, record)
+    impact = [] if ref.impact_slope is None else [ref.impact_slope]
+    impact_t = [] if ref.impact_slope is None else [record.impact_time]
+    sensitivity = np.zeros(ref.path_residual.size)
+    if record.drop_height is not None and sensitivity.size:
+        moved = compare(params, dataclasses.replace(
+            record, drop_height=record.drop_height + RELEASE_STEP))
+        # Residuals are measured - predicted: their change is minus the prediction's.
+        sensitivity = (ref.path_residual - moved.path_residual) / RELEASE_STEP
+    points = PathPoints(np.asarray(record.water_time, float), ref.water_slope,
+                        np.concatenate([impact_t, record.soil_time]).astype(float),
+                        np.concatenate([impact, ref.soil_slope]), sensitivity,
+                        record.reckon_start or 0.0)
+    return Whitener(noise, points)
 
 
 def whitened(fits: Sequence[DropFit], noise: Noise,
@@ -216,7 +235,7 @@ def _solve(names, base, start, records, noise, counter, passes=2):
     z = np.clip(np.array([float(start[n]) for n in names]) / scales, low, high)
     reference = start
     for _ in range(passes):
-        whiteners = [f.whitener(noise) for f in (compare(reference, r) for r in records)]
+        whiteners = [build_whitener(reference, r, noise) for r in records]
         fun = _objective(names, scales, base, records, noise, whiteners, counter)
         sol = least_squares(fun, z, bounds=(low, high), method="trf", diff_step=1e-5,
                             x_scale=1.0, xtol=1e-10, ftol=1e-10, gtol=1e-10, max_nfev=200)
@@ -285,7 +304,7 @@ def fit(base: Parameters, records: Sequence[DropRecord], names: Sequence[str],
         cov[np.ix_(idx, idx)] = cov_free
         se.update({n: float(math.sqrt(max(cov_free[i, i], 0.0))) for i, n in enumerate(free)})
     else:
-        chi2 = float(np.sum(whitened(before, noise, [f.whitener(noise) for f in before]) ** 2))
+        chi2 = float(np.sum(whitened(before, noise, [build_whitener(base, r, noise) for r in records]) ** 2))
         dof = m
     sd = np.sqrt(np.diag(cov))
     corr = cov / np.outer(sd, sd)

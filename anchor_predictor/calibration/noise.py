@@ -1,31 +1,26 @@
 """The measurement-error model of the calibration: which errors a recorded drop carries,
-how large (1 sigma, options with stated defaults), and how they are correlated.
+how large (1 sigma, options with stated defaults), and how they are correlated along the
+path.
 
-Per drop, the speed residuals along the path (water phase, impact, soil) share
-errors, so they are whitened together with the Cholesky factor of their covariance
+The IMU's velocity error is e(t) = b + q W(t) + w(t): a bias ``bias`` at the release,
+a random walk of intensity ``drift`` (m/s/sqrt(s)) from the release on, and white noise
+``speed`` per sample. The altimeter reads each height with white noise ``height``. In
+the soil the depth is dead-reckoned from the last altimeter reading above the mudline
+(its error is that reading's noise) by integrating the measured speed, so it carries
+the integral of e as well. The release height is the mean of the readings before the
+release, with error ``release``; it moves the whole predicted path.
 
-    Sigma = diag(speed^2 + (height s_i)^2 [water] or (depth_walk s_i)^2 [soil])
-            + bias^2 11^T + dead_reckoning^2 s~ s~^T
+A speed residual at a point where the measured depth (or height) is off by D reads
+r = e - s D - g dH, with s = du/dd of the prediction there (1/s) and g = du/dH0 its
+sensitivity to the release height. Writing every error as a sum of independent unit
+normals, r = A xi, gives the covariance of one drop's speed residuals, Sigma = A A^T,
+and the residuals are whitened with its Cholesky factor. The surveyed final embedment
+has its own independent error ``depth``.
 
-where s_i = du/dd of the prediction at the point (a / u, 1/s), s~ is s on the impact
-and soil points and 0 on the water points:
-
-* ``speed`` (m/s): white noise of each IMU velocity sample;
-* ``bias`` (m/s): the IMU's velocity error common to a whole drop (the integrated
-  accelerometer bias, a random walk that changes little over the few seconds of a fall);
-* ``height`` (m): white noise of each altimeter reading, which moves the compared
-  water-phase point along the path (errors-in-variables: effective variance);
-* ``dead_reckoning`` (m): error of the dead-reckoned depth common to the soil points
-  (the last altimeter reading it starts from, the bias integrated over the penetration,
-  the trapezoids across the impact), again through the slope;
-* ``depth_walk`` (m): the part of the dead-reckoned depth error that differs from point
-  to point (the white noise integrated), so the steep end of the path near rest, where
-  a centimetre of depth is a large change of speed, counts for little;
-* ``depth`` (m): the surveyed final embedment, independent of the rest.
-
-The defaults are those of the project's drop simulator (``sim.drop``: altimeter 0.05 m,
-IMU 0.03 m/s white plus 0.01 m/s/sqrt(s) drift, i.e. about 0.03 m/s after 10 s) and a
-survey of the tip embedment good to 0.2 m.
+The defaults are the project's drop simulator's sensors (``sim.drop``: altimeter
+0.05 m, IMU 0.03 m/s white and 0.01 m/s/sqrt(s) drift, i.e. about 0.03 m/s of
+accumulated bias after the hang and a 0.05 m release-height error with the heave)
+and a survey of the tip embedment good to 0.2 m.
 """
 
 from __future__ import annotations
@@ -34,12 +29,12 @@ import math
 from dataclasses import dataclass, fields
 
 import numpy as np
-from scipy.linalg import cho_factor, cho_solve, solve_triangular
+from scipy.linalg import solve_triangular
 
-DEFAULTS = {"speed": 0.03, "bias": 0.03, "height": 0.05, "dead_reckoning": 0.1,
-            "depth_walk": 0.02, "depth": 0.2}
-UNITS = {"speed": "m/s", "bias": "m/s", "height": "m", "dead_reckoning": "m",
-         "depth_walk": "m", "depth": "m"}
+DEFAULTS = {"speed": 0.03, "bias": 0.03, "drift": 0.01, "height": 0.05, "release": 0.05,
+            "depth": 0.2}
+UNITS = {"speed": "m/s", "bias": "m/s", "drift": "m/s/sqrt(s)", "height": "m",
+         "release": "m", "depth": "m"}
 # Slopes are capped (1/s): at rest the speed-depth curve is vertical.
 MAX_SLOPE = 200.0
 
@@ -54,9 +49,9 @@ class Noise:
 
     speed: float = DEFAULTS["speed"]
     bias: float = DEFAULTS["bias"]
+    drift: float = DEFAULTS["drift"]
     height: float = DEFAULTS["height"]
-    dead_reckoning: float = DEFAULTS["dead_reckoning"]
-    depth_walk: float = DEFAULTS["depth_walk"]
+    release: float = DEFAULTS["release"]
     depth: float = DEFAULTS["depth"]
 
     def __post_init__(self):
@@ -69,29 +64,71 @@ class Noise:
                                  f"{'> 0' if positive else '>= 0'} ({UNITS[f.name]})")
 
 
-def path_covariance(noise: Noise, water_slopes: np.ndarray, soil_slopes: np.ndarray
-                    ) -> np.ndarray:
-    """Sigma of one drop's speed residuals, water points first, then impact/soil points
-    (slopes du/dd in 1/s at the points)."""
-    sw = np.clip(np.abs(water_slopes), 0.0, MAX_SLOPE)
-    ss = np.clip(np.abs(soil_slopes), 0.0, MAX_SLOPE)
-    diag = np.concatenate([noise.speed ** 2 + (noise.height * sw) ** 2,
-                           noise.speed ** 2 + (noise.depth_walk * ss) ** 2])
-    shared = np.concatenate([np.zeros_like(sw), ss])
-    n = diag.size
-    return (np.diag(diag) + noise.bias ** 2 * np.ones((n, n))
-            + noise.dead_reckoning ** 2 * np.outer(shared, shared))
+@dataclass(frozen=True)
+class PathPoints:
+    """One drop's speed points, water first then soil (the impact first among those):
+    instants (s since release), slopes du/dd (1/s) and release sensitivities du/dH0
+    (1/s) of the prediction, and where the dead reckoning starts (s since release)."""
+
+    water_time: np.ndarray
+    water_slope: np.ndarray
+    soil_time: np.ndarray
+    soil_slope: np.ndarray
+    sensitivity: np.ndarray     # all points, water then soil
+    reckon_start: float = 0.0
+
+
+def error_matrix(noise: Noise, pts: PathPoints) -> np.ndarray:
+    """A with r = A xi (xi independent unit normals), rows: the points."""
+    nw, ns = pts.water_time.size, pts.soil_time.size
+    n = nw + ns
+    if n == 0:
+        return np.zeros((0, 0))
+    t = np.concatenate([pts.water_time, pts.soil_time])
+    sw = np.clip(pts.water_slope, -MAX_SLOPE, MAX_SLOPE)
+    ss = np.clip(pts.soil_slope, -MAX_SLOPE, MAX_SLOPE)
+    soil = np.arange(n) >= nw
+    slope = np.concatenate([sw, ss])
+    t0 = pts.reckon_start
+    tau = np.where(soil, np.maximum(t - t0, 0.0), 0.0)   # dead-reckoning horizon
+    columns = []
+    # Bias at the release: the speed error, and its integral in the reckoned depth.
+    columns.append(noise.bias * (1.0 - np.where(soil, slope * tau, 0.0)))
+    # The altimeter reading the dead reckoning starts from.
+    columns.append(noise.height * np.where(soil, -slope, 0.0))
+    # The release height.
+    columns.append(-noise.release * pts.sensitivity)
+    # Random walk: one increment per interval of the sorted instants since release.
+    grid = np.unique(np.concatenate([[0.0], np.maximum(t, 0.0)]))
+    for a, b in zip(grid[:-1], grid[1:]):
+        present = t >= b                                  # e(t) holds it from b on
+        held = np.where(soil, np.maximum(t - np.maximum(b, t0), 0.0), 0.0)
+        columns.append(noise.drift * math.sqrt(b - a) * (present - slope * held))
+    A = np.column_stack(columns)
+    # White noise of each point: the speed, plus for water points the height reading.
+    white = np.diag(np.full(n, noise.speed))
+    white_height = np.diag(np.where(soil, 0.0, noise.height * np.abs(slope)))
+    # The white speed noise of the soil points integrates into the later points' depths
+    # (trapezoids over the soil instants).
+    ts = pts.soil_time
+    if ns > 1:
+        weights = np.empty(ns)
+        weights[1:-1] = (ts[2:] - ts[:-2]) / 2
+        weights[0], weights[-1] = (ts[1] - ts[0]) / 2, (ts[-1] - ts[-2]) / 2
+        integ = np.tril(np.ones((ns, ns))) * weights[None, :]
+        white[nw:, nw:] -= (ss[:, None] * integ) * noise.speed
+    return np.hstack([A, white, white_height])
 
 
 class Whitener:
-    """Whitening of one drop's speed residuals: w = L^-1 r with Sigma = L L^T, Sigma
-    fixed when built (from the slopes of a reference prediction)."""
+    """Whitening of one drop's speed residuals: w = L^-1 r with Sigma = A A^T = L L^T
+    (Sigma fixed when built, from the slopes of a reference prediction)."""
 
-    def __init__(self, noise: Noise, water_slopes: np.ndarray, soil_slopes: np.ndarray):
-        sigma = path_covariance(noise, water_slopes, soil_slopes)
-        self.size = sigma.shape[0]
-        self.lower = np.linalg.cholesky(sigma) if self.size else np.zeros((0, 0))
-        self._cho = cho_factor(sigma, lower=True) if self.size else None
+    def __init__(self, noise: Noise, points: PathPoints):
+        A = error_matrix(noise, points)
+        self.size = A.shape[0]
+        self.covariance = A @ A.T
+        self.lower = np.linalg.cholesky(self.covariance) if self.size else A
 
     def __call__(self, residuals: np.ndarray) -> np.ndarray:
         if residuals.size != self.size:
@@ -99,7 +136,3 @@ class Whitener:
         if not self.size:
             return residuals
         return solve_triangular(self.lower, residuals, lower=True)
-
-    def solve(self, residuals: np.ndarray) -> np.ndarray:
-        """Sigma^-1 r (for tests and diagnostics)."""
-        return cho_solve(self._cho, residuals)

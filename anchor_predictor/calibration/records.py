@@ -20,6 +20,7 @@ Two sources:
 from __future__ import annotations
 
 import csv
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -38,6 +39,10 @@ RELEASE_WINDOW = 1.0    # s
 # Water-phase points used: heights at least WATER_SKIP m below the release height (the
 # first metres carry the release-height error and no drag information) and above 0.
 WATER_SKIP = 1.0        # m
+# Soil points used: measured downward speed at least MIN_SOIL_SPEED. Nearer rest the
+# speed-depth curve is so steep that the few centimetres of dead-reckoning error are no
+# longer a small, linear change of the compared speed (and the final depth is surveyed).
+MIN_SOIL_SPEED = 5.0    # m/s
 
 
 class RecordError(ValueError):
@@ -57,11 +62,22 @@ class DropRecord:
     measured_impact_speed: float | None = None  # m/s at the mudline (recordings)
     soil_depth: np.ndarray = field(default_factory=lambda: np.empty(0))    # m, dead-reckoned
     soil_speed: np.ndarray = field(default_factory=lambda: np.empty(0))    # m/s down
+    # Instants (s since the release) of the points, for the error model: the water
+    # points, the soil points, the impact, and the altimeter reading the dead reckoning
+    # starts from.
+    water_time: np.ndarray = field(default_factory=lambda: np.empty(0))
+    soil_time: np.ndarray = field(default_factory=lambda: np.empty(0))
+    impact_time: float | None = None
+    reckon_start: float | None = None
 
     def __post_init__(self):
         if (self.drop_height is None) == (self.impact_speed is None):
             raise RecordError(f"{self.name}: give exactly one of drop_height and "
                               "impact_speed")
+        for arrays in (("water_height", "water_speed"), ("soil_depth", "soil_speed")):
+            if getattr(self, arrays[0]).shape != getattr(self, arrays[1]).shape:
+                raise RecordError(f"{self.name}: {arrays[0]} and {arrays[1]} differ in "
+                                  "length")
 
     @property
     def start(self) -> dict[str, float]:
@@ -77,9 +93,7 @@ class DropRecord:
                 + int(self.measured_impact_speed is not None) + self.soil_depth.size)
 
     def with_embedment(self, final_depth: float | None) -> "DropRecord":
-        return DropRecord(self.name, self.drop_height, self.impact_speed, final_depth,
-                          self.water_height, self.water_speed, self.measured_impact_speed,
-                          self.soil_depth, self.soil_speed)
+        return dataclasses.replace(self, final_depth=final_depth)
 
 
 def _number(text: str, where: str, column: str, positive: bool) -> float:
@@ -151,7 +165,8 @@ def _release(stamps: np.ndarray, down: np.ndarray, name: str) -> int:
     return int(stamps[resting[-1]])
 
 
-def record_from_run(run, name: str, final_depth: float | None = None) -> DropRecord:
+def record_from_run(run, name: str, final_depth: float | None = None,
+                    min_soil_speed: float = MIN_SOIL_SPEED) -> DropRecord:
     """A :class:`DropRecord` from a :class:`~anchor_predictor.replay.ReplayRun`: the
     accepted heights and speeds, and the tracker's dead reckoning in the soil."""
     from anchor_predictor.replay import soil_series  # replay layer, no rclpy
@@ -174,21 +189,29 @@ def record_from_run(run, name: str, final_depth: float | None = None) -> DropRec
     # The speed at each height's instant, interpolated in the accepted speeds.
     water_speed = np.interp(h_stamps[falling].astype(float), v_stamps.astype(float), down)
     series = soil_series(run)
-    if series is None:
-        soil_depth = soil_speed = np.empty(0)
-        impact = None
-    else:
-        keep = series.measured_speed_m_s > 0.0
+    soil_depth = soil_speed = soil_time = np.empty(0)
+    impact = impact_time = reckon_start = None
+    if series is not None:
+        keep = series.measured_speed_m_s >= min_soil_speed
         soil_depth, soil_speed = series.depth_m[keep], series.measured_speed_m_s[keep]
+        # The series' instants are stamps since the bag's start.
+        soil_time = (series.time_s[keep] * 1e9 + run.start_ns - t_release) / 1e9
         impact = float(series.mudline_speed_m_s)
+        above = h_stamps[heights > 0.0]
+        reckon_start = (int(above[-1]) - t_release) / 1e9
+        impact_time = float(soil_time[0]) if soil_time.size else reckon_start
     return DropRecord(name, drop_height=release_height, final_depth=final_depth,
                       water_height=heights[falling], water_speed=water_speed,
                       measured_impact_speed=impact, soil_depth=soil_depth,
-                      soil_speed=soil_speed)
+                      soil_speed=soil_speed,
+                      water_time=(h_stamps[falling] - t_release) / 1e9,
+                      soil_time=soil_time, impact_time=impact_time,
+                      reckon_start=reckon_start)
 
 
 def record_from_bag(bag: str | Path, params: Parameters, settings=None,
-                    final_depth: float | None = None) -> DropRecord:
+                    final_depth: float | None = None,
+                    min_soil_speed: float = MIN_SOIL_SPEED) -> DropRecord:
     """Replay ``bag`` offline through the node's tracker (on ``params``) and return its
     :class:`DropRecord`; RecordError if it holds no usable drop."""
     from anchor_predictor.replay import ReplayError, replay
@@ -200,4 +223,4 @@ def record_from_bag(bag: str | Path, params: Parameters, settings=None,
         raise RecordError(f"{bag}: {exc}") from None
     if run.broken:
         raise RecordError(f"{bag}: the recording breaks off ({run.broken})")
-    return record_from_run(run, Path(bag).name, final_depth)
+    return record_from_run(run, Path(bag).name, final_depth, min_soil_speed)

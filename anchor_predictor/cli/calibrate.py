@@ -36,8 +36,8 @@ NOISE_HELP = {
     "speed": "white noise of each IMU speed sample",
     "bias": "IMU speed error common to a drop (integrated accelerometer bias)",
     "height": "white noise of each altimeter reading",
-    "dead_reckoning": "dead-reckoned depth error common to a drop's soil points",
-    "depth_walk": "dead-reckoned depth error varying from point to point",
+    "drift": "random-walk intensity of the IMU speed error (m/s per sqrt(s))",
+    "release": "release height (mean of the altimeter readings before the release)",
     "depth": "surveyed final embedment (and --table final depths)",
 }
 

@@ -61,3 +61,27 @@ def plot_calibration(result, records: Sequence, path: str | Path) -> None:
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def plot_coverage(groups: dict, path: str | Path) -> None:
+    """Histograms of normalised errors (estimate - truth) / SE per fitted parameter,
+    with the standard normal they should follow; ``groups``: {title: (names, z array)}."""
+    import numpy as np
+
+    panels = [(title, n, z[:, j]) for title, (names, z) in groups.items() if z.size
+              for j, n in enumerate(names)]
+    cols = min(len(panels), 3)
+    rows = (len(panels) + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.2 * rows), squeeze=False)
+    grid = np.linspace(-4, 4, 200)
+    for ax, (title, name, z) in zip([a for r in axes for a in r], panels):
+        ax.hist(np.clip(z, -4, 4), bins=np.linspace(-4, 4, 17), density=True, color="0.7")
+        ax.plot(grid, np.exp(-grid ** 2 / 2) / np.sqrt(2 * np.pi), "C3-")
+        inside = 100 * np.mean(np.abs(z) <= 1)
+        ax.set_title(f"{title}\n{name}: {inside:.0f} % within 1 SE", fontsize=8)
+        ax.set_xlabel("(estimate - truth) / standard error")
+    for ax in [a for r in axes for a in r][len(panels):]:
+        ax.set_visible(False)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)

@@ -1,0 +1,262 @@
+"""anchor-calibrate against known truth: synthetic installations made by the drop
+simulation on parameters that differ from the site file by tens of percent.
+
+Fast paths here (tables, few seeds, a few bags); the coverage study over many seeds is
+scripts/calibration_coverage.py (docs/calibration.md).
+"""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from anchor_predictor.calibration import (CalibrationError, DropRecord, Noise, RecordError,
+                                          calibrated_document, fit, parse_drop_argument,
+                                          predicted_depth, read_table)
+from anchor_predictor.calibration.noise import PathPoints, Whitener
+from anchor_predictor.calibration.synthetic import (NOISE_FREE, simulated_record,
+                                                    table_records)
+from anchor_predictor.model import load_parameters, predict
+from anchor_predictor.physics.parameters import load_yaml, make_parameters, model_values, flatten
+
+from .helpers import PARAMS_FILE, REPO
+
+SCRIPT = Path(sys.executable).parent / "anchor-calibrate"
+COMMAND = [str(SCRIPT)] if SCRIPT.exists() else [sys.executable, "-m",
+                                                 "anchor_predictor.cli.calibrate"]
+FIELD = REPO / "data" / "synthetic_field"
+# The truth of the tests: tens of percent off the site file (1500, 0.2, 0.4, 0.7).
+TRUTH = {"soil.strength_gradient": 1950.0, "soil.rate_parameter": 0.15,
+         "soil.adhesion_factor": 0.3, "anchor.drag_coefficient": 0.9}
+TABLE_FIT = ["soil.strength_gradient", "soil.adhesion_factor"]
+HEIGHTS = (5.0, 10.0, 20.0, 40.0, 80.0, 160.0, 320.0)
+
+
+@pytest.fixture(scope="module")
+def site():
+    return load_parameters(PARAMS_FILE)
+
+
+@pytest.fixture(scope="module")
+def truth(site):
+    return site.updated(TRUTH)
+
+
+@pytest.fixture(scope="module")
+def table_truth(site):
+    """Final depths alone fit two parameters: the truth differs in those two only."""
+    return site.updated({n: TRUTH[n] for n in TABLE_FIT})
+
+
+def run(*args):
+    return subprocess.run(COMMAND + [str(a) for a in args], capture_output=True, text=True,
+                          timeout=300, cwd=REPO)
+
+
+def write_table(path, rows, start="drop_height_m"):
+    path.write_text(f"name,{start},final_depth_m\n" + "".join(
+        f"d{i},{s:g},{d!r}\n" for i, (s, d) in enumerate(rows)), encoding="utf-8")
+    return path
+
+
+# --- the fit, from final depths -------------------------------------------------------
+
+def test_table_noise_free_recovers_truth_to_1_percent(site, table_truth):
+    truth = table_truth
+    records, _ = table_records(truth, HEIGHTS, depth_noise=0.0)
+    result = fit(site, records, TABLE_FIT)
+    for name in result.names:
+        assert result.identifiable[name]
+        assert result.estimate[name] == pytest.approx(truth[name], rel=0.01)
+    # The fitted model reproduces the data it was given.
+    for f in result.after:
+        assert abs(f.final_residual) < 0.01
+
+
+def test_table_coverage_of_standard_errors(site, table_truth):
+    """Over seeds, (estimate - truth) / SE behaves as a standard normal: about 68 %
+    within one SE and a mean square near 1 (a factor 2 wrong in the SE would give
+    about 38 % or 95 %, and a mean square of 4 or 0.25)."""
+    truth = site.updated({"soil.strength_gradient": TRUTH["soil.strength_gradient"]})
+    z = []
+    for seed in range(24):
+        records, _ = table_records(truth, HEIGHTS, seed=seed, depth_noise=0.2)
+        result = fit(site, records, ["soil.strength_gradient"], Noise(depth=0.2))
+        name = "soil.strength_gradient"
+        z.append((result.estimate[name] - truth[name]) / result.standard_error[name])
+    z = np.array(z)
+    assert 0.45 <= np.mean(np.abs(z) <= 1.0) <= 0.9
+    assert 0.4 <= np.mean(z ** 2) <= 1.9
+
+
+def test_single_impact_speed_strength_and_rate_not_identifiable(site, truth):
+    """Final depths at one impact speed cannot separate strength from rate: warned, no
+    value reported, the site value kept."""
+    depth = predict(truth, impact_speed=20.0).final_depth
+    records = [DropRecord(f"d{i}", impact_speed=20.0, final_depth=depth + e)
+               for i, e in enumerate((0.1, -0.15, 0.05, 0.0))]
+    result = fit(site, records, ["soil.strength_gradient", "soil.rate_parameter"])
+    assert not all(result.identifiable.values())
+    for name, ok in result.identifiable.items():
+        if not ok:
+            assert result.fitted[name] is None and result.standard_error[name] is None
+            assert result.params[name] == site[name]
+            assert name in result.reasons
+    # Either parameter alone is identified by the same data, and fits the depth.
+    alone = fit(site, records, ["soil.rate_parameter"])
+    assert alone.identifiable["soil.rate_parameter"]
+    assert abs(predict(alone.params, impact_speed=20.0).final_depth - depth) < 0.1
+
+
+def test_fit_refuses_bad_names(site):
+    records = [DropRecord("a", impact_speed=20.0, final_depth=40.0)]
+    with pytest.raises(CalibrationError, match="soil.density: cannot be fitted"):
+        fit(site, records, ["soil.density"])
+    with pytest.raises(CalibrationError, match="named twice"):
+        fit(site, records * 3, ["soil.rate_parameter", "soil.rate_parameter"])
+    with pytest.raises(CalibrationError, match="1 measurements for 2"):
+        fit(site, records, ["soil.rate_parameter", "soil.adhesion_factor"])
+
+
+# --- the error model ------------------------------------------------------------------
+
+def test_whitener_white_noise_only_divides_by_sigma():
+    n = Noise(speed=0.04, bias=0.0, drift=0.0, height=0.0, release=0.0)
+    pts = PathPoints(np.array([0.5, 1.0]), np.array([0.3, 0.2]), np.array([2.0, 2.05]),
+                     np.array([-5.0, -6.0]), np.zeros(4), 1.9)
+    w = Whitener(n, pts)
+    # Only the soil points' dead reckoning couples them (integrated white noise).
+    np.testing.assert_allclose(w.covariance[:2, :2], 0.04 ** 2 * np.eye(2))
+    r = np.array([0.04, -0.08, 0.0, 0.0])
+    np.testing.assert_allclose(w(r)[:2], [1.0, -2.0])
+
+
+def test_whitener_bias_is_one_degree_of_freedom():
+    """A residual that is exactly a bias b along the path (speed error b, dead-reckoned
+    depth error b tau) costs (b / sigma_b)^2 when the other errors are small."""
+    n = Noise(speed=1e-4, bias=0.03, drift=0.0, height=0.0, release=0.0)
+    t_soil = np.arange(20) * 0.05 + 3.0
+    slope = -np.linspace(1.0, 20.0, 20)
+    pts = PathPoints(np.array([1.0, 2.0]), np.array([0.5, 0.4]), t_soil, slope,
+                     np.zeros(22), 2.9)
+    b = 0.06
+    r = np.concatenate([[b, b], b * (1 - slope * (t_soil - 2.9))])
+    chi2 = float(np.sum(Whitener(n, pts)(r) ** 2))
+    assert chi2 == pytest.approx((b / 0.03) ** 2, rel=0.05)
+
+
+# --- records --------------------------------------------------------------------------
+
+def test_table_reading_errors(tmp_path):
+    bad = tmp_path / "bad.csv"
+    bad.write_text("speed,final_depth_m\n20,40\n")
+    with pytest.raises(RecordError, match="must have final_depth_m and one of"):
+        read_table(bad)
+    neg = write_table(tmp_path / "neg.csv", [(20.0, -1.0)], "impact_speed_m_s")
+    with pytest.raises(RecordError, match="line 2: final_depth_m = '-1.0'"):
+        read_table(neg)
+    good = write_table(tmp_path / "good.csv", [(20.0, 40.0), (30.0, 45.5)])
+    rows = read_table(good)
+    assert [r.drop_height for r in rows] == [20.0, 30.0]
+    assert [r.final_depth for r in rows] == [40.0, 45.5]
+    assert parse_drop_argument("a/b=37.2") == (Path("a/b"), 37.2)
+    assert parse_drop_argument("a/b") == (Path("a/b"), None)
+    with pytest.raises(RecordError, match="EMBEDMENT_M"):
+        parse_drop_argument("a/b=deep")
+
+
+# --- recorded drops, through the node's tracker --------------------------------------
+
+def test_noise_free_recordings_recover_truth_to_1_percent(site, truth, tmp_path):
+    """Ideal sensors (no noise, no heave) at 50 Hz altimeter / 100 Hz IMU: the four
+    parameters to 1 % from three drops (at the default 20 Hz IMU the trapezoids of the
+    dead reckoning alone bias the rate parameter by about 1 %, docs/calibration.md)."""
+    sensors = dict(NOISE_FREE, altimeter_rate=50.0, imu_rate=100.0)
+    records = [simulated_record(truth, site, h, seed=i, sensors=sensors, survey_noise=0.0,
+                                folder=tmp_path)[0]
+               for i, h in enumerate((20.0, 45.0, 30.0))]
+    result = fit(site, records, list(TRUTH))
+    for name in TRUTH:
+        assert result.identifiable[name]
+        assert result.estimate[name] == pytest.approx(truth[name], rel=0.01), name
+
+
+def test_noisy_recordings_truth_within_errors_and_fourth_drop_in_band(site, truth,
+                                                                      tmp_path):
+    """Noisy sensors and survey: fitted on three drops, the truth lies within a few
+    standard errors, and the fourth drop's true final depth in the predicted band."""
+    pairs = [simulated_record(truth, site, h, seed=i, folder=tmp_path)
+             for i, h in enumerate((20.0, 45.0, 30.0, 35.0))]
+    records = [r for r, _ in pairs]
+    result = fit(site, records[:3], list(TRUTH))
+    for name in TRUTH:
+        assert result.identifiable[name]
+        z = (result.estimate[name] - truth[name]) / result.standard_error[name]
+        assert abs(z) < 3.0, (name, z)
+    band = predicted_depth(result, records[3])
+    assert band.p10 <= pairs[3][1] <= band.p90
+    # And much closer than the site file's prediction.
+    site_depth = predict(site, drop_height=35.0).final_depth
+    assert abs(band.final_depth - pairs[3][1]) < 0.2 * abs(site_depth - pairs[3][1])
+
+
+# --- the command line -----------------------------------------------------------------
+
+def test_cli_table_json_and_calibrated_file(site, table_truth, tmp_path):
+    records, _ = table_records(table_truth, HEIGHTS, seed=3)
+    table = write_table(tmp_path / "drops.csv",
+                        [(r.drop_height, r.final_depth) for r in records])
+    out = tmp_path / "calibrated.yaml"
+    proc = run("--params-file", PARAMS_FILE, "--fit", *TABLE_FIT, "--table", table,
+               "--out", out, "--json", "--loo")
+    assert proc.returncode == 0, proc.stderr
+    data = json.loads(proc.stdout)
+    assert {"fitted", "standard_error", "correlation", "identifiable", "drops"} <= set(data)
+    result = fit(site, read_table(table), TABLE_FIT)
+    assert data["fitted"] == result.fitted
+    assert data["correlation"][0][0] == pytest.approx(1.0)
+    assert len(data["drops"]) == len(HEIGHTS) and len(data["leave_one_out"]) == len(HEIGHTS)
+    calibrated = load_parameters(out)      # the node and anchor-predict read it as is
+    for name, value in data["fitted"].items():
+        assert calibrated[name] == value
+    assert calibrated["soil.rate_parameter"] == site["soil.rate_parameter"]
+
+
+def test_cli_refusals_are_one_line(tmp_path):
+    table = write_table(tmp_path / "t.csv", [(20.0, 40.0), (30.0, 42.0)])
+    proc = run("--fit", "soil.density", "--table", table)
+    assert proc.returncode == 2
+    assert proc.stderr.strip().count("\n") == 0 and "soil.density" in proc.stderr
+    proc = run("--fit", "soil.rate_parameter", "--table", tmp_path / "missing.csv")
+    assert proc.returncode == 2 and "cannot read" in proc.stderr
+    proc = run("--fit", "soil.rate_parameter", "--table", table, "--speed-noise", "-1")
+    assert proc.returncode == 2 and "speed noise" in proc.stderr
+
+
+def test_cli_on_the_bundled_field(tmp_path):
+    """The synthetic field's first three drops: the fitted values are nearer the
+    field's truth than the site file's, and the output is a valid parameter file."""
+    embed = {row.split(",")[0]: row.split(",")[2]
+             for row in (FIELD / "embedments.csv").read_text().split()[1:]}
+    drops = [f"{FIELD / n}={embed[n]}" for n in ("drop1", "drop2", "drop3")]
+    out, png = tmp_path / "cal.yaml", tmp_path / "cal.png"
+    proc = run("--params-file", FIELD / "site.yaml", "--fit", *TRUTH,
+               *sum((["--drop", d] for d in drops), []), "--out", out, "--plot", png,
+               "--json")
+    assert proc.returncode == 0, proc.stderr
+    data = json.loads(proc.stdout)
+    site = load_parameters(FIELD / "site.yaml")
+    for name, true in TRUTH.items():
+        assert data["identifiable"][name]
+        assert abs(data["fitted"][name] - true) < 0.25 * abs(site[name] - true), name
+    assert [d["name"] for d in data["drops"]] == ["drop1", "drop2", "drop3"]
+    assert all(d["soil_points"] > 10 and d["water_points"] > 10 for d in data["drops"])
+    load_parameters(out)
+    assert png.stat().st_size > 10_000
+    document = load_yaml(out.read_text())
+    flat = model_values(flatten(document["/**"]["ros__parameters"]))
+    assert make_parameters(flat)["anchor.drag_coefficient"] == data["fitted"][
+        "anchor.drag_coefficient"]
