@@ -33,7 +33,7 @@ from make_synthetic_field import TRUTH  # noqa: E402
 
 HEIGHTS = (20.0, 45.0, 30.0, 35.0)
 TABLE_HEIGHTS = (5.0, 10.0, 20.0, 40.0, 80.0, 160.0, 320.0)
-TABLE_FIT = ("soil.strength_gradient", "soil.adhesion_factor")
+TABLE_FIT = ("soil.strength_scale", "soil.adhesion_factor")
 
 
 def main(argv=None) -> int:

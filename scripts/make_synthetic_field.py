@@ -28,8 +28,8 @@ sys.path.insert(0, str(ROOT))
 from anchor_predictor.calibration.synthetic import SENSORS, write_drop_bag  # noqa: E402
 from anchor_predictor.physics.parameters import SPECS, default_params_path, load_parameters  # noqa: E402
 
-# The truth of the field (the site file says 1500 Pa/m, 0.2, 0.4, 0.7).
-TRUTH = {"soil.strength_gradient": 1950.0, "soil.rate_parameter": 0.15,
+# The truth of the field (the site file says strength scale 1, 0.2, 0.4, 0.7).
+TRUTH = {"soil.strength_scale": 1.3, "soil.rate_parameter": 0.15,
          "soil.adhesion_factor": 0.3, "anchor.drag_coefficient": 0.9}
 DROPS = [("drop1", 20.0, 11), ("drop2", 45.0, 12), ("drop3", 30.0, 13), ("drop4", 35.0, 14)]
 SURVEY_NOISE = 0.2   # m
@@ -66,7 +66,7 @@ are in `embedments.csv`. Calibrate on the first three and predict the fourth:
 
 ```bash
 anchor-calibrate --params-file data/synthetic_field/site.yaml \\
-  --fit soil.strength_gradient soil.rate_parameter soil.adhesion_factor anchor.drag_coefficient \\
+  --fit soil.strength_scale soil.rate_parameter soil.adhesion_factor anchor.drag_coefficient \\
 {drop_args}
   --out /tmp/calibrated.yaml --plot /tmp/calibration.png --loo
 ```

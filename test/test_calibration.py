@@ -28,10 +28,10 @@ SCRIPT = Path(sys.executable).parent / "anchor-calibrate"
 COMMAND = [str(SCRIPT)] if SCRIPT.exists() else [sys.executable, "-m",
                                                  "anchor_predictor.cli.calibrate"]
 FIELD = REPO / "data" / "synthetic_field"
-# The truth of the tests: tens of percent off the site file (1500, 0.2, 0.4, 0.7).
-TRUTH = {"soil.strength_gradient": 1950.0, "soil.rate_parameter": 0.15,
+# The truth of the tests: tens of percent off the site file (1, 0.2, 0.4, 0.7).
+TRUTH = {"soil.strength_scale": 1.3, "soil.rate_parameter": 0.15,
          "soil.adhesion_factor": 0.3, "anchor.drag_coefficient": 0.9}
-TABLE_FIT = ["soil.strength_gradient", "soil.adhesion_factor"]
+TABLE_FIT = ["soil.strength_scale", "soil.adhesion_factor"]
 HEIGHTS = (5.0, 10.0, 20.0, 40.0, 80.0, 160.0, 320.0)
 
 
@@ -80,12 +80,12 @@ def test_table_coverage_of_standard_errors(site, table_truth):
     """Over seeds, (estimate - truth) / SE behaves as a standard normal: about 68 %
     within one SE and a mean square near 1 (a factor 2 wrong in the SE would give
     about 38 % or 95 %, and a mean square of 4 or 0.25)."""
-    truth = site.updated({"soil.strength_gradient": TRUTH["soil.strength_gradient"]})
+    name = "soil.strength_scale"
+    truth = site.updated({name: TRUTH[name]})
     z = []
     for seed in range(24):
         records, _ = table_records(truth, HEIGHTS, seed=seed, depth_noise=0.2)
-        result = fit(site, records, ["soil.strength_gradient"], Noise(depth=0.2))
-        name = "soil.strength_gradient"
+        result = fit(site, records, [name], Noise(depth=0.2))
         z.append((result.estimate[name] - truth[name]) / result.standard_error[name])
     z = np.array(z)
     assert 0.45 <= np.mean(np.abs(z) <= 1.0) <= 0.9
@@ -98,7 +98,7 @@ def test_single_impact_speed_strength_and_rate_not_identifiable(site, truth):
     depth = predict(truth, impact_speed=20.0).final_depth
     records = [DropRecord(f"d{i}", impact_speed=20.0, final_depth=depth + e)
                for i, e in enumerate((0.1, -0.15, 0.05, 0.0))]
-    result = fit(site, records, ["soil.strength_gradient", "soil.rate_parameter"])
+    result = fit(site, records, ["soil.strength_scale", "soil.rate_parameter"])
     assert not all(result.identifiable.values())
     for name, ok in result.identifiable.items():
         if not ok:
@@ -109,6 +109,14 @@ def test_single_impact_speed_strength_and_rate_not_identifiable(site, truth):
     alone = fit(site, records, ["soil.rate_parameter"])
     assert alone.identifiable["soil.rate_parameter"]
     assert abs(predict(alone.params, impact_speed=20.0).final_depth - depth) < 0.1
+
+
+def test_strength_scale_and_gradient_degenerate_without_mudline_strength(site, table_truth):
+    """With s_u0 = 0 the scale and the gradient multiply the same profile: the data can
+    never separate them, whatever the drops."""
+    records, _ = table_records(table_truth, HEIGHTS, depth_noise=0.0)
+    result = fit(site, records, ["soil.strength_scale", "soil.strength_gradient"])
+    assert not all(result.identifiable.values())
 
 
 def test_fit_refuses_bad_names(site):

@@ -11,7 +11,7 @@ rosbag2_bagfile_information:
       "speed_noise": 0.03}'
     synthetic: 'true'
     truth: '{"anchor.drag_coefficient": 0.9, "soil.adhesion_factor": 0.3, "soil.rate_parameter":
-      0.15, "soil.strength_gradient": 1950.0}'
+      0.15, "soil.strength_scale": 1.3}'
   duration:
     nanoseconds: 7797363786
   files:
