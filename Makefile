@@ -8,7 +8,7 @@ STAMP := $(VENV)/.installed
 export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
 export ROS_LOG_DIR ?= $(CURDIR)/log/ros
 
-.PHONY: setup demo test bench clean
+.PHONY: setup demo calibrate-demo test bench clean
 
 setup: $(STAMP)
 
@@ -24,6 +24,11 @@ $(STAMP): requirements.txt constraints.txt setup.py package.xml
 demo: $(STAMP)
 	$(VENV)/bin/anchor_predictor_demo --params-file config/params.yaml --log-dir out/demo
 
+# Site learning, offline (no ROS is started): calibrate on three drops of the bundled
+# synthetic field, replay the fourth with the calibrated file, compare the bands.
+calibrate-demo: $(STAMP)
+	$(PY) scripts/calibrate_demo.py --out out/calibrate
+
 test: $(STAMP)
 	$(PY) -m pytest -q test
 
@@ -32,6 +37,7 @@ bench: $(STAMP)
 	$(PY) scripts/benchmark_model.py
 	$(PY) scripts/benchmark_replay.py
 	$(PY) scripts/benchmark_node_latency.py
+	$(PY) scripts/benchmark_calibration.py
 
 clean:
 	rm -rf $(VENV) build install log out .pytest_cache

@@ -16,7 +16,8 @@ setup(
         # The synthetic sample recording, for `anchor-replay` examples on an install.
         *(("share/" + package_name + "/" + folder, glob(folder + "/*.*"))
           for folder in ("data/sample_installation", "data/sample_installation/sqlite3",
-                         "data/sample_installation/mcap")),
+                         "data/sample_installation/mcap", "data/synthetic_field",
+                         *sorted(glob("data/synthetic_field/drop*")))),
     ],
     install_requires=["setuptools"],
     zip_safe=True,
@@ -30,6 +31,7 @@ setup(
         "console_scripts": [
             "anchor-predict = anchor_predictor.cli.predict:main",
             "anchor-replay = anchor_predictor.replay.cli:main",
+            "anchor-calibrate = anchor_predictor.cli.calibrate:main",
             "anchor_predictor_node = anchor_predictor.ros.node:main",
             "drop_simulator = anchor_predictor.ros.drop_simulator:main",
             "anchor_monitor = anchor_predictor.ros.monitor:main",

@@ -12,11 +12,12 @@ from .fit import FITTABLE, CalibrationError, DropFit, FitResult, compare, fit
 from .noise import Noise, NoiseError
 from .records import (DropRecord, RecordError, parse_drop_argument, read_table,
                       record_from_bag, record_from_run)
-from .report import (DepthBand, as_json, calibrated_document, leave_one_out,
+from .report import (DepthBand, as_json, calibrated_document, leave_one_out, linearised_band,
                      predicted_depth, summary_lines, write_calibrated)
 
 __all__ = ["FITTABLE", "CalibrationError", "DepthBand", "DropFit", "DropRecord",
            "FitResult", "Noise", "NoiseError", "RecordError", "as_json",
-           "calibrated_document", "compare", "fit", "leave_one_out", "parse_drop_argument",
+           "calibrated_document", "compare", "fit", "leave_one_out", "linearised_band",
+           "parse_drop_argument",
            "predicted_depth", "read_table", "record_from_bag", "record_from_run",
            "summary_lines", "write_calibrated"]

@@ -94,23 +94,30 @@ class DepthBand:
         return self.final_depth + Z90 * self.standard_error
 
 
+def linearised_band(params: Parameters, start: dict, names: Sequence[str],
+                    covariance: np.ndarray) -> DepthBand:
+    """Final depth from ``start`` (keywords of ``predict``) on ``params`` with the
+    standard error of the parameters ``names`` of covariance ``covariance`` (delta
+    method: g^T C g, g by central differences)."""
+    depth = predict(params, **start).final_depth
+    grad = np.empty(len(names))
+    for i, name in enumerate(names):
+        value = float(params[name])
+        step = 1e-3 * max(abs(value), 1e-6)
+        hi = predict(params.updated({name: value + step}), **start).final_depth
+        lo = predict(params.updated({name: value - step}), **start).final_depth
+        grad[i] = (hi - lo) / (2 * step)
+    var = float(grad @ np.asarray(covariance) @ grad) if len(names) else 0.0
+    return DepthBand(depth, math.sqrt(max(var, 0.0)))
+
+
 def predicted_depth(result: FitResult, record: DropRecord) -> DepthBand:
     """Final depth of ``record``'s start on the fitted parameters, with the standard error
-    from the posterior covariance (delta method: g^T C g, g by central differences)."""
-    params = result.params
-    depth = predict(params, **record.start).final_depth
+    from the posterior covariance (identified parameters, correlations included)."""
     free = [n for n in result.names if result.identifiable[n]]
-    if not free:
-        return DepthBand(depth, 0.0)
     idx = [result.names.index(n) for n in free]
-    cov = result.covariance[np.ix_(idx, idx)]
-    grad = np.empty(len(free))
-    for i, name in enumerate(free):
-        step = 1e-3 * max(abs(result.estimate[name]), 1e-6)
-        hi = predict(params.updated({name: result.estimate[name] + step}), **record.start)
-        lo = predict(params.updated({name: result.estimate[name] - step}), **record.start)
-        grad[i] = (hi.final_depth - lo.final_depth) / (2 * step)
-    return DepthBand(depth, float(math.sqrt(max(grad @ cov @ grad, 0.0))))
+    return linearised_band(result.params, record.start, free,
+                           result.covariance[np.ix_(idx, idx)])
 
 
 def leave_one_out(base: Parameters, records: Sequence[DropRecord], names: Sequence[str],

@@ -1,0 +1,120 @@
+#!/usr/bin/env python3
+"""`make calibrate-demo`: site learning on the bundled synthetic field, offline (no ROS).
+
+1. ``anchor-calibrate`` on the field's first three drops (data/synthetic_field/) with
+   their surveyed embedments: fitted values, errors, leave-one-out, a figure, and the
+   calibrated site file.
+2. The fourth drop replayed offline through the node's tracker (as ``anchor-replay``)
+   on the site file and on the calibrated file: the final depth predicted from the last
+   state above the mudline, against the surveyed embedment and the truth.
+3. The band of that prediction, uncalibrated (the site file with a prior coefficient of
+   variation PRIOR_COV on each fitted parameter) and calibrated (the posterior in the
+   calibrated file): P10-P90 of the final depth by the model's ``predict_band`` where
+   the schema has it, and by linear propagation of the parameter covariance.
+
+    .venv/bin/python scripts/calibrate_demo.py [--out out/calibrate]
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import sys
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from anchor_predictor.calibration import fit, linearised_band, record_from_bag  # noqa: E402
+from anchor_predictor.calibration.report import uncertainty_names  # noqa: E402
+from anchor_predictor.cli import calibrate  # noqa: E402
+from anchor_predictor.physics.parameters import load_parameters  # noqa: E402
+from anchor_predictor.replay import replay, soil_series  # noqa: E402
+from anchor_predictor.tracking import load_config  # noqa: E402
+
+FIELD = ROOT / "data" / "synthetic_field"
+FIT = ["soil.strength_scale", "soil.rate_parameter", "soil.adhesion_factor",
+       "anchor.drag_coefficient"]
+PRIOR_COV = 0.25
+
+
+def last_state_prediction(bag: Path, params_file: Path):
+    """(request, final depth) of the prediction the node made from its last state above
+    the mudline, replaying ``bag`` on ``params_file``."""
+    params, settings, _ = load_config(params_file)
+    run = replay(bag, params, settings)
+    series = soil_series(run)
+    record = series.prediction
+    return record.request, record.prediction.final_depth, params
+
+
+def band_line(label, params, request, names, cov):
+    start = {"drop_height": request.drop_height, "speed": request.speed}
+    lin = linearised_band(params, start, names, cov)
+    text = (f"{label:<13} P50 {lin.final_depth:7.3f} m   linearised P10-P90 "
+            f"{lin.p10:7.3f} - {lin.p90:7.3f} m (width {lin.p90 - lin.p10:.3f} m)")
+    try:
+        from anchor_predictor.model import predict_band
+    except ImportError:
+        return text + "\n" + " " * 14 + "predict_band: not in this build (pending)"
+    if not getattr(params, "uncertainty_parameters", ()):
+        return text
+    band = predict_band(params, **start)
+    return text + (f"\n{'':<13} predict_band P10-P90 {band.final_depth_p10:7.3f} - "
+                   f"{band.final_depth_p90:7.3f} m (width "
+                   f"{band.final_depth_p90 - band.final_depth_p10:.3f} m)")
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=Path, default=ROOT / "out" / "calibrate")
+    args = parser.parse_args(argv)
+    args.out.mkdir(parents=True, exist_ok=True)
+    with open(FIELD / "embedments.csv", encoding="utf-8") as f:
+        surveyed = {row["bag"]: float(row["surveyed_embedment_m"]) for row in csv.DictReader(f)}
+    site_file = FIELD / "site.yaml"
+    calibrated_file = args.out / "calibrated.yaml"
+    print("== 1. anchor-calibrate on drop1-drop3 of the synthetic field ==", flush=True)
+    argv = ["--params-file", str(site_file), "--fit", *FIT]
+    for name in ("drop1", "drop2", "drop3"):
+        argv += ["--drop", f"{FIELD / name}={surveyed[name]}"]
+    argv += ["--out", str(calibrated_file), "--plot", str(args.out / "calibration.png"),
+             "--loo"]
+    print("anchor-calibrate " + " ".join(a.replace(str(ROOT) + "/", "") for a in argv))
+    status = calibrate.main(argv)
+    if status:
+        return status
+    print("\n== 2. drop4 replayed offline through the node's tracker ==")
+    bag = FIELD / "drop4"
+    req_site, depth_site, site = last_state_prediction(bag, site_file)
+    req_cal, depth_cal, cal = last_state_prediction(bag, calibrated_file)
+    print(f"last state above the mudline: {req_site.drop_height:.2f} m at "
+          f"{req_site.speed:.2f} m/s")
+    print(f"final depth predicted: site file {depth_site:.3f} m, calibrated "
+          f"{depth_cal:.3f} m; surveyed embedment {surveyed['drop4']:.1f} m "
+          f"(truth in data/synthetic_field/README.md)")
+    print("\n== 3. band of the drop4 prediction: uncalibrated vs calibrated ==")
+    prior_cov = np.diag([(PRIOR_COV * float(site[n])) ** 2 for n in FIT])
+    if uncertainty_names():
+        site = site.updated({"uncertainty.parameters": [n for n in FIT
+                                                         if n in uncertainty_names()],
+                             "uncertainty.cov": [PRIOR_COV for n in FIT
+                                                 if n in uncertainty_names()]})
+    print(band_line("uncalibrated", site, req_site, FIT, prior_cov))
+    # The posterior covariance of the same fit (the library call the command makes).
+    records = [record_from_bag(FIELD / n, site, final_depth=surveyed[n])
+               for n in ("drop1", "drop2", "drop3")]
+    result = fit(load_config(site_file)[0], records, FIT)
+    free = [n for n in FIT if result.identifiable[n]]
+    idx = [FIT.index(n) for n in free]
+    print(band_line("calibrated", cal, req_cal, free, result.covariance[np.ix_(idx, idx)]))
+    print(f"(uncalibrated: the site file with a prior CoV of {PRIOR_COV:g} on each fitted "
+          "parameter; calibrated: the posterior of the fit, correlations included in the "
+          "linearised band, standard errors as CoVs in the calibrated file's band)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
