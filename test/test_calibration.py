@@ -179,12 +179,12 @@ def test_table_reading_errors(tmp_path):
 # --- recorded drops, through the node's tracker --------------------------------------
 
 def test_noise_free_recordings_recover_truth_to_1_percent(site, truth, tmp_path):
-    """Ideal sensors (no noise, no heave) at 50 Hz altimeter / 100 Hz IMU: the four
-    parameters to 1 % from three drops (at the default 20 Hz IMU the trapezoids of the
-    dead reckoning alone bias the rate parameter by about 1 %, docs/calibration.md)."""
-    sensors = dict(NOISE_FREE, altimeter_rate=50.0, imu_rate=100.0)
-    records = [simulated_record(truth, site, h, seed=i, sensors=sensors, survey_noise=0.0,
-                                folder=tmp_path)[0]
+    """Ideal sensors (no noise, no heave, exact survey) at the simulator's 10 Hz
+    altimeter / 20 Hz IMU, through bags and the tracker: the four parameters to 1 %
+    from three drops (measured: within 0.7 %, the rest is the 20 Hz sampling of the
+    dead reckoning, docs/calibration.md)."""
+    records = [simulated_record(truth, site, h, seed=i, sensors=NOISE_FREE,
+                                survey_noise=0.0, folder=tmp_path)[0]
                for i, h in enumerate((20.0, 45.0, 30.0))]
     result = fit(site, records, list(TRUTH))
     for name in TRUTH:
