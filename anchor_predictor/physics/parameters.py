@@ -48,29 +48,67 @@ class ParameterSpec:
     maximum: float | None = None
     maximum_inclusive: bool = True
     choices: tuple[str, ...] | None = None
+    # An array parameter (a ROS 2 double array): a list of up to max_items numbers,
+    # each within the bounds above; canonical value a tuple of floats.
+    array: bool = False
+    max_items: int = 0
 
     @property
     def is_text(self) -> bool:
         return self.choices is not None
 
-    def allowed(self) -> str:
-        """Human description of the allowed values, e.g. ``a number > 0 (kg)``."""
-        if self.choices is not None:
-            return "one of " + ", ".join(repr(c) for c in self.choices)
+    def _bounds(self) -> str:
         parts = []
         if self.minimum is not None:
             parts.append(f"{'>=' if self.minimum_inclusive else '>'} {self.minimum:g}")
         if self.maximum is not None:
             parts.append(f"{'<=' if self.maximum_inclusive else '<'} {self.maximum:g}")
-        text = "a finite number" + (" " + " and ".join(parts) if parts else "")
+        return " and ".join(parts)
+
+    def allowed(self) -> str:
+        """Human description of the allowed values, e.g. ``a number > 0 (kg)``."""
+        if self.choices is not None:
+            return "one of " + ", ".join(repr(c) for c in self.choices)
+        bounds = self._bounds()
+        if self.array:
+            text = (f"a list of at most {self.max_items} finite numbers"
+                    + (f", each {bounds}" if bounds else ""))
+        else:
+            text = "a finite number" + (" " + bounds if bounds else "")
         return text + (f" ({self.unit})" if self.unit else "")
 
-    def validate(self, value: Any) -> float | str:
+    def validate(self, value: Any) -> float | str | tuple:
         """Return the value in its canonical type or raise ParameterError."""
         if self.choices is not None:
             if isinstance(value, str) and value in self.choices:
                 return value
             raise ParameterError(f"{self.name} = {value!r}: must be {self.allowed()}")
+        if self.array:
+            return self._validate_array(value)
+        return self._validate_number(value)
+
+    def _validate_array(self, value: Any) -> tuple:
+        if isinstance(value, (str, bytes, Mapping)) or not hasattr(value, "__len__"):
+            raise ParameterError(f"{self.name} = {short_repr(value)}: must be "
+                                 f"{self.allowed()}, not {type(value).__name__}")
+        items = list(value)
+        if len(items) > self.max_items:
+            raise ParameterError(f"{self.name}: {len(items)} values, must be "
+                                 f"{self.allowed()}")
+        out = []
+        for i, item in enumerate(items):
+            try:
+                out.append(self._validate_number(item))
+            except ParameterError:
+                kind = ("" if isinstance(item, (int, float)) and not isinstance(item, bool)
+                        else f", not {type(item).__name__}")
+                raise ParameterError(f"{self.name}[{i}] = {item!r}: each value must be a "
+                                     f"finite number {self._bounds()}"
+                                     f"{f' ({self.unit})' if self.unit else ''}{kind}"
+                                     ) from None
+        return tuple(out)
+
+    def _validate_number(self, value: Any) -> float:
         try:
             number = finite_number(value)
         except TypeError:
@@ -92,6 +130,20 @@ def _spec(name, unit, description, default=None, **limits) -> ParameterSpec:
     return ParameterSpec(name, unit, description, default, **limits)
 
 
+def short_repr(value: Any, limit: int = 60) -> str:
+    """repr of a value cut to about ``limit`` characters (a long profile stays one short
+    line in a message)."""
+    text = repr(list(value) if isinstance(value, tuple) else value)
+    return text if len(text) <= limit else text[:limit - 4] + " ...]"
+
+
+# Site profiles (docs/model.md C11): arrays of equal length; at most this many points.
+PROFILE_MAX_POINTS = 1000
+PROFILE_NAMES = ("soil.profile_depth", "soil.profile_strength", "soil.profile_density")
+PROFILE_UNUSED = ("When soil.profile_depth is given, soil.mudline_strength and "
+                  "soil.strength_gradient are not used.")
+
+
 SCHEMA: tuple[ParameterSpec, ...] = (
     # Upper (and some lower) bounds are far outside any installation, and keep the
     # arithmetic finite: an anchor of 1e300 m overflows the volume formula.
@@ -111,12 +163,28 @@ SCHEMA: tuple[ParameterSpec, ...] = (
     _spec("anchor.added_mass_coefficient", "", "Axial added-mass coefficient C_a in "
           "water (added mass C_a rho_w V). Calibrate for a given anchor.",
           default=0.02, minimum=0.0, maximum=10.0),
-    _spec("soil.density", "kg/m^3", "Bulk density rho_s of the seabed clay.",
+    _spec("soil.density", "kg/m^3", "Bulk density rho_s of the seabed clay. Not used "
+          "when soil.profile_density is given.",
           minimum=0.0, minimum_inclusive=False, maximum=5000.0),
-    _spec("soil.strength_gradient", "Pa/m", "Shear strength gradient k with depth (2.10).",
+    _spec("soil.strength_gradient", "Pa/m", "Shear strength gradient k with depth (2.10). "
+          "Not used when soil.profile_depth is given.",
           minimum=0.0, maximum=1e6),
     _spec("soil.mudline_strength", "Pa", "Undrained shear strength s_u0 at the mudline "
-          "(docs/model.md C9: K = R_f (s_u0 + k d)).", default=0.0, minimum=0.0, maximum=1e7),
+          "(docs/model.md C9: K = R_f (s_u0 + k d)). Not used when soil.profile_depth is "
+          "given.", default=0.0, minimum=0.0, maximum=1e7),
+    _spec("soil.profile_depth", "m", "Site profile: depths below the mudline of its "
+          "points, strictly increasing from 0; empty = the linear profile of "
+          "soil.mudline_strength and soil.strength_gradient. " + PROFILE_UNUSED,
+          default=(), minimum=0.0, maximum=1000.0, array=True,
+          max_items=PROFILE_MAX_POINTS),
+    _spec("soil.profile_strength", "Pa", "Site profile: undrained shear strength s_u at "
+          "each soil.profile_depth, linear between points; below the last point it "
+          "continues with the last segment's gradient (constant for one point).",
+          default=(), minimum=0.0, maximum=1e7, array=True, max_items=PROFILE_MAX_POINTS),
+    _spec("soil.profile_density", "kg/m^3", "Site profile: bulk density at each "
+          "soil.profile_depth, linear between points, the last value below; empty = "
+          "the constant soil.density.", default=(), minimum=0.0, minimum_inclusive=False,
+          maximum=5000.0, array=True, max_items=PROFILE_MAX_POINTS),
     _spec("soil.strength_scale", "", "Multiplier on the whole strength profile (linear "
           "or tabulated): K = R_f x scale x s_u(d) (docs/model.md C11). 1 = the design "
           "line; vary it for a site stronger or weaker than that.", default=1.0,
@@ -168,6 +236,9 @@ class Parameters:
     anchor_added_mass_coefficient: float = _default("anchor_added_mass_coefficient")
     soil_mudline_strength: float = _default("soil_mudline_strength")
     soil_strength_scale: float = _default("soil_strength_scale")
+    soil_profile_depth: tuple = _default("soil_profile_depth")
+    soil_profile_strength: tuple = _default("soil_profile_strength")
+    soil_profile_density: tuple = _default("soil_profile_density")
     soil_reference_strain_rate: float = _default("soil_reference_strain_rate")
     soil_plastic_radius_ratio: float = _default("soil_plastic_radius_ratio")
     water_density: float = _default("water_density")
@@ -203,8 +274,37 @@ assert _SCHEMA_FIELDS == {f.name for f in dataclasses.fields(Parameters)}, \
     "Parameters fields and SCHEMA disagree"
 
 
+def check_profile(params: "Parameters") -> None:
+    """The rules of a site profile (docs/model.md C11) across its three arrays."""
+    depth = params.soil_profile_depth
+    strength = params.soil_profile_strength
+    density = params.soil_profile_density
+    if len(strength) != len(depth):
+        raise ParameterError(
+            f"soil.profile_strength = {short_repr(strength)}: must have as many values as "
+            f"soil.profile_depth ({len(depth)}), has {len(strength)}")
+    if density and len(density) != len(depth):
+        raise ParameterError(
+            f"soil.profile_density = {short_repr(density)}: must be empty or have as many "
+            f"values as soil.profile_depth ({len(depth)}), has {len(density)}")
+    if depth and depth[0] != 0.0:
+        raise ParameterError(f"soil.profile_depth = {short_repr(depth)}: must start at 0 "
+                             "(the mudline)")
+    for i in range(1, len(depth)):
+        if not depth[i] > depth[i - 1]:
+            raise ParameterError(
+                f"soil.profile_depth = {short_repr(depth)}: must be strictly increasing "
+                f"({depth[i]:g} follows {depth[i - 1]:g})")
+
+
+def has_profile(params: "Parameters") -> bool:
+    """True when a site profile replaces the linear strength (docs/model.md C11)."""
+    return bool(params.soil_profile_depth)
+
+
 def check_consistency(params: "Parameters") -> None:
     """Rules that involve more than one parameter."""
+    check_profile(params)
     radius, length = params.anchor_radius, params.anchor_length
     if length <= radius:
         raise ParameterError(
@@ -341,8 +441,24 @@ def read_parameter_file(path: str | Path) -> dict[str, Any]:
 def load_parameters(path: str | Path) -> Parameters:
     """Read a ROS 2 parameter YAML file into a validated :class:`Parameters`.
 
-    Raises ParameterError (one line, naming the parameter, the bad value and what is
-    allowed) for unreadable files, unknown or missing names and bad values.
+    Parameters
+    ----------
+    path : str or Path
+        A ROS 2 parameter file: ``anchor_predictor:`` or ``/**``, then
+        ``ros__parameters:`` with the dotted names of :data:`SCHEMA` (SI units, e.g.
+        ``anchor.mass`` in kg). The node's own ``node.*``, ``use_sim_time`` and
+        ``qos_overrides.*`` entries are ignored.
+
+    Returns
+    -------
+    Parameters
+        The validated set, schema defaults filled in.
+
+    Raises
+    ------
+    ParameterError
+        One line naming the parameter, the bad value and what is allowed, for
+        unreadable files, bad YAML, unknown or missing names and bad values.
     """
     return make_parameters(model_values(read_parameter_file(path)))
 
