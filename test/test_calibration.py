@@ -17,6 +17,7 @@ from anchor_predictor.calibration import (CalibrationError, DropRecord, Noise, R
                                           calibrated_document, fit, parse_drop_argument,
                                           predicted_depth, read_table)
 from anchor_predictor.calibration.noise import PathPoints, Whitener
+from anchor_predictor.calibration.report import uncertainty_names
 from anchor_predictor.calibration.synthetic import (NOISE_FREE, simulated_record,
                                                     table_records)
 from anchor_predictor.model import load_parameters, predict
@@ -231,6 +232,14 @@ def test_cli_table_json_and_calibrated_file(site, table_truth, tmp_path):
     for name, value in data["fitted"].items():
         assert calibrated[name] == value
     assert calibrated["soil.rate_parameter"] == site["soil.rate_parameter"]
+    # The posterior as the band's settings, where the schema has them (issue 11).
+    if uncertainty_names():
+        names = [n for n in TABLE_FIT if n in uncertainty_names()]
+        assert list(calibrated["uncertainty.parameters"]) == names
+        for name, cov in zip(names, calibrated["uncertainty.cov"]):
+            assert cov == pytest.approx(data["standard_error"][name] / data["fitted"][name])
+    else:
+        assert "uncertainty" not in load_yaml(out.read_text())["/**"]["ros__parameters"]
 
 
 def test_cli_refusals_are_one_line(tmp_path):
