@@ -30,7 +30,6 @@ sys.path.insert(0, str(ROOT))
 from anchor_predictor.calibration import fit, linearised_band, record_from_bag  # noqa: E402
 from anchor_predictor.calibration.report import uncertainty_names  # noqa: E402
 from anchor_predictor.cli import calibrate  # noqa: E402
-from anchor_predictor.physics.parameters import load_parameters  # noqa: E402
 from anchor_predictor.replay import replay, soil_series  # noqa: E402
 from anchor_predictor.tracking import load_config  # noqa: E402
 
@@ -97,11 +96,10 @@ def main(argv=None) -> int:
           f"(truth in data/synthetic_field/README.md)")
     print("\n== 3. band of the drop4 prediction: uncalibrated vs calibrated ==")
     prior_cov = np.diag([(PRIOR_COV * float(site[n])) ** 2 for n in FIT])
-    if uncertainty_names():
-        site = site.updated({"uncertainty.parameters": [n for n in FIT
-                                                         if n in uncertainty_names()],
-                             "uncertainty.cov": [PRIOR_COV for n in FIT
-                                                 if n in uncertainty_names()]})
+    varied = [n for n in FIT if n in uncertainty_names()]
+    if varied:
+        site = site.updated({"uncertainty.parameters": varied,
+                             "uncertainty.cov": [PRIOR_COV] * len(varied)})
     print(band_line("uncalibrated", site, req_site, FIT, prior_cov))
     # The posterior covariance of the same fit (the library call the command makes).
     records = [record_from_bag(FIELD / n, site, final_depth=surveyed[n])

@@ -6,7 +6,7 @@ at new noise (IMU, altimeter, heave, survey), recorded as bags and read back thr
 node's tracker; fit the chosen parameters on drops 1-3 (and on all four); count how often
 the truth lies within one (two) reported standard errors, and how often the fourth
 drop's true final depth lies in the P10-P90 band predicted from drops 1-3. Also the
-table path (final depths only at several drop heights, 2 parameters). Prints a table,
+table path (final depths only at several drop heights, the strength scale). Prints a table,
 optionally writes a figure of the normalised errors (est - truth) / SE.
 
     .venv/bin/python scripts/calibration_coverage.py [--seeds 40] [--plot docs/figures/x.png]
@@ -33,7 +33,7 @@ from make_synthetic_field import TRUTH  # noqa: E402
 
 HEIGHTS = (20.0, 45.0, 30.0, 35.0)
 TABLE_HEIGHTS = (5.0, 10.0, 20.0, 40.0, 80.0, 160.0, 320.0)
-TABLE_FIT = ("soil.strength_scale", "soil.adhesion_factor")
+TABLE_FIT = ("soil.strength_scale",)
 
 
 def main(argv=None) -> int:
@@ -42,13 +42,23 @@ def main(argv=None) -> int:
     parser.add_argument("--fit", nargs="+", default=list(TRUTH))
     parser.add_argument("--plot", type=Path)
     parser.add_argument("--json", type=Path, help="write the raw numbers here")
+    parser.add_argument("--table-only", action="store_true",
+                        help="only the table path (fast: many seeds in seconds)")
     args = parser.parse_args(argv)
     site = load_parameters(default_params_path())
     truth = site.updated(TRUTH)
+    table_truth = site.updated({n: TRUTH[n] for n in TABLE_FIT})
     names = args.fit
     z_bag, z_all, z_table, band_hits, chi = [], [], [], [], []
     start = time.perf_counter()
     for seed in range(args.seeds):
+        table, _ = table_records(table_truth, TABLE_HEIGHTS, seed=seed)
+        tab = fit(site, table, TABLE_FIT)
+        if all(tab.identifiable.values()):
+            z_table.append([(tab.estimate[n] - table_truth[n]) / tab.standard_error[n]
+                            for n in TABLE_FIT])
+        if args.table_only:
+            continue
         pairs = [simulated_record(truth, site, h, seed=1000 * seed + i)
                  for i, h in enumerate(HEIGHTS)]
         records = [r for r, _ in pairs]
@@ -63,11 +73,6 @@ def main(argv=None) -> int:
             z_all.append([(four.estimate[n] - truth[n]) / four.standard_error[n]
                           for n in names])
             chi.append(four.chi2 / four.dof)
-        table, _ = table_records(truth, TABLE_HEIGHTS, seed=seed)
-        tab = fit(site, table, TABLE_FIT)
-        if all(tab.identifiable.values()):
-            z_table.append([(tab.estimate[n] - truth[n]) / tab.standard_error[n]
-                            for n in TABLE_FIT])
         print(f"seed {seed}: 3 drops z = {np.round(z_bag[-1], 2) if z_bag else '-'}; "
               f"4 drops chi2/dof {chi[-1] if chi else float('nan'):.2f}", flush=True)
     elapsed = time.perf_counter() - start

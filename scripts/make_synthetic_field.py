@@ -26,7 +26,8 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from anchor_predictor.calibration.synthetic import SENSORS, write_drop_bag  # noqa: E402
-from anchor_predictor.physics.parameters import SPECS, default_params_path, load_parameters  # noqa: E402
+from anchor_predictor.physics.parameters import (SPECS, default_params_path,  # noqa: E402
+                                                 load_parameters)
 
 # The truth of the field (the site file says strength scale 1, 0.2, 0.4, 0.7).
 TRUTH = {"soil.strength_scale": 1.3, "soil.rate_parameter": 0.15,
@@ -57,7 +58,7 @@ and `/speed` (IMU {imu_rate:g} Hz, noise {speed_noise:g} m/s plus drift {speed_d
 m/s/sqrt(s)); no `/soil` message. The anchor hangs {hang_time:g} s heaving
 {heave_amplitude:g} m before the release.
 
-| drop | drop height (m) | true impact speed (m/s) | true final depth (m) | surveyed embedment (m) |
+| drop | drop height (m) | true impact speed (m/s) | true final depth (m) | surveyed (m) |
 |---|---|---|---|---|
 {drop_rows}
 

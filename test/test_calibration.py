@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 
 from anchor_predictor.calibration import (CalibrationError, DropRecord, Noise, RecordError,
-                                          calibrated_document, fit, parse_drop_argument,
-                                          predicted_depth, read_table)
+                                          fit, parse_drop_argument, predicted_depth,
+                                          read_table)
 from anchor_predictor.calibration.noise import PathPoints, Whitener
 from anchor_predictor.calibration.report import uncertainty_names
 from anchor_predictor.calibration.synthetic import (NOISE_FREE, simulated_record,

@@ -304,7 +304,8 @@ def fit(base: Parameters, records: Sequence[DropRecord], names: Sequence[str],
         cov[np.ix_(idx, idx)] = cov_free
         se.update({n: float(math.sqrt(max(cov_free[i, i], 0.0))) for i, n in enumerate(free)})
     else:
-        chi2 = float(np.sum(whitened(before, noise, [build_whitener(base, r, noise) for r in records]) ** 2))
+        whiteners = [build_whitener(base, r, noise) for r in records]
+        chi2 = float(np.sum(whitened(before, noise, whiteners) ** 2))
         dof = m
     sd = np.sqrt(np.diag(cov))
     corr = cov / np.outer(sd, sd)
