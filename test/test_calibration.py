@@ -15,7 +15,7 @@ import pytest
 
 from anchor_predictor.calibration import (CalibrationError, DropRecord, Noise, RecordError,
                                           fit, parse_drop_argument, predicted_depth,
-                                          read_table)
+                                          read_table, record_from_bag)
 from anchor_predictor.calibration.noise import PathPoints, Whitener
 from anchor_predictor.calibration.report import uncertainty_names
 from anchor_predictor.calibration.synthetic import (NOISE_FREE, simulated_record,
@@ -178,6 +178,27 @@ def test_table_reading_errors(tmp_path):
 
 
 # --- recorded drops, through the node's tracker --------------------------------------
+
+def test_record_from_a_field_bag_matches_its_truth(site, truth):
+    """What the tracker reads from a bundled field bag, against the simulation's truth:
+    the release height, the measured speeds along the true path, the dead-reckoned
+    depths inside the true penetration."""
+    record = record_from_bag(FIELD / "drop1", site)
+    assert record.final_depth is None and record.drop_height == pytest.approx(20.0, abs=0.1)
+    true = predict(truth, drop_height=20.0, samples=2001, water_samples=1001)
+    prof = true.profile
+    water, soil = prof.phase == "water", prof.phase == "soil"
+    expected = np.interp(-record.water_height, prof.depth[water], prof.speed[water])
+    assert np.max(np.abs(record.water_speed - expected)) < 0.2      # noise + drift
+    assert np.all(np.diff(record.water_height) < 0)
+    assert record.measured_impact_speed == pytest.approx(true.impact_speed, abs=0.2)
+    assert 0.0 <= record.soil_depth.min() and record.soil_depth.max() < true.final_depth
+    assert np.all(record.soil_speed >= 5.0)
+    expected = np.interp(record.soil_depth, prof.depth[soil], prof.speed[soil])
+    assert np.median(np.abs(record.soil_speed - expected)) < 0.2
+    assert record.count == record.water_height.size + 1 + record.soil_depth.size
+    assert np.all(np.diff(record.soil_time) > 0) and record.reckon_start < record.soil_time[0]
+
 
 def test_noise_free_recordings_recover_truth_to_1_percent(site, truth, tmp_path):
     """Ideal sensors (no noise, no heave, exact survey) at the simulator's 10 Hz

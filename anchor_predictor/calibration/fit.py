@@ -100,7 +100,9 @@ class DropFit:
                 "water_speed_rms_residual_m_s": rms(self.water_residual),
                 "soil_speed_rms_residual_m_s": rms(self.soil_residual),
                 "water_points": int(self.water_residual.size),
-                "soil_points": int(self.soil_residual.size)}
+                "soil_points": int(self.soil_residual.size),
+                "water_speed_residuals_m_s": [float(v) for v in self.water_residual],
+                "soil_speed_residuals_m_s": [float(v) for v in self.soil_residual]}
 
 
 def _slope(prof, mask, depths, right=0.0):
