@@ -36,7 +36,7 @@ NOISE_HELP = {
     "speed": "white noise of each IMU speed sample",
     "bias": "IMU speed error common to a drop (integrated accelerometer bias)",
     "height": "white noise of each altimeter reading",
-    "drift": "random-walk intensity of the IMU speed error (m/s per sqrt(s))",
+    "drift": "random-walk intensity of the IMU speed error",
     "release": "release height (mean of the altimeter readings before the release)",
     "depth": "surveyed final embedment (and --table final depths)",
 }
@@ -49,7 +49,7 @@ def build_parser() -> argparse.ArgumentParser:
         "write a calibrated site file.",
         epilog=f"Fittable: {', '.join(FITTABLE)}. Identifiability: a parameter is "
         f"reported only if it is not at a bound, the Jacobian has full rank, and its "
-        f"standard error is at most {100 * MAX_RELATIVE_SE:.0f} %% of its value; "
+        f"standard error is at most {100 * MAX_RELATIVE_SE:.0f} % of its value; "
         "otherwise it is kept at the site value (warning) and the rest is refitted.")
     p.add_argument("--params-file", type=Path, default=None,
                    help="site parameter file (ROS 2 YAML; default the bundled one)")
@@ -72,7 +72,8 @@ def build_parser() -> argparse.ArgumentParser:
                         "covariance by the reduced chi-square when above 1")
     for name, default in DEFAULTS.items():
         p.add_argument("--" + name.replace("_", "-") + "-noise", type=float, default=default,
-                       dest=name + "_noise", metavar=UNITS[name].replace("/", "_"),
+                       dest=name + "_noise", metavar=UNITS[name].replace("/sqrt(s)", "_SQRT_S")
+                       .replace("/", "_").upper(),
                        help=f"1 sigma, {UNITS[name]}: {NOISE_HELP[name]} "
                             f"(default {default:g})")
     return p
