@@ -5,6 +5,7 @@ Fast paths here (tables, few seeds, a few bags); the coverage study over many se
 scripts/calibration_coverage.py (docs/calibration.md).
 """
 
+import importlib
 import json
 import subprocess
 import sys
@@ -15,7 +16,7 @@ import pytest
 
 from anchor_predictor.calibration import (CalibrationError, DropRecord, Noise, RecordError,
                                           fit, parse_drop_argument, predicted_depth,
-                                          read_table, record_from_bag)
+                                          read_table, record_from_bag, write_calibrated)
 from anchor_predictor.calibration.noise import PathPoints, Whitener
 from anchor_predictor.calibration.report import uncertainty_names
 from anchor_predictor.calibration.synthetic import (NOISE_FREE, simulated_record,
@@ -214,12 +215,19 @@ def test_noise_free_recordings_recover_truth_to_1_percent(site, truth, tmp_path)
         assert result.estimate[name] == pytest.approx(truth[name], rel=0.01), name
 
 
+@pytest.fixture(scope="module")
+def noisy_drops(site, truth, tmp_path_factory):
+    """Four noisy recorded drops of the truth: (record, true final depth) each."""
+    folder = tmp_path_factory.mktemp("drops")
+    return [simulated_record(truth, site, h, seed=i, folder=folder)
+            for i, h in enumerate((20.0, 45.0, 30.0, 35.0))]
+
+
 def test_noisy_recordings_truth_within_errors_and_fourth_drop_in_band(site, truth,
-                                                                      tmp_path):
+                                                                      noisy_drops):
     """Noisy sensors and survey: fitted on three drops, the truth lies within a few
     standard errors, and the fourth drop's true final depth in the predicted band."""
-    pairs = [simulated_record(truth, site, h, seed=i, folder=tmp_path)
-             for i, h in enumerate((20.0, 45.0, 30.0, 35.0))]
+    pairs = noisy_drops
     records = [r for r, _ in pairs]
     result = fit(site, records[:3], list(TRUTH))
     for name in TRUTH:
@@ -231,6 +239,22 @@ def test_noisy_recordings_truth_within_errors_and_fourth_drop_in_band(site, trut
     # And much closer than the site file's prediction.
     site_depth = predict(site, drop_height=35.0).final_depth
     assert abs(band.final_depth - pairs[3][1]) < 0.2 * abs(site_depth - pairs[3][1])
+
+
+def test_fourth_drop_in_the_calibrated_files_band(site, noisy_drops, tmp_path):
+    """The calibrated file's own band (model.predict_band on its uncertainty.* block,
+    issue 11) contains the fourth drop's true final depth."""
+    model = importlib.import_module("anchor_predictor.model")
+    if not hasattr(model, "predict_band") or not uncertainty_names():
+        pytest.skip("predict_band / uncertainty.* (issue 11) not in this build")
+    records = [r for r, _ in noisy_drops]
+    result = fit(site, records[:3], list(TRUTH))
+    out = tmp_path / "calibrated.yaml"
+    write_calibrated(PARAMS_FILE, result, out)
+    params = load_parameters(out).updated({"uncertainty.samples": 2048})
+    assert set(params["uncertainty.parameters"]) == set(TRUTH)
+    band = model.predict_band(params, drop_height=records[3].drop_height)
+    assert band.final_depth_p10 <= noisy_drops[3][1] <= band.final_depth_p90
 
 
 # --- the command line -----------------------------------------------------------------
