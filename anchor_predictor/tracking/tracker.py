@@ -6,27 +6,21 @@ heights and speeds as floats, soil updates as text. The tracker validates every 
 pairs height with speed, notices backward time jumps, keeps the one newest prediction
 request (counting the ones it supersedes) and reports health.
 
-Pairing rules (also in the README):
+Rules (also in docs/tracking_rules.md):
 
 * a prediction needs a drop height; the newest accepted height is paired with the
   accepted speed sample whose stamp is nearest to the height's, if the two stamps are
-  at most ``node.max_skew`` apart; otherwise there is no new prediction (WARN) until a
-  pair exists;
+  at most ``node.max_skew`` apart; a height may wait briefly for a speed sample at or
+  after its stamp, without a warning; otherwise there is no new prediction (WARN) until
+  a pair exists (rules in :mod:`.pairing`);
 * before any speed has arrived (since start or the last reset) the anchor is taken to
   hang at rest: speed 0;
 * the request is stamped with the newer of the two stamps ("newest measurement used");
-* an input whose stamp is more than ``node.input_timeout`` older (or newer) than the
-  node clock is refused as stale; a state older than that is never predicted from, even
-  when a parameter changes (WARN "inputs stale"); the last good prediction stays;
-* the node clock going back by more than ``node.time_jump_threshold`` resets the
-  inputs; then a stamp is checked for its age (above: a stale one is refused and
-  changes nothing); a fresh stamp (or any, with no clock running) older than the newest
-  input by more than ``node.time_jump_threshold`` (a looped bag) resets them;
-  a slightly older stamp on the same input (reordering) is ignored and counted;
-* ``now_ns`` of 0 or None means "clock not running yet" (sim time before the first
-  /clock): age checks are skipped, nothing falls back to the wall clock.
+* stamps and the node clock (stale, future, time jumps): rules in :mod:`.timing`.
 
-Dead reckoning below the mudline: rules in :mod:`.dead_reckoning`.
+Dead reckoning below the mudline: rules in :mod:`.dead_reckoning`; plausibility gates
+in :mod:`.gates`; altimeter readings (REP 117) in :mod:`.altimeter`; rest after the
+penetration in :mod:`.rest`.
 
 Heights are of the anchor tip above the mudline (m, >= 0). Vertical velocity is z up
 (REP 103), so a falling anchor has negative ``vz``; the model's speed is downward,
@@ -36,7 +30,6 @@ anchor) is taken as u = 0; beyond it the sample is refused.
 
 from __future__ import annotations
 
-import math
 import threading
 from collections import deque
 from typing import Any, Mapping
@@ -45,13 +38,17 @@ from anchor_predictor.physics.parameters import SPECS, ParameterError, Parameter
 from anchor_predictor.physics.prediction import Prediction, PredictionError
 from anchor_predictor.stamps import NS_PER_S
 
+from .altimeter import read_range
 from .dead_reckoning import DeadReckoning
+from .gates import Gates
+from .health import Health
 from .inputs import HEIGHT, PARAMETER, SOIL, SPEED, InputRejected, Outcome, Sample, finite
+from .pairing import PAIRED, WAITING, PairingWait, not_paired_message, pair_speed
 from .requests import Request, Result, timed_prediction
+from .rest import RestDetector
 from .settings import Settings
 from .soil_messages import parse_soil
-from .health import Health
-from .status import OK, WARN, Status
+from .timing import check_stamp, clock_jumped_back, stamp_jumped_back
 
 # Speed samples kept for pairing: 0.5 s at 200 Hz.
 SPEED_HISTORY = 100
@@ -80,41 +77,46 @@ class Tracker(Health):
         self._problem = ""            # why the current state gives no new prediction
         self._dr = DeadReckoning()  # from the height _height (see the module doc)
         self._height_order_ns: int | None = None   # newest accepted height stamp
+        self._gates = Gates()       # plausibility gates (see the module doc)
+        self._pair_wait = PairingWait()  # a height waiting for its speed sample
+        self._rest = RestDetector()  # after the penetration (see .rest)
         self._init_health()
 
     # -- measurements --------------------------------------------------------------
 
     def height(self, stamp_ns: int, range_m: Any, now_ns: int | None = None,
                min_range: float | None = None, max_range: float | None = None) -> Outcome:
-        """A drop height (sensor_msgs/Range ``range``, m above the mudline). When the
-        sensor declares a span (``max_range`` > ``min_range``), readings outside it are
-        refused as REP 117 says."""
+        """A drop height (sensor_msgs/Range ``range``, m above the mudline), read as
+        REP 117 says (:mod:`.altimeter`): outside a declared span refused, -Inf (too
+        close) the height 0, +Inf (no return) ignored."""
         with self._cv:
             reset = self._clock_locked(now_ns)
             try:
-                value = finite(HEIGHT, "range", range_m, "m")
-                if value < 0.0:
-                    raise InputRejected(HEIGHT, f"range = {value!r} m: must be >= 0 "
-                                                "(height of the tip above the mudline)")
-                if (min_range is not None and max_range is not None
-                        and math.isfinite(min_range) and math.isfinite(max_range)
-                        and max_range > min_range
-                        and not (min_range <= value <= max_range)):
-                    raise InputRejected(HEIGHT, f"range = {value!r} m: outside the sensor's "
-                                                f"span [{min_range:g}, {max_range:g}] m")
+                value, meaning = read_range(range_m, min_range, max_range)
                 reset = self._check_time(HEIGHT, stamp_ns, now_ns) or reset
             except InputRejected as exc:
                 return self._reject_locked(exc, now_ns, reset)
+            if meaning in self.range_meanings:
+                self.range_meanings[meaning] += 1
+            if value is None:
+                return Outcome(False, HEIGHT, "range = +Inf: no return (REP 117), no "
+                               "height: ignored", reset=reset, ignored=True)
             if self._height_order_ns is not None and stamp_ns < self._height_order_ns:
                 self.out_of_order += 1
                 return Outcome(False, HEIGHT, "older than the newest drop_height: ignored",
                                reset=reset, ignored=True)
+            try:
+                self._gates.check_height(stamp_ns, value, self.settings)
+            except InputRejected as exc:
+                return self._reject_locked(exc, now_ns, reset)
+            self._gates.accept_height(stamp_ns, value)
             self._height_order_ns = stamp_ns
             self._accepted_locked(HEIGHT, stamp_ns)
             if value == 0.0 and self._dr.running:
                 # "At or below the mudline": nothing the dead reckoning does not know.
                 return Outcome(True, HEIGHT, reset=reset)
             self._height = Sample(stamp_ns, value)
+            self._rest.clear()          # a new drop (or the state of this one) starts over
             self._dr.restart(self._height, self._speeds, self.settings.input_timeout)
             return Outcome(True, HEIGHT, requested=self._schedule_locked(HEIGHT, now_ns),
                            reset=reset)
@@ -137,10 +139,17 @@ class Tracker(Health):
                 self.out_of_order += 1
                 return Outcome(False, SPEED, "older than the newest speed: ignored",
                                reset=reset, ignored=True)
+            try:
+                self._gates.check_speed(stamp_ns, value, self.settings)
+            except InputRejected as exc:
+                return self._reject_locked(exc, now_ns, reset)
+            self._gates.accept_speed(stamp_ns, value)
             # Heave within the tolerance is a hanging anchor: the model's speed is >= 0.
             self._speeds.append(Sample(stamp_ns, max(-value, 0.0)))
             self._accepted_locked(SPEED, stamp_ns)
             self._dr.advance(self._speeds, len(self._speeds) - 1, self.settings.input_timeout)
+            self._rest.update(stamp_ns, value, self._dr.in_soil, self._dr.sample,
+                              self._dr.depth, self.settings)
             return Outcome(True, SPEED, requested=self._schedule_locked(SPEED, now_ns),
                            reset=reset)
 
@@ -213,11 +222,13 @@ class Tracker(Health):
 
     # -- time ----------------------------------------------------------------------
 
-    def reset(self, reason: str) -> None:
-        """Forget the measured state and any pending request (counters and the last
-        result stay)."""
+    def reset(self, reason: str) -> tuple[str, ...]:
+        """Forget the measured state (inputs, dead reckoning, rest state, gate
+        references) and any pending request; counters, parameters and the last result
+        stay. Returns the names of what held something and was cleared (empty: nothing
+        to clear)."""
         with self._cv:
-            self._reset_locked(reason)
+            return self._reset_locked(reason)
 
     def reset_for_next_drop(self, reason: str) -> str:
         """:meth:`reset` (the ``~/reset`` service), returning what it cleared, one line."""
@@ -297,34 +308,6 @@ class Tracker(Health):
     def stopped(self) -> bool:
         return self._stopped
 
-    # -- health --------------------------------------------------------------------
-
-    def status(self, now_ns: int | None = None) -> Status:
-        """Level, message and key values for /diagnostics at node time ``now_ns``."""
-        with self._cv:
-            age = (None if self._newest_stamp_ns is None or not now_ns
-                   else (now_ns - self._newest_stamp_ns) / NS_PER_S)
-            self._expire_rejections_locked(now_ns)
-            shown = self._health_problem_locked()
-            if shown is not None:
-                level, message = shown
-            elif self._height is None:
-                level, message = WARN, "waiting for drop_height"
-            elif age is not None and age > self.settings.input_timeout:
-                level, message = WARN, ("inputs stale (older than node.input_timeout); "
-                                        "last prediction kept")
-            elif self._problem:
-                level, message = WARN, self._problem
-            elif self.last_result is None:
-                level, message = OK, "waiting for the first prediction"
-            elif self.last_result.request.in_soil:
-                level, message = OK, ("predicting in the soil (dead reckoning from the "
-                                      "last altimeter reading)")
-            else:
-                level, message = OK, "predicting"
-            values = self._health_values_locked(age)
-            return Status(level, message, values)
-
     # -- internals (lock held) -----------------------------------------------------
 
     def _accepted_locked(self, kind: str, stamp_ns: int) -> None:
@@ -332,7 +315,13 @@ class Tracker(Health):
         if self._newest_stamp_ns is None or stamp_ns > self._newest_stamp_ns:
             self._newest_stamp_ns = stamp_ns
 
-    def _reset_locked(self, reason: str) -> None:
+    def _reset_locked(self, reason: str) -> tuple[str, ...]:
+        cleared = [name for name, held in (
+            ("drop_height", self._height is not None),
+            ("speed samples", bool(self._speeds)),
+            ("dead reckoning", self._dr.sample is not None or bool(self._dr.stopped)),
+            ("pending request", self._pending is not None)) if held]
+        cleared += self._rest.clear() + self._gates.clear()
         self._height = None
         self._speeds.clear()
         self._newest_stamp_ns = None
@@ -341,50 +330,28 @@ class Tracker(Health):
         self._pending = None
         self._last_key = None
         self._problem = ""
+        self._pair_wait.clear()
         self._count_reset_locked(reason)
+        return tuple(cleared)
 
     def _clock_locked(self, now_ns: int | None) -> str:
         if not now_ns:
             return ""
-        reason = ""
-        threshold_ns = self.settings.time_jump_threshold * NS_PER_S
-        if self._last_now_ns is not None and now_ns < self._last_now_ns - threshold_ns:
-            reason = (f"node clock jumped back by "
-                      f"{(self._last_now_ns - now_ns) / NS_PER_S:.3f} s")
+        reason = clock_jumped_back(now_ns, self._last_now_ns, self.settings)
+        if reason:
             self._reset_locked(reason)
         self._last_now_ns = now_ns
         return reason
 
     def _check_time(self, kind: str, stamp_ns: Any, now_ns: int | None) -> str:
-        """Refuse a bad, stale or future stamp; then, for a stamp that passed (or with
-        no clock running), reset the inputs if it is older than the newest input by more
-        than node.time_jump_threshold. Returns the reset reason ("" if none). The age
-        comes first: a stale sample is refused without wiping the state. (The node
-        clock going back is :meth:`_clock_locked`'s.)"""
-        if isinstance(stamp_ns, bool) or not isinstance(stamp_ns, int) or stamp_ns < 0:
-            raise InputRejected(kind, f"header.stamp = {stamp_ns!r}: must be a time "
-                                      "(integer ns >= 0)")
-        if stamp_ns == 0:
-            raise InputRejected(kind, "header.stamp is 0 (unstamped message): stamp it "
-                                      "with the measurement time")
-        if now_ns:
-            age = (now_ns - stamp_ns) / NS_PER_S
-            timeout = self.settings.input_timeout
-            if age > timeout:
-                raise InputRejected(kind, f"stale: stamp {age:.3f} s older than the node "
-                                          f"clock (node.input_timeout = {timeout:g} s)")
-            if -age > timeout:
-                raise InputRejected(kind, f"stamp {-age:.3f} s ahead of the node clock "
-                                          f"(node.input_timeout = {timeout:g} s; "
-                                          "use_sim_time mismatch?)")
-        threshold_ns = self.settings.time_jump_threshold * NS_PER_S
-        newest = self._newest_stamp_ns
-        if newest is not None and stamp_ns < newest - threshold_ns:
-            reason = (f"{kind} stamp {(newest - stamp_ns) / NS_PER_S:.3f} s older than "
-                      "the newest input (time jumped back)")
+        """Refuse a bad, stale or future stamp; then, for one that passed, reset the
+        inputs if it jumped back (:mod:`.timing`); returns the reset reason or "". The
+        age comes first: a stale sample is refused without wiping the state."""
+        check_stamp(kind, stamp_ns, now_ns, self.settings)
+        reason = stamp_jumped_back(kind, stamp_ns, self._newest_stamp_ns, self.settings)
+        if reason:
             self._reset_locked(reason)
-            return reason
-        return ""
+        return reason
 
     def _schedule_locked(self, trigger: str, now_ns: int | None) -> bool:
         """Make the current state the pending request, if there is one: the dead-
@@ -394,6 +361,8 @@ class Tracker(Health):
         if height is None or self._stopped:
             return False
         newest = self._speeds[-1] if self._speeds else None
+        if self._rest.at_rest:
+            return self._held_locked(height, newest, trigger, now_ns)
         if (self._dr.in_soil and newest is self._dr.sample):
             sample, depth = self._dr.sample, self._dr.depth
             if now_ns and (now_ns - sample.stamp_ns) / NS_PER_S > self.settings.input_timeout:
@@ -417,20 +386,33 @@ class Tracker(Health):
         if now_ns and (now_ns - height.stamp_ns) / NS_PER_S > self.settings.input_timeout:
             self._problem = stale_height
             return False
-        speed = None
-        if self._speeds:
-            speed = min(self._speeds, key=lambda s: abs(s.stamp_ns - height.stamp_ns))
-            skew = abs(speed.stamp_ns - height.stamp_ns) / NS_PER_S
-            if skew > self.settings.max_skew:
-                self._problem = (f"drop_height and speed not paired: stamps more than "
-                                 f"node.max_skew = {self.settings.max_skew:g} s apart")
-                return False
+        speed, verdict = pair_speed(height, self._speeds, self.settings.max_skew)
+        if verdict == WAITING and self._pair_wait.wait(height, now_ns,
+                                                       self.settings.max_skew):
+            return False        # the shown state stays: no flicker (see .pairing)
+        self._pair_wait.clear()
+        if verdict != PAIRED:
+            self._problem = not_paired_message(self.settings.max_skew)
+            return False
         # Not older than the height, so fresh too.
         stamp = height.stamp_ns if speed is None else max(height.stamp_ns, speed.stamp_ns)
         self._problem = ""
         return self._request_locked((height, speed, self.params), height.value,
                                     0.0 if speed is None else speed.value, stamp, height,
                                     speed, trigger)
+
+    def _held_locked(self, height: Sample, newest: Sample, trigger: str,
+                     now_ns: int | None) -> bool:
+        """At rest: the held soil state (see .rest), fresh while the IMU is."""
+        if now_ns and (now_ns - newest.stamp_ns) / NS_PER_S > self.settings.input_timeout:
+            self._problem = ("inputs stale (older than node.input_timeout); "
+                             "last prediction kept")
+            return False
+        self._problem = ""
+        held = self._rest.sample
+        return self._request_locked(("soil", height, held, self._rest.depth, self.params),
+                                    None, held.value, held.stamp_ns, height, held, trigger,
+                                    tip_depth=self._rest.depth, source="dead reckoning")
 
     def _request_locked(self, key: tuple, drop_height: float | None, speed_value: float,
                         stamp: int, height: Sample, speed: Sample | None, trigger: str,
