@@ -11,12 +11,12 @@ from typing import Any
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.parameter import Parameter
 
-from anchor_predictor.physics.parameters import SCHEMA, SPECS
+from anchor_predictor.physics.parameters import SPECS
+from anchor_predictor.ros.descriptors import as_declared_type
 from anchor_predictor.tracking import (FRAME_ID_NAME, PARAMETER, SETTING_SPECS_BY_NAME,
                                        InputRejected)
 
 OUR_NAMES = set(SPECS) | set(SETTING_SPECS_BY_NAME) | {FRAME_ID_NAME}
-FLOAT_NAMES = {s.name for s in SCHEMA if not s.is_text} | set(SETTING_SPECS_BY_NAME)
 
 
 def guarded(kind: str | None, fallback=lambda self, *args: None):
@@ -44,11 +44,10 @@ class ParameterCallbacks:
 
     @guarded(PARAMETER, fallback=lambda self, parameters: parameters)
     def _pre_set(self, parameters: list[Parameter]) -> list[Parameter]:
-        """Integers become doubles; a change that will be refused is counted and logged
-        here, before rclpy's own range check could refuse it unseen."""
-        out = [Parameter(p.name, Parameter.Type.DOUBLE, float(p.value))
-               if p.name in FLOAT_NAMES and p.type_ == Parameter.Type.INTEGER else p
-               for p in parameters]
+        """Integers become doubles and integer arrays double arrays (as_declared_type); a
+        change that will be refused is counted and logged here, before rclpy's own range
+        check could refuse it unseen."""
+        out = [as_declared_type(p) for p in parameters]
         changes = self._changes(out)
         if changes and self._setting_kind == PARAMETER:
             try:

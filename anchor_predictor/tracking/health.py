@@ -22,6 +22,10 @@ from .status import ERROR, OK, WARN, Status, fmt
 # A rejection shows in the status this long (node time, s) unless an accepted input of
 # the same kind clears it sooner: long enough for an operator to see it.
 REJECTION_HOLD_S = 5.0
+# The message (level WARN) while the last final depth lies below the site profile's last
+# point: the strength there is the profile's extrapolation (docs/model.md C11).
+BEYOND_PROFILE = ("final depth below the last point of the site profile (soil.profile_depth):"
+                  " the strength there is extrapolated")
 
 
 class Health:
@@ -47,6 +51,8 @@ class Health:
                                         "last prediction kept")
             elif self._problem:
                 level, message = WARN, self._problem
+            elif self.last_result is not None and self.last_result.beyond_profile:
+                level, message = WARN, BEYOND_PROFILE
             elif self.last_result is None:
                 level, message = OK, "waiting for the first prediction"
             elif self._rest.at_rest:
@@ -114,6 +120,8 @@ class Health:
         r = self.last_result
         return (
             ("final_depth (m)", fmt(r and r.final_depth)),
+            # "true" while the final depth is below the site profile's last point (C11).
+            ("beyond_profile", ("true" if r.beyond_profile else "false") if r else ""),
             # The latched topic's value: a soil state predicts no impact speed.
             ("impact_speed (m/s)", fmt(self.last_impact_speed)),
             # From the state's stamp; empty from a state in the soil (impact past).
