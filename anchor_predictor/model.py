@@ -10,6 +10,15 @@
     predict(params, drop_height=12.0, speed=18.0)  # a measured state during the fall
     predict(params, tip_depth=5.0, speed=21.0)     # a measured state in the soil
 
+    # With uncertainty.parameters / uncertainty.cov set (docs/uncertainty.md):
+    band = predict_band(params, drop_height=30.0)
+    band.final_depth_p10, band.final_depth_p50, band.final_depth_p90   # m
+    band.depth_grid, band.speed_p10, band.speed_p50, band.speed_p90     # speed band
+    band.tornado, band.failed                                           # sensitivity
+
+    plan = plan_drop(params, target_depth=35.0, confidence=0.9)   # docs/planning.md
+    plan.drop_height, plan.reachable, plan.max_reachable_depth          # m
+
 The model is Sharma (2019), J. Fluid Mech. Rapids, read as docs/model.md
 fixes it; see the modules shape, flow, clay, resistance (the physics), motion (the ODE
 solver), water (the free fall) and prediction (the driver).
@@ -18,6 +27,9 @@ solver), water (the free fall) and prediction (the driver).
 from anchor_predictor.physics.parameters import (SCHEMA, ParameterError, Parameters, load_parameters,
                          make_parameters)
 from anchor_predictor.physics.prediction import Prediction, PredictionError, Predictor, Profile, predict
+from anchor_predictor.physics.band import BandPrediction, Tornado, predict_band
+from anchor_predictor.physics.planning import DropPlan, plan_drop
 
-__all__ = ["SCHEMA", "ParameterError", "Parameters", "Prediction", "PredictionError",
-           "Predictor", "Profile", "load_parameters", "make_parameters", "predict"]
+__all__ = ["SCHEMA", "BandPrediction", "DropPlan", "ParameterError", "Parameters", "Prediction", "PredictionError",
+           "Predictor", "Profile", "Tornado", "load_parameters", "make_parameters", "predict",
+           "plan_drop", "predict_band"]

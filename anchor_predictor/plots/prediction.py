@@ -56,18 +56,19 @@ def _title(params: Parameters, kind: str, start_speed: float | None) -> str:
 
 def write_figure3(path: str | Path, kind: str, values: Sequence[float],
                   results: Sequence[Prediction], params: Parameters,
-                  start_speed: float | None = None) -> Path:
+                  start_speed: float | None = None, bands=None) -> Path:
     """Write the PNG to ``path`` (parent folders are created) and return the path.
 
     ``kind`` is 'impact_speed' (values in m/s) or 'drop_height' (values in m); one
-    :class:`Prediction` per value.
+    :class:`Prediction` per value; ``bands`` (one BandPrediction per value, or None)
+    adds the speed band to (b) and a tornado panel of the first case.
     """
     path = Path(path)
     drops = kind == "drop_height"
     third = drops and len(values) > 1
-    # A site profile adds its strength panel (docs/model.md C11).
+    # A site profile adds its strength panel (docs/model.md C11), a band its tornado.
     site = has_profile(params)
-    count = 2 + third + site
+    count = 2 + third + site + bool(bands)
     fig = Figure(figsize=(4.6 + 3.8 * count if count > 2 else 12.0, 5.4), dpi=DPI,
                  layout="constrained")
     FigureCanvasAgg(fig)
@@ -92,6 +93,12 @@ def write_figure3(path: str | Path, kind: str, values: Sequence[float],
         ax_d.annotate(f"{result.final_depth:.1f} m", (0.0, result.final_depth),
                       xytext=(5, 2), textcoords="offset points", fontsize=7.5,
                       color="0.2", va="bottom")
+
+    if bands:
+        from anchor_predictor.plots import band as band_plots
+        band_plots.draw_speed_band(ax_d, bands, colours)
+        band_plots.draw_tornado(axes[-1], bands[0], _label(kind, values[0]),
+                                "abcde"[count - 1])
 
     ax_t.set_xlabel("time since " + ("impact" if not drops else "release") + " t (s)")
     ax_t.set_ylabel("downward speed u (m/s)")
@@ -155,8 +162,8 @@ def write_figure3(path: str | Path, kind: str, values: Sequence[float],
         ax_h.invert_yaxis()
 
     if site:
-        draw_strength_profile(axes[-1], params, results, colours,
-                              f"({'abcd'[count - 1]}) strength profile and final depth")
+        draw_strength_profile(axes[2 + third], params, results, colours,
+                              f"({'abcd'[2 + third]}) strength profile and final depth")
 
     fig.suptitle(_title(params, kind, start_speed), fontsize=9.5)
     path.parent.mkdir(parents=True, exist_ok=True)

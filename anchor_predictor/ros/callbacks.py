@@ -11,12 +11,12 @@ from typing import Any
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.parameter import Parameter
 
-from anchor_predictor.physics.parameters import SPECS
+from anchor_predictor.physics.parameters import ALL_SPECS
 from anchor_predictor.ros.descriptors import as_declared_type
 from anchor_predictor.tracking import (FRAME_ID_NAME, PARAMETER, SETTING_SPECS_BY_NAME,
                                        InputRejected)
 
-OUR_NAMES = set(SPECS) | set(SETTING_SPECS_BY_NAME) | {FRAME_ID_NAME}
+OUR_NAMES = set(ALL_SPECS) | set(SETTING_SPECS_BY_NAME) | {FRAME_ID_NAME}
 
 
 def guarded(kind: str | None, fallback=lambda self, *args: None):
@@ -77,6 +77,7 @@ class ParameterCallbacks:
         params, settings = self.tracker.check_parameters(changes)
         period = self.tracker.settings.diagnostic_period
         rerun = self.tracker.apply(params, settings, self._now_ns(), kind=self._setting_kind)
+        self._plan.update(params, settings)   # the drop plan, if these change it
         if settings.diagnostic_period != period:
             self._diag_timer.cancel()
             self.destroy_timer(self._diag_timer)

@@ -19,7 +19,8 @@ import math
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, ParameterType
 from rclpy.parameter import Parameter
 
-from anchor_predictor.physics.parameters import SCHEMA, ParameterSpec
+from anchor_predictor.physics.parameters import (SCHEMA, UNCERTAINTY_SCHEMA, ArraySpec,
+                                                 IntegerSpec, ParameterSpec)
 from anchor_predictor.tracking import (FRAME_ID_DEFAULT, FRAME_ID_DESCRIPTION, FRAME_ID_NAME, SETTING_SPECS)
 
 CROSS_FIELD_RULES = {
@@ -47,7 +48,12 @@ def descriptor(spec: ParameterSpec) -> ParameterDescriptor:
         additional_constraints="; ".join(constraints),
         dynamic_typing=True,
     )
-    if spec.is_text:
+    if isinstance(spec, ArraySpec):
+        result.type = (ParameterType.PARAMETER_STRING_ARRAY if spec.is_text
+                       else ParameterType.PARAMETER_DOUBLE_ARRAY)
+    elif isinstance(spec, IntegerSpec):
+        result.type = ParameterType.PARAMETER_INTEGER
+    elif spec.is_text:
         result.type = ParameterType.PARAMETER_STRING
     elif spec.array:
         # A site profile (docs/model.md C11): a double array; the element bounds and the
@@ -72,8 +78,9 @@ def frame_id_descriptor() -> ParameterDescriptor:
 
 
 def all_specs() -> tuple[ParameterSpec, ...]:
-    """Model parameters, then the node's numeric settings."""
-    return SCHEMA + SETTING_SPECS
+    """Model parameters, the band's uncertainty.* settings, then the node's numeric
+    settings."""
+    return SCHEMA + UNCERTAINTY_SCHEMA + SETTING_SPECS
 
 
 ARRAY_NAMES = frozenset(s.name for s in SCHEMA if s.array)
@@ -105,7 +112,8 @@ def model_parameter(name: str, value) -> Parameter:
 def format_value(value) -> str:
     """A model value for a log line: 2000 or [0, 3, 20]."""
     if isinstance(value, (tuple, list)):
-        return "[" + ", ".join(f"{v:g}" for v in value) + "]"
+        # Numbers as 2000, the names of uncertainty.parameters as they are.
+        return "[" + ", ".join(v if isinstance(v, str) else f"{v:g}" for v in value) + "]"
     return f"{value:g}"
 
 
