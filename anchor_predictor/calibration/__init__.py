@@ -1,4 +1,5 @@
-"""Site learning: calibrate soil and anchor parameters from earlier drops (issue 12).
+"""
+Site learning: calibrate soil and anchor parameters from earlier drops (issue 12).
 
 A pure layer above physics, tracking and replay (no rclpy, no matplotlib): records of
 drops from recordings or tables (:mod:`.records`), the error model (:mod:`.noise`), the

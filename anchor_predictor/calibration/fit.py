@@ -1,4 +1,5 @@
-"""Weighted least squares of the model on recorded drops (``scipy.optimize.least_squares``).
+"""
+Weighted least squares of the model on recorded drops (``scipy.optimize.least_squares``).
 
 Residuals (measured minus predicted), whitened by the error model of :mod:`.noise`:
 
@@ -113,7 +114,7 @@ def _slope(prof, mask, depths, right=0.0):
 
 
 def compare(params: Parameters, record: DropRecord) -> DropFit:
-    """The model on ``params`` against one record (PredictionError if it cannot)."""
+    """Compare the model on ``params`` with one record (PredictionError if it cannot)."""
     pred = predict(params, samples=SAMPLES, water_samples=WATER_SAMPLES, **record.start)
     prof = pred.profile
     soil = prof.phase == "soil"
@@ -143,8 +144,12 @@ RELEASE_STEP = 0.1   # m, finite-difference step of the release-height sensitivi
 
 
 def build_whitener(params: Parameters, record: DropRecord, noise: Noise) -> Whitener:
-    """The whitening of ``record``'s speed residuals, from the slopes and release-height
-    sensitivities of the prediction on ``params`` (see :mod:`.noise`)."""
+    """
+    Build the whitening of ``record``'s speed residuals.
+
+    The whitening of ``record``'s speed residuals, from the slopes and release-height sensitivities
+    of the prediction on ``params`` (see :mod:`.noise`).
+    """
     ref = compare(params, record)
     impact = [] if ref.impact_slope is None else [ref.impact_slope]
     impact_t = [] if ref.impact_slope is None else [record.impact_time]
@@ -163,8 +168,12 @@ def build_whitener(params: Parameters, record: DropRecord, noise: Noise) -> Whit
 
 def whitened(fits: Sequence[DropFit], noise: Noise,
              whiteners: Sequence[Whitener]) -> np.ndarray:
-    """All residuals of all drops, whitened, in a fixed order (per drop: the final depth
-    over its noise, then the whitened path)."""
+    """
+    Whiten all residuals of all drops, in a fixed order.
+
+    All residuals of all drops, whitened, in a fixed order (per drop: the final depth over its
+    noise, then the whitened path).
+    """
     parts = []
     for f, w in zip(fits, whiteners):
         if f.final_residual is not None:
@@ -230,8 +239,12 @@ def _objective(names, scales, base, records, noise, whiteners, counter):
 
 
 def _solve(names, base, start, records, noise, counter, passes=2):
-    """least_squares on scaled unknowns from ``start``; the whitening is rebuilt from
-    the previous pass's estimate between passes."""
+    """
+    Run least_squares on scaled unknowns from ``start``.
+
+    least_squares on scaled unknowns from ``start``; the whitening is rebuilt from the previous
+    pass's estimate between passes.
+    """
     scales = np.array([scale_of(n, base) for n in names])
     low, high = np.array([bounds_of(n, s) for n, s in zip(names, scales)]).T
     z = np.clip(np.array([float(start[n]) for n in names]) / scales, low, high)

@@ -1,6 +1,8 @@
-"""The measurement-error model of the calibration: which errors a recorded drop carries,
-how large (1 sigma, options with stated defaults), and how they are correlated along the
-path.
+"""
+The measurement-error model of the calibration.
+
+The measurement-error model of the calibration: which errors a recorded drop carries, how large (1
+sigma, options with stated defaults), and how they are correlated along the path.
 
 The IMU's velocity error is e(t) = b + q W(t) + w(t): a bias ``bias`` at the release,
 a random walk of intensity ``drift`` (m/s/sqrt(s)) from the release on, and white noise
@@ -66,9 +68,13 @@ class Noise:
 
 @dataclass(frozen=True)
 class PathPoints:
-    """One drop's speed points, water first then soil (the impact first among those):
-    instants (s since release), slopes du/dd (1/s) and release sensitivities du/dH0
-    (1/s) of the prediction, and where the dead reckoning starts (s since release)."""
+    """
+    One drop's speed points and the prediction's slopes at them.
+
+    One drop's speed points, water first then soil (the impact first among those): instants (s
+    since release), slopes du/dd (1/s) and release sensitivities du/dH0 (1/s) of the prediction,
+    and where the dead reckoning starts (s since release).
+    """
 
     water_time: np.ndarray
     water_slope: np.ndarray
@@ -79,7 +85,7 @@ class PathPoints:
 
 
 def error_matrix(noise: Noise, pts: PathPoints) -> np.ndarray:
-    """A with r = A xi (xi independent unit normals), rows: the points."""
+    """Return A with r = A xi (xi independent unit normals), rows: the points."""
     nw, ns = pts.water_time.size, pts.soil_time.size
     n = nw + ns
     if n == 0:
@@ -121,8 +127,12 @@ def error_matrix(noise: Noise, pts: PathPoints) -> np.ndarray:
 
 
 class Whitener:
-    """Whitening of one drop's speed residuals: w = L^-1 r with Sigma = A A^T = L L^T
-    (Sigma fixed when built, from the slopes of a reference prediction)."""
+    """
+    Whitening of one drop's speed residuals.
+
+    Whitening of one drop's speed residuals: w = L^-1 r with Sigma = A A^T = L L^T (Sigma fixed
+    when built, from the slopes of a reference prediction).
+    """
 
     def __init__(self, noise: Noise, points: PathPoints):
         A = error_matrix(noise, points)

@@ -1,4 +1,5 @@
-"""What one installation measured, in the form the calibration compares with the model.
+"""
+What one installation measured, in the form the calibration compares with the model.
 
 A :class:`DropRecord` is one drop: how it started (released at rest ``drop_height`` m
 above the mudline, or touching the mudline at ``impact_speed`` m/s), and what was
@@ -81,14 +82,14 @@ class DropRecord:
 
     @property
     def start(self) -> dict[str, float]:
-        """The keyword arguments of ``predict`` for this drop's start state."""
+        """Return the keyword arguments of ``predict`` for this drop's start state."""
         if self.drop_height is not None:
             return {"drop_height": self.drop_height}
         return {"impact_speed": self.impact_speed}
 
     @property
     def count(self) -> int:
-        """Number of measurements (residuals) the record gives."""
+        """Count the measurements (residuals) the record gives."""
         return (int(self.final_depth is not None) + self.water_height.size
                 + int(self.measured_impact_speed is not None) + self.soil_depth.size)
 
@@ -108,8 +109,12 @@ def _number(text: str, where: str, column: str, positive: bool) -> float:
 
 
 def read_table(path: str | Path) -> list[DropRecord]:
-    """Drops from a CSV table: ``final_depth_m`` with ``impact_speed_m_s`` or
-    ``drop_height_m`` (one of them, unit in the header), optional ``name``."""
+    """
+    Read drops from a CSV table.
+
+    Drops from a CSV table: ``final_depth_m`` with ``impact_speed_m_s`` or ``drop_height_m`` (one
+    of them, unit in the header), optional ``name``.
+    """
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8")
@@ -167,8 +172,12 @@ def _release(stamps: np.ndarray, down: np.ndarray, name: str) -> int:
 
 def record_from_run(run, name: str, final_depth: float | None = None,
                     min_soil_speed: float = MIN_SOIL_SPEED) -> DropRecord:
-    """A :class:`DropRecord` from a :class:`~anchor_predictor.replay.ReplayRun`: the
-    accepted heights and speeds, and the tracker's dead reckoning in the soil."""
+    """
+    Build a :class:`DropRecord` from a replay run.
+
+    A :class:`DropRecord` from a :class:`~anchor_predictor.replay.ReplayRun`: the accepted heights
+    and speeds, and the tracker's dead reckoning in the soil.
+    """
     from anchor_predictor.replay import soil_series  # replay layer, no rclpy
 
     if len(run.speeds) < 2 or not run.heights:
@@ -212,8 +221,12 @@ def record_from_run(run, name: str, final_depth: float | None = None,
 def record_from_bag(bag: str | Path, params: Parameters, settings=None,
                     final_depth: float | None = None,
                     min_soil_speed: float = MIN_SOIL_SPEED) -> DropRecord:
-    """Replay ``bag`` offline through the node's tracker (on ``params``) and return its
-    :class:`DropRecord`; RecordError if it holds no usable drop."""
+    """
+    Replay ``bag`` through the node's tracker and return its record.
+
+    Replay ``bag`` offline through the node's tracker (on ``params``) and return its
+    :class:`DropRecord`; RecordError if it holds no usable drop.
+    """
     from anchor_predictor.replay import ReplayError, replay
     from anchor_predictor.bags import BagError
 

@@ -1,5 +1,8 @@
-"""What a calibration gives back: the calibrated site file, the JSON object, the text
-summary, the prediction of a next drop with its uncertainty, and leave-one-out.
+"""
+What a calibration gives back.
+
+What a calibration gives back: the calibrated site file, the JSON object, the text summary, the
+prediction of a next drop with its uncertainty, and leave-one-out.
 
 The calibrated file is the site file with the identified values and an ``uncertainty.*``
 block (the band settings of the schema, docs/uncertainty.md) whose coefficients of
@@ -44,7 +47,7 @@ def posterior_cov(result: FitResult) -> dict[str, float]:
 
 
 def calibrated_document(site_file: str | Path, result: FitResult) -> dict:
-    """The site file's YAML document with the fitted values and the uncertainty block."""
+    """Return the site file's YAML document with the fitted values and uncertainty."""
     document = load_yaml(Path(site_file).read_text(encoding="utf-8"))
     keys = [k for k in document if isinstance(document.get(k), dict)
             and "ros__parameters" in document[k]]
@@ -96,9 +99,13 @@ class DepthBand:
 
 def linearised_band(params: Parameters, start: dict, names: Sequence[str],
                     covariance: np.ndarray) -> DepthBand:
-    """Final depth from ``start`` (keywords of ``predict``) on ``params`` with the
-    standard error of the parameters ``names`` of covariance ``covariance`` (delta
-    method: g^T C g, g by central differences)."""
+    """
+    Predict a final depth with its linearised standard error.
+
+    Final depth from ``start`` (keywords of ``predict``) on ``params`` with the standard error of
+    the parameters ``names`` of covariance ``covariance`` (delta method: g^T C g, g by central
+    differences).
+    """
     depth = predict(params, **start).final_depth
     grad = np.empty(len(names))
     for i, name in enumerate(names):
@@ -112,8 +119,12 @@ def linearised_band(params: Parameters, start: dict, names: Sequence[str],
 
 
 def predicted_depth(result: FitResult, record: DropRecord) -> DepthBand:
-    """Final depth of ``record``'s start on the fitted parameters, with the standard error
-    from the posterior covariance (identified parameters, correlations included)."""
+    """
+    Predict ``record``'s final depth on the fitted parameters, with its error.
+
+    Final depth of ``record``'s start on the fitted parameters, with the standard error from the
+    posterior covariance (identified parameters, correlations included).
+    """
     free = [n for n in result.names if result.identifiable[n]]
     idx = [result.names.index(n) for n in free]
     return linearised_band(result.params, record.start, free,
@@ -169,7 +180,7 @@ def as_json(result: FitResult, loo: list[dict] | None = None) -> dict:
 
 
 def summary_lines(result: FitResult) -> list[str]:
-    """A readable report of the fit."""
+    """Return a readable report of the fit, line by line."""
     lines = [f"{'parameter':<30} {'site':>11} {'fitted':>11} {'std err':>10} {'rel':>7}"]
     for n in result.names:
         site = float(result.base[n])

@@ -1,5 +1,8 @@
-"""Synthetic installations with known parameters, for the truth tests, the coverage
-study and the bundled synthetic field (``scripts/make_synthetic_field.py``).
+"""
+Synthetic installations with known parameters.
+
+Synthetic installations with known parameters, for the truth tests, the coverage study and the
+bundled synthetic field (``scripts/make_synthetic_field.py``).
 
 A drop is simulated by :func:`anchor_predictor.sim.drop.simulate_drop` (the model on
 the true parameters, altimeter and IMU noise on), recorded as a rosbag2 bag WITHOUT a
@@ -32,8 +35,12 @@ NOISE_FREE = dict(SENSORS, altimeter_noise=0.0, speed_noise=0.0, speed_drift=0.0
 
 
 class _SensorsOnly:
-    """A simulated drop's events without the soil message (duck-types SimulatedDrop for
-    :func:`anchor_predictor.bags.write_simulated_drop`)."""
+    """
+    A simulated drop's events without the soil message.
+
+    A simulated drop's events without the soil message (duck-types SimulatedDrop for
+    :func:`anchor_predictor.bags.write_simulated_drop`).
+    """
 
     def __init__(self, drop):
         self.drop = drop
@@ -45,8 +52,12 @@ class _SensorsOnly:
 def write_drop_bag(truth: Parameters, drop_height: float, path: str | Path, *,
                    seed: int = 0, sensors: dict | None = None, storage: str = "mcap",
                    custom_data: dict | None = None, force: bool = False):
-    """Simulate one drop on ``truth`` and record its sensors at ``path``; returns the
-    :class:`~anchor_predictor.sim.drop.SimulatedDrop` (its truth)."""
+    """
+    Simulate one drop on ``truth`` and record its sensors at ``path``.
+
+    Simulate one drop on ``truth`` and record its sensors at ``path``; returns the
+    :class:`~anchor_predictor.sim.drop.SimulatedDrop` (its truth).
+    """
     from anchor_predictor.bags import write_simulated_drop
 
     drop = drop_simulation.simulate_drop(truth, drop_height, seed=seed,
@@ -60,10 +71,12 @@ def simulated_record(truth: Parameters, site: Parameters, drop_height: float, *,
                      seed: int = 0, sensors: dict | None = None,
                      survey_noise: float = 0.2, embedment: bool = True,
                      folder: str | Path | None = None) -> tuple[DropRecord, float]:
-    """(record as the calibration reads it from the bag, true final depth m).
+    """
+    (record as the calibration reads it from the bag, true final depth m).
 
     The bag is written under ``folder`` (a temporary one if None) and replayed on the
-    ``site`` parameters, as a crew would replay it before calibrating."""
+    ``site`` parameters, as a crew would replay it before calibrating.
+    """
     rng = np.random.default_rng([seed, 99])
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(folder or tmp) / f"drop_{drop_height:g}m_seed{seed}"
@@ -76,8 +89,12 @@ def simulated_record(truth: Parameters, site: Parameters, drop_height: float, *,
 
 def table_records(truth: Parameters, starts, *, seed: int = 0, depth_noise: float = 0.2,
                   kind: str = "drop_height") -> tuple[list[DropRecord], list[float]]:
-    """Final-depth-only records (as a --table gives them) for the starts (drop heights
-    in m or impact speeds in m/s): the true final depth plus Gaussian noise."""
+    """
+    Make final-depth-only records, as a --table gives them.
+
+    Final-depth-only records (as a --table gives them) for the starts (drop heights in m or impact
+    speeds in m/s): the true final depth plus Gaussian noise.
+    """
     rng = np.random.default_rng([seed, 7])
     records, truths = [], []
     for i, value in enumerate(starts):

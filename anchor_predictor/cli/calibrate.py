@@ -1,4 +1,5 @@
-"""``anchor-calibrate``: calibrate a site's parameters from earlier drops.
+"""
+``anchor-calibrate``: calibrate a site's parameters from earlier drops.
 
     anchor-calibrate --params-file SITE.yaml --fit NAME [NAME ...]
                      (--drop BAG[=EMBEDMENT_M] ... | --table DROPS.csv)

@@ -1,7 +1,11 @@
-"""Figures of ``anchor-calibrate --plot``: per drop, the measured speed against depth
-(water phase against minus the height, soil against the dead-reckoned depth) with the
-prediction on the site parameters (before) and on the calibrated ones (after); and the
-surveyed against the predicted final depths."""
+"""
+Figures of ``anchor-calibrate --plot`` and of the coverage study.
+
+Figures of ``anchor-calibrate --plot``: per drop, the measured speed against depth (water phase
+against minus the height, soil against the dead-reckoned depth) with the prediction on the site
+parameters (before) and on the calibrated ones (after); and the surveyed against the predicted
+final depths.
+"""
 
 from __future__ import annotations
 
@@ -64,8 +68,12 @@ def plot_calibration(result, records: Sequence, path: str | Path) -> None:
 
 
 def plot_coverage(groups: dict, path: str | Path) -> None:
-    """Histograms of normalised errors (estimate - truth) / SE per fitted parameter,
-    with the standard normal they should follow; ``groups``: {title: (names, z array)}."""
+    """
+    Plot histograms of the normalised errors of a coverage study.
+
+    Histograms of normalised errors (estimate - truth) / SE per fitted parameter, with the standard
+    normal they should follow; ``groups``: {title: (names, z array)}.
+    """
     import numpy as np
 
     panels = [(title, n, z[:, j]) for title, (names, z) in groups.items() if z.size
