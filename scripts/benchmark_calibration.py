@@ -1,7 +1,10 @@
 #!/usr/bin/env python3
-"""Speed of anchor-calibrate: 4 recorded drops (the bundled synthetic field), 3 fitted
-parameters, from the bags (offline replay through the node's tracker) to the estimates
-and their errors; the requirement is under 30 s on 2 cores. Printed, never asserted.
+"""
+Speed of anchor-calibrate on the bundled synthetic field.
+
+Speed of anchor-calibrate: 4 recorded drops (the bundled synthetic field), 3 fitted parameters,
+from the bags (offline replay through the node's tracker) to the estimates and their errors; the
+requirement is under 30 s on 2 cores. Printed, never asserted.
 
     .venv/bin/python scripts/benchmark_calibration.py [--repeat 3]
 """
@@ -30,7 +33,7 @@ LIMIT_S = 30.0
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3)
     args = parser.parse_args(argv)
     with open(FIELD / "embedments.csv", encoding="utf-8") as f:

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""`make calibrate-demo`: site learning on the bundled synthetic field, offline (no ROS).
+"""
+`make calibrate-demo`: site learning on the bundled synthetic field, offline (no ROS).
 
 1. ``anchor-calibrate`` on the field's first three drops (data/synthetic_field/) with
    their surveyed embedments: fitted values, errors, leave-one-out, a figure, and the
@@ -40,8 +41,12 @@ PRIOR_COV = 0.25
 
 
 def last_state_prediction(bag: Path, params_file: Path):
-    """(request, final depth) of the prediction the node made from its last state above
-    the mudline, replaying ``bag`` on ``params_file``."""
+    """
+    Return the node's prediction from its last state above the mudline.
+
+    (request, final depth) of the prediction the node made from its last state above the mudline,
+    replaying ``bag`` on ``params_file``.
+    """
     params, settings, _ = load_config(params_file)
     run = replay(bag, params, settings)
     series = soil_series(run)
@@ -67,7 +72,7 @@ def band_line(label, params, request, names, cov):
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument("--out", type=Path, default=ROOT / "out" / "calibrate")
     args = parser.parse_args(argv)
     args.out.mkdir(parents=True, exist_ok=True)

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Coverage study of anchor-calibrate on synthetic installations with known parameters.
+"""
+Coverage study of anchor-calibrate on synthetic installations with known parameters.
 
 For each seed: four drops of the synthetic field's truth (scripts/make_synthetic_field.py)
 at new noise (IMU, altimeter, heave, survey), recorded as bags and read back through the
@@ -37,7 +38,7 @@ TABLE_FIT = ("soil.strength_scale",)
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument("--seeds", type=int, default=40)
     parser.add_argument("--fit", nargs="+", default=list(TRUTH))
     parser.add_argument("--plot", type=Path)

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Write the bundled synthetic field, data/synthetic_field/: four recorded drops.
+"""
+Write the bundled synthetic field, data/synthetic_field/: four recorded drops.
 
 Synthetic: each drop is the project's drop simulator (``anchor_predictor.sim.drop``) on
 a TRUE seabed and anchor that differ from the site file (data/synthetic_field/site.yaml,
@@ -75,7 +76,7 @@ anchor-calibrate --params-file data/synthetic_field/site.yaml \\
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument("--out", type=Path, default=ROOT / "data" / "synthetic_field")
     parser.add_argument("--force", action="store_true", help="replace existing bags")
     args = parser.parse_args(argv)

@@ -1,5 +1,8 @@
-"""anchor-calibrate against known truth: synthetic installations made by the drop
-simulation on parameters that differ from the site file by tens of percent.
+"""
+Tests of anchor-calibrate against known truth.
+
+anchor-calibrate against known truth: synthetic installations made by the drop simulation on
+parameters that differ from the site file by tens of percent.
 
 Fast paths here (tables, few seeds, a few bags); the coverage study over many seeds is
 scripts/calibration_coverage.py (docs/calibration.md).
@@ -49,7 +52,7 @@ def truth(site):
 
 @pytest.fixture(scope="module")
 def table_truth(site):
-    """Final depths alone fit two parameters: the truth differs in those two only."""
+    """Return the truth of the tables: it differs in the two fitted parameters only."""
     return site.updated({n: TRUTH[n] for n in TABLE_FIT})
 
 
@@ -79,9 +82,13 @@ def test_table_noise_free_recovers_truth_to_1_percent(site, table_truth):
 
 
 def test_table_coverage_of_standard_errors(site, table_truth):
-    """Over seeds, (estimate - truth) / SE behaves as a standard normal: about 68 %
-    within one SE and a mean square near 1 (a factor 2 wrong in the SE would give
-    about 38 % or 95 %, and a mean square of 4 or 0.25)."""
+    """
+    Check that the table path's standard errors cover the truth.
+
+    Over seeds, (estimate - truth) / SE behaves as a standard normal: about 68 % within one SE and
+    a mean square near 1 (a factor 2 wrong in the SE would give about 38 % or 95 %, and a mean
+    square of 4 or 0.25).
+    """
     name = "soil.strength_scale"
     truth = site.updated({name: TRUTH[name]})
     z = []
@@ -95,8 +102,12 @@ def test_table_coverage_of_standard_errors(site, table_truth):
 
 
 def test_single_impact_speed_strength_and_rate_not_identifiable(site, truth):
-    """Final depths at one impact speed cannot separate strength from rate: warned, no
-    value reported, the site value kept."""
+    """
+    Refuse strength with rate from final depths at one impact speed.
+
+    Final depths at one impact speed cannot separate strength from rate: warned, no value reported,
+    the site value kept.
+    """
     depth = predict(truth, impact_speed=20.0).final_depth
     records = [DropRecord(f"d{i}", impact_speed=20.0, final_depth=depth + e)
                for i, e in enumerate((0.1, -0.15, 0.05, 0.0))]
@@ -114,8 +125,12 @@ def test_single_impact_speed_strength_and_rate_not_identifiable(site, truth):
 
 
 def test_strength_scale_and_gradient_degenerate_without_mudline_strength(site, table_truth):
-    """With s_u0 = 0 the scale and the gradient multiply the same profile: the data can
-    never separate them, whatever the drops."""
+    """
+    Refuse strength scale with gradient when the mudline strength is 0.
+
+    With s_u0 = 0 the scale and the gradient multiply the same profile: the data can never separate
+    them, whatever the drops.
+    """
     records, _ = table_records(table_truth, HEIGHTS, depth_noise=0.0)
     result = fit(site, records, ["soil.strength_scale", "soil.strength_gradient"])
     assert not all(result.identifiable.values())
@@ -145,8 +160,12 @@ def test_whitener_white_noise_only_divides_by_sigma():
 
 
 def test_whitener_bias_is_one_degree_of_freedom():
-    """A residual that is exactly a bias b along the path (speed error b, dead-reckoned
-    depth error b tau) costs (b / sigma_b)^2 when the other errors are small."""
+    """
+    Count a pure bias along the path as one degree of freedom.
+
+    A residual that is exactly a bias b along the path (speed error b, dead-reckoned depth error b
+    tau) costs (b / sigma_b)^2 when the other errors are small.
+    """
     n = Noise(speed=1e-4, bias=0.03, drift=0.0, height=0.0, release=0.0)
     t_soil = np.arange(20) * 0.05 + 3.0
     slope = -np.linspace(1.0, 20.0, 20)
@@ -181,9 +200,13 @@ def test_table_reading_errors(tmp_path):
 # --- recorded drops, through the node's tracker --------------------------------------
 
 def test_record_from_a_field_bag_matches_its_truth(site, truth):
-    """What the tracker reads from a bundled field bag, against the simulation's truth:
-    the release height, the measured speeds along the true path, the dead-reckoned
-    depths inside the true penetration."""
+    """
+    Check what the tracker reads from a field bag against its truth.
+
+    What the tracker reads from a bundled field bag, against the simulation's truth: the release
+    height, the measured speeds along the true path, the dead-reckoned depths inside the true
+    penetration.
+    """
     record = record_from_bag(FIELD / "drop1", site)
     assert record.final_depth is None and record.drop_height == pytest.approx(20.0, abs=0.1)
     true = predict(truth, drop_height=20.0, samples=2001, water_samples=1001)
@@ -202,10 +225,13 @@ def test_record_from_a_field_bag_matches_its_truth(site, truth):
 
 
 def test_noise_free_recordings_recover_truth_to_1_percent(site, truth, tmp_path):
-    """Ideal sensors (no noise, no heave, exact survey) at the simulator's 10 Hz
-    altimeter / 20 Hz IMU, through bags and the tracker: the four parameters to 1 %
-    from three drops (measured: within 0.7 %, the rest is the 20 Hz sampling of the
-    dead reckoning, docs/calibration.md)."""
+    """
+    Recover the truth to 1 % from noise-free recordings.
+
+    Ideal sensors (no noise, no heave, exact survey) at the simulator's 10 Hz altimeter / 20 Hz
+    IMU, through bags and the tracker: the four parameters to 1 % from three drops (measured:
+    within 0.7 %, the rest is the 20 Hz sampling of the dead reckoning, docs/calibration.md).
+    """
     records = [simulated_record(truth, site, h, seed=i, sensors=NOISE_FREE,
                                 survey_noise=0.0, folder=tmp_path)[0]
                for i, h in enumerate((20.0, 45.0, 30.0))]
@@ -225,8 +251,12 @@ def noisy_drops(site, truth, tmp_path_factory):
 
 def test_noisy_recordings_truth_within_errors_and_fourth_drop_in_band(site, truth,
                                                                       noisy_drops):
-    """Noisy sensors and survey: fitted on three drops, the truth lies within a few
-    standard errors, and the fourth drop's true final depth in the predicted band."""
+    """
+    Recover the truth from noisy recordings and predict the fourth drop.
+
+    Noisy sensors and survey: fitted on three drops, the truth lies within a few standard errors,
+    and the fourth drop's true final depth in the predicted band.
+    """
     pairs = noisy_drops
     records = [r for r, _ in pairs]
     result = fit(site, records[:3], list(TRUTH))
@@ -242,8 +272,12 @@ def test_noisy_recordings_truth_within_errors_and_fourth_drop_in_band(site, trut
 
 
 def test_fourth_drop_in_the_calibrated_files_band(site, noisy_drops, tmp_path):
-    """The calibrated file's own band (model.predict_band on its uncertainty.* block,
-    issue 11) contains the fourth drop's true final depth."""
+    """
+    Hold the calibrated file's own band to the fourth drop's truth.
+
+    The calibrated file's own band (model.predict_band on its uncertainty.* block, issue 11)
+    contains the fourth drop's true final depth.
+    """
     model = importlib.import_module("anchor_predictor.model")
     if not hasattr(model, "predict_band") or not uncertainty_names():
         pytest.skip("predict_band / uncertainty.* (issue 11) not in this build")
@@ -299,8 +333,12 @@ def test_cli_refusals_are_one_line(tmp_path):
 
 
 def test_cli_on_the_bundled_field(tmp_path):
-    """The synthetic field's first three drops: the fitted values are nearer the
-    field's truth than the site file's, and the output is a valid parameter file."""
+    """
+    Calibrate on the bundled field's first three drops.
+
+    The synthetic field's first three drops: the fitted values are nearer the field's truth than
+    the site file's, and the output is a valid parameter file.
+    """
     embed = {row.split(",")[0]: row.split(",")[2]
              for row in (FIELD / "embedments.csv").read_text().split()[1:]}
     drops = [f"{FIELD / n}={embed[n]}" for n in ("drop1", "drop2", "drop3")]
