@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Render the documentation tables that restate code, from the code itself.
+"""
+Render the documentation tables that restate code, from the code itself.
 
 Each table sits in a markdown file between the marker lines
 
@@ -8,10 +9,13 @@ Each table sits in a markdown file between the marker lines
     <!-- END generated: NAME -->
 
 and is rendered here from the source of truth: the parameter schema
-(``anchor_predictor.physics.parameters.SCHEMA``), the node settings
+(``anchor_predictor.physics.parameters.SCHEMA``), the band's settings
+(``UNCERTAINTY_SCHEMA``), the node settings
 (``anchor_predictor.tracking`` ``SETTING_SPECS``, ``node.frame_id``), the output contract
-(``anchor_predictor.tracking.outputs.OUTPUTS``) and the diagnostic statuses, which are
-produced by driving the pure ``Tracker`` into each situation and reading its ``status()``.
+(``anchor_predictor.tracking.outputs.OUTPUTS``, and the on-demand topics of
+``tracking.band.BAND_OUTPUTS`` and ``tracking.plan.PLAN_OUTPUTS``) and the diagnostic
+statuses, which are produced by driving the pure ``Tracker`` into each situation and
+reading its ``status()``.
 
     python scripts/doc_tables.py           # rewrite the blocks in README.md and docs/*.md
     python scripts/doc_tables.py --check   # exit 1 if any block differs (what test_docs does)
@@ -30,9 +34,11 @@ REPO = Path(__file__).resolve().parents[1]
 if str(REPO) not in sys.path:  # run as a script from a source tree
     sys.path.insert(0, str(REPO))
 
-from anchor_predictor.physics.parameters import (SCHEMA, ParameterSpec,  # noqa: E402
-                                                 read_parameter_file)
+from anchor_predictor.physics.parameters import (SCHEMA, UNCERTAINTY_SCHEMA,  # noqa: E402
+                                                 ParameterSpec, read_parameter_file)
 from anchor_predictor.tracking import outputs  # noqa: E402
+from anchor_predictor.tracking import band as band_outputs  # noqa: E402
+from anchor_predictor.tracking import plan as plan_outputs  # noqa: E402
 from anchor_predictor import tracking  # noqa: E402
 from anchor_predictor.tracking.health import REJECTION_HOLD_S  # noqa: E402
 
@@ -74,7 +80,7 @@ def _value(value) -> str:
 
 
 def parameters() -> str:
-    """The model parameters: the schema, and the bundled config/params.yaml values."""
+    """Return the model parameters: the schema, and the bundled config/params.yaml values."""
     bundled = _bundled()
     rows = [[f"`{s.name}`", s.unit or "-", _default(s), _value(bundled.get(s.name)),
              s.allowed(), s.description] for s in SCHEMA]
@@ -82,8 +88,33 @@ def parameters() -> str:
                    "meaning"], rows)
 
 
+def site_profile() -> str:
+    """Return the site-profile parameters of the schema (soil.profile_*, soil.strength_scale)."""
+    bundled = _bundled()
+    rows = [[f"`{s.name}`", s.unit or "-", _default(s), _value(bundled.get(s.name)),
+             s.allowed(), s.description] for s in SCHEMA
+            if s.name.startswith("soil.profile_") or s.name == "soil.strength_scale"]
+    return _table(["name", "unit", "default", "config/params.yaml", "allowed", "meaning"],
+                  rows)
+
+
+def plan_settings() -> str:
+    """Return the node's drop-plan settings (plan.*) of SETTING_SPECS."""
+    rows = [[f"`{s.name}`", s.unit or "-", _default(s), s.allowed(), s.description]
+            for s in tracking.SETTING_SPECS if s.name.startswith("plan.")]
+    return _table(["name", "unit", "default", "allowed", "meaning"], rows)
+
+
+def uncertainty() -> str:
+    """Return the band's settings (uncertainty.*): not in SCHEMA, but carried with the model."""
+    bundled = _bundled()
+    rows = [[f"`{s.name}`", _default(s), _value(bundled.get(s.name)), s.allowed(),
+             s.description] for s in UNCERTAINTY_SCHEMA]
+    return _table(["name", "default", "config/params.yaml", "allowed", "meaning"], rows)
+
+
 def settings() -> str:
-    """The node's own settings (node.*), and use_sim_time."""
+    """Return the node's own ``node.*`` and ``plan.*`` settings, and use_sim_time."""
     bundled = _bundled()
     rows = [[f"`{s.name}`", s.unit or "-", _default(s), _value(bundled.get(s.name)),
              s.allowed(), s.description] for s in tracking.SETTING_SPECS]
@@ -117,14 +148,41 @@ def _qos(spec: outputs.QosSpec) -> str:
             + f", depth {spec.depth}")
 
 
-def output_topics() -> str:
-    """Every topic the node publishes (and the replay writes), from outputs.OUTPUTS."""
-    missing = set(outputs.OUTPUTS) - set(OUTPUT_MEANING)
+# The topics created on demand, outside OUTPUTS: what each carries, and when it exists.
+BAND_WHEN = "created at the first band (`uncertainty.parameters` non-empty); "
+OPTIONAL_MEANING = {
+    **{topic: BAND_WHEN + f"P{topic[-2:]} of the predicted tip depth at rest (m)"
+       for topic in band_outputs.FINAL_DEPTH_TOPICS},
+    band_outputs.PROFILE_BAND_TOPIC: (BAND_WHEN + "per depth of the band's grid: "
+                                      "positions the depth (m, 3 times), velocities the "
+                                      "P10/P50/P90 speeds (m/s); joints "
+                                      + "/".join(band_outputs.BAND_JOINTS)),
+    plan_outputs.RECOMMENDED_DROP_HEIGHT_TOPIC: ("created with the first plan "
+                                                 "(`plan.target_depth` > 0): release "
+                                                 "height of the tip above the mudline (m) "
+                                                 "for the plan; NaN when unreachable or "
+                                                 "the plan is switched off"),
+}
+
+
+def _rows(contract: dict, meaning: dict) -> list[list[str]]:
+    missing = set(contract) - set(meaning)
     if missing:
-        raise SystemExit(f"scripts/doc_tables.py: say what {sorted(missing)} carries in "
-                         "OUTPUT_MEANING")
-    rows = [[f"`{topic}`", f"`{kind}`", _qos(qos), OUTPUT_MEANING[topic]]
-            for topic, (kind, qos) in outputs.OUTPUTS.items()]
+        raise SystemExit(f"scripts/doc_tables.py: say what {sorted(missing)} carries")
+    return [[f"`{topic}`", f"`{kind}`", _qos(qos), meaning[topic]]
+            for topic, (kind, qos) in contract.items()]
+
+
+def output_topics() -> str:
+    """
+    Return every topic the node publishes and the replay writes.
+
+    outputs.OUTPUTS, then the on-demand band and plan topics (band.BAND_OUTPUTS,
+    plan.PLAN_OUTPUTS).
+    """
+    rows = (_rows(outputs.OUTPUTS, OUTPUT_MEANING)
+            + _rows(band_outputs.BAND_OUTPUTS, OPTIONAL_MEANING)
+            + _rows(plan_outputs.PLAN_OUTPUTS, OPTIONAL_MEANING))
     return _table(["topic (out)", "type", "QoS", "carries"], rows)
 
 
@@ -204,7 +262,7 @@ def _s_not_paired():
     t = _tracker()
     t.speed(1 * NS, 0.0, now_ns=1 * NS)
     t.height(1 * NS + NS // 5, 30.0, now_ns=1 * NS + NS // 5)
-    return t, 1 * NS + NS // 5
+    return t, 1 * NS + 3 * NS // 10     # node.max_skew after the height: the wait is over
 
 
 # (situation, when): in the order the status method decides.
@@ -220,8 +278,11 @@ STATUS_SITUATIONS = (
                          "dead-reckoned tip is still above the mudline"),
     (_s_dead_reckoning_stopped, "a gap in the speed samples stopped the dead reckoning; "
                                 "until the next height"),
-    (_s_not_paired, "no speed sample near the (fresh) height's stamp; a stale height shows "
-                    "as `no fresh drop_height` above, whatever the IMU rate"),
+    (_s_not_paired, "no speed sample within `node.max_skew` of the (fresh) height's stamp, "
+                    "once `node.max_skew` of node time has passed since the height (or a "
+                    "later speed sample came and none is that near); before that the "
+                    "height waits silently. A stale height shows as `no fresh "
+                    "drop_height` above"),
     (_s_waiting_prediction, "a state is pending, no prediction has finished yet"),
     (_s_predicting, "the last prediction is from a paired altimeter height and speed"),
     (_s_in_soil, "the last prediction is from a dead-reckoned state in the soil: normal "
@@ -246,7 +307,7 @@ def statuses() -> str:
 
 
 def status_keys() -> str:
-    """The key names of the status values, in order (``rejected <kind>`` per kind)."""
+    """Return the key names of the status values, in order (``rejected <kind>`` per kind)."""
     t, now = _s_rejected()
     keys = [key for key, _ in t.status(now).values]
     return ", ".join(f"`{k}`" for k in keys) + "\n"
@@ -255,6 +316,9 @@ def status_keys() -> str:
 TABLES = {
     "parameters": parameters,
     "settings": settings,
+    "uncertainty": uncertainty,
+    "site_profile": site_profile,
+    "plan_settings": plan_settings,
     "output_topics": output_topics,
     "statuses": statuses,
     "status_keys": status_keys,
@@ -276,7 +340,7 @@ def render(text: str) -> str:
 
 
 def stale_files() -> list[Path]:
-    """The doc files whose generated blocks differ from what the code renders now."""
+    """Return the doc files whose generated blocks differ from what the code renders now."""
     return [p for p in doc_files() if p.is_file()
             and render(p.read_text(encoding="utf-8")) != p.read_text(encoding="utf-8")]
 
