@@ -32,7 +32,8 @@ calibrate-demo: $(STAMP)
 test: $(STAMP)
 	$(PY) -m pytest -q test
 
-# Speed, measured (not asserted in tests): the model, offline replay, node latency.
+# Speed, measured (not asserted in tests): model, profiles, replay, node latency and
+# stop, calibration, band, plan (docs/benchmarks.md).
 bench: $(STAMP)
 	$(PY) scripts/benchmark_model.py
 	$(PY) scripts/benchmark_profiles.py
@@ -40,6 +41,8 @@ bench: $(STAMP)
 	$(PY) scripts/benchmark_node_latency.py
 	$(PY) scripts/benchmark_node_stop.py
 	$(PY) scripts/benchmark_calibration.py
+	$(PY) scripts/benchmark_band.py
+	$(PY) scripts/benchmark_plan.py
 
 clean:
 	rm -rf $(VENV) build install log out .pytest_cache
