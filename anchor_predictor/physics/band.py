@@ -35,10 +35,13 @@ from .water import WaterColumn
 PERCENTILES = (10.0, 50.0, 90.0)
 GRID_POINTS = 101
 # The ensemble's tolerances: looser than the scalar path's 1e-8 (which keeps the final
-# depth within ~1e-6 of converged); they keep every sample within ~1e-5 relative of the
-# scalar prediction (docs/uncertainty.md), well inside the 1e-4 required.
+# depth within ~1e-6 of converged). Absolute: 1e-6 m on the depth and, on the speed,
+# ATOL_SPEED times the sample's speed entering the soil (at least the rate law's reference
+# speed): a fixed 1e-6 m/s made the slow-down to rest reject 28 % of all steps for an
+# accuracy the final depth does not need (docs/uncertainty.md, "Speed").
 RTOL = 1e-6
-ATOL = (1e-6, 1e-6)
+ATOL_DEPTH = 1e-6
+ATOL_SPEED = 5e-6
 # The speed band is taken over the first samples only (a Sobol prefix of 2^11 points is
 # itself balanced): its percentiles move by far less than the band is wide.
 BAND_SAMPLES = 2048
@@ -258,8 +261,11 @@ def run(ens: Ensemble, d0: float, u0: float):
         u_soil, d_soil = np.full(count, u0), np.full(count, d0)
         if d0 == 0.0:
             impact = u_soil.copy()
+    # s^-1 x m/s: the speed's absolute tolerance scales with the speed it starts from.
+    atol_u = ATOL_SPEED * np.maximum(np.abs(u_soil), ens.tables.reference_speed)
     soil = ensemble.integrate_soil(ens.tables, ens.density_ratio, ens.strength_weights,
-                                   ens.rate_parameter, d_soil, u_soil, t_imp, rtol=RTOL, atol=ATOL,
+                                   ens.rate_parameter, d_soil, u_soil, t_imp, rtol=RTOL,
+                                   atol=(ATOL_DEPTH, atol_u),
                                    t_max=t_imp + MAX_TIME_S, d_max=d_soil + MAX_DEPTH_M)
     return soil.final_depth, soil.time_to_rest, impact, soil
 

@@ -31,13 +31,13 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import RK45
 
+from .event_location import dense_q as _dense_q, locate as _locate, poly as _poly
 from .motion import MAX_STEPS
 from .resistance import PenetrationResistance
 
 _A = np.asarray(RK45.A, float)
 _B = np.asarray(RK45.B, float)
 _E = np.asarray(RK45.E, float)
-_P = np.asarray(RK45.P, float)
 _SAFETY, _MIN_FACTOR, _MAX_FACTOR, _ERR_EXP = 0.9, 0.2, 10.0, -0.2
 _FIELDS = ("lithostatic", "inertia", "added_mass", "strength_normal", "friction")
 
@@ -220,51 +220,14 @@ def _evaluate(t: SoilTables, i, x, density_ratio, strength_weights, rate_paramet
     return -num
 
 
-def _dense_q(k):
-    """
-    Return the dense-output coefficients Q (n, 4) of one component of a step.
-
-    Q (n, 4) from the stages k (7, n) of one component: the dense output of a step
-    is y0 + h sum_j Q_j x^(j+1).
-    """
-    return k.T @ _P
-
-
-def _poly(q, x):
-    return x * (q[:, 0] + x * (q[:, 1] + x * (q[:, 2] + x * q[:, 3])))
-
-
-def _locate(q, y_old, value, h):
-    """Fraction x in (0, 1] where y_old + h * poly(q, x) = value (safeguarded Newton)."""
-    n = len(y_old)
-    lo, hi = np.zeros(n), np.ones(n)
-    f_lo = y_old - value
-    x = np.full(n, 0.5)
-    for _ in range(40):
-        f = y_old + h * _poly(q, x) - value
-        same = (f < 0.0) == (f_lo < 0.0)
-        lo = np.where(same, x, lo)
-        f_lo = np.where(same, f, f_lo)
-        hi = np.where(same, hi, x)
-        slope = h * (q[:, 0] + x * (2.0 * q[:, 1] + x * (3.0 * q[:, 2] + x * 4.0 * q[:, 3])))
-        with np.errstate(divide="ignore", invalid="ignore"):
-            x_new = x - f / slope
-        ok = (lo < x_new) & (x_new < hi)
-        x_next = np.where(ok, x_new, 0.5 * (lo + hi))
-        done = (np.abs(f) < 1e-14 * (1.0 + abs(value))) | (hi - lo < 1e-15)
-        x = np.where(done, x, x_next)
-        if done.all():
-            break
-    return x
-
-
 def integrate_soil(tables: SoilTables, density_ratio, strength_weights, rate_parameter,
                    d0, u0, t0, *, rtol: float, atol: tuple, t_max, d_max) -> SoilRun:
     """
     Integrate every sample from (d0, u0) at t0 (arrays) to rest; see the module doc.
 
     Per sample: the density ratio, the weights of the strength tables (n, F - 3) and
-    lambda; t_max and d_max are absolute limits. A sample that exceeds one, stalls or
+    lambda; atol is (depth m, speed m/s), the speed's a number or one per sample; t_max
+    and d_max are absolute limits. A sample that exceeds one, stalls or
     turns non-finite is marked failed (its final values are NaN).
     """
     n = len(d0)
@@ -278,6 +241,8 @@ def integrate_soil(tables: SoilTables, density_ratio, strength_weights, rate_par
     ws = np.ascontiguousarray(np.asarray(strength_weights, float).T)  # (tables, n)
     lam = np.array(rate_parameter, float)
     t_max, d_max = np.array(t_max, float), np.array(d_max, float)
+    atol_d, atol_u = atol
+    atol_u = np.array(np.broadcast_to(np.asarray(atol_u, float), (n,)))
 
     def rhs(dd, uu, sel=slice(None)):
         return acceleration(tables, wr[sel], ws[:, sel], lam[sel], dd, uu)
@@ -288,10 +253,9 @@ def integrate_soil(tables: SoilTables, density_ratio, strength_weights, rate_par
     rest = (u == 0.0) & (a <= 0.0)
     final_d[rest], final_t[rest] = d[rest], t[rest]
     keep = ~rest
-    ids, t, d, u, a, wr, lam, t_max, d_max = (
-        x[keep] for x in (ids, t, d, u, a, wr, lam, t_max, d_max))
+    ids, t, d, u, a, wr, lam, t_max, d_max, atol_u = (
+        x[keep] for x in (ids, t, d, u, a, wr, lam, t_max, d_max, atol_u))
     ws = ws[:, keep]
-    atol_d, atol_u = atol
     h = _initial_step(rhs, d, u, a, rtol, atol_d, atol_u)
     rejected = np.zeros(len(ids), bool)
     steps = 0
@@ -304,7 +268,7 @@ def integrate_soil(tables: SoilTables, density_ratio, strength_weights, rate_par
         events += ((0, tables.switch, +1),)
     A, B, E = _A, _B, _E
     y = np.stack([d, u])               # (2, n): depth and speed
-    scale0 = np.array([[atol_d], [atol_u]])
+    scale0 = np.stack([np.full(len(ids), float(atol_d)), atol_u])
     while len(ids):
         steps += 1
         bad = (t > t_max) | (y[0] > d_max)
@@ -400,7 +364,7 @@ def integrate_soil(tables: SoilTables, density_ratio, strength_weights, rate_par
             keep = ~done
             ids, t, a, h, rejected, wr, lam, t_max, d_max = (
                 x[keep] for x in (ids, t, a, h, rejected, wr, lam, t_max, d_max))
-            y, ws = y[:, keep], ws[:, keep]
+            y, ws, scale0 = y[:, keep], ws[:, keep], scale0[:, keep]
     points = tuple(np.concatenate(col) for col in zip(*rec))
     return SoilRun(final_d, final_t, failed, points)
 
