@@ -243,12 +243,13 @@ def _start_state(impact_speed, drop_height, tip_depth, speed) -> tuple[float, fl
     return _finite("tip_depth", tip_depth, "m", MAX_TIP_DEPTH_M), u0
 
 
-def run(ens: Ensemble, d0: float, u0: float):
+def run(ens: Ensemble, d0: float, u0: float, record=None):
     """
     Run every row of the ensemble from one start state.
 
     (final depth, time to rest, impact speed or None, soil run) of every row of the
-    ensemble (samples, then the tornado rows) from one start state.
+    ensemble (samples, then the tornado rows) from one start state; the soil run
+    records the step ends of the first ``record`` samples only (all if None).
     """
     count = len(ens.rate_parameter)
     impact = None
@@ -266,7 +267,8 @@ def run(ens: Ensemble, d0: float, u0: float):
     soil = ensemble.integrate_soil(ens.tables, ens.density_ratio, ens.strength_weights,
                                    ens.rate_parameter, d_soil, u_soil, t_imp, rtol=RTOL,
                                    atol=(ATOL_DEPTH, atol_u),
-                                   t_max=t_imp + MAX_TIME_S, d_max=d_soil + MAX_DEPTH_M)
+                                   t_max=t_imp + MAX_TIME_S, d_max=d_soil + MAX_DEPTH_M,
+                                   record=record)
     return soil.final_depth, soil.time_to_rest, impact, soil
 
 
@@ -289,8 +291,9 @@ def predict_band(params: Parameters, *, impact_speed: float | None = None,
     d0, u0 = _start_state(impact_speed, drop_height, tip_depth, speed)
     ens = ensemble_for(params)
     n = ens.samples
+    m = min(n, BAND_SAMPLES)
     with np.errstate(over="ignore", invalid="ignore"):
-        final, t_rest, impact, soil = run(ens, d0, u0)
+        final, t_rest, impact, soil = run(ens, d0, u0, record=m)
     ok = ~soil.failed[:n]
     fd, tr = final[:n], t_rest[:n]
     fd_ok = fd[ok]
@@ -300,10 +303,7 @@ def predict_band(params: Parameters, *, impact_speed: float | None = None,
     top = d0
     bottom = float(np.quantile(fd_ok, 0.995)) if len(fd_ok) else max(d0, 0.0) + 1.0
     grid = np.linspace(top, max(bottom, top + 1e-3), GRID_POINTS)
-    m = min(n, BAND_SAMPLES)
-    ids, dd, uu, aa = soil.points
-    keep = ids < m
-    speeds = speed_band.speed_on_grid((ids[keep], dd[keep], uu[keep], aa[keep]), m, grid)
+    speeds = speed_band.speed_on_grid(soil.points, m, grid)
     if d0 < 0.0:
         above = grid < 0.0
         speeds[:, above] = water.speed_per_drag(grid[above][None, :] - d0, u0,

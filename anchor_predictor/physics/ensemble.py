@@ -191,14 +191,14 @@ def acceleration(tables: SoilTables, density_ratio, strength_weights, rate_param
 def _evaluate(t: SoilTables, i, x, density_ratio, strength_weights, rate_parameter, u):
     """du/dt from the table rows i at the local coordinates x (see acceleration)."""
     c0, c1, c2, c3 = t.coef
-    # Horner in place: temporaries of (fields, n) cost more than the arithmetic.
-    v = c0.take(i, axis=1)
-    v *= x
-    v += c1.take(i, axis=1)
-    v *= x
-    v += c2.take(i, axis=1)
-    v *= x
-    v += c3.take(i, axis=1)
+    # Horner in place: temporaries of (fields, n) cost more than the arithmetic. The rows
+    # i are in range by construction, and take's "wrap" mode skips the bounds check
+    # (about 40 % of the gather's time).
+    v = c0.take(i, axis=1, mode="wrap")
+    w = np.empty_like(v)
+    for c in (c1, c2, c3):
+        v *= x
+        v += c.take(i, axis=1, out=w, mode="wrap")
     # strength_weights is (tables, n): one multiply-add per table.
     strength = v[3] * strength_weights[0]
     for b in range(1, len(strength_weights)):
@@ -221,13 +221,15 @@ def _evaluate(t: SoilTables, i, x, density_ratio, strength_weights, rate_paramet
 
 
 def integrate_soil(tables: SoilTables, density_ratio, strength_weights, rate_parameter,
-                   d0, u0, t0, *, rtol: float, atol: tuple, t_max, d_max) -> SoilRun:
+                   d0, u0, t0, *, rtol: float, atol: tuple, t_max, d_max,
+                   record=None) -> SoilRun:
     """
     Integrate every sample from (d0, u0) at t0 (arrays) to rest; see the module doc.
 
     Per sample: the density ratio, the weights of the strength tables (n, F - 3) and
     lambda; atol is (depth m, speed m/s), the speed's a number or one per sample; t_max
-    and d_max are absolute limits. A sample that exceeds one, stalls or
+    and d_max are absolute limits; only samples 0 .. record - 1 (all if None) have their
+    step ends recorded. A sample that exceeds one, stalls or
     turns non-finite is marked failed (its final values are NaN).
     """
     n = len(d0)
@@ -248,7 +250,8 @@ def integrate_soil(tables: SoilTables, density_ratio, strength_weights, rate_par
         return acceleration(tables, wr[sel], ws[:, sel], lam[sel], dd, uu)
 
     a = rhs(d, u)
-    rec = [(ids, d.copy(), u.copy(), a.copy())]
+    record = n if record is None else int(record)
+    rec = [(ids[:record], d[:record].copy(), u[:record].copy(), a[:record].copy())]
     # At rest where the static resistance carries the weight: it stays there.
     rest = (u == 0.0) & (a <= 0.0)
     final_d[rest], final_t[rest] = d[rest], t[rest]
@@ -354,7 +357,8 @@ def integrate_soil(tables: SoilTables, density_ratio, strength_weights, rate_par
             stop = np.zeros(n_act, bool)
             stop[sel[ev == 0]] = True
         h = h_next
-        acc = np.flatnonzero(ok)
+        # ids stay in increasing order: the recorded samples are a prefix.
+        acc = np.flatnonzero(ok[:np.searchsorted(ids, record)])
         rec.append((ids[acc], y[0, acc], y[1, acc], a[acc]))
         done = bad if stop is None else (stop | bad)
         if stop is not None:
