@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 
-def speed_on_grid(points: tuple, n: int, grid_m: np.ndarray, chunk: int = 512) -> np.ndarray:
+def speed_on_grid(points: tuple, n: int, grid_m: np.ndarray, chunk: int = 128) -> np.ndarray:
     """
     Return the speed (m/s) of each sample at each grid depth, (n, len(grid)).
 
@@ -27,30 +27,35 @@ def speed_on_grid(points: tuple, n: int, grid_m: np.ndarray, chunk: int = 512) -
     lo = min(float(d.min()), float(grid_m.min()))
     span = max(float(d.max()), float(grid_m.max())) - lo + 1.0
     keys = ids * span + (d - lo)
+    # Per interval [j, j + 1] (the last row is a dummy): start depth, 1 / width (0 for
+    # none) and the Hermite cubic e(x) = c0 + c1 x + c2 x^2 + c3 x^3 on x in [0, 1].
+    width = np.diff(d, append=d[-1])
+    with np.errstate(divide="ignore"):
+        inv = np.where(width > 0.0, 1.0 / width, 0.0)
+    e1, wa0 = np.append(e_pts[1:], e_pts[-1]), width * a
+    wa1 = width * np.append(a[1:], a[-1])
+    table = np.stack([d - lo, inv, e_pts, wa0, 3.0 * (e1 - e_pts) - 2.0 * wa0 - wa1,
+                      2.0 * (e_pts - e1) + wa0 + wa1], axis=1)
+    # Each sample's points are [start, end): before start NaN, from the last one on 0.
+    start = np.searchsorted(ids, np.arange(n + 1))
     g_rel = grid_m - lo
     out = np.empty((n, len(grid_m)))
-    last = len(ids) - 1
     for first in range(0, n, chunk):
         rows = np.arange(first, min(first + chunk, n))
-        queries = (rows[:, None] * span + g_rel[None, :]).ravel()
+        queries = rows[:, None] * span + g_rel[None, :]
         pos = np.searchsorted(keys, queries, side="right") - 1
-        sample = np.repeat(rows, len(grid_m))
-        before = (pos < 0) | (ids[np.maximum(pos, 0)] != sample)
-        j = np.minimum(np.maximum(pos, 0), last - 1)
-        inside = ~before & (pos < last) & (ids[j + 1] == sample)
-        d0 = d[j]
-        width = d[j + 1] - d0
-        moving = inside & (width > 0.0)
-        x = np.where(moving, (queries - (ids[j] * span + (d0 - lo)))
-                     / np.where(moving, width, 1.0), 0.0)
-        # Hermite basis on [0, 1]: e = e0 h00 + w a0 h10 + e1 h01 + w a1 h11.
-        xm = 1.0 - x
-        e = e_pts[j] * (1.0 + 2.0 * x) * xm * xm
-        e += width * a[j] * x * xm * xm
-        e += e_pts[j + 1] * x * x * (3.0 - 2.0 * x)
-        e -= width * a[j + 1] * x * x * xm
-        e = np.where(moving, e, np.where(inside, e_pts[j], 0.0))
-        speed = np.sqrt(2.0 * np.maximum(e, 0.0))
-        speed[before] = np.nan
-        out[rows] = speed.reshape(len(rows), len(grid_m))
+        row = table.take(pos, axis=0, mode="wrap")          # (rows, grid, 6)
+        x = (g_rel - row[..., 0]) * row[..., 1]
+        e = row[..., 5] * x
+        e += row[..., 4]
+        e *= x
+        e += row[..., 3]
+        e *= x
+        e += row[..., 2]
+        np.maximum(e, 0.0, out=e)
+        e *= 2.0
+        speed = np.sqrt(e, out=e)
+        speed[pos >= start[rows + 1, None] - 1] = 0.0
+        speed[pos < start[rows, None]] = np.nan
+        out[rows] = speed
     return out
