@@ -167,7 +167,8 @@ def acceleration(tables: SoilTables, density_ratio, strength_weights, rate_param
     (2.1) as (m + M_a) du/dt = m g - N_0 with R_f of (2.11).
     """
     t = tables
-    s = np.sqrt(np.maximum(d, 0.0))
+    s = np.maximum(d, 0.0)
+    np.sqrt(s, out=s)
     if t.beyond_in_s:
         # Row i covers s in [i ds, (i + 1) ds); row ``panels`` all of s >= s_L.
         i = np.minimum((s * (1.0 / t.ds)).astype(np.intp), t.panels)
@@ -215,9 +216,10 @@ def _evaluate(t: SoilTables, i, x, density_ratio, strength_weights, rate_paramet
     num += rf
     den = v[2] * density_ratio
     den += t.mass
-    num -= t.weight
+    # -(num - W) / den, the negation folded into the subtraction (the same numbers).
+    np.subtract(t.weight, num, out=num)
     num /= den
-    return -num
+    return num
 
 
 def integrate_soil(tables: SoilTables, density_ratio, strength_weights, rate_parameter,
@@ -308,9 +310,13 @@ def integrate_soil(tables: SoilTables, density_ratio, strength_weights, rate_par
         with np.errstate(divide="ignore"):
             factor = _SAFETY * err ** _ERR_EXP
         # Rejected: shrink; accepted: grow, but not right after a rejection.
-        grow = np.where(err == 0.0, _MAX_FACTOR, np.minimum(_MAX_FACTOR, factor))
-        grow = np.where(rejected, np.minimum(grow, 1.0), grow)
-        h_next = np.where(ok, h * grow, h * np.maximum(_MIN_FACTOR, factor))
+        # (err = 0 gives factor inf, so grow the maximum.) In place: same values, fewer
+        # temporaries.
+        grow = np.minimum(factor, _MAX_FACTOR)
+        np.minimum(grow, 1.0, out=grow, where=rejected)
+        h_next = np.maximum(factor, _MIN_FACTOR)
+        np.copyto(h_next, grow, where=ok)
+        h_next *= h
         rejected = ~ok
         # Events within the accepted steps: the earliest ends the step at the crossing.
         xev, which = None, None
