@@ -331,7 +331,8 @@ def integrate_soil(tables: SoilTables, density_ratio, strength_weights, rate_par
             if xev is None:
                 xev, which = np.full(n_act, 2.0), np.full(n_act, -1)
             sel = np.flatnonzero(hit)
-            x = _locate(_dense_q(k[:, comp, sel]), y_old[sel], value, h[sel])
+            x = _locate(_dense_q(k[:, comp, sel]), y_old[sel], value, h[sel],
+                        y_new[sel])
             better = x < xev[sel]
             xev[sel[better]] = x[better]
             which[sel[better]] = e

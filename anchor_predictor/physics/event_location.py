@@ -32,12 +32,22 @@ def poly(q, x):
     return x * (q[:, 0] + x * (q[:, 1] + x * (q[:, 2] + x * q[:, 3])))
 
 
-def locate(q, y_old, value, h):
-    """Fraction x in (0, 1] where y_old + h * poly(q, x) = value (safeguarded Newton)."""
+def locate(q, y_old, value, h, y_new=None):
+    """
+    Return the fraction x in (0, 1] where y_old + h * poly(q, x) = value.
+
+    Safeguarded Newton on the bracket [0, 1], started at the linear interpolation of
+    y_old and y_new (the step's end value; at 1/2 without it), which saves a few
+    iterations over a start at 1/2.
+    """
     n = len(y_old)
     lo, hi = np.zeros(n), np.ones(n)
     f_lo = y_old - value
-    x = np.full(n, 0.5)
+    if y_new is None:
+        x = np.full(n, 0.5)
+    else:
+        # A crossing: y_old and y_new are on opposite sides of value (or y_new on it).
+        x = np.clip((value - y_old) / (y_new - y_old), 1e-3, 1.0)
     for _ in range(40):
         f = y_old + h * poly(q, x) - value
         same = (f < 0.0) == (f_lo < 0.0)
