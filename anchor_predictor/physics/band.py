@@ -38,10 +38,11 @@ GRID_POINTS = 101
 # depth within ~1e-6 of converged). Absolute: 1e-6 m on the depth and, on the speed,
 # ATOL_SPEED times the sample's speed entering the soil (at least the rate law's reference
 # speed): a fixed 1e-6 m/s made the slow-down to rest reject 28 % of all steps for an
-# accuracy the final depth does not need (docs/uncertainty.md, "Speed").
+# accuracy the final depth does not need (docs/uncertainty.md, "Speed"). 5e-6 was as
+# close in final depth but let the time to rest drift to 1.1e-3 of the scalar path's.
 RTOL = 1e-6
 ATOL_DEPTH = 1e-6
-ATOL_SPEED = 5e-6
+ATOL_SPEED = 2e-6
 # The speed band is taken over the first samples only (a Sobol prefix of 2^11 points is
 # itself balanced): its percentiles move by far less than the band is wide.
 BAND_SAMPLES = 2048
