@@ -10,18 +10,16 @@ them). The point prediction never waits for it: its worker only hands the state 
 
 from __future__ import annotations
 
-import threading
-
 from std_msgs.msg import Float64
 from trajectory_msgs.msg import JointTrajectory
 
 from anchor_predictor.ros.messages import band_trajectory
 from anchor_predictor.ros.qos import qos_profile
+from anchor_predictor.ros.slow_worker import SlowWorker
 from anchor_predictor.tracking import band as band_outputs
-from anchor_predictor.tracking.band_process import BandProcess
 
 
-class BandWorker:
+class BandWorker(SlowWorker):
     """
     Publishers, slot and thread of the band for one node.
 
@@ -30,14 +28,10 @@ class BandWorker:
     """
 
     def __init__(self, node, frame_id, published, log):
-        self._node = node
+        super().__init__(node, band_outputs.BandSlot(), "band", published, log)
         self._depth_pubs = self._profile_pub = None
-        self.slot = band_outputs.BandSlot()
-        self._process = BandProcess()
-        self._frame_id, self._published, self._log = frame_id, published, log
-        self._stopping = False
-        self._thread = threading.Thread(target=self._work, name="anchor_predictor_band")
-        self._thread.start()
+        self._frame_id = frame_id
+        self._start()
 
     def offer(self, request) -> None:
         """Offer the state of a point prediction just published (returns at once)."""
@@ -46,28 +40,15 @@ class BandWorker:
     def values(self):
         return self.slot.values()
 
-    def _work(self) -> None:
-        while True:
-            request = self.slot.take()
-            if request is None:
-                return
-            try:
-                done = self._process.compute(request)
-                self.slot.record(done)
-                if done.band is None:
-                    self._log(f"band failed: {done.error}")
-                else:
-                    self._create_publishers()
-                    for pub, value in zip(self._depth_pubs,
-                                          band_outputs.final_depths(done.band)):
-                        pub.publish(Float64(data=value))
-                    self._profile_pub.publish(band_trajectory(
-                        band_outputs.profile_band_contents(request, done.band,
-                                                           self._frame_id())))
-                self._published()
-            except Exception as exc:  # noqa: BLE001 -- the band worker lives on
-                if not self._stopping:
-                    self._log(f"band worker: unexpected {type(exc).__name__}: {exc}")
+    def _deliver(self, request, done) -> None:
+        if done.band is None:
+            self._log(f"band failed: {done.error}")
+            return
+        self._create_publishers()
+        for pub, value in zip(self._depth_pubs, band_outputs.final_depths(done.band)):
+            pub.publish(Float64(data=value))
+        self._profile_pub.publish(band_trajectory(
+            band_outputs.profile_band_contents(request, done.band, self._frame_id())))
 
     def _create_publishers(self) -> None:
         """At the first band: a node that computes none offers no band topics."""
@@ -78,9 +59,3 @@ class BandWorker:
                             for t in band_outputs.FINAL_DEPTH_TOPICS]
         topic = band_outputs.PROFILE_BAND_TOPIC
         self._profile_pub = self._node.create_publisher(JointTrajectory, topic, qos[topic])
-
-    def close(self, timeout: float) -> None:
-        self._stopping = True
-        self.slot.stop()
-        self._process.close()
-        self._thread.join(timeout)

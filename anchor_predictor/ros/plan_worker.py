@@ -11,17 +11,16 @@ replaces the waiting one (one slot).
 from __future__ import annotations
 
 import math
-import threading
 
 from std_msgs.msg import Float64
 
 from anchor_predictor.ros.qos import qos_profile
+from anchor_predictor.ros.slow_worker import SlowWorker
 from anchor_predictor.tracking import plan as plan_outputs
-from anchor_predictor.tracking.band_process import BandProcess
 from anchor_predictor.tracking.latest_slot import LatestSlot
 
 
-class PlanWorker:
+class PlanWorker(SlowWorker):
     """
     Slot, thread, child process and publisher of the plan for one node.
 
@@ -31,15 +30,11 @@ class PlanWorker:
     """
 
     def __init__(self, node, published, log):
-        self._node, self._published, self._log = node, published, log
+        super().__init__(node, LatestSlot(), "plan", published, log)
         self._pub = None
-        self.slot = LatestSlot()
-        self._process = BandProcess()
         self._asked: tuple | None = None      # (params, target, confidence) last offered
         self._seq = 0
-        self._stopping = False
-        self._thread = threading.Thread(target=self._work, name="anchor_predictor_plan")
-        self._thread.start()
+        self._start()
 
     def update(self, params, settings) -> bool:
         """
@@ -74,27 +69,8 @@ class PlanWorker:
             self._pub = self._node.create_publisher(Float64, topic, qos_profile(spec))
         return self._pub
 
-    def _work(self) -> None:
-        while True:
-            request = self.slot.take()
-            if request is None:
-                return
-            try:
-                done = self._process.compute(request)
-                self.slot.record(done)
-                if done.plan is None:
-                    self._log(f"plan failed: {done.error}")
-                elif done.request.key == self._asked:   # not overtaken by a change
-                    self._publisher().publish(
-                        Float64(data=plan_outputs.recommended_height(done)))
-                self._published()
-            except Exception as exc:  # noqa: BLE001 -- the plan worker lives on
-                if not self._stopping:
-                    self._log(f"plan worker: unexpected {type(exc).__name__}: {exc}")
-
-    def close(self, timeout: float) -> None:
-        """Stop the thread and the child process."""
-        self._stopping = True
-        self.slot.stop()
-        self._process.close()
-        self._thread.join(timeout)
+    def _deliver(self, request, done) -> None:
+        if done.plan is None:
+            self._log(f"plan failed: {done.error}")
+        elif done.request.key == self._asked:   # not overtaken by a change
+            self._publisher().publish(Float64(data=plan_outputs.recommended_height(done)))
