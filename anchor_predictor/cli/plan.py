@@ -18,8 +18,9 @@ import argparse
 import json
 import sys
 from pathlib import Path
-from typing import Sequence, TextIO
+from typing import Sequence
 
+from anchor_predictor.cli.errors import report_error, report_write_error
 from anchor_predictor.model import load_parameters, plan_drop
 from anchor_predictor.physics.parameters import ParameterError, default_params_path
 from anchor_predictor.physics.planning import DropPlan
@@ -96,10 +97,6 @@ def format_plan(plan: DropPlan, params_path: Path) -> str:
     return "\n".join(lines)
 
 
-def _error(stream: TextIO, message: str) -> None:
-    stream.write(f"{PROG}: error: {' '.join(str(message).split())}\n")
-
-
 def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
@@ -107,7 +104,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         params = load_parameters(params_path)
         plan = plan_drop(params, args.target_depth, args.confidence, args.start_speed)
     except (ParameterError, PredictionError) as exc:
-        _error(sys.stderr, exc)
+        report_error(PROG, exc)
         return 2
     if args.json:
         sys.stdout.write(json.dumps(plan_record(plan), allow_nan=False) + "\n")
@@ -126,7 +123,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             write_plan_plot(args.plot, params, plan)
             print(f"{PROG}: wrote {args.plot}", file=sys.stderr)
         except OSError as exc:
-            _error(sys.stderr, f"cannot write {exc.filename or ''}: {exc.strerror or exc}")
+            report_write_error(PROG, exc)
             return 1
     return status
 

@@ -20,10 +20,11 @@ import json
 import sys
 import textwrap
 from pathlib import Path
-from typing import Sequence, TextIO
+from typing import Sequence
 
 import numpy as np
 
+from anchor_predictor.cli.errors import report_error, report_write_error
 from anchor_predictor.cli import band as band_cli
 from anchor_predictor.model import load_parameters, predict
 from anchor_predictor.physics.parameters import (SCHEMA, ParameterError, Parameters,
@@ -298,11 +299,6 @@ def format_case(kind: str, value: float, start_speed: float | None,
     return "\n".join(lines)
 
 
-def _error(stream: TextIO, message: str) -> None:
-    # One line: parameter messages are one line already; this guards against others.
-    stream.write(f"{PROG}: error: {' '.join(str(message).split())}\n")
-
-
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -321,7 +317,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             bands = band_cli.run_bands(params, kind, values, args.speed)
         results = run_predictions(params, kind, values, args.speed)
     except (ParameterError, PredictionError) as exc:
-        _error(sys.stderr, exc)
+        report_error(PROG, exc)
         return 2
 
     if args.json:
@@ -350,7 +346,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                                 start_speed=args.speed, bands=bands)
             print(f"{PROG}: wrote {args.plot}", file=sys.stderr)
     except OSError as exc:
-        _error(sys.stderr, f"cannot write {exc.filename or ''}: {exc.strerror or exc}")
+        report_write_error(PROG, exc)
         return 1
     return 0
 

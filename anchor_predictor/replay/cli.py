@@ -36,8 +36,9 @@ import argparse
 import math
 import sys
 from pathlib import Path
-from typing import Sequence, TextIO
+from typing import Sequence
 
+from anchor_predictor.cli.errors import report_error, report_write_error
 from anchor_predictor import bags
 from anchor_predictor.bags import BagError, BagReader, BagWriteError
 from anchor_predictor.physics.parameters import ParameterError
@@ -95,10 +96,6 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _error(stream: TextIO, message: str) -> None:
-    stream.write(f"{PROG}: error: {' '.join(str(message).split())}\n")
-
-
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -123,7 +120,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             return play(args.bag, rate=args.rate, loops=args.loop, remaps=remaps,
                         clock_rate=args.clock_rate, wait=args.wait)
         except BagError as exc:
-            _error(sys.stderr, exc)
+            report_error(PROG, exc)
             return 2
     if not (args.out or args.csv or args.plot):
         parser.error("give --out OUT (and/or --csv, --plot), or --play")
@@ -142,10 +139,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         else:
             run = replay(args.bag, params, settings, remaps)
     except BagWriteError as exc:   # an output not written (disk full, ...)
-        _error(sys.stderr, exc)
+        report_error(PROG, exc)
         return 1
     except (ParameterError, ReplayError, BagError) as exc:
-        _error(sys.stderr, exc)
+        report_error(PROG, exc)
         return 2
     for warning in run.warnings:
         sys.stderr.write(f"{PROG}: warning: {warning}\n")
@@ -165,7 +162,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             write_plot(args.plot, run)
             print(f"{PROG}: wrote {args.plot}", file=sys.stderr)
     except OSError as exc:
-        _error(sys.stderr, f"cannot write {exc.filename or ''}: {exc.strerror or exc}")
+        report_write_error(PROG, exc)
         return 1
     return status
 

@@ -1,0 +1,23 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
+"""The one-line error messages of the command-line tools (stderr)."""
+
+from __future__ import annotations
+
+import sys
+from typing import TextIO
+
+
+def report_error(prog: str, message, stream: TextIO | None = None) -> None:
+    """
+    Write ``prog: error: message`` as one line to ``stream`` (stderr by default).
+
+    Parameter messages are one line already; folding the white space guards against others.
+    """
+    stream = sys.stderr if stream is None else stream
+    stream.write(f"{prog}: error: {' '.join(str(message).split())}\n")
+
+
+def report_write_error(prog: str, exc: OSError, stream: TextIO | None = None) -> None:
+    """Report an output file that could not be written (one line, naming the file)."""
+    report_error(prog, f"cannot write {exc.filename or ''}: {exc.strerror or exc}", stream)
