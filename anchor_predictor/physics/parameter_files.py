@@ -75,6 +75,13 @@ def load_yaml(text: str):
     return yaml.load(text, Loader=_Yaml12FloatLoader)
 
 
+def yaml_problem(exc: Exception) -> tuple[int | None, str]:
+    """Return the 1-based line (None if unknown) and the problem of a YAML parse error."""
+    mark = getattr(exc, "problem_mark", None)
+    line = getattr(mark, "line", None)
+    return (None if line is None else line + 1), str(getattr(exc, "problem", None) or exc)
+
+
 def parameters_from_yaml_text(text: str, source: str = "<text>",
                               node_names: Iterable[str] = (NODE_NAME,)) -> dict[str, Any]:
     """
@@ -86,10 +93,9 @@ def parameters_from_yaml_text(text: str, source: str = "<text>",
     try:
         document = load_yaml(text)
     except yaml.YAMLError as exc:
-        line = getattr(getattr(exc, "problem_mark", None), "line", None)
-        where = f" line {line + 1}" if line is not None else ""
-        raise ParameterError(f"{source}:{where} is not valid YAML "
-                             f"({getattr(exc, 'problem', exc)})") from None
+        line, problem = yaml_problem(exc)
+        where = f" line {line}" if line is not None else ""
+        raise ParameterError(f"{source}:{where} is not valid YAML ({problem})") from None
     if not isinstance(document, Mapping):
         raise ParameterError(f"{source}: expected a mapping of node names to "
                              "'ros__parameters'")

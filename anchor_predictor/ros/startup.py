@@ -19,6 +19,7 @@ from typing import Any, Iterable, Mapping
 
 from anchor_predictor.physics.parameters import (NODE_NAME, ParameterError, flatten,
                                                  load_yaml)
+from anchor_predictor.physics.parameter_files import yaml_problem
 
 # Parameters every rclpy node has or reads; not the node's own, never a typo.
 ROS_NAMES = ("use_sim_time", "start_type_description_service")
@@ -100,10 +101,9 @@ def file_parameters(path: str | Path, full_name: str) -> dict[str, Any]:
     try:
         document = load_yaml(text)
     except Exception as exc:  # noqa: BLE001 -- any YAML error: one line
-        mark = getattr(exc, "problem_mark", None)
-        where = f" (line {mark.line + 1})" if mark is not None else ""
-        raise StartupError(f"--params-file {path}: not valid YAML{where}: "
-                           f"{getattr(exc, 'problem', None) or exc}") from None
+        line, problem = yaml_problem(exc)
+        where = f" (line {line})" if line is not None else ""
+        raise StartupError(f"--params-file {path}: not valid YAML{where}: {problem}") from None
     if not isinstance(document, Mapping):
         raise StartupError(f"--params-file {path}: expected a mapping of node names to "
                            "'ros__parameters'")
