@@ -25,13 +25,11 @@ as they are for every update in the node. Exit status 1 only if the agreement fa
 from __future__ import annotations
 
 import argparse
-import gc
-import os
-import platform
 import sys
 import time
 
 import numpy as np
+from bench_common import machine, timed_runs
 
 from anchor_predictor.model import load_parameters, predict, predict_band
 from anchor_predictor.physics import band
@@ -52,19 +50,7 @@ def best_time(call, repeat: int, warmup: int = 2, clock=time.perf_counter) -> fl
     machine other jobs only ever add time. ``clock`` is wall (perf_counter) or this
     process's CPU time (process_time, which a loaded machine does not inflate).
     """
-    for _ in range(warmup):
-        call()
-    times = []
-    gc.collect()
-    gc.disable()
-    try:
-        for _ in range(repeat):
-            start = clock()
-            call()
-            times.append(clock() - start)
-    finally:
-        gc.enable()
-    return min(times)
+    return min(timed_runs(call, repeat, warmup, clock))
 
 
 def main(argv=None) -> int:
@@ -72,8 +58,7 @@ def main(argv=None) -> int:
     parser.add_argument("--repeat", type=int, default=7, help="timed repetitions (7)")
     args = parser.parse_args(argv)
     params = load_parameters(default_params_path())
-    print(f"anchor_predictor band benchmark  (python {platform.python_version()}, "
-          f"{platform.machine()}, {os.cpu_count()} CPUs)")
+    print(f"anchor_predictor band benchmark  ({machine()})")
     print("varied: " + ", ".join(f"{k} cov {v:g}" for k, v in VARIED.items()))
 
     def with_samples(n):

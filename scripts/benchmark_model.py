@@ -24,12 +24,12 @@ machine. Run with ``make bench``.
 from __future__ import annotations
 
 import argparse
-import gc
-import os
 import platform
 import statistics
 import sys
 import time
+
+from bench_common import machine, timed_runs
 
 from anchor_predictor.physics import reference_solver as direct_solver
 
@@ -53,19 +53,7 @@ def median_time(call, repeat: int, warmup: int) -> float:
     The garbage collector is paused while timing so that a collection triggered by an
     earlier allocation does not land in one repetition and skew the spread.
     """
-    for _ in range(warmup):
-        call()
-    times = []
-    gc.collect()
-    gc.disable()
-    try:
-        for _ in range(repeat):
-            start = time.perf_counter()
-            call()
-            times.append(time.perf_counter() - start)
-    finally:
-        gc.enable()
-    return statistics.median(times)
+    return statistics.median(timed_runs(call, repeat, warmup))
 
 
 def table_build_time(params, repeat: int = 5) -> float:
@@ -99,8 +87,7 @@ def main(argv=None) -> int:
     params_path = default_params_path()
     params = load_parameters(params_path)
     print(f"anchor_predictor model benchmark  ({params_path})")
-    print(f"python {platform.python_version()}, {platform.machine()}, "
-          f"{os.cpu_count()} CPUs, {platform.platform()}")
+    print(f"{machine()}, {platform.platform()}")
 
     build = table_build_time(params)
     predictor(params)  # tables built and cached before any prediction is timed

@@ -30,7 +30,6 @@ import argparse
 import gc
 import json
 import struct
-import os
 import subprocess
 import sys
 import tempfile
@@ -38,17 +37,9 @@ import threading
 import time
 from pathlib import Path
 
-REPO = Path(__file__).resolve().parent.parent
-os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
-os.environ.pop("ROS_STATIC_PEERS", None)
-os.environ.setdefault("ROS_LOG_DIR", tempfile.mkdtemp(prefix="anchor_bench_roslog_"))
-sys.path.insert(0, str(REPO))
-from anchor_predictor.ros.demo import claim_domain  # noqa: E402
+from bench_common import REPO, isolate_ros
 
-_LOCK = None
-if not os.environ.get("ROS_DOMAIN_ID"):
-    domain, _LOCK = claim_domain()
-    os.environ["ROS_DOMAIN_ID"] = str(domain)
+_LOCK = isolate_ros()   # before rclpy is imported
 
 import numpy as np  # noqa: E402
 import rclpy  # noqa: E402

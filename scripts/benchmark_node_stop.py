@@ -18,7 +18,6 @@ Runs the node as its console script, on loopback only, in a ROS domain of its ow
 from __future__ import annotations
 
 import argparse
-import os
 import signal
 import statistics
 import subprocess
@@ -27,17 +26,9 @@ import tempfile
 import time
 from pathlib import Path
 
-REPO = Path(__file__).resolve().parent.parent
-os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
-os.environ.pop("ROS_STATIC_PEERS", None)
-os.environ.setdefault("ROS_LOG_DIR", tempfile.mkdtemp(prefix="anchor_bench_roslog_"))
-sys.path.insert(0, str(REPO))
-from anchor_predictor.ros.demo import claim_domain  # noqa: E402
+from bench_common import REPO, isolate_ros
 
-_LOCK = None
-if not os.environ.get("ROS_DOMAIN_ID"):
-    domain, _LOCK = claim_domain()
-    os.environ["ROS_DOMAIN_ID"] = str(domain)
+_LOCK = isolate_ros()   # before rclpy is imported
 NODE = Path(sys.executable).parent / "anchor_predictor_node"
 
 

@@ -22,11 +22,11 @@ without; reported as met or missed, not asserted (machine dependent).
 from __future__ import annotations
 
 import argparse
-import gc
 import statistics
 import time
 
 import numpy as np
+from bench_common import timed_runs
 
 from anchor_predictor.model import load_parameters
 from anchor_predictor.physics import resistance
@@ -54,19 +54,8 @@ def site_profile(params, points: int = 20, bottom: float = 60.0):
 
 
 def median(call, repeat: int) -> float:
-    for _ in range(5):
-        call()
-    times = []
-    gc.collect()
-    gc.disable()
-    try:
-        for _ in range(repeat):
-            start = time.process_time()
-            call()
-            times.append(time.process_time() - start)
-    finally:
-        gc.enable()
-    return statistics.median(times)
+    """Return the median CPU time (s) of ``call()`` after 5 untimed calls."""
+    return statistics.median(timed_runs(call, repeat, 5, clock=time.process_time))
 
 
 def cold(params):

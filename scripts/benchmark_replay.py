@@ -26,8 +26,6 @@ from __future__ import annotations
 
 import argparse
 import gc
-import os
-import platform
 import statistics
 import sys
 import tempfile
@@ -38,6 +36,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from anchor_predictor import bags  # noqa: E402
+from bench_common import machine  # noqa: E402
 
 from anchor_predictor import replay  # noqa: E402
 from anchor_predictor.model import predict  # noqa: E402
@@ -67,8 +66,7 @@ def main(argv=None) -> int:
     parser.add_argument("--repeat", type=int, default=9)
     args = parser.parse_args(argv)
     params, settings, _ = replay.load_config(None)
-    print(f"python {platform.python_version()}, {platform.machine()}, "
-          f"{os.cpu_count()} CPUs; median of {args.repeat} after a warm-up")
+    print(f"{machine()}; median of {args.repeat} after a warm-up")
     failed = False
     with tempfile.TemporaryDirectory(prefix="anchor_replay_bench_") as tmp:
         for storage in bags.STORAGES:
