@@ -89,3 +89,11 @@ def pytest_runtest_call(item):
         pytest.fail(f"{item.nodeid} imports rclpy but is not marked `ros`: add it to "
                     "ROS_MODULES or ROS_TESTS in test/conftest.py", pytrace=False)
     return result
+
+
+@pytest.fixture(scope="module")
+def params():
+    """Return the bundled parameters (config/params.yaml); a module may define its own."""
+    from anchor_predictor.model import load_parameters
+    from anchor_predictor.physics.parameters import default_params_path
+    return load_parameters(default_params_path())

@@ -6,18 +6,11 @@ import threading
 import numpy as np
 import pytest
 
-from anchor_predictor.model import load_parameters, predict
+from anchor_predictor.model import predict
 from anchor_predictor.physics.parameters import default_params_path
 from anchor_predictor.tracking import (ERROR, OK, WARN, InputRejected, Settings, Tracker,
                                        parse_soil)
-
-S = 1_000_000_000
-T0 = 1_700_000_000 * S  # an arbitrary epoch stamp (ns)
-
-
-@pytest.fixture(scope="module")
-def params():
-    return load_parameters(default_params_path())
+from test.tracking_feed import fed, MS, S, T0
 
 
 @pytest.fixture
@@ -276,8 +269,6 @@ def test_node_defaults_and_replay_config_are_the_bundled_file(params):
 
 # -- dead reckoning below the mudline ------------------------------------------------------
 
-MS = 1_000_000
-
 
 def trapezoid(h0, t_h, samples):
     """
@@ -457,15 +448,7 @@ def test_simulated_drop_dead_reckons_alike_with_a_silent_or_a_zero_altimeter(par
                                              start_ns=T0)
         tracker = Tracker(params)
         states = []
-        for event in drop.events():
-            now = event.stamp_ns
-            if event.topic == "drop_height":
-                tracker.height(now, event.value, now)
-            elif event.topic == "speed":
-                tracker.speed(now, event.value, now)
-            else:
-                tracker.soil(event.value, now)
-            done = tracker.run_pending()
+        for done in fed(tracker, drop):
             if done is not None and done[0].in_soil:
                 states.append((done[0].stamp_ns, done[0].tip_depth, done[0].speed))
                 assert done[1].impact_speed is None

@@ -9,18 +9,9 @@ fall and impact pass.
 import pytest
 
 from anchor_predictor.model import load_parameters
-from anchor_predictor.physics.parameters import default_params_path
 from anchor_predictor.sim import drop as drop_simulation
 from anchor_predictor.tracking import WARN, Settings, Tracker
-
-S = 1_000_000_000
-MS = 1_000_000
-T0 = 1_700_000_000 * S
-
-
-@pytest.fixture(scope="module")
-def params():
-    return load_parameters(default_params_path())
+from test.tracking_feed import deliver, MS, T0
 
 
 def run_drop(tracker, drop, extra=()):
@@ -36,12 +27,7 @@ def run_drop(tracker, drop, extra=()):
     events.sort(key=lambda e: e[0])
     outcomes, results = [], []
     for stamp, topic, value, is_extra in events:
-        if topic == "drop_height":
-            outcome = tracker.height(stamp, value, stamp)
-        elif topic == "speed":
-            outcome = tracker.speed(stamp, value, stamp)
-        else:
-            outcome = tracker.soil(value, stamp)
+        outcome = deliver(tracker, stamp, topic, value, stamp)
         if is_extra:
             outcomes.append((outcome, tracker.status(stamp)))
         done = tracker.run_pending()

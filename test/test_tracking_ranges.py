@@ -10,20 +10,11 @@ import math
 
 import pytest
 
-from anchor_predictor.model import load_parameters
-from anchor_predictor.physics.parameters import default_params_path
 from anchor_predictor.tracking import OK, WARN, Settings, Tracker
 from anchor_predictor.tracking.altimeter import MEASURED, NO_RETURN, TOO_CLOSE, read_range
+from test.tracking_feed import MS, T0
 
-S = 1_000_000_000
-MS = 1_000_000
-T0 = 1_700_000_000 * S
 INF = math.inf
-
-
-@pytest.fixture(scope="module")
-def params():
-    return load_parameters(default_params_path())
 
 
 @pytest.mark.parametrize("reading,span,expected", [

@@ -2,33 +2,15 @@
 
 import pytest
 
-from anchor_predictor.model import load_parameters
-from anchor_predictor.physics.parameters import default_params_path
 from anchor_predictor.sim import drop as drop_simulation
 from anchor_predictor.tracking import OK, Settings, Tracker
-
-S = 1_000_000_000
-MS = 1_000_000
-T0 = 1_700_000_000 * S
-
-
-@pytest.fixture(scope="module")
-def params():
-    return load_parameters(default_params_path())
+from test.tracking_feed import fed, MS, S, T0
 
 
 def feed(tracker, drop):
     """Feed every reading (node time = the stamp); return (stamp, final depth) per result."""
     finals = []
-    for event in drop.events():
-        now = event.stamp_ns
-        if event.topic == "drop_height":
-            tracker.height(now, event.value, now)
-        elif event.topic == "speed":
-            tracker.speed(now, event.value, now)
-        else:
-            tracker.soil(event.value, now)
-        done = tracker.run_pending()
+    for done in fed(tracker, drop):
         if done is not None and done[1] is not None:
             finals.append((done[0].stamp_ns, tracker.last_result.final_depth))
     return finals

@@ -7,14 +7,8 @@ the sea water, an empty frame id.
 
 import pytest
 
-from anchor_predictor.model import load_parameters
-from anchor_predictor.physics.parameters import ParameterError, default_params_path
+from anchor_predictor.physics.parameters import ParameterError
 from anchor_predictor.tracking import InputRejected, Settings, Tracker
-
-
-@pytest.fixture(scope="module")
-def params():
-    return load_parameters(default_params_path())
 
 
 @pytest.mark.parametrize("density", [1.0, 500.0, 1025.0])

@@ -7,18 +7,8 @@ pairing of a height with the speed sample stamped at the same instant.
 
 import pytest
 
-from anchor_predictor.model import load_parameters
-from anchor_predictor.physics.parameters import default_params_path
 from anchor_predictor.tracking import OK, WARN, Settings, Tracker
-
-S = 1_000_000_000
-MS = 1_000_000
-T0 = 1_700_000_000 * S
-
-
-@pytest.fixture(scope="module")
-def params():
-    return load_parameters(default_params_path())
+from test.tracking_feed import MS, T0
 
 
 def test_a_height_from_the_future_is_refused_and_does_not_blank_the_topic(params):
