@@ -108,15 +108,10 @@ class Tracker(Health):
             if value is None:
                 return Outcome(False, HEIGHT, "range = +Inf: no return (REP 117), no "
                                "height: ignored", reset=reset, ignored=True)
-            if self._height_order_ns is not None and stamp_ns < self._height_order_ns:
-                self.out_of_order += 1
-                return Outcome(False, HEIGHT, "older than the newest drop_height: ignored",
-                               reset=reset, ignored=True)
-            try:
-                self._gates.check_height(stamp_ns, value, self.settings)
-            except InputRejected as exc:
-                return self._reject_locked(exc, now_ns, reset)
-            self._gates.accept_height(stamp_ns, value)
+            refused = self._gate_locked(HEIGHT, stamp_ns, value, self._height_order_ns,
+                                        now_ns, reset)
+            if refused is not None:
+                return refused
             self._height_order_ns = stamp_ns
             self._accepted_locked(HEIGHT, stamp_ns)
             if value == 0.0 and self._dr.running:
@@ -142,15 +137,10 @@ class Tracker(Health):
                 reset = self._check_time(SPEED, stamp_ns, now_ns) or reset
             except InputRejected as exc:
                 return self._reject_locked(exc, now_ns, reset)
-            if self._speeds and stamp_ns < self._speeds[-1].stamp_ns:
-                self.out_of_order += 1
-                return Outcome(False, SPEED, "older than the newest speed: ignored",
-                               reset=reset, ignored=True)
-            try:
-                self._gates.check_speed(stamp_ns, value, self.settings)
-            except InputRejected as exc:
-                return self._reject_locked(exc, now_ns, reset)
-            self._gates.accept_speed(stamp_ns, value)
+            newest_ns = self._speeds[-1].stamp_ns if self._speeds else None
+            refused = self._gate_locked(SPEED, stamp_ns, value, newest_ns, now_ns, reset)
+            if refused is not None:
+                return refused
             # Heave within the tolerance is a hanging anchor: the model's speed is >= 0.
             self._speeds.append(Sample(stamp_ns, max(-value, 0.0)))
             self._accepted_locked(SPEED, stamp_ns)
@@ -345,6 +335,28 @@ class Tracker(Health):
         return self._stopped
 
     # -- internals (lock held) -----------------------------------------------------
+
+    def _gate_locked(self, kind: str, stamp_ns: int, value: float, newest_ns: int | None,
+                     now_ns: int | None, reset) -> Outcome | None:
+        """
+        Pass a height or speed sample through the order check and the plausibility gates.
+
+        Return the Outcome of a sample older than the newest of its kind (ignored) or
+        refused by the gates; None once the gates have taken it.
+        """
+        if newest_ns is not None and stamp_ns < newest_ns:
+            self.out_of_order += 1
+            return Outcome(False, kind, f"older than the newest {kind}: ignored",
+                           reset=reset, ignored=True)
+        check, accept = ((self._gates.check_height, self._gates.accept_height)
+                         if kind == HEIGHT else
+                         (self._gates.check_speed, self._gates.accept_speed))
+        try:
+            check(stamp_ns, value, self.settings)
+        except InputRejected as exc:
+            return self._reject_locked(exc, now_ns, reset)
+        accept(stamp_ns, value)
+        return None
 
     def _accepted_locked(self, kind: str, stamp_ns: int) -> None:
         self._rejections.pop(kind, None)
