@@ -77,10 +77,8 @@ class Gates:
                                         "the model's limit (deeper than any ocean); "
                                         "declare the sensor's span (max_range)")
         ref = self._height()
-        if ref is None:
-            return
-        dt = (stamp_ns - ref.stamp_ns) / NS_PER_S
-        if dt < 0.0 or dt > settings.input_timeout:
+        dt = _since(ref, stamp_ns, settings)
+        if dt is None:
             return
         v = self._speed_bound(ref, stamp_ns, settings)
         allowed = v * dt + 0.5 * settings.max_acceleration * dt * dt + settings.height_noise
@@ -133,10 +131,8 @@ class Gates:
                                        f"{MAX_SPEED_M_S:g} m/s downward, the model's "
                                        "limit (ten times any anchor's terminal speed)")
         ref = self._speed()
-        if ref is None:
-            return
-        dt = (stamp_ns - ref.stamp_ns) / NS_PER_S
-        if dt < 0.0 or dt > settings.input_timeout:
+        dt = _since(ref, stamp_ns, settings)
+        if dt is None:
             return
         allowed = settings.max_acceleration * dt + settings.speed_noise
         change = vz - ref.value
@@ -151,3 +147,16 @@ class Gates:
 
     def accept_speed(self, stamp_ns: int, vz: float) -> None:
         self._speeds.append(Sample(stamp_ns, vz))
+
+
+def _since(ref: Sample | None, stamp_ns: int, settings: Settings) -> float | None:
+    """
+    Return the seconds from the sample ``ref`` to ``stamp_ns``.
+
+    None when there is no reference, or it is newer or older than node.input_timeout:
+    then there is nothing to compare a new sample with.
+    """
+    if ref is None:
+        return None
+    dt = (stamp_ns - ref.stamp_ns) / NS_PER_S
+    return dt if 0.0 <= dt <= settings.input_timeout else None
