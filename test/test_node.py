@@ -219,6 +219,19 @@ class Side:
         rclpy.shutdown(context=self.context)
 
 
+def run_node(tmp_path_factory, folder: str, *ros_args: str, **kwargs):
+    """Yield the node as a process, its log in a fresh ``folder``; stop it (fixture body)."""
+    proc = NodeProcess(tmp_path_factory.mktemp(folder) / "node.log", *ros_args, **kwargs)
+    yield proc
+    proc.stop()
+
+
+def open_side(side: Side):
+    """Yield ``side``, then close it (fixture body)."""
+    yield side
+    side.close()
+
+
 def values_of(status) -> dict[str, str]:
     return {kv.key: kv.value for kv in status.values}
 
@@ -230,16 +243,12 @@ def params():
 
 @pytest.fixture(scope="module")
 def node_proc(tmp_path_factory):
-    proc = NodeProcess(tmp_path_factory.mktemp("node") / "node.log")
-    yield proc
-    proc.stop()
+    yield from run_node(tmp_path_factory, "node")
 
 
 @pytest.fixture(scope="module")
 def side(node_proc):
-    s = Side("anchor_predictor_test")
-    yield s
-    s.close()
+    yield from open_side(Side("anchor_predictor_test"))
 
 
 def test_prediction_equals_library_for_the_measured_state(side, params):

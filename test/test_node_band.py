@@ -17,7 +17,9 @@ from trajectory_msgs.msg import JointTrajectory
 
 from anchor_predictor.model import load_parameters, predict, predict_band
 
-from .test_node import LATCHED, PARAMS_FILE, NodeProcess, Side, claim_other_domain, values_of
+from .helpers import PARAMS_FILE, params_file_with
+from .test_node import (LATCHED, NodeProcess, Side, claim_other_domain, open_side, run_node,
+                        values_of)
 
 UNCERTAINTY = ("    uncertainty:\n"
                "      parameters: [soil.strength_gradient, soil.adhesion_factor]\n"
@@ -46,24 +48,17 @@ class BandSide(Side):
 
 @pytest.fixture(scope="module")
 def band_params_file(tmp_path_factory):
-    path = tmp_path_factory.mktemp("band") / "params.yaml"
-    path.write_text(PARAMS_FILE.read_text() + UNCERTAINTY)
-    return path
+    return params_file_with(tmp_path_factory, "band", UNCERTAINTY)
 
 
 @pytest.fixture(scope="module")
 def band_node(tmp_path_factory, band_params_file):
-    proc = NodeProcess(tmp_path_factory.mktemp("band_node") / "node.log",
-                       params_file=band_params_file)
-    yield proc
-    proc.stop()
+    yield from run_node(tmp_path_factory, "band_node", params_file=band_params_file)
 
 
 @pytest.fixture(scope="module")
 def side(band_node):
-    s = BandSide("anchor_predictor_band_test")
-    yield s
-    s.close()
+    yield from open_side(BandSide("anchor_predictor_band_test"))
 
 
 def test_band_of_the_measured_state_is_published_latched(side, band_params_file):

@@ -29,8 +29,8 @@ from anchor_predictor.model import load_parameters, predict
 from anchor_predictor.ros.rejection_log import RejectionLog, reason_key
 from anchor_predictor.ros.startup import StartupError, check_params_files
 from anchor_predictor.ros.callbacks import OUR_NAMES
-from test.test_node import (LATCHED, PARAMS_FILE, RELIABLE, NodeProcess, Side,
-                            values_of)
+from test.test_node import (LATCHED, PARAMS_FILE, RELIABLE, NodeProcess, Side, open_side,
+                            run_node, values_of)
 
 NS = "/integ"
 FRAME = "seabed"
@@ -43,10 +43,8 @@ def params():
 
 @pytest.fixture(scope="module")
 def node_proc(tmp_path_factory):
-    proc = NodeProcess(tmp_path_factory.mktemp("integ") / "node.log", "-r", f"__ns:={NS}",
-                       "-p", f"node.frame_id:={FRAME}")
-    yield proc
-    proc.stop()
+    yield from run_node(tmp_path_factory, "integ", "-r", f"__ns:={NS}",
+                        "-p", f"node.frame_id:={FRAME}")
 
 
 @pytest.fixture(scope="module")
@@ -54,8 +52,7 @@ def side(node_proc):
     s = Side("integ_test", namespace=NS)
     s.paths: list = []
     s.node.create_subscription(PathMsg, "predicted_path", s.paths.append, LATCHED)
-    yield s
-    s.close()
+    yield from open_side(s)
 
 
 def wait_exit(proc: NodeProcess, timeout: float = 20.0) -> int:

@@ -17,7 +17,8 @@ from std_msgs.msg import Float64, String
 
 from anchor_predictor.model import load_parameters, plan_drop
 
-from .test_node import LATCHED, PARAMS_FILE, NodeProcess, Side, values_of
+from .helpers import params_file_with
+from .test_node import LATCHED, Side, open_side, run_node, values_of
 
 PLAN = "    plan:\n      target_depth: 35.0\n      confidence: 0.9\n"
 
@@ -36,24 +37,17 @@ class PlanSide(Side):
 
 @pytest.fixture(scope="module")
 def plan_params_file(tmp_path_factory):
-    path = tmp_path_factory.mktemp("plan") / "params.yaml"
-    path.write_text(PARAMS_FILE.read_text() + PLAN)
-    return path
+    return params_file_with(tmp_path_factory, "plan", PLAN)
 
 
 @pytest.fixture(scope="module")
 def plan_node(tmp_path_factory, plan_params_file):
-    proc = NodeProcess(tmp_path_factory.mktemp("plan_node") / "node.log",
-                       params_file=plan_params_file)
-    yield proc
-    proc.stop()
+    yield from run_node(tmp_path_factory, "plan_node", params_file=plan_params_file)
 
 
 @pytest.fixture(scope="module")
 def side(plan_node):
-    s = PlanSide("anchor_predictor_plan_test")
-    yield s
-    s.close()
+    yield from open_side(PlanSide("anchor_predictor_plan_test"))
 
 
 def test_the_recommendation_is_the_plan_of_the_nodes_parameters(side, plan_params_file):

@@ -20,7 +20,7 @@ from std_msgs.msg import String
 from anchor_predictor.model import load_parameters, predict
 from anchor_predictor.physics.parameters import make_parameters, parameters_from_yaml_text
 
-from .test_node import PARAMS_FILE, NodeProcess, Side, values_of
+from .test_node import PARAMS_FILE, NodeProcess, Side, open_side, run_node, values_of
 
 NS = "/site"
 NODE = NS + "/anchor_predictor"
@@ -42,19 +42,15 @@ def site_params():
 
 @pytest.fixture(scope="module")
 def site_node(tmp_path_factory):
-    folder = tmp_path_factory.mktemp("site")
-    (folder / "site.yaml").write_text(SITE)
-    proc = NodeProcess(folder / "node.log", "--params-file", str(folder / "site.yaml"),
-                       "-r", f"__ns:={NS}")
-    yield proc
-    proc.stop()
+    site = tmp_path_factory.mktemp("site") / "site.yaml"
+    site.write_text(SITE)
+    yield from run_node(tmp_path_factory, "site_node", "--params-file", str(site),
+                        "-r", f"__ns:={NS}")
 
 
 @pytest.fixture(scope="module")
 def side(site_node):
-    s = Side("site_profile_test", namespace=NS)
-    yield s
-    s.close()
+    yield from open_side(Side("site_profile_test", namespace=NS))
 
 
 def test_prediction_with_the_profile_and_the_beyond_profile_warning(side):

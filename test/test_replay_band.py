@@ -13,7 +13,7 @@ from anchor_predictor.model import predict_band
 from anchor_predictor.replay.offline import BAND_PERIOD_S
 from anchor_predictor.stamps import NS_PER_S
 
-from .helpers import PARAMS_FILE
+from .helpers import params_file_with
 from .test_replay import SAMPLE, read_all, run_cli, stamp
 
 UNCERTAINTY = ("    uncertainty:\n"
@@ -23,9 +23,7 @@ UNCERTAINTY = ("    uncertainty:\n"
 
 @pytest.fixture(scope="module")
 def band_params(tmp_path_factory):
-    path = tmp_path_factory.mktemp("replay_band") / "params.yaml"
-    path.write_text(PARAMS_FILE.read_text() + UNCERTAINTY)
-    return path
+    return params_file_with(tmp_path_factory, "replay_band", UNCERTAINTY)
 
 
 @pytest.fixture(scope="module")
