@@ -81,28 +81,20 @@ class DropPlan:
         return self.band is None
 
 
-def _confidence(value) -> float:
-    try:
-        c = finite_number(value)
-    except (TypeError, ValueError):
-        raise PredictionError(f"confidence = {value!r}: must be a number strictly "
-                              "between 0 and 1 (e.g. 0.9 for 90 %)") from None
-    if not 0.0 < c < 1.0:
-        raise PredictionError(f"confidence = {value!r}: must be strictly between 0 and 1 "
-                              "(0 and 1 ask for certainty the model cannot give)")
-    return c
+def _argument(name: str, value, number_rule: str, within, range_rule: str) -> float:
+    """
+    Return the argument ``name`` as a finite float.
 
-
-def _target(value) -> float:
+    PredictionError ``name = value: number_rule`` unless it is a finite number, and
+    ``name = value<range_rule>`` unless ``within(number)``.
+    """
     try:
-        d = finite_number(value)
+        number = finite_number(value)
     except (TypeError, ValueError):
-        raise PredictionError(f"target_depth = {value!r}: must be a finite number "
-                              "(m, tip below the mudline)") from None
-    if d <= 0.0:
-        raise PredictionError(f"target_depth = {value!r} m: must be > 0 (tip below the "
-                              "mudline)")
-    return d
+        raise PredictionError(f"{name} = {value!r}: {number_rule}") from None
+    if not within(number):
+        raise PredictionError(f"{name} = {value!r}{range_rule}")
+    return number
 
 
 class _Quantile:
@@ -175,15 +167,16 @@ def plan_drop(params: Parameters, target_depth: float, confidence: float = 0.5,
         For a bad target, confidence or start speed.
 
     """
-    target, c = _target(target_depth), _confidence(confidence)
-    try:
-        u0 = finite_number(start_speed)
-    except (TypeError, ValueError):
-        raise PredictionError(f"start_speed = {start_speed!r}: must be a finite number "
-                              "(m/s)") from None
-    if not 0.0 <= u0 <= MAX_SPEED_M_S:
-        raise PredictionError(f"start_speed = {start_speed!r} m/s: must be within "
-                              f"[0, {MAX_SPEED_M_S:g}]")
+    target = _argument("target_depth", target_depth,
+                       "must be a finite number (m, tip below the mudline)",
+                       lambda d: d > 0.0, " m: must be > 0 (tip below the mudline)")
+    c = _argument("confidence", confidence,
+                  "must be a number strictly between 0 and 1 (e.g. 0.9 for 90 %)",
+                  lambda c: 0.0 < c < 1.0, ": must be strictly between 0 and 1 "
+                  "(0 and 1 ask for certainty the model cannot give)")
+    u0 = _argument("start_speed", start_speed, "must be a finite number (m/s)",
+                   lambda u: 0.0 <= u <= MAX_SPEED_M_S,
+                   f" m/s: must be within [0, {MAX_SPEED_M_S:g}]")
     quantile = _Quantile(params, 1.0 - c, u0)
     terminal = WaterColumn.from_parameters(params).terminal_speed()
     # The coarse quantile decides the bracket; the full one only where it matters.
