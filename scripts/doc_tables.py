@@ -210,12 +210,17 @@ def _s_predicting():
     return t, 1 * NS
 
 
+def _speeds_every_100_ms(t, count: int, vz: float) -> None:
+    """Give the tracker ``count`` speeds ``vz`` (m/s), 0.1 s apart, after the height at 1 s."""
+    for i in range(1, count + 1):
+        t.speed(1 * NS + i * NS // 10, vz, now_ns=1 * NS + i * NS // 10)
+
+
 def _s_in_soil():
     t = _tracker()
     t.height(1 * NS, 1.0, now_ns=1 * NS)
     t.run_pending()
-    for i in range(1, 6):    # 20 m/s down for 0.5 s: the tip is 9 m into the clay
-        t.speed(1 * NS + i * NS // 10, -20.0, now_ns=1 * NS + i * NS // 10)
+    _speeds_every_100_ms(t, 5, -20.0)    # 20 m/s down for 0.5 s: the tip is 9 m into the clay
     t.run_pending()
     return t, 1 * NS + NS // 2
 
@@ -234,18 +239,13 @@ def _s_failed():
 
 
 def _s_stale():
-    t = _tracker()
-    t.height(1 * NS, 30.0, now_ns=1 * NS)
-    t.run_pending()
+    t, _ = _s_predicting()
     return t, 3 * NS
 
 
 def _s_no_fresh_height():
-    t = _tracker()
-    t.height(1 * NS, 30.0, now_ns=1 * NS)
-    t.run_pending()
-    for i in range(1, 21):   # hanging (speed 0) for 2 s, the altimeter silent
-        t.speed(1 * NS + i * NS // 10, 0.0, now_ns=1 * NS + i * NS // 10)
+    t, _ = _s_predicting()
+    _speeds_every_100_ms(t, 20, 0.0)    # hanging (speed 0) for 2 s, the altimeter silent
     return t, 3 * NS
 
 
