@@ -20,7 +20,7 @@ import sys
 from pathlib import Path
 from typing import Sequence
 
-from anchor_predictor.cli.errors import report_error, report_write_error
+from anchor_predictor.console import report_error, report_write_error
 from anchor_predictor.model import load_parameters, plan_drop
 from anchor_predictor.physics.parameters import ParameterError, default_params_path
 from anchor_predictor.physics.planning import DropPlan

@@ -24,7 +24,7 @@ from typing import Sequence
 
 import numpy as np
 
-from anchor_predictor.cli.errors import report_error, report_write_error
+from anchor_predictor.console import report_error, report_write_error
 from anchor_predictor.cli import band as band_cli
 from anchor_predictor.model import load_parameters, predict
 from anchor_predictor.physics.parameters import (SCHEMA, ParameterError, Parameters,

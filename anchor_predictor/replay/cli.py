@@ -38,7 +38,7 @@ import sys
 from pathlib import Path
 from typing import Sequence
 
-from anchor_predictor.cli.errors import report_error, report_write_error
+from anchor_predictor.console import report_error, report_write_error
 from anchor_predictor import bags
 from anchor_predictor.bags import BagError, BagReader, BagWriteError
 from anchor_predictor.physics.parameters import ParameterError

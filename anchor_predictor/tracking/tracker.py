@@ -33,30 +33,29 @@ from __future__ import annotations
 
 import threading
 from collections import deque
-from typing import Any, Mapping
+from typing import Any
 
-from anchor_predictor.physics.parameters import (ALL_SPECS, ParameterError, Parameters,
-                                                 make_parameters)
-from anchor_predictor.physics.prediction import Prediction, PredictionError
+from anchor_predictor.physics.parameters import Parameters
 from anchor_predictor.stamps import NS_PER_S
 
 from .altimeter import read_range
 from .dead_reckoning import DeadReckoning
 from .gates import Gates
 from .health import Health
-from .inputs import HEIGHT, PARAMETER, SOIL, SPEED, InputRejected, Outcome, Sample, finite
+from .parameter_updates import ParameterUpdates
+from .worker_side import WorkerSide
+from .inputs import HEIGHT, SPEED, InputRejected, Outcome, Sample, finite
 from .pairing import PAIRED, WAITING, PairingWait, not_paired_message, pair_speed
-from .requests import Request, Result, timed_prediction
+from .requests import Request
 from .rest import RestDetector
-from .settings import SETTING_PREFIXES, Settings
-from .soil_messages import parse_soil
+from .settings import Settings
 from .timing import check_stamp, clock_jumped_back, stamp_jumped_back
 
 # Speed samples kept for pairing: 0.5 s at 200 Hz.
 SPEED_HISTORY = 100
 
 
-class Tracker(Health):
+class Tracker(Health, ParameterUpdates, WorkerSide):
     """
     Newest measured state, pairing, time-jump handling and request coalescing.
 
@@ -150,89 +149,6 @@ class Tracker(Health):
             return Outcome(True, SPEED, requested=self._schedule_locked(SPEED, now_ns),
                            reset=reset)
 
-    # -- parameters and soil -------------------------------------------------------
-
-    def check_parameters(self, changes: Mapping[str, Any]) -> tuple[Parameters, Settings]:
-        """
-        Check the parameter set and settings that ``changes`` would give.
-
-        The parameter set and settings that ``changes`` (dotted names: model
-        parameters and ``node.*``) would give; raises InputRejected (kind parameter)
-        with the schema's reason. Names of neither kind are ignored (use_sim_time,
-        qos_overrides.*).
-        """
-        with self._cv:
-            params, settings = self.params, self.settings
-        model = {k: v for k, v in changes.items() if k in ALL_SPECS}
-        node = {k: v for k, v in changes.items() if k.startswith(SETTING_PREFIXES)}
-        try:
-            if model:
-                values = params.as_dict()
-                values.update(model)
-                params = make_parameters(values)
-            if node:
-                settings = settings.updated(node)
-        except ParameterError as exc:
-            raise InputRejected(PARAMETER, str(exc)) from None
-        return params, settings
-
-    def check_soil(self, text: Any) -> dict[str, float]:
-        """
-        Check the changes of a soil message against the current set.
-
-        The changes of a soil message, validated against the current set exactly as a
-        parameter change is; raises InputRejected (kind soil).
-        """
-        return self._checked_soil(text)[0]
-
-    def _checked_soil(self, text: Any) -> tuple[dict[str, float], Parameters]:
-        """Return the changes of a soil message and the parameter set they give."""
-        changes = parse_soil(text)
-        try:
-            params, _ = self.check_parameters(changes)
-        except InputRejected as exc:
-            raise InputRejected(SOIL, exc.reason) from None
-        return changes, params
-
-    def apply(self, params: Parameters | None = None, settings: Settings | None = None,
-              now_ns: int | None = None, kind: str = PARAMETER) -> bool:
-        """
-        Install a validated parameter set and/or settings.
-
-        Install a validated parameter set and/or settings; a changed parameter set
-        re-runs the prediction from the current state. Returns True if a request is
-        pending because of it.
-        """
-        with self._cv:
-            self._rejections.pop(kind, None)
-            if settings is not None:
-                self.settings = settings
-            if params is None or params == self.params:
-                return False
-            self.params = params
-            return self._schedule_locked("parameters", now_ns)
-
-    def soil(self, text: Any, now_ns: int | None = None) -> Outcome:
-        """
-        Validate and apply a soil message in one step.
-
-        Validate and apply a soil message in one step (what the replay uses; the
-        node goes through its parameter interface instead, so the change shows in its
-        parameters).
-        """
-        try:
-            _, params = self._checked_soil(text)
-        except InputRejected as exc:
-            with self._cv:
-                return self._reject_locked(exc, now_ns)
-        requested = self.apply(params, now_ns=now_ns, kind=SOIL)
-        return Outcome(True, SOIL, requested=requested)
-
-    def reject(self, kind: str, reason: str, now_ns: int | None = None) -> None:
-        """Count and show a rejection decided outside (e.g. by rclpy's descriptor)."""
-        with self._cv:
-            self._reject_locked(InputRejected(kind, reason), now_ns)
-
     # -- time ----------------------------------------------------------------------
 
     def reset(self, reason: str) -> tuple[str, ...]:
@@ -266,73 +182,6 @@ class Tracker(Health):
         """Tell the tracker the node clock; returns the reset reason if it jumped back."""
         with self._cv:
             return self._clock_locked(now_ns)
-
-    # -- the worker's side ---------------------------------------------------------
-
-    def take(self, timeout: float | None = None) -> Request | None:
-        """
-        Take the pending request, waiting up to ``timeout`` s.
-
-        The pending request (taken: no longer pending), waiting up to ``timeout`` s
-        (None: until one comes or :meth:`stop`); None if there is none or stopped.
-        """
-        with self._cv:
-            if not self._cv.wait_for(lambda: self._pending is not None or self._stopped,
-                                     timeout):
-                return None
-            if self._stopped:
-                return None
-            request, self._pending = self._pending, None
-            return request
-
-    def done(self, request: Request, prediction: Prediction | None = None,
-             error: str = "", compute_s: float = 0.0) -> Result | None:
-        """Record the outcome of a taken request: a prediction, or the error text."""
-        with self._cv:
-            if prediction is None:
-                self._prediction_failed_locked(error or "prediction failed")
-                return None
-            self._prediction_error = ""
-            self.predictions_made += 1
-            impact = (None if prediction.impact_speed is None
-                      else float(prediction.impact_speed))
-            if impact is not None:
-                self.last_impact_speed = impact
-            self.last_result = Result(request, prediction.final_depth, impact,
-                                      prediction.time_to_rest,
-                                      None if prediction.time_to_impact is None
-                                      else float(prediction.time_to_impact),
-                                      prediction.max_speed, compute_s,
-                                      bool(prediction.beyond_profile))
-            return self.last_result
-
-    def run_pending(self) -> tuple[Request, Prediction | None, str] | None:
-        """
-        Take and compute the pending request in the calling thread.
-
-        Take and compute the pending request in the calling thread (replay, tests):
-        (request, prediction or None, error) or None when nothing is pending.
-        """
-        request = self.take(timeout=0)
-        if request is None:
-            return None
-        try:
-            prediction, compute_s = timed_prediction(request)
-        except PredictionError as exc:
-            self.done(request, error=str(exc))
-            return request, None, str(exc)
-        self.done(request, prediction, compute_s=compute_s)
-        return request, prediction, ""
-
-    def stop(self) -> None:
-        """Wake the worker for good: :meth:`take` returns None from now on."""
-        with self._cv:
-            self._stopped = True
-            self._cv.notify_all()
-
-    @property
-    def stopped(self) -> bool:
-        return self._stopped
 
     # -- internals (lock held) -----------------------------------------------------
 
