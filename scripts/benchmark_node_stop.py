@@ -1,4 +1,6 @@
 #!/usr/bin/env python3
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 Stop latency of the anchor_predictor node and of ``anchor-replay --play --loop``.
 

@@ -1,4 +1,6 @@
 #!/usr/bin/env python3
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 Speed of drop planning (``plan_drop``), printed.
 

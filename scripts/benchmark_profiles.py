@@ -1,4 +1,6 @@
 #!/usr/bin/env python3
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 Speed of site-profile predictions against linear-profile ones, in the same run.
 

@@ -1,4 +1,6 @@
 #!/usr/bin/env python3
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 `make calibrate-demo`: site learning on the bundled synthetic field, offline (no ROS).
 

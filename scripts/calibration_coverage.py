@@ -1,4 +1,6 @@
 #!/usr/bin/env python3
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 Coverage study of anchor-calibrate on synthetic installations with known parameters.
 

@@ -1,4 +1,6 @@
 #!/usr/bin/env python3
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 Render the documentation tables that restate code, from the code itself.
 

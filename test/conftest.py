@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 Test-wide ROS isolation, set before anything imports rclpy.
 
@@ -46,6 +48,7 @@ ROS_TESTS = frozenset({
 
 
 def pytest_configure(config):
+    config.addinivalue_line("markers", "linter: an ament linter over the sources")
     config.addinivalue_line("markers", "ros: starts ROS (rclpy in-process or node "
                             "subprocesses) or imports rclpy; deselect with -m 'not ros'")
 

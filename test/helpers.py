@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """Shared test constants and the bundled parameter file with extra YAML lines."""
 
 from pathlib import Path

@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 ``anchor-predict`` run as a user runs it: the installed console script, in a subprocess.
 

@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 ``anchor-predict --band`` run as a user runs it (console script in a subprocess).
 

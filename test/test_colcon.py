@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """`colcon build` of the package in a workspace, and the installed node answering."""
 
 from __future__ import annotations

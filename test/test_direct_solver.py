@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 The straightforward solver (per-point quadrature + solve_ivp) against the fast path.
 

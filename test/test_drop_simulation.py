@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """The synthetic installation of drop_simulation: readings, noise, truth and settings."""
 
 import math

@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """The main job end to end: node + drop simulator + monitor, all exit cleanly."""
 
 import subprocess

@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """The contents of the node's outputs (outputs.py), shared by the node and the replay."""
 
 import subprocess

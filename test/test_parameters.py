@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """The parameter schema: files, defaults, and one-line refusals that name what is wrong."""
 
 import math

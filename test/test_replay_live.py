@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 anchor-replay --play into a running anchor_predictor_node with use_sim_time:=true.
 

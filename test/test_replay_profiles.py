@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 Bag replay with a site profile on the soil topic (docs/model.md C11).
 

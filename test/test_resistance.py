@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """The tabulated soil force (2.15) against direct quadrature of the per-point traction."""
 
 import math

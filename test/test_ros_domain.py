@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """ROS_DOMAIN_ID claiming (ros_domain.py), as conftest.py, test_node.py and the demo use it."""
 
 import os

@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """soil.strength_scale: a multiplier on K and nothing else (docs/model.md C11)."""
 
 import pytest

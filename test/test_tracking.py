@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """The pure tracker: validation, pairing, time jumps, coalescing, soil messages, health."""
 
 import math

@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 The tracker's plausibility gates (issue 9, defects 2 and 12).
 

@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 REP 117 altimeter readings in the tracker (issue 9 defect 8).
 

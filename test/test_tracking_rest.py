@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """Rest after the penetration (issue 9 defect 5) and what a reset clears."""
 
 import pytest

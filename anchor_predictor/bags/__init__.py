@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 rosbag2 recordings with the pure-Python ``rosbags`` library (no rclpy, no rosbag2).
 

@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 Reading and writing rosbag2 recordings on the pure-Python ``rosbags`` library.
 

@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """A simulated drop recorded as ``ros2 bag record`` would record the node's inputs."""
 
 from __future__ import annotations

@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """Writing a new rosbag2 bag (sqlite3 or mcap) with rosbags, atomically."""
 
 from __future__ import annotations

@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 Site learning: calibrate soil and anchor parameters from earlier drops (issue 12).
 

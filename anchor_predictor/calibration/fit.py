@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 Weighted least squares of the model on recorded drops (``scipy.optimize.least_squares``).
 

@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 ``anchor-predict --band``: the P10/P50/P90 band and the tornado of each case.
 

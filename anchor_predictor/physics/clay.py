@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 Rate-dependent clay on the anchor: Sharma (2019) equations (2.9)-(2.14), (2.17), (2.18).
 

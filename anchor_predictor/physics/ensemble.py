@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 Vectorised ensemble integrator: many parameter samples of one anchor at once, in numpy.
 

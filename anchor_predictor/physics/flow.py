@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 Kinematics of the clay around the anchor, Sharma (2019) equations (2.4)-(2.7).
 

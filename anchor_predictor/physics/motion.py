@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 Integration of the equation of motion dd/dt = u, du/dt = a(d, u), with a stop event.
 

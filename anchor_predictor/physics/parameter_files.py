@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 Parameter files: ROS 2 parameter YAML, as rcl reads it, to a validated parameter set.
 

@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 Predictions: from a start state (at the mudline, in the water, or in the soil) to rest.
 

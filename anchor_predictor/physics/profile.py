@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 Site soil profiles: piecewise-linear strength and density with depth (docs/model.md C11).
 

@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 Soil resistance on the anchor, Sharma (2019) equation (2.15), tabulated for speed.
 

@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 Geometry of the anchor: the Rankine ovoid of Sharma (2019), equation (2.8).
 

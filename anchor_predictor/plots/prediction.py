@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 PNG figures for ``anchor-predict --plot``: the panels of Sharma (2019) Figure 3.
 

@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """The figure of an offline replay (matplotlib, Agg canvas: no display needed)."""
 
 from __future__ import annotations

@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 ``anchor-replay``: run the predictor over rosbag2 recordings, offline or live.
 

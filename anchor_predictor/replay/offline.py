@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 Offline replay: a rosbag2 recording through the node's own tracker, in bag-time order.
 

@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 The replay's output bag: every output the node publishes, filled as the node fills it.
 

@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """The replay's CSV files and its text summary."""
 
 from __future__ import annotations

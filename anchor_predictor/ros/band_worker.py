@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 The node's band: a worker thread of its own that has ``predict_band`` computed.
 

@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 The main job (``make demo``): node, drop simulator and monitor on this machine.
 

@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 The parameter schema as ROS 2 parameter descriptors (model parameters and ``node.*``).
 

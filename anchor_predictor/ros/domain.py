@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 ROS_DOMAIN_ID claiming: one lock file per domain id.
 

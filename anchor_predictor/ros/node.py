@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 ROS 2 node ``anchor_predictor``: measured drop in, predicted installation out.
 

@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 Rate limiting of the node's rejection warnings by kind of reason, not by its text.
 

@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 The node's services: ``~/reset`` (std_srvs/srv/Trigger) for the next drop.
 

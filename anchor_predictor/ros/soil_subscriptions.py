@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 The node's ``soil`` subscriptions: every kind of publisher delivers, none is warned.
 

@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 Start-up refusals of the node: every one is a single FATAL line and exit status 2.
 

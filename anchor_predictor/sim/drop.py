@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 A synthetic installation: the sensor readings of one simulated anchor drop.
 

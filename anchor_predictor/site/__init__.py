@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 Site investigation data to site profiles (docs/site_profiles.md).
 

@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 Piecewise-linear simplification of a depth series (a dense CPT trace) with a bound on its error.
 

@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 Site data as depth series in SI units: a CSV table, or an AGS4 file (python-ags4).
 

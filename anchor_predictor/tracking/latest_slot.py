@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 A one-item queue that keeps only the newest: the slow workers' coalescing rule.
 

@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 The node's drop plan: the release height it recommends for ``plan.target_depth``.
 

@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """Prediction requests (a state to predict from) and their results."""
 
 from __future__ import annotations

@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """Health in diagnostic_msgs terms, and the rule for when a status is published."""
 
 from __future__ import annotations
