@@ -1,3 +1,5 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
 """
 Test-wide ROS isolation, set before anything imports rclpy.
 
@@ -46,6 +48,7 @@ ROS_TESTS = frozenset({
 
 
 def pytest_configure(config):
+    config.addinivalue_line("markers", "linter: an ament linter over the sources")
     config.addinivalue_line("markers", "ros: starts ROS (rclpy in-process or node "
                             "subprocesses) or imports rclpy; deselect with -m 'not ros'")
 
@@ -89,3 +92,11 @@ def pytest_runtest_call(item):
         pytest.fail(f"{item.nodeid} imports rclpy but is not marked `ros`: add it to "
                     "ROS_MODULES or ROS_TESTS in test/conftest.py", pytrace=False)
     return result
+
+
+@pytest.fixture(scope="module")
+def params():
+    """Return the bundled parameters (config/params.yaml); a module may define its own."""
+    from anchor_predictor.model import load_parameters
+    from anchor_predictor.physics.parameters import default_params_path
+    return load_parameters(default_params_path())
