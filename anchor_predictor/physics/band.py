@@ -288,7 +288,38 @@ def predict_band(params: Parameters, *, impact_speed: float | None = None,
     Return the P10/P50/P90 band from one start state (keywords as ``prediction.predict``).
 
     Needs ``uncertainty.parameters`` non-empty; the samples and tables are built once
-    per parameter set and reused by later calls. Raises PredictionError for a bad state.
+    per parameter set and reused by later calls.
+
+    Parameters
+    ----------
+    params : Parameters
+        Site and anchor with an ``uncertainty.*`` block (docs/uncertainty.md).
+    impact_speed : float, optional
+        m/s, downward: the tip touches the mudline at this speed.
+    drop_height : float, optional
+        m, tip above the mudline (with ``speed``, m/s downward; default at rest).
+    tip_depth : float, optional
+        m, tip below the mudline: a state in the soil (with ``speed``).
+    speed : float, optional
+        m/s, downward, with ``drop_height`` or ``tip_depth``.
+
+    Returns
+    -------
+    BandPrediction
+        Final depth and time to rest of every sample (NaN where one failed), their
+        P10/P50/P90 (m, s), impact-speed percentiles above the mudline (m/s), the speed
+        band on a depth grid (m, m/s), failed and clipped counts, the tornado.
+
+    Raises
+    ------
+    PredictionError
+        For a bad start state or an empty ``uncertainty.parameters``.
+
+    References
+    ----------
+    Sharma (2019), J. Fluid Mech. Rapids, equations (2.1) and (2.15), read as
+    docs/model.md; the sampling and the ensemble integrator in docs/uncertainty.md.
+
     """
     start = time.perf_counter()
     d0, u0 = _start_state(impact_speed, drop_height, tip_depth, speed)
