@@ -114,6 +114,7 @@ class _Quantile:
         self.coarse_params = params.updated({"uncertainty.samples": min(
             COARSE_SAMPLES, params.uncertainty_samples)}) if self.banded else params
         self._bands: dict[tuple[float, bool], BandPrediction] = {}
+        self._depths: dict[float, float] = {}
 
     def band(self, height: float, coarse: bool = False) -> BandPrediction:
         key = (height, coarse)
@@ -131,9 +132,13 @@ class _Quantile:
 
     def __call__(self, height: float, coarse: bool = False) -> float:
         if not self.banded:
-            self.evaluations += 1
-            return predict(self.params, drop_height=height,
-                           speed=self.start_speed).final_depth
+            # Deterministic: the prefix is the whole (coarse changes nothing), and the
+            # bracket's ends are asked for twice; each height is predicted once.
+            if height not in self._depths:
+                self.evaluations += 1
+                self._depths[height] = predict(self.params, drop_height=height,
+                                               speed=self.start_speed).final_depth
+            return self._depths[height]
         return self.of_band(self.band(height, coarse))
 
 
