@@ -3,11 +3,10 @@
 """
 The node's drop plan: a worker thread of its own that has ``plan_drop`` computed.
 
-The node's drop plan: a worker thread of its own that has ``plan_drop`` computed in a
-child process (tracking.band_process) whenever the parameters, the soil or the plan
-settings change, and the latched ``recommended_drop_height`` (tracking.plan describes
-it). The point prediction never waits for it; a change while a plan is computed
-replaces the waiting one (one slot).
+The plan is computed in a child process (tracking.band_process) whenever the parameters,
+the soil or the plan settings change, and published on the latched
+``recommended_drop_height`` (tracking.plan describes it). The point prediction never
+waits for it; a change while a plan is computed replaces the waiting one (one slot).
 """
 
 from __future__ import annotations
