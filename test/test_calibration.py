@@ -22,6 +22,7 @@ import pytest
 from anchor_predictor.calibration import (CalibrationError, DropRecord, Noise, RecordError,
                                           fit, parse_drop_argument, predicted_depth,
                                           read_table, record_from_bag, write_calibrated)
+from anchor_predictor.calibration.residuals import compare, misfit
 from anchor_predictor.calibration.noise import PathPoints, Whitener
 from anchor_predictor.calibration.report import uncertainty_names
 from anchor_predictor.calibration.synthetic import (NOISE_FREE, simulated_record,
@@ -29,6 +30,7 @@ from anchor_predictor.calibration.synthetic import (NOISE_FREE, simulated_record
 from anchor_predictor.model import load_parameters, predict
 from anchor_predictor.parameter_files import load_yaml, model_values
 from anchor_predictor.physics.parameters import flatten, make_parameters
+from anchor_predictor.physics.prediction import predictor
 
 from .cli_run import run_main
 from .helpers import PARAMS_FILE, REPO
@@ -301,6 +303,43 @@ def test_fourth_drop_in_the_calibrated_files_band(site, noisy_drops, noisy_fit, 
     assert set(params["uncertainty.parameters"]) == set(TRUTH)
     band = model.predict_band(params, drop_height=records[3].drop_height)
     assert band.final_depth_p10 <= noisy_drops[3][1] <= band.final_depth_p90
+
+
+def test_the_solvers_misfit_is_the_comparisons_own(site, truth, noisy_drops):
+    """
+    Hold the solver's cheap misfit to compare(), number for number.
+
+    On recorded drops (water, impact and soil speeds, a survey) and on table rows (a
+    drop height or an impact speed, a survey): the same residuals, bit for bit, at the
+    site's and at other parameters; and Predictor.motion gives what predict gives.
+    """
+    table = [DropRecord("h", drop_height=12.0, final_depth=40.0),
+             DropRecord("u", impact_speed=18.0, final_depth=40.0),
+             DropRecord("m", drop_height=0.0, final_depth=30.0)]
+    for params in (site, truth):
+        for record in [r for r, _ in noisy_drops[:2]] + table:
+            full, cheap = compare(params, record), misfit(params, record)
+            assert cheap.final_residual == full.final_residual
+            assert cheap.predicted_impact_speed == full.predicted_impact_speed
+            assert cheap.impact_residual == full.impact_residual
+            np.testing.assert_array_equal(cheap.path_residual, full.path_residual)
+    assert noisy_drops[0][0].soil_depth.size and noisy_drops[0][0].water_height.size
+    for start in (dict(drop_height=20.0), dict(impact_speed=18.0), dict(drop_height=0.0),
+                  dict(tip_depth=5.0, speed=3.0)):
+        pred = predict(truth, samples=51, water_samples=21, **start)
+        soil = pred.profile.phase == "soil"
+        for samples in (51, None):
+            motion = predictor(truth).motion(samples=samples, water_samples=21, **start)
+            assert motion.final_depth == pred.final_depth
+            assert motion.impact_speed == pred.impact_speed
+            arrays = (motion.water_depth, motion.water_speed, motion.soil_depth,
+                      motion.soil_speed)
+            if samples is None:
+                assert all(a.size == 0 for a in arrays)
+                continue
+            for got, want in zip(arrays, (pred.depth[~soil], pred.speed[~soil],
+                                          pred.depth[soil], pred.speed[soil])):
+                np.testing.assert_array_equal(got, want)
 
 
 # --- the command line -----------------------------------------------------------------

@@ -54,11 +54,12 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from anchor_predictor.physics.parameters import SPECS, ParameterError, Parameters
-from anchor_predictor.physics.prediction import PredictionError, predict
+from anchor_predictor.physics.prediction import PredictionError
 
 from .noise import Noise, PathPoints, Whitener
 from .prior import Prior
 from .records import DropRecord
+from .residuals import DropFit, compare, misfit
 
 FITTABLE = ("soil.strength_scale", "soil.rate_parameter", "soil.adhesion_factor",
             "soil.strength_gradient", "soil.mudline_strength", "anchor.drag_coefficient",
@@ -69,90 +70,10 @@ TYPICAL = {"soil.mudline_strength": 1000.0, "soil.strength_gradient": 1000.0}
 MAX_RELATIVE_SE = 0.25
 RANK_RTOL = 1e-8
 BOUND_RTOL = 1e-6
-# Profile resolution of the predictions compared with the measurements.
-SAMPLES, WATER_SAMPLES = 801, 401
 
 
 class CalibrationError(ValueError):
     """A calibration that cannot be made (one-line message)."""
-
-
-@dataclass
-class DropFit:
-    """One drop's comparison at a parameter set (arrays like the record's)."""
-
-    name: str
-    measured_final_depth: float | None
-    predicted_final_depth: float
-    predicted_impact_speed: float | None
-    water_residual: np.ndarray      # m/s, measured - predicted
-    impact_residual: float | None   # m/s
-    soil_residual: np.ndarray       # m/s
-    water_slope: np.ndarray         # 1/s, du/dd of the prediction at the points
-    impact_slope: float | None
-    soil_slope: np.ndarray
-    prediction: object = field(repr=False, default=None)
-
-    @property
-    def final_residual(self) -> float | None:
-        if self.measured_final_depth is None:
-            return None
-        return self.measured_final_depth - self.predicted_final_depth
-
-    @property
-    def path_residual(self) -> np.ndarray:
-        """Speed residuals along the path: water, impact, soil (the whitening order)."""
-        impact = [] if self.impact_residual is None else [self.impact_residual]
-        return np.concatenate([self.water_residual, impact, self.soil_residual])
-
-    def summary(self) -> dict:
-        def rms(a):
-            return float(np.sqrt(np.mean(a ** 2))) if a.size else None
-        return {"name": self.name, "measured_final_depth_m": self.measured_final_depth,
-                "predicted_final_depth_m": self.predicted_final_depth,
-                "final_depth_residual_m": self.final_residual,
-                "predicted_impact_speed_m_s": self.predicted_impact_speed,
-                "impact_speed_residual_m_s": self.impact_residual,
-                "water_speed_rms_residual_m_s": rms(self.water_residual),
-                "soil_speed_rms_residual_m_s": rms(self.soil_residual),
-                "water_points": int(self.water_residual.size),
-                "soil_points": int(self.soil_residual.size),
-                "water_speed_residuals_m_s": [float(v) for v in self.water_residual],
-                "soil_speed_residuals_m_s": [float(v) for v in self.soil_residual]}
-
-
-def _slope(prof, mask, depths, right=0.0):
-    """du/dd = a / u of the profile part ``mask`` at ``depths`` (1/s)."""
-    u = prof.speed[mask]
-    slope = prof.acceleration[mask] / np.maximum(u, 1e-3)
-    return np.interp(depths, prof.depth[mask], slope, right=right)
-
-
-def compare(params: Parameters, record: DropRecord) -> DropFit:
-    """Compare the model on ``params`` with one record (PredictionError if it cannot)."""
-    pred = predict(params, samples=SAMPLES, water_samples=WATER_SAMPLES, **record.start)
-    prof = pred.profile
-    soil = prof.phase == "soil"
-    water = ~soil
-    water_res = water_slope = np.empty(0)
-    if record.water_height.size:
-        # Depth grows with time in the water: interpolate speed in depth.
-        predicted = np.interp(-record.water_height, prof.depth[water], prof.speed[water])
-        water_res = record.water_speed - predicted
-        water_slope = _slope(prof, water, -record.water_height)
-    impact_res = impact_slope = None
-    if record.measured_impact_speed is not None and pred.impact_speed is not None:
-        impact_res = record.measured_impact_speed - pred.impact_speed
-        impact_slope = float(_slope(prof, soil, 0.0))
-    soil_res = soil_slope = np.empty(0)
-    if record.soil_depth.size:
-        predicted = np.interp(record.soil_depth, prof.depth[soil], prof.speed[soil],
-                              right=0.0)
-        soil_res = record.soil_speed - predicted
-        soil_slope = _slope(prof, soil, record.soil_depth, right=-1e3)
-    return DropFit(record.name, record.final_depth, pred.final_depth, pred.impact_speed,
-                   water_res, impact_res, soil_res, water_slope, impact_slope, soil_slope,
-                   pred)
 
 
 RELEASE_STEP = 0.1   # m, finite-difference step of the release-height sensitivity
@@ -248,7 +169,7 @@ def _objective(names, scales, base, records, noise, whiteners, counter, prior):
         values = {n: float(zi * s) for n, zi, s in zip(names, z, scales)}
         try:
             params = base.updated(values)
-            data = whitened([compare(params, r) for r in records], noise, whiteners)
+            data = whitened([misfit(params, r) for r in records], noise, whiteners)
             return np.concatenate([data, prior.residuals(values)])
         except (PredictionError, ParameterError):
             # A parameter set the model refuses: a large, finite misfit.

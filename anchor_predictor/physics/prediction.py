@@ -140,6 +140,23 @@ def start_state(impact_speed=None, drop_height=None, tip_depth=None, speed=None
     return _finite("tip_depth", tip_depth, "m", MAX_TIP_DEPTH_M), u0
 
 
+@dataclass(frozen=True)
+class Motion:
+    """
+    What :meth:`Predictor.motion` gives: a prediction's kinematics only (SI units).
+
+    The arrays are the profile's depth (m) and downward speed (m/s) in the water and in
+    the soil, on the grid of the module doc (empty when no grid was asked for).
+    """
+
+    final_depth: float            # m, tip depth at rest
+    impact_speed: float | None    # m/s at the mudline; None when the start is in the soil
+    water_depth: np.ndarray
+    water_speed: np.ndarray
+    soil_depth: np.ndarray
+    soil_speed: np.ndarray
+
+
 class Predictor:
     """The model for one parameter set, tables built once; ``predict`` is cheap."""
 
@@ -164,14 +181,43 @@ class Predictor:
         except ArithmeticError as exc:
             raise PredictionError(f"the model overflowed from this state ({exc})") from None
 
-    def _run(self, d0: float, u0: float, samples: int, water_samples: int) -> Prediction:
+    def motion(self, *, impact_speed=None, drop_height=None, tip_depth=None, speed=None,
+               samples: int | None = None, water_samples: int = 101) -> Motion:
+        """
+        Return the final depth, impact speed and sampled depth and speed of :meth:`predict`.
+
+        The same numbers as ``predict`` with the same keywords, without the forces, the
+        maximum speed and the phase labels, which a fit comparing speeds does not need;
+        ``samples=None``: the final state only (empty arrays), what a surveyed embedment
+        is compared with.
+        """
+        start_depth, start_speed = start_state(impact_speed, drop_height, tip_depth, speed)
+        if samples is not None and (samples < 2 or water_samples < 1):
+            raise PredictionError("samples must be >= 2 and water_samples >= 1")
+        try:
+            water, soil, u_impact = self._phases(start_depth, start_speed)
+        except ArithmeticError as exc:
+            raise PredictionError(f"the model overflowed from this state ({exc})") from None
+        empty = np.empty(0)
+        water_part = soil_part = (empty, empty, empty)
+        if samples is not None:
+            soil_part, water_part = self._samples(water, soil, samples, water_samples)
+        return Motion(float(soil.d[-1]), None if start_depth > 0.0 else u_impact,
+                      water_part[1], water_part[2], soil_part[1], soil_part[2])
+
+    def _phases(self, d0: float, u0: float):
+        """Return (water trajectory or None, soil trajectory, speed at the mudline)."""
         water = None
         if d0 < 0.0:
             water = self._water_phase(d0, u0)
             t_impact, u_impact = water.t[-1], water.u[-1]
         else:
             t_impact, u_impact = 0.0, u0
-        soil = self._soil_phase(max(d0, 0.0), u_impact, t_impact)
+        return water, self._soil_phase(max(d0, 0.0), u_impact, t_impact), u_impact
+
+    def _run(self, d0: float, u0: float, samples: int, water_samples: int) -> Prediction:
+        water, soil, u_impact = self._phases(d0, u0)
+        t_impact = water.t[-1] if water is not None else 0.0
         profile = self._profile(water, soil, samples, water_samples)
         max_speed, depth_at_max = self._max_speed(water, soil)
         in_soil = d0 > 0.0
@@ -207,11 +253,23 @@ class Predictor:
                                   f"{MAX_DEPTH_M:g} m of soil (soil too weak for this "
                                   f"anchor?): {exc}") from None
 
-    def _profile(self, water, soil, samples, water_samples) -> Profile:
+    @staticmethod
+    def _samples(water, soil, samples, water_samples):
+        """Return ((t, d, u) in the soil, (t, d, u) in the water or empty) of the grid."""
         t_soil = np.linspace(soil.t[0], soil.t[-1], samples)
         d_soil, u_soil = soil.sample(t_soil)
         # The ends are exact states of the solution, not interpolated ones.
         d_soil[0], u_soil[0], d_soil[-1], u_soil[-1] = soil.d[0], soil.u[0], soil.d[-1], 0.0
+        if water is None:
+            return (t_soil, d_soil, u_soil), (np.empty(0),) * 3
+        t_w = np.linspace(water.t[0], water.t[-1], water_samples, endpoint=False)
+        d_w, u_w = water.sample(t_w)
+        d_w[0], u_w[0] = water.d[0], water.u[0]
+        return (t_soil, d_soil, u_soil), (t_w, d_w, u_w)
+
+    def _profile(self, water, soil, samples, water_samples) -> Profile:
+        (t_soil, d_soil, u_soil), (t_w, d_w, u_w) = self._samples(water, soil, samples,
+                                                                  water_samples)
         if soil.t[-1] != soil.t[0]:
             a_soil, normal, shear = self.resistance.forces(d_soil, u_soil)
         else:
@@ -228,9 +286,6 @@ class Predictor:
         parts = [(t_soil, d_soil, u_soil, a_soil, normal, shear,
                   np.full(samples, "soil"))]
         if water is not None:
-            t_w = np.linspace(water.t[0], water.t[-1], water_samples, endpoint=False)
-            d_w, u_w = water.sample(t_w)
-            d_w[0], u_w[0] = water.d[0], water.u[0]
             zeros = np.zeros_like(t_w)
             parts.insert(0, (t_w, d_w, u_w, self.water.acceleration(u_w), zeros, zeros,
                              np.full(water_samples, "water")))
