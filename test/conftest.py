@@ -83,7 +83,8 @@ def pytest_ignore_collect(collection_path, config):
 # last keeps one worker busy while the other idles. The rest keep their order.
 LONG_MODULES = ("test_node.py", "test_node_integration.py", "test_replay.py",
                 "test_replay_live.py", "test_lifecycle.py", "test_calibration_bayes.py",
-                "test_calibration.py", "test_direct_solver.py", "test_node_band.py",
+                "test_calibration_misspecified.py", "test_calibration.py",
+                "test_calibration_cli.py", "test_direct_solver.py", "test_node_band.py",
                 "test_fins.py", "test_node_demo.py", "test_parallel_domains.py",
                 "test_node_inputs_defects.py", "test_colcon.py", "test_replay_band.py",
                 "test_lint.py", "test_node_plan_profile.py", "test_node_profiles.py",

@@ -1,7 +1,7 @@
 # Copyright 2026 anchor_predictor developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Tests of anchor-calibrate against known truth.
+Tests of the calibration library against known truth (the command: test_calibration_cli.py).
 
 The truth: synthetic installations made by the drop simulation on parameters that differ from
 the site file by tens of percent.
@@ -11,9 +11,6 @@ scripts/calibration_coverage.py (docs/calibration.md).
 """
 
 import importlib
-import json
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -22,28 +19,17 @@ import pytest
 from anchor_predictor.calibration import (CalibrationError, DropRecord, Noise, RecordError,
                                           fit, parse_drop_argument, predicted_depth,
                                           read_table, record_from_bag, write_calibrated)
-from anchor_predictor.calibration.residuals import compare, misfit
+from anchor_predictor.calibration.fit import build_whitener
 from anchor_predictor.calibration.noise import PathPoints, Whitener
 from anchor_predictor.calibration.report import uncertainty_names
+from anchor_predictor.calibration.residuals import compare, misfit
 from anchor_predictor.calibration.synthetic import (NOISE_FREE, simulated_record,
                                                     table_records)
 from anchor_predictor.model import load_parameters, predict
-from anchor_predictor.parameter_files import load_yaml, model_values
-from anchor_predictor.physics.parameters import flatten, make_parameters
 from anchor_predictor.physics.prediction import predictor
 
-from .cli_run import run_main
-from .helpers import PARAMS_FILE, REPO
-
-SCRIPT = Path(sys.executable).parent / "anchor-calibrate"
-COMMAND = [str(SCRIPT)] if SCRIPT.exists() else [sys.executable, "-m",
-                                                 "anchor_predictor.cli.calibrate"]
-FIELD = REPO / "data" / "synthetic_field"
-# The truth of the tests: tens of percent off the site file (1, 0.2, 0.4, 0.7).
-TRUTH = {"soil.strength_scale": 1.3, "soil.rate_parameter": 0.15,
-         "soil.adhesion_factor": 0.3, "anchor.drag_coefficient": 0.9}
-TABLE_FIT = ["soil.strength_scale", "soil.adhesion_factor"]
-HEIGHTS = (5.0, 10.0, 20.0, 40.0, 80.0, 160.0, 320.0)
+from .calibration_cases import FIELD, HEIGHTS, TABLE_FIT, TRUTH, write_table
+from .helpers import PARAMS_FILE
 
 
 @pytest.fixture(scope="module")
@@ -60,21 +46,6 @@ def truth(site):
 def table_truth(site):
     """Return the truth of the tables: it differs in the two fitted parameters only."""
     return site.updated({n: TRUTH[n] for n in TABLE_FIT})
-
-
-def run(*args, script=False):
-    """Run anchor-calibrate: main() in this process, or the console script (``script``)."""
-    if not script:
-        from anchor_predictor.cli import calibrate as calibrate_cli
-        return run_main(calibrate_cli.main, "anchor-calibrate", args)
-    return subprocess.run(COMMAND + [str(a) for a in args], capture_output=True, text=True,
-                          timeout=300, cwd=REPO)
-
-
-def write_table(path, rows, start="drop_height_m"):
-    path.write_text(f"name,{start},final_depth_m\n" + "".join(
-        f"d{i},{s:g},{d!r}\n" for i, (s, d) in enumerate(rows)), encoding="utf-8")
-    return path
 
 
 # --- the fit, from final depths -------------------------------------------------------
@@ -323,6 +294,8 @@ def test_the_solvers_misfit_is_the_comparisons_own(site, truth, noisy_drops):
             assert cheap.predicted_impact_speed == full.predicted_impact_speed
             assert cheap.impact_residual == full.impact_residual
             np.testing.assert_array_equal(cheap.path_residual, full.path_residual)
+            # A table row's whitening is built without a prediction: nothing to whiten.
+            assert build_whitener(params, record, Noise()).size == full.path_residual.size
     assert noisy_drops[0][0].soil_depth.size and noisy_drops[0][0].water_height.size
     for start in (dict(drop_height=20.0), dict(impact_speed=18.0), dict(drop_height=0.0),
                   dict(tip_depth=5.0, speed=3.0)):
@@ -340,78 +313,3 @@ def test_the_solvers_misfit_is_the_comparisons_own(site, truth, noisy_drops):
             for got, want in zip(arrays, (pred.depth[~soil], pred.speed[~soil],
                                           pred.depth[soil], pred.speed[soil])):
                 np.testing.assert_array_equal(got, want)
-
-
-# --- the command line -----------------------------------------------------------------
-
-def test_cli_table_json_and_calibrated_file(site, table_truth, tmp_path):
-    records, _ = table_records(table_truth, HEIGHTS, seed=3)
-    table = write_table(tmp_path / "drops.csv",
-                        [(r.drop_height, r.final_depth) for r in records])
-    out = tmp_path / "calibrated.yaml"
-    proc = run("--params-file", PARAMS_FILE, "--fit", *TABLE_FIT, "--table", table,
-               "--out", out, "--json", "--loo", "--model-error", 0)
-    assert proc.returncode == 0, proc.stderr
-    data = json.loads(proc.stdout)
-    assert {"fitted", "standard_error", "correlation", "identifiable", "drops"} <= set(data)
-    # The table is made by the model itself: no model error.
-    result = fit(site, read_table(table), TABLE_FIT)
-    assert data["fitted"] == result.fitted and data["model_error_m"] == 0.0
-    assert data["correlation"][0][0] == pytest.approx(1.0)
-    assert len(data["drops"]) == len(HEIGHTS) and len(data["leave_one_out"]) == len(HEIGHTS)
-    calibrated = load_parameters(out)      # the node and anchor-predict read it as is
-    for name, value in data["fitted"].items():
-        assert calibrated[name] == value
-    assert calibrated["soil.rate_parameter"] == site["soil.rate_parameter"]
-    # The posterior as the band's settings, where the schema has them (issue 11).
-    if uncertainty_names():
-        names = [n for n in TABLE_FIT if n in uncertainty_names()]
-        assert list(calibrated["uncertainty.parameters"]) == names
-        for name, cov in zip(names, calibrated["uncertainty.cov"]):
-            # Lognormal: the band's sigma^2 = ln(1 + cov^2) is the posterior's log variance.
-            log_sd = data["standard_error"][name] / data["fitted"][name]
-            assert cov == pytest.approx(np.sqrt(np.expm1(log_sd ** 2)))
-        assert calibrated["calibration.model_error"] == 0.0
-    else:
-        assert "uncertainty" not in load_yaml(out.read_text())["/**"]["ros__parameters"]
-
-
-def test_cli_refusals_are_one_line(tmp_path):
-    table = write_table(tmp_path / "t.csv", [(20.0, 40.0), (30.0, 42.0)])
-    proc = run("--fit", "soil.density", "--table", table, script=True)  # the script itself
-    assert proc.returncode == 2
-    assert proc.stderr.strip().count("\n") == 0 and "soil.density" in proc.stderr
-    proc = run("--fit", "soil.rate_parameter", "--table", tmp_path / "missing.csv")
-    assert proc.returncode == 2 and "cannot read" in proc.stderr
-    proc = run("--fit", "soil.rate_parameter", "--table", table, "--speed-noise", "-1")
-    assert proc.returncode == 2 and "speed noise" in proc.stderr
-
-
-def test_cli_on_the_bundled_field(tmp_path):
-    """
-    Calibrate on the bundled field's first three drops.
-
-    The synthetic field's first three drops: the fitted values are nearer the field's truth than
-    the site file's, and the output is a valid parameter file.
-    """
-    embed = {row.split(",")[0]: row.split(",")[2]
-             for row in (FIELD / "embedments.csv").read_text().split()[1:]}
-    drops = [f"{FIELD / n}={embed[n]}" for n in ("drop1", "drop2", "drop3")]
-    out, png = tmp_path / "cal.yaml", tmp_path / "cal.png"
-    proc = run("--params-file", FIELD / "site.yaml", "--fit", *TRUTH,
-               *sum((["--drop", d] for d in drops), []), "--out", out, "--plot", png,
-               "--json")
-    assert proc.returncode == 0, proc.stderr
-    data = json.loads(proc.stdout)
-    site = load_parameters(FIELD / "site.yaml")
-    for name, true in TRUTH.items():
-        assert data["identifiable"][name]
-        assert abs(data["fitted"][name] - true) < 0.25 * abs(site[name] - true), name
-    assert [d["name"] for d in data["drops"]] == ["drop1", "drop2", "drop3"]
-    assert all(d["soil_points"] > 10 and d["water_points"] > 10 for d in data["drops"])
-    load_parameters(out)
-    assert png.stat().st_size > 10_000
-    document = load_yaml(out.read_text())
-    flat = model_values(flatten(document["/**"]["ros__parameters"]))
-    assert make_parameters(flat)["anchor.drag_coefficient"] == data["fitted"][
-        "anchor.drag_coefficient"]

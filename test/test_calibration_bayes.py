@@ -4,25 +4,23 @@
 The calibration as Bayesian inference, and its honesty (issue 18).
 
 The site file's uncertainty.* as the prior against an MCMC of the same posterior
-(emcee), the calibrated file's band against the posterior it was written from, the
-model-adequacy warning on drops the model cannot represent, and the leave-one-out band
-of a misspecified field.
+(emcee), the calibrated file's band against the posterior it was written from, and the
+model-adequacy warning on drops the model cannot represent (misspecified fields and
+their leave-one-out bands: test_calibration_misspecified.py).
 """
 
 import math
-from dataclasses import replace
 
 import emcee
 import numpy as np
 import pytest
 
-from anchor_predictor.calibration import (Noise, fit, leave_one_out, linearised_band,
-                                          record_from_bag, write_calibrated)
+from anchor_predictor.calibration import (Noise, fit, linearised_band, record_from_bag,
+                                          write_calibrated)
 from anchor_predictor.calibration.adequacy import model_adequacy, prior_report
 from anchor_predictor.calibration.noise import DEFAULT_MODEL_ERROR
 from anchor_predictor.calibration.report import Z90
-from anchor_predictor.calibration.synthetic import (misspecified_field, simulated_record,
-                                                    table_records)
+from anchor_predictor.calibration.synthetic import table_records
 from anchor_predictor.model import load_parameters, predict_band
 from anchor_predictor.physics.band import final_depths
 
@@ -158,55 +156,3 @@ def test_the_calibrated_files_band_is_the_posteriors(tmp_path):
     independent = predict_band(calibrated.updated({"uncertainty.correlation": [],
                                                    "calibration.model_error": 0.0}), **start)
     assert independent.spread > 10 * 2 * Z90 * lin.standard_error
-
-
-def _three_drops(site, kind: str, folder):
-    """Return (site file, truth, fitted values, (record, true depth) x 3) of a ``kind`` field."""
-    fitted = {"soil.strength_scale": 1.3, "soil.rate_parameter": 0.15,
-              "soil.adhesion_factor": 0.3, "anchor.drag_coefficient": 0.9}
-    field_site, truth = misspecified_field(site, kind, fitted)
-    pairs = [simulated_record(truth, field_site, h, seed=i, folder=folder)
-             for i, h in enumerate((20.0, 45.0, 30.0))]
-    return field_site, truth, fitted, pairs
-
-
-def test_a_field_with_the_other_surface_form_warns_and_its_loo_band_covers(site, tmp_path):
-    """
-    Check a field whose truth integrates the other surface form.
-
-    Three drops of an area-weighted truth fitted with the paper's surface form: the fit
-    buys its agreement with a strength scale and adhesion far from the site's prior,
-    and the warning says so; the held-out drop's true depth lies in its leave-one-out
-    P10-P90, which includes the model error.
-    """
-    field_site, truth, fitted, pairs = _three_drops(site, "surface form swapped", tmp_path)
-    records = [r for r, _ in pairs]
-    noise = Noise(model=DEFAULT_MODEL_ERROR)
-    warning = model_adequacy(fit(field_site, records, list(fitted), noise))["warning"]
-    assert warning is not None and "soil.strength_scale" in warning
-    # Drop 1 without its survey: the rows hold out drops 2 and 3 in turn.
-    rows = leave_one_out(field_site, [replace(records[0], final_depth=None), *records[1:]],
-                         list(fitted), noise)
-    assert [r["name"] for r in rows] == [records[1].name, records[2].name]
-    for row, (_, true) in zip(rows, pairs[1:]):
-        assert row["depth_p10_m"] <= true <= row["depth_p90_m"], (row, true)
-
-
-def test_a_field_with_fins_the_file_lacks_warns_and_its_loo_band_covers(site, tmp_path):
-    """
-    Check a field whose anchor carries fins the site file does not know of.
-
-    Three drops of a finned truth (docs/model.md C12) fitted with the finless anchor:
-    the fit cannot take the fins' friction up and its residuals say so (reduced
-    chi-square beyond its 99th percentile); each held-out drop's true depth lies in
-    its leave-one-out P10-P90.
-    """
-    field_site, truth, fitted, pairs = _three_drops(site, "fins the file lacks", tmp_path)
-    assert field_site.anchor_fin_count == 0 and truth.anchor_fin_count == 4
-    records = [r for r, _ in pairs]
-    noise = Noise(model=DEFAULT_MODEL_ERROR)
-    warning = model_adequacy(fit(field_site, records, list(fitted), noise))["warning"]
-    assert warning is not None and "reduced chi-square" in warning
-    for row, (_, true) in zip(leave_one_out(field_site, records, list(fitted), noise),
-                              pairs):
-        assert row["depth_p10_m"] <= true <= row["depth_p90_m"], (row, true)

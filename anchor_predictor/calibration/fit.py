@@ -86,12 +86,17 @@ def build_whitener(params: Parameters, record: DropRecord, noise: Noise) -> Whit
     It comes from the slopes and release-height sensitivities of the prediction on ``params``
     (see :mod:`.noise`).
     """
+    if not (record.water_height.size or record.soil_depth.size
+            or record.measured_impact_speed is not None):
+        # A surveyed embedment alone (a --table row): no speed to whiten, nothing to predict.
+        empty = np.empty(0)
+        return Whitener(noise, PathPoints(empty, empty, empty, empty, empty))
     ref = compare(params, record)
     impact = [] if ref.impact_slope is None else [ref.impact_slope]
     impact_t = [] if ref.impact_slope is None else [record.impact_time]
     sensitivity = np.zeros(ref.path_residual.size)
     if record.drop_height is not None and sensitivity.size:
-        moved = compare(params, dataclasses.replace(
+        moved = misfit(params, dataclasses.replace(
             record, drop_height=record.drop_height + RELEASE_STEP))
         # Residuals are measured - predicted: their change is minus the prediction's.
         sensitivity = (ref.path_residual - moved.path_residual) / RELEASE_STEP
