@@ -21,7 +21,7 @@ from anchor_predictor.calibration.adequacy import model_adequacy, prior_report
 from anchor_predictor.calibration.noise import DEFAULT_MODEL_ERROR
 from anchor_predictor.calibration.report import Z90
 from anchor_predictor.calibration.synthetic import table_records
-from anchor_predictor.model import load_parameters, predict_band
+from anchor_predictor.model import load_parameters, predict, predict_band
 from anchor_predictor.physics.band import final_depths
 
 from .helpers import PARAMS_FILE, REPO
@@ -39,6 +39,25 @@ def site():
 def with_prior(params, names, cov=0.25):
     return params.updated({"uncertainty.parameters": list(names),
                            "uncertainty.cov": [cov] * len(names)})
+
+
+@pytest.mark.parametrize("changes", [{}, {"soil.mudline_strength": 5000.0}])
+def test_the_mcmcs_final_depths_are_predicts_row_by_row(site, changes):
+    """
+    Hold band.final_depths, the MCMC's likelihood below, to predict sample by sample.
+
+    Each call re-weights the parameter set's unit tables (built once per set): a first
+    and a later call on the same set give predict's depth of every row.
+    """
+    params = site.updated(changes)
+    rng = np.random.default_rng(5)
+    for _ in range(2):
+        rows = {n: params[n] * np.exp(0.2 * rng.standard_normal(3)) for n in PAIR}
+        depths = final_depths(params, rows, drop_height=30.0)
+        for i, depth in enumerate(depths):
+            scalar = predict(params.updated({n: float(v[i]) for n, v in rows.items()}),
+                             drop_height=30.0)
+            assert depth == pytest.approx(scalar.final_depth, rel=1e-4)
 
 
 def test_one_drop_blends_with_the_prior_as_mcmc_does(site):
