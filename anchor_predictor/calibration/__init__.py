@@ -8,9 +8,9 @@ drops from recordings or tables (:mod:`.records`), the error model (:mod:`.noise
 drop's residuals (:mod:`.residuals`), the fit: the posterior with the site file's
 uncertainty.* as prior, its mode and Laplace covariance, and the identifiability rule
 where the prior is flat (:mod:`.fit`), the model-adequacy warning (:mod:`.adequacy`),
-the calibrated file, JSON, leave-one-out and next-drop band (:mod:`.report`), models side by side on the same drops, ranked by
-leave-one-out error (:mod:`.compare`), and synthetic drops with known parameters, also of a
-truth the model does not share (:mod:`.synthetic`). The command line is ``anchor-calibrate``
+the calibrated file, JSON, leave-one-out and next-drop band (:mod:`.report`), models
+side by side on the same drops, ranked by leave-one-out error (:mod:`.compare`), and
+synthetic drops with known parameters, also of a truth the model does not share (:mod:`.synthetic`). The command line is ``anchor-calibrate``
 (:mod:`anchor_predictor.cli.calibrate`); the method is in docs/calibration.md.
 """
 
