@@ -7,11 +7,12 @@ A pure layer above physics, tracking and replay (no rclpy, no matplotlib): recor
 drops from recordings or tables (:mod:`.records`), the error model (:mod:`.noise`), a
 drop's residuals (:mod:`.residuals`), the fit: the posterior with the site file's
 uncertainty.* as prior, its mode and Laplace covariance, and the identifiability rule
-where the prior is flat (:mod:`.fit`), the model-adequacy warning (:mod:`.adequacy`),
-the calibrated file, JSON, leave-one-out and next-drop band (:mod:`.report`), models
-side by side on the same drops, ranked by leave-one-out error (:mod:`.compare`), and
-synthetic drops with known parameters, also of a truth the model does not share (:mod:`.synthetic`). The command line is ``anchor-calibrate``
-(:mod:`anchor_predictor.cli.calibrate`); the method is in docs/calibration.md.
+where the prior is flat (:mod:`.fit`), the model-adequacy warning (:mod:`.adequacy`), the
+calibrated file, JSON, leave-one-out and next-drop band (:mod:`.report`), models side by
+side on the same drops, ranked by leave-one-out error (:mod:`.compare`), and synthetic
+drops with known parameters, also of a truth the model does not share (:mod:`.synthetic`).
+The command line is ``anchor-calibrate`` (:mod:`anchor_predictor.cli.calibrate`); the
+method is in docs/calibration.md.
 """
 
 from .compare import Comparison, ModelFit, compare_models, compare_variants, model_kinds
