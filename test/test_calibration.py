@@ -290,6 +290,8 @@ def test_the_solvers_misfit_is_the_comparisons_own(site, truth, noisy_drops):
     for params in (site, truth):
         for record in [r for r, _ in noisy_drops[:2]] + table:
             full, cheap = compare(params, record), misfit(params, record)
+            # compare's predictions are kept by parameter set and start: each its own.
+            assert full.predicted_final_depth == predict(params, **record.start).final_depth
             assert cheap.final_residual == full.final_residual
             assert cheap.predicted_impact_speed == full.predicted_impact_speed
             assert cheap.impact_residual == full.impact_residual

@@ -9,12 +9,13 @@ One drop's residuals at a parameter set: measured minus predicted (see :mod:`.fi
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from anchor_predictor.physics.parameters import Parameters
-from anchor_predictor.physics.prediction import Motion, predict, predictor
+from anchor_predictor.physics.prediction import Motion, Prediction, predict, predictor
 
 from .records import DropRecord
 
@@ -89,9 +90,20 @@ def _residuals(record: DropRecord, motion: Motion):
     return water_res, impact_res, soil_res
 
 
+@functools.lru_cache(maxsize=64)
+def _prediction(params: Parameters, start: tuple) -> Prediction:
+    """
+    Return the prediction compared with the drops from ``start`` (its keyword items).
+
+    Cached: every fit and refit on the same drops asks for the site's (before, and the
+    first pass's whitening), a leave-one-out once per held-out drop.
+    """
+    return predict(params, samples=SAMPLES, water_samples=WATER_SAMPLES, **dict(start))
+
+
 def compare(params: Parameters, record: DropRecord) -> DropFit:
     """Compare the model on ``params`` with one record (PredictionError if it cannot)."""
-    pred = predict(params, samples=SAMPLES, water_samples=WATER_SAMPLES, **record.start)
+    pred = _prediction(params, tuple(sorted(record.start.items())))
     prof = pred.profile
     soil = prof.phase == "soil"
     water = ~soil

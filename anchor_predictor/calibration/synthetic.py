@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from anchor_predictor.physics.parameters import Parameters
-from anchor_predictor.physics.prediction import predict
+from anchor_predictor.physics.prediction import predictor
 from anchor_predictor.sim import drop as drop_simulation
 
 from .records import DropRecord, record_from_bag
@@ -98,7 +98,8 @@ def table_records(truth: Parameters, starts, *, seed: int = 0, depth_noise: floa
     rng = np.random.default_rng([seed, 7])
     records, truths = [], []
     for i, value in enumerate(starts):
-        depth = predict(truth, **{kind: float(value)}).final_depth
+        # The final state alone: predict's final depth, without its profile.
+        depth = predictor(truth).motion(**{kind: float(value)}).final_depth
         noisy = depth + (rng.normal(0.0, depth_noise) if depth_noise else 0.0)
         records.append(DropRecord(f"{kind}={value:g}#{i}", final_depth=noisy,
                                   **{kind: float(value)}))
