@@ -28,7 +28,7 @@ from anchor_predictor.physics import parameters as schema
 from anchor_predictor.parameter_files import (NODE_FULL_NAME, PARAMS_KEY, load_yaml, read_text,
                                               section_matches, sections)
 from anchor_predictor.physics.parameters import ParameterError, Parameters
-from anchor_predictor.physics.prediction import predict
+from anchor_predictor.physics.prediction import predictor
 
 from .adequacy import model_adequacy, prior_report
 from .fit import FitResult, fit
@@ -156,6 +156,11 @@ class DepthBand:
         return self.final_depth + Z90 * self.standard_error
 
 
+def final_depth(params: Parameters, start: dict) -> float:
+    """Return predict's final depth (m) from ``start``, without its profile (none is used)."""
+    return predictor(params).motion(**start).final_depth
+
+
 def linearised_band(params: Parameters, start: dict, names: Sequence[str],
                     covariance: np.ndarray) -> DepthBand:
     """
@@ -165,7 +170,7 @@ def linearised_band(params: Parameters, start: dict, names: Sequence[str],
     the parameters ``names`` of covariance ``covariance`` (delta method: g^T C g, g by central
     differences).
     """
-    depth = predict(params, **start).final_depth
+    depth = final_depth(params, start)
     grad = np.empty(len(names))
     for i, name in enumerate(names):
         value = float(params[name])
@@ -188,7 +193,7 @@ def _depth_at(params: Parameters, name: str, value: float, start: dict) -> float
         changed = params.updated({name: value})
     except ParameterError:
         return None
-    return predict(changed, **start).final_depth
+    return final_depth(changed, start)
 
 
 def predicted_depth(result: FitResult, record: DropRecord) -> DepthBand:
@@ -223,7 +228,7 @@ def leave_one_out(base: Parameters, records: Sequence[DropRecord], names: Sequen
                      "standard_error_m": band.standard_error,
                      "p10_m": survey.p10, "p90_m": survey.p90,
                      "depth_p10_m": depth.p10, "depth_p90_m": depth.p90,
-                     "site_prediction_m": predict(base, **held.start).final_depth,
+                     "site_prediction_m": final_depth(base, held.start),
                      "fitted": result.fitted,
                      "model_adequacy": model_adequacy(result)})
     return rows
