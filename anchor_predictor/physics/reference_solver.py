@@ -8,10 +8,12 @@ computed the slow, obvious way so that the fast path (tabulated integrals in ``r
 a hand-written DOPRI5 in ``motion.py``) can be checked against it:
 
 * the right-hand side recomputes, at every evaluation, the surface integral (2.15) of the
-  vertical traction and the added mass by adaptive quadrature (``scipy.integrate.quad``),
-  from the per-point physics functions ``clay.vertical_traction``,
-  ``clay.pressure_bracket_terms`` and ``shape.ovoid_radius`` / ``shape.ovoid_slope``;
-  none of ``resistance.py`` is used;
+  vertical traction (normal and shear parts) and the added mass by adaptive quadrature
+  (:func:`gauss_kronrod`: QUADPACK's 21-point Gauss-Kronrod rule, global bisection until
+  the error estimate |K21 - G10| of EACH integral is below 1e-10 of its value), from the
+  per-point physics functions ``clay.profile_vertical_traction``,
+  ``clay.pressure_bracket_terms`` and ``shape.ovoid_radius`` / ``shape.ovoid_slope``
+  evaluated on all the rule's nodes at once; none of ``resistance.py`` is used;
 * the motion (m + M_a) du/dt = m g - N_0 (docs/model.md, "Force and motion") is integrated by
   ``scipy.integrate.solve_ivp`` (RK45, rtol = atol = 1e-8) with a terminal event at u = 0
   (docs/model.md C8).
@@ -25,32 +27,130 @@ or for a site profile K = R_f s_u(d) with the local density and a lithostatic fa
 ``soil.strength_scale``; the rate law of ``soil.rate_law`` (C13); fins (C12) by their own
 quadrature of s_u over their embedded length (none of ``fins.py`` is used).
 
-It takes seconds per prediction where ``predict`` takes about a millisecond; use it for
-tests and the benchmark, not in the node. Units: m, s, kg, N throughout; d is the tip's
-depth below the mudline (positive down), u the downward speed.
+It takes about a tenth of a second per prediction where ``predict`` takes about a
+millisecond; use it for tests and the benchmark, not in the node. Units: m, s, kg, N
+throughout; d is the tip's depth below the mudline (positive down), u the downward speed.
 """
 
 from __future__ import annotations
 
 import bisect
 import math
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import quad, solve_ivp
+from scipy.integrate import IntegrationWarning, quad, solve_ivp
 
 from . import clay, shape
 from .parameters import Parameters
 from .profile import SoilProfile
 
 TWO_PI = 2.0 * math.pi
-# quad tolerances: far below the 1e-8 of the time integration, so that the integrals are
-# not what limits the agreement with the fast path.
+# Quadrature tolerances: far below the 1e-8 of the time integration, so that the integrals
+# are not what limits the agreement with the fast path.
 QUAD_EPSREL = 1e-10
 QUAD_EPSABS = 0.0
 QUAD_LIMIT = 200
+# Starting panels per piece of the body: with 8, the first estimate of (2.15) usually meets
+# the tolerance, so that most right-hand sides cost one vectorised evaluation.
+BODY_PANELS = 8
+# Bisections that leave a panel's integral and error unchanged before the quadrature gives
+# up on rounding: QUADPACK dqagse's count (iroff1 >= 6).
+ROUNDOFF_STALLS = 6
 RTOL = 1e-8
 ATOL = 1e-8
+
+# QUADPACK's dqk21 (Piessens et al. 1983): the 21 Kronrod nodes on [-1, 1] and their
+# weights; the 10 Gauss nodes are the odd-indexed ones, with the Gauss weights.
+_XK = np.array([0.995657163025808080735527280689003, 0.973906528517171720077964012084452,
+                0.930157491355708226001207180059508, 0.865063366688984510732096688423493,
+                0.780817726586416897063717578345042, 0.679409568299024406234327365114874,
+                0.562757134668604683339000099272694, 0.433395394129247190799265943165784,
+                0.294392862701460198131126603103866, 0.148874338981631210884826001129720])
+_WK = np.array([0.011694638867371874278064396062192, 0.032558162307964727478818972459390,
+                0.054755896574351996031381300244580, 0.075039674810919952767043140916190,
+                0.093125454583697605535065465083366, 0.109387158802297641899210590325805,
+                0.123491976262065851077600525452602, 0.134709217311473325928054001771707,
+                0.142775938577060080797094273138717, 0.147739104901338491374841515972068])
+_WK0 = 0.149445554002916905664936468389821
+_WG = np.array([0.066671344308688137593568809893332, 0.149451349150580593145776339657697,
+                0.219086362515982043995534934228163, 0.269266719309996355091226921569469,
+                0.295524224714752870173892994651338])
+KRONROD_NODES = np.concatenate((-_XK, [0.0], _XK[::-1]))
+KRONROD_WEIGHTS = np.concatenate((_WK, [_WK0], _WK[::-1]))
+GAUSS_WEIGHTS = np.zeros(21)
+GAUSS_WEIGHTS[1:10:2], GAUSS_WEIGHTS[11:20:2] = _WG, _WG[::-1]
+
+
+class QuadratureShortfall(IntegrationWarning):
+    """An integral stopped above its tolerance; ``relative_error`` is the worst estimate."""
+
+    def __init__(self, message: str, relative_error: float):
+        super().__init__(message)
+        self.relative_error = relative_error
+
+
+def _kronrod_panels(integrand, low: np.ndarray, high: np.ndarray):
+    """(K21 estimates, |K21 - G10| errors) per panel [low_i, high_i], each (panels, m)."""
+    half = 0.5 * (high - low)
+    nodes = 0.5 * (high + low)[:, None] + half[:, None] * KRONROD_NODES
+    values = integrand(nodes.ravel()).reshape(nodes.shape + (-1,))
+    kronrod = half[:, None] * np.einsum("j,ijm->im", KRONROD_WEIGHTS, values)
+    gauss = half[:, None] * np.einsum("j,ijm->im", GAUSS_WEIGHTS, values)
+    return kronrod, np.abs(kronrod - gauss)
+
+
+def gauss_kronrod(integrand, edges, rtol: float = QUAD_EPSREL, limit: int = QUAD_LIMIT,
+                  panels: int = 1) -> np.ndarray:
+    """
+    Integrals of a vector-valued integrand over [edges[0], edges[-1]], globally adaptive.
+
+    ``integrand(x)`` maps the nodes (n,) to (n, m): m integrands at once. The range starts
+    as ``panels`` equal panels between each two consecutive ``edges`` (put edges where the
+    integrand jumps or kinks); the panel with the largest error relative to an integral's
+    tolerance is bisected until, for EACH integral, the sum of the panels' |K21 - G10| is
+    at most ``rtol`` times its magnitude (no absolute tolerance, as ``quad(epsabs=0)``).
+    Like QUADPACK's dqagse (``quad``) it stops with a warning and the estimate so far at
+    ``limit`` panels, or on rounding in the integrand: ROUNDOFF_STALLS bisections that
+    left an integral and its error where they were.
+    """
+    edges = np.asarray(edges, float)
+    keep = edges[1:] > edges[:-1]
+    step = (edges[1:] - edges[:-1])[keep] / panels
+    low = (edges[:-1][keep][:, None] + step[:, None] * np.arange(panels)).ravel()
+    high = np.append(low[1:], edges[-1])
+    if low.size == 0:
+        raise ValueError(f"gauss_kronrod: edges {edges.tolist()} span no interval")
+    estimate, error = _kronrod_panels(integrand, low, high)
+    stalls = 0
+    while True:
+        total = estimate.sum(axis=0)
+        allowed = rtol * np.abs(total)
+        excess = error.sum(axis=0) > allowed
+        if not excess.any():
+            return total
+        if low.size >= limit or stalls >= ROUNDOFF_STALLS:
+            why = f"{limit} panels" if low.size >= limit else "roundoff in the integrand"
+            relative = (error.sum(axis=0) / np.abs(total))[excess]
+            warnings.warn(QuadratureShortfall(
+                f"gauss_kronrod: {why} left integral(s) {np.flatnonzero(excess).tolist()} "
+                f"at relative errors {relative.tolist()} > rtol = {rtol:g}",
+                float(np.max(relative))), stacklevel=2)
+            return total
+        with np.errstate(divide="ignore", invalid="ignore"):
+            share = np.where(excess, error / allowed, 0.0)
+        i, j = np.unravel_index(int(np.argmax(share)), share.shape)
+        mid = 0.5 * (low[i] + high[i])
+        halves = _kronrod_panels(integrand, np.array([low[i], mid]), np.array([mid, high[i]]))
+        split = halves[0][:, j].sum()
+        if (halves[1][:, j].sum() >= 0.99 * error[i, j]
+                and abs(split - estimate[i, j]) <= 1e-5 * abs(split)):
+            stalls += 1
+        low = np.concatenate((np.delete(low, i), [low[i], mid]))
+        high = np.concatenate((np.delete(high, i), [mid, high[i]]))
+        estimate = np.concatenate((np.delete(estimate, i, axis=0), halves[0]))
+        error = np.concatenate((np.delete(error, i, axis=0), halves[1]))
 
 
 @dataclass(frozen=True)
@@ -64,7 +164,10 @@ class DirectResult:
     time: np.ndarray      # s, solver steps and the rest instant
     depth: np.ndarray     # m, tip depth at those instants
     speed: np.ndarray     # m/s
-    rhs_evaluations: int  # right-hand-side calls, each costing two quadratures
+    rhs_evaluations: int  # right-hand-side calls, each costing one adaptive quadrature
+    # Largest relative error estimate of an integral that stopped short of QUAD_EPSREL
+    # (rounding at tip depths of ~1e-8 m, see gauss_kronrod); 0 when all met it.
+    quadrature_shortfall: float = 0.0
 
 
 class DirectModel:
@@ -78,12 +181,12 @@ class DirectModel:
         self.z_tip = shape.tip_position(self.radius)
         self.z_tail = shape.tail_position(self.radius, params.anchor_length)
         # The soil at a depth, piece by piece (docs/model.md C11; the linear profile is
-        # its one-piece case), as plain floats for the scalar integrands.
+        # its one-piece case): the points' depths and, per piece, (S_k, G_k, P_k, Q_k, W_k).
         prof = SoilProfile.from_parameters(params)
-        self._depth = prof.depth.tolist()
-        self._pieces = list(zip(prof.strength.tolist(), prof.strength_slope.tolist(),
-                                prof.density.tolist(), prof.density_slope.tolist(),
-                                prof.overburden.tolist()))
+        self._depth = np.array(prof.depth, float)
+        self._pieces = np.stack((prof.strength, prof.strength_slope, prof.density,
+                                 prof.density_slope, prof.overburden)).astype(float)
+        self._depth_list, self._piece_list = self._depth.tolist(), self._pieces.T.tolist()
         self._kinks = prof.kinks.tolist()
 
     @property
@@ -91,11 +194,29 @@ class DirectModel:
         """Depths (m) of the profile points below the mudline, where s_u' and rho' jump."""
         return list(self._kinks)
 
+    def soil_at(self, depth_m: np.ndarray) -> tuple[np.ndarray, ...]:
+        """
+        (s_u in Pa, ds_u/dd in Pa/m, rho in kg/m^3, sigma_v in Pa) at depths d >= 0 (m).
+
+        Piece k holds D_k <= d < D_{k+1} (the first piece also what lies above D_0).
+        """
+        d = np.asarray(depth_m, float)
+        k = np.maximum(np.searchsorted(self._depth, d, side="right") - 1, 0)
+        strength, slope, rho, rho_slope, overburden = self._pieces[:, k]
+        e = d - self._depth[k]
+        return (strength + slope * e, slope, rho + rho_slope * e,
+                self.params.gravity * (overburden + rho * e + 0.5 * rho_slope * e * e))
+
     def soil(self, depth_m: float) -> tuple[float, float, float, float]:
-        """(s_u in Pa, ds_u/dd in Pa/m, rho in kg/m^3, sigma_v in Pa) at depth d >= 0 (m)."""
-        k = max(bisect.bisect_right(self._depth, depth_m) - 1, 0)
-        strength, slope, rho, rho_slope, overburden = self._pieces[k]
-        e = depth_m - self._depth[k]
+        """
+        (s_u in Pa, ds_u/dd in Pa/m, rho in kg/m^3, sigma_v in Pa) at depth d >= 0 (m).
+
+        ``soil_at``'s piece rule for one depth in plain floats (the scalar quadratures of
+        the fins and of ``bearing_friction_reference`` call it point by point).
+        """
+        k = max(bisect.bisect_right(self._depth_list, depth_m) - 1, 0)
+        strength, slope, rho, rho_slope, overburden = self._piece_list[k]
+        e = depth_m - self._depth_list[k]
         return (strength + slope * e, slope, rho + rho_slope * e,
                 self.params.gravity * (overburden + rho * e + 0.5 * rho_slope * e * e))
 
@@ -107,64 +228,51 @@ class DirectModel:
         """
         return math.sqrt(max(min(self.z_tail, tip_depth_m + self.z_tip) - self.z_tip, 0.0))
 
-    def _surface(self, s: float) -> tuple[float, float, float, float]:
+    def _body_integrand(self, s: np.ndarray, h: float, u: float, rate_factor: float):
         """
-        (z, F, F', 2 pi F w dz/ds) at substituted position s: z = z_s + s^2, dz = 2 s ds.
+        Return the (normal, shear, added-mass) integrands per unit s at nodes s, (n, 3).
 
-        The substitution makes F ~ s and F' ~ 1/s at the tip, so the integrands below are
-        bounded and smooth in s where they are not in z.
-        """
-        z = self.z_tip + s * s
-        f = float(shape.ovoid_radius(z, self.radius))
-        fp = float(shape.ovoid_slope(z, self.radius))
-        w = math.sqrt(1.0 + fp * fp) if self.area_weighted else 1.0
-        return z, f, fp, TWO_PI * f * w * 2.0 * s
-
-    def _traction(self, s: float, h: float, u: float, rate_factor: float):
-        """
-        Return the vertical traction (2.14) at du/dt = 0 per unit s.
-
-        Returns the (normal, shear) parts times the surface measure (N per unit s).
+        z = z_s + s^2, dz = 2 s ds: F ~ s and F' ~ 1/s at the tip, so the integrands are
+        bounded and smooth in s where they are not in z. Normal and shear: the vertical
+        traction (2.14) at du/dt = 0 times 2 pi F w dz/ds (N per unit s). Added mass:
+        rho(d) R^2/4 (1/r~_F - 1/r~_p) F'/sqrt(1 + F'^2) times the same measure (kg per
+        unit s), the du/dt part of the pressure (2.18) projected on the vertical, with the
+        local density (C11).
         """
         p = self.params
-        z, f, fp, measure = self._surface(s)
-        strength, slope, rho, far_field = self.soil(h - z)
-        normal, shear = clay.profile_vertical_traction(
-            z, far_field, u, 0.0, self.radius, f, fp, self.plastic_radius, rho,
-            rate_factor, strength, slope, p.soil_adhesion_factor)
-        return float(normal) * measure, float(shear) * measure
+        z = self.z_tip + s * s
+        f = shape.ovoid_radius(z, self.radius)
+        strength, slope, rho, far_field = self.soil_at(h - z)
+        # Where z rounds to the tip, F = 0 and F' = inf make 0 * inf, masked below.
+        with np.errstate(divide="ignore", invalid="ignore"):
+            fp = shape.ovoid_slope(z, self.radius)
+            norm = np.sqrt(1.0 + fp * fp)
+            measure = TWO_PI * f * (norm if self.area_weighted else 1.0) * 2.0 * s
+            normal, shear = clay.profile_vertical_traction(
+                z, far_field, u, 0.0, self.radius, f, fp, self.plastic_radius, rho,
+                rate_factor, strength, slope, p.soil_adhesion_factor)
+            added, _, _ = clay.pressure_bracket_terms(z, self.radius, self.plastic_radius, f)
+            values = np.stack((normal, shear, rho * added * fp / norm), axis=-1)
+            values *= measure[:, None]
+        # The integrands' limit at the tip: the measure vanishes like s^2, the traction
+        # stays bounded.
+        return np.where((f > 0.0)[:, None], values, 0.0)
 
-    def _added_mass_density(self, s: float, h: float) -> float:
+    def _body(self, tip_depth_m: float, speed_m_s: float, rate_factor: float) -> np.ndarray:
         """
-        Return the integrand of the added mass M_a per unit s.
+        Return (N_0n, shear, M_a) of the embedded body at (d, u) by one quadrature.
 
-        M_a = 2 pi int rho(d) R^2/4 (1/r~_F - 1/r~_p) F' F / sqrt(1 + F'^2) (w) dz; the
-        integrand is in kg per unit s: the du/dt part of the pressure (2.18) projected
-        on the vertical by the normal's direction, with the local density (C11).
+        Over 0..s_max, split where the body crosses a profile point (z = h - D_k: the
+        strength gradient and the density gradient jump there).
         """
-        z, f, fp, measure = self._surface(s)
-        added, _, _ = clay.pressure_bracket_terms(z, self.radius, self.plastic_radius, f)
-        rho = self.soil(h - z)[2]
-        return rho * float(added) * fp / math.sqrt(1.0 + fp * fp) * measure
-
-    def _quad(self, integrand, s_max: float, h: float) -> float:
-        """
-        Integrate over the embedded body, split at the profile points.
-
-        integral_0^s_max of integrand ds, split where the body crosses a profile point
-        (z = h - D_k: the strength gradient and the density gradient jump there).
-        """
+        s_max = self._embedded_s_max(tip_depth_m)
         if s_max <= 0.0:
-            return 0.0
+            return np.zeros(3)
+        h = tip_depth_m + self.z_tip
         cuts = sorted(math.sqrt(h - depth - self.z_tip) for depth in self._kinks
                       if 0.0 < h - depth - self.z_tip < s_max * s_max)
-        edges = [0.0] + cuts + [s_max]
-        total = 0.0
-        for lo, hi in zip(edges[:-1], edges[1:]):
-            if hi > lo:
-                total += quad(integrand, lo, hi, epsabs=QUAD_EPSABS, epsrel=QUAD_EPSREL,
-                              limit=QUAD_LIMIT)[0]
-        return total
+        return gauss_kronrod(lambda s: self._body_integrand(s, h, speed_m_s, rate_factor),
+                             [0.0] + cuts + [s_max], panels=BODY_PANELS)
 
     def rate_factor(self, speed_m_s: float) -> float:
         """R_f (2.11) at downward speed u (m/s)."""
@@ -187,6 +295,7 @@ class DirectModel:
         n, w = p.anchor_fin_count, p.anchor_fin_span
         top = max(0.0, edge - p.anchor_fin_length)
         edges = [top] + [k for k in self._kinks if top < k < edge] + [edge]
+        # s_u is linear on each piece: scalar quad is cheaper here than the vector rule.
         integral = sum(quad(lambda x: self.soil(x)[0], lo, hi, epsabs=QUAD_EPSABS,
                             epsrel=QUAD_EPSREL, limit=QUAD_LIMIT)[0]
                        for lo, hi in zip(edges[:-1], edges[1:]))
@@ -196,19 +305,14 @@ class DirectModel:
 
     def added_mass(self, tip_depth_m: float) -> float:
         """M_a (kg) of the embedded part at tip depth d (m)."""
-        h = tip_depth_m + self.z_tip
-        return self._quad(lambda s: self._added_mass_density(s, h),
-                          self._embedded_s_max(tip_depth_m), h)
+        return float(self._body(tip_depth_m, 0.0, 1.0)[2])
 
     def static_forces(self, tip_depth_m: float, speed_m_s: float) -> tuple[float, float]:
         """Upward soil force at du/dt = 0 at (d, u): (normal part N_0n, shear part) in N."""
-        s_max = self._embedded_s_max(tip_depth_m)
-        h = tip_depth_m + self.z_tip
         rf = self.rate_factor(speed_m_s)
-        normal = self._quad(lambda s: self._traction(s, h, speed_m_s, rf)[0], s_max, h)
-        shear = self._quad(lambda s: self._traction(s, h, speed_m_s, rf)[1], s_max, h)
+        normal, shear, _ = self._body(tip_depth_m, speed_m_s, rf)
         fin_bearing, fin_shear = self.fin_forces(tip_depth_m)
-        return normal + rf * fin_bearing, shear + rf * fin_shear
+        return float(normal) + rf * fin_bearing, float(shear) + rf * fin_shear
 
     def forces(self, tip_depth_m: float, speed_m_s: float) -> tuple[float, float, float]:
         """
@@ -218,23 +322,17 @@ class DirectModel:
         ``PenetrationResistance.forces``: the normal force includes the added-mass
         reaction M_a du/dt.
         """
-        normal0, shear = self.static_forces(tip_depth_m, speed_m_s)
-        m_a = self.added_mass(tip_depth_m)
+        rf = self.rate_factor(speed_m_s)
+        normal, shear, m_a = (float(v) for v in self._body(tip_depth_m, speed_m_s, rf))
+        fin_bearing, fin_shear = self.fin_forces(tip_depth_m)
+        normal0, shear = normal + rf * fin_bearing, shear + rf * fin_shear
         p = self.params
         accel = (p.anchor_mass * p.gravity - normal0 - shear) / (p.anchor_mass + m_a)
         return accel, normal0 + m_a * accel, shear
 
     def acceleration(self, tip_depth_m: float, speed_m_s: float) -> float:
-        """du/dt (m/s^2) from (m + M_a) du/dt = m g - N_0; two quadratures per call."""
-        s_max = self._embedded_s_max(tip_depth_m)
-        h = tip_depth_m + self.z_tip
-        rf = self.rate_factor(speed_m_s)
-        # Normal and shear summed in one quadrature: the motion needs only N_0.
-        n0 = self._quad(lambda s: sum(self._traction(s, h, speed_m_s, rf)), s_max, h)
-        n0 += rf * sum(self.fin_forces(tip_depth_m))
-        m_a = self._quad(lambda s: self._added_mass_density(s, h), s_max, h)
-        p = self.params
-        return (p.anchor_mass * p.gravity - n0) / (p.anchor_mass + m_a)
+        """du/dt (m/s^2) from (m + M_a) du/dt = m g - N_0; one body quadrature per call."""
+        return self.forces(tip_depth_m, speed_m_s)[0]
 
 
 def solve(params: Parameters, impact_speed: float, max_time_s: float = 3600.0
@@ -265,8 +363,11 @@ def solve(params: Parameters, impact_speed: float, max_time_s: float = 3600.0
     # Falling through zero only: at U0 = 0 the start itself is not the rest.
     at_rest.direction = -1
 
-    sol = solve_ivp(rhs, (0.0, max_time_s), [0.0, float(impact_speed)], method="RK45",
-                    rtol=RTOL, atol=ATOL, events=at_rest, dense_output=True)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        sol = solve_ivp(rhs, (0.0, max_time_s), [0.0, float(impact_speed)], method="RK45",
+                        rtol=RTOL, atol=ATOL, events=at_rest, dense_output=True)
+    shortfall = _collect_shortfalls(caught)
     if sol.status != 1 or len(sol.t_events[0]) == 0:
         raise RuntimeError(f"no rest within {max_time_s:g} s ({sol.message})")
     t_rest = float(sol.t_events[0][0])
@@ -279,4 +380,24 @@ def solve(params: Parameters, impact_speed: float, max_time_s: float = 3600.0
     max_speed = max(float(np.max(sol.sol(np.linspace(0.0, t_rest, 2001))[1])),
                     float(np.max(speed)))
     return DirectResult(float(impact_speed), d_rest, t_rest, max_speed, time, depth, speed,
-                        calls)
+                        calls, shortfall)
+
+
+def _collect_shortfalls(caught) -> float:
+    """
+    Return the worst QuadratureShortfall of a solve's warnings; re-issue the others.
+
+    A shortfall below the time integration's RTOL cannot move the result at its
+    tolerance, so it is only returned; a larger one warns once for the solve.
+    """
+    worst = 0.0
+    for w in caught:
+        if isinstance(w.message, QuadratureShortfall):
+            worst = max(worst, w.message.relative_error)
+        else:
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    if worst > RTOL:
+        warnings.warn(QuadratureShortfall(
+            f"solve: an integral stopped at {worst:.2g} relative error, above the "
+            f"time integration's rtol = {RTOL:g}", worst), stacklevel=3)
+    return worst
