@@ -5,7 +5,7 @@ Fins (docs/model.md C12) against the reference solver, closed forms and energy.
 
 The reference solver has its own fin terms (adaptive quadrature of s_u over the fins'
 embedded length); the fast path (``fins.py`` added to the tabulated body) is held to it.
-Each reference solve takes several seconds.
+Each reference solve takes a few tenths of a second.
 """
 
 import math

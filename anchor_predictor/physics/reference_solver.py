@@ -13,7 +13,10 @@ a hand-written DOPRI5 in ``motion.py``) can be checked against it:
   the error estimate |K21 - G10| of EACH integral is below 1e-10 of its value), from the
   per-point physics functions ``clay.profile_vertical_traction``,
   ``clay.pressure_bracket_terms`` and ``shape.ovoid_radius`` / ``shape.ovoid_slope``
-  evaluated on all the rule's nodes at once; none of ``resistance.py`` is used;
+  evaluated on all the rule's nodes at once; none of ``resistance.py`` is used
+  (``scipy.integrate.cubature`` does the same but calls the integrand twice per panel
+  and rebuilds its rule per call: 2-3 times slower here; ``quad`` point by point was
+  20 times slower);
 * the motion (m + M_a) du/dt = m g - N_0 (docs/model.md, "Force and motion") is integrated by
   ``scipy.integrate.solve_ivp`` (RK45, rtol = atol = 1e-8) with a terminal event at u = 0
   (docs/model.md C8).
@@ -61,22 +64,17 @@ ROUNDOFF_STALLS = 6
 RTOL = 1e-8
 ATOL = 1e-8
 
-# QUADPACK's dqk21 (Piessens et al. 1983): the 21 Kronrod nodes on [-1, 1] and their
+# QUADPACK's dqk21 (Piessens et al. 1983), as doubles: the 21 Kronrod nodes on [-1, 1], their
 # weights; the 10 Gauss nodes are the odd-indexed ones, with the Gauss weights.
-_XK = np.array([0.995657163025808080735527280689003, 0.973906528517171720077964012084452,
-                0.930157491355708226001207180059508, 0.865063366688984510732096688423493,
-                0.780817726586416897063717578345042, 0.679409568299024406234327365114874,
-                0.562757134668604683339000099272694, 0.433395394129247190799265943165784,
-                0.294392862701460198131126603103866, 0.148874338981631210884826001129720])
-_WK = np.array([0.011694638867371874278064396062192, 0.032558162307964727478818972459390,
-                0.054755896574351996031381300244580, 0.075039674810919952767043140916190,
-                0.093125454583697605535065465083366, 0.109387158802297641899210590325805,
-                0.123491976262065851077600525452602, 0.134709217311473325928054001771707,
-                0.142775938577060080797094273138717, 0.147739104901338491374841515972068])
-_WK0 = 0.149445554002916905664936468389821
-_WG = np.array([0.066671344308688137593568809893332, 0.149451349150580593145776339657697,
-                0.219086362515982043995534934228163, 0.269266719309996355091226921569469,
-                0.295524224714752870173892994651338])
+_XK = np.array([0.9956571630258081, 0.9739065285171717, 0.9301574913557082, 0.8650633666889845,
+                0.7808177265864169, 0.6794095682990244, 0.5627571346686047, 0.4333953941292472,
+                0.2943928627014602, 0.14887433898163122])
+_WK = np.array([0.011694638867371874, 0.032558162307964725, 0.054755896574351995,
+                0.07503967481091996, 0.0931254545836976, 0.10938715880229764, 0.12349197626206584,
+                0.13470921731147334, 0.14277593857706009, 0.14773910490133849])
+_WK0 = 0.1494455540029169
+_WG = np.array([0.06667134430868814, 0.1494513491505806, 0.21908636251598204, 0.26926671930999635,
+                0.29552422471475287])
 KRONROD_NODES = np.concatenate((-_XK, [0.0], _XK[::-1]))
 KRONROD_WEIGHTS = np.concatenate((_WK, [_WK0], _WK[::-1]))
 GAUSS_WEIGHTS = np.zeros(21)
