@@ -21,9 +21,12 @@ Times, on the bundled config/params.yaml anchor (Sharma 2019 Figure 3):
 
 Prints the medians, the speed-up, and both final depths with their relative difference.
 Exit status 1 if the two solvers' final depths differ by more than 1e-4 relative, for
-either model (a correctness failure); speed targets (>= 300x, <= 1 ms, release <= 1.5x
-mudline, finned <= 1.3x finless) are reported as met or missed but do not change the
-exit status, since they depend on the machine. Run with ``make bench``.
+either model (a correctness failure); speed targets (<= 1 ms, release <= 1.5x mudline,
+finned <= 1.3x finless) are reported as met or missed but do not change the exit status,
+since they depend on the machine. The speed-up over the reference solver is printed
+without a target: issue 2's >= 300x was met (2290-2460x) against its scalar version,
+which evaluated the integrands point by point; the vectorised one is ~20x faster
+(docs/benchmarks.md, "Model"). Run with ``make bench``.
 
     python scripts/benchmark_model.py [--repeat N] [--direct-repeat N]
 """
@@ -48,7 +51,6 @@ from anchor_predictor.physics.prediction import Predictor, predictor
 IMPACT_SPEED = 20.0      # m/s
 DROP_HEIGHT = 30.0       # m, released at rest
 AGREEMENT = 1e-4         # relative, final depth
-TARGET_SPEEDUP = 300.0
 TARGET_MEDIAN_S = 1e-3
 TARGET_RELEASE_RATIO = 1.5
 TARGET_FIN_RATIO = 1.3
@@ -177,7 +179,7 @@ def main(argv=None) -> int:
     print(f"straightforward solver, same start       {direct_s * 1e3:9.1f} ms  median of "
           f"{args.direct_repeat} ({direct.rhs_evaluations} right-hand sides)")
     print(f"speed-up                                 {speedup:9.0f} x   "
-          f"target >= {TARGET_SPEEDUP:g} x: {verdict(speedup >= TARGET_SPEEDUP)}")
+          "(no target: issue 2's 300 x was against the scalar reference solver)")
     print(f"predict, drop_height={DROP_HEIGHT:g} m (release)    "
           f"{release_s * 1e3:9.3f} ms  median of {args.repeat}")
     print(f"release / mudline start                  {release_ratio:9.2f} x   "
