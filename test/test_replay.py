@@ -13,6 +13,7 @@ runs the console script itself.
 
 from __future__ import annotations
 
+import importlib.util
 import re
 import shutil
 import subprocess
@@ -48,9 +49,15 @@ def run_cli(capsys, *args) -> tuple[int, str, str]:
     return status, captured.out, captured.err
 
 
-def read_all(path: Path) -> list[tuple[bags.RawMessage, object]]:
+def read_all(path: Path, topics=None) -> list[tuple[bags.RawMessage, object]]:
+    """
+    Return the messages of ``topics`` (all when None) in bag order, deserialized.
+
+    A test names the topics it reads: a /profile or /predicted_path message of some 300
+    points takes milliseconds to deserialize with rosbags.
+    """
     with bags.BagReader(path) as reader:
-        return [(raw, bags.deserialize(raw)) for raw in reader.messages()]
+        return [(raw, bags.deserialize(raw)) for raw in reader.messages(topics)]
 
 
 def stamp(header) -> int:
@@ -82,6 +89,25 @@ def replayed(tmp_path_factory):
     return out
 
 
+@pytest.fixture(scope="module")
+def replayed_outputs(replayed):
+    """Return the OUTPUT_TOPICS messages of both replayed bags, read once (by storage)."""
+    return {storage: read_all(path, OUTPUT_TOPICS) for storage, path in replayed.items()}
+
+
+@pytest.fixture(scope="module")
+def sample_run():
+    """Return a getter of the sample replayed by the library (bundled config), once a storage."""
+    made = {}
+
+    def get(storage):
+        if storage not in made:
+            loaded, settings, _ = replay.load_config(None)
+            made[storage] = replay.replay(SAMPLE / storage, loaded, settings)
+        return made[storage]
+    return get
+
+
 def make_drop(params, **kwargs):
     settings = dict(drop_height=12.0, hang_time=1.0, rest_time=0.5, soil_time=0.2,
                     imu_offset=0.047, start_ns=1_700_000_000_000_000_000, seed=3)
@@ -95,6 +121,12 @@ def small_bag(params, tmp_path_factory):
     path = tmp_path_factory.mktemp("small") / "bag"
     bags.write_simulated_drop(make_drop(params), path)
     return path
+
+
+@pytest.fixture(scope="module")
+def small_direct(small_bag):
+    """Return the small bag replayed by the library (bundled config), the variants' reference."""
+    return replay.replay(small_bag, *replay.load_config(None)[:2])
 
 
 def rewrite(source: Path, target: Path, *, drop=(), rename=None, add=(), edit=None,
@@ -153,9 +185,12 @@ def test_sample_recording_is_labelled_synthetic_small_and_the_same_in_both_stora
 
 
 def test_sample_recording_is_what_the_script_writes(tmp_path):
-    result = subprocess.run([sys.executable, str(REPO / "scripts" / "make_sample_bag.py"),
-                             "--out", str(tmp_path)], capture_output=True, text=True,
-                            timeout=60)
+    """The script run in this process (its main, as ``python scripts/make_sample_bag.py``)."""
+    spec = importlib.util.spec_from_file_location("make_sample_bag",
+                                                  REPO / "scripts" / "make_sample_bag.py")
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    result = run_main(script.main, "make_sample_bag.py", ["--out", tmp_path])
     assert result.returncode == 0, result.stderr
     for storage in STORAGES:
         fresh = [(m.topic, m.timestamp, m.data) for m, _ in read_all(tmp_path / storage)]
@@ -235,13 +270,13 @@ def expected_states(inputs, times=None):
 
 
 @pytest.mark.parametrize("storage", STORAGES)
-def test_every_input_state_gets_exactly_the_library_prediction(storage, replayed, params,
-                                                               sample_soil):
+def test_every_input_state_gets_exactly_the_library_prediction(storage, replayed_outputs,
+                                                               params, sample_soil):
     inputs = read_all(SAMPLE / storage)
     heights = {stamp(m.header) for raw, m in inputs if raw.topic == "/drop_height"}
     soil_time = next(raw.timestamp for raw, _ in inputs if raw.topic == "/soil")
     site = params.updated(sample_soil)
-    outputs = read_all(replayed[storage])
+    outputs = replayed_outputs[storage]
     by_topic = {t: [(raw, m) for raw, m in outputs if raw.topic == t] for t in OUTPUT_TOPICS}
     profiles = by_topic["/profile"]
     states = expected_states(inputs)
@@ -301,12 +336,11 @@ def test_every_input_state_gets_exactly_the_library_prediction(storage, replayed
     assert values["impact_speed (m/s)"] == f"{by_topic['/impact_speed'][-1][1].data:.4f}"
 
 
-def test_replay_api_records_match_the_output_bag(replayed, params):
-    loaded, settings, _ = replay.load_config(None)
-    run = replay.replay(SAMPLE / "mcap", loaded, settings)
+def test_replay_api_records_match_the_output_bag(replayed_outputs, sample_run):
+    run = sample_run("mcap")
     assert run.tracker.requests_coalesced == 0
     assert not run.rejected and not run.skipped and not run.broken
-    profiles = [m for raw, m in read_all(replayed["mcap"]) if raw.topic == "/profile"]
+    profiles = [m for raw, m in replayed_outputs["mcap"] if raw.topic == "/profile"]
     assert [stamp(m.header) for m in profiles] == [r.request.stamp_ns for r in run.records]
     # The last prediction is from the tip at rest in the clay, dead-reckoned over the
     # 2.4 s of penetration and the 0.5 s (node.rest_time) it takes to find it at rest,
@@ -362,8 +396,10 @@ def test_output_bag_is_read_by_rosbags_and_rclpy(storage, replayed):
 def test_mcap_output_is_read_by_mcap_ros2_support(replayed):
     from mcap_ros2.reader import read_ros2_messages
 
-    with bags.BagReader(replayed["mcap"]) as reader:
-        ours = [(m.topic, m.timestamp, bags.deserialize(m)) for m in reader.messages()]
+    compared = ("/profile", "/final_depth", "/impact_speed")
+    with bags.BagReader(replayed["mcap"]) as reader:   # ours deserialized where compared
+        ours = [(m.topic, m.timestamp, bags.deserialize(m) if m.topic in compared else None)
+                for m in reader.messages()]
     files = list(replayed["mcap"].glob("*.mcap"))
     theirs = [(m.channel.topic, m.log_time_ns, m.ros_msg)
               for m in read_ros2_messages(str(files[0]))]
@@ -376,7 +412,7 @@ def test_mcap_output_is_read_by_mcap_ros2_support(replayed):
             assert a.data == b.data
 
 
-def test_outputs_are_filled_exactly_as_the_node_fills_them(replayed, params):
+def test_outputs_are_filled_exactly_as_the_node_fills_them(sample_run):
     """
     Check that node.py's publishing code gives the output bag's messages.
 
@@ -393,8 +429,8 @@ def test_outputs_are_filled_exactly_as_the_node_fills_them(replayed, params):
     from anchor_predictor.ros import node, pipeline
     from anchor_predictor.tracking import StatusGate
 
-    loaded, settings, _ = replay.load_config(None)
-    run = replay.replay(SAMPLE / "sqlite3", loaded, settings)
+    settings = replay.load_config(None)[1]
+    run = sample_run("sqlite3")
     published = []
     sink = SimpleNamespace(publish=published.append)
     # The node's pipeline and the node itself (active), their publishers the sink.
@@ -488,7 +524,7 @@ def speed_depth_table(folder: Path) -> np.ndarray:
     return np.array([[float(v) for v in line.split(",")] for line in soil[1:]])
 
 
-def test_summary_numbers_are_the_input_bags_and_the_librarys(summarised, replayed,
+def test_summary_numbers_are_the_input_bags_and_the_librarys(summarised, replayed_outputs,
                                                              params, sample_soil):
     """
     Check the summary's numbers and structure against independent truth.
@@ -511,7 +547,7 @@ def test_summary_numbers_are_the_input_bags_and_the_librarys(summarised, replaye
         counts[raw.topic] = counts.get(raw.topic, 0) + 1
     assert per_topic == counts and int(re.search(r"\d+", line)[0]) == len(inputs)
     # Predictions: as many as the output bag has final depths (one per state).
-    final_depths = [m.data for raw, m in read_all(replayed["mcap"])
+    final_depths = [m.data for raw, m in replayed_outputs["mcap"]
                     if raw.topic == "/final_depth"]
     states = expected_states(inputs)
     (line,) = sections["predictions"]
@@ -600,11 +636,11 @@ def test_console_script_runs(tmp_path):
 # -- robustness --------------------------------------------------------------------------
 
 
-def test_existing_out_is_not_overwritten_without_force(tmp_path, capsys):
+def test_existing_out_is_not_overwritten_without_force(small_bag, tmp_path, capsys):
     out = tmp_path / "o"
-    assert run_cli(capsys, SAMPLE / "sqlite3", "--out", out)[0] == 0
+    assert run_cli(capsys, small_bag, "--out", out)[0] == 0    # a sqlite3 bag
     before = (out / "metadata.yaml").read_bytes()
-    status, _, err = run_cli(capsys, SAMPLE / "sqlite3", "--out", out)
+    status, _, err = run_cli(capsys, small_bag, "--out", out)
     assert status == 2 and "exists already; pass --force" in err
     assert (out / "metadata.yaml").read_bytes() == before
     status, _, err = run_cli(capsys, SAMPLE / "mcap", "--out", out, "--force")
@@ -627,7 +663,7 @@ def test_bag_without_speed_and_soil_predicts_hanging_at_rest(small_bag, tmp_path
     assert "warning: no /speed topic in the bag: the anchor is taken to hang at rest" in err
     assert "warning: no /soil topic" in err
     heights = [m for raw, m in read_all(bag)]
-    finals = [m.data for raw, m in read_all(tmp_path / "o") if raw.topic == "/final_depth"]
+    finals = [m.data for raw, m in read_all(tmp_path / "o", ["/final_depth"])]
     assert finals == [predict(params, drop_height=float(m.range)).final_depth
                       for m in heights]
 
@@ -641,7 +677,7 @@ def test_bag_without_heights_is_a_clear_error(small_bag, tmp_path, capsys):
     assert not (tmp_path / "o").exists()
 
 
-def test_unknown_extra_topics_are_ignored_with_a_note(small_bag, tmp_path, capsys):
+def test_unknown_extra_topics_are_ignored_with_a_note(small_bag, small_direct, tmp_path, capsys):
     log = bags.typestore().types["std_msgs/msg/String"](data="hello")
     bag = rewrite(small_bag, tmp_path / "extra", add=[
         ("/rosout_text", "std_msgs/msg/String", None,
@@ -651,7 +687,7 @@ def test_unknown_extra_topics_are_ignored_with_a_note(small_bag, tmp_path, capsy
     status, out, err = run_cli(capsys, bag, "--out", tmp_path / "o")
     assert status == 0
     assert "ignored topics (not node inputs): /rosout_text, /sonar" in err
-    reference = replay.replay(small_bag, *replay.load_config(None)[:2])
+    reference = small_direct
     assert f"predictions written: {len(reference.predictions)}" in out
 
 
@@ -682,7 +718,7 @@ def test_mixed_types_on_one_topic_name_each_bad_message(small_bag, tmp_path, cap
            "sensor_msgs/msg/Range" in out
 
 
-def test_wrong_type_recorded_first_on_an_input_topic(small_bag, tmp_path, capsys):
+def test_wrong_type_recorded_first_on_an_input_topic(small_bag, small_direct, tmp_path, capsys):
     """Check that a Range connection that comes second still gives the node's input."""
     f64 = bags.typestore().types["std_msgs/msg/Float64"](data=3.0)
     with bags.BagReader(small_bag) as reader:
@@ -706,8 +742,8 @@ def test_wrong_type_recorded_first_on_an_input_topic(small_bag, tmp_path, capsys
     assert status == 0
     assert "/drop_height message #0: type std_msgs/msg/Float64, expected " \
            "sensor_msgs/msg/Range" in out
-    direct = replay.replay(small_bag, *replay.load_config(None)[:2])
-    finals = [m.data for raw, m in read_all(tmp_path / "o") if raw.topic == "/final_depth"]
+    direct = small_direct
+    finals = [m.data for raw, m in read_all(tmp_path / "o", ["/final_depth"])]
     assert finals == [r.prediction.final_depth for r in direct.predictions]
 
 
@@ -745,19 +781,20 @@ def test_invalid_readings_are_rejected_with_reasons(small_bag, tmp_path, capsys)
     assert "/drop_height message #4: range = -2.0 m: must be >= 0" in out
     assert "/speed message #7: twist.linear.z = 5.0 m/s: upward faster than" in out
     assert "/soil message #0: soil.density = 'heavy'" in out
-    diags = [m for raw, m in read_all(tmp_path / "o") if raw.topic == "/diagnostics"]
+    diags = [m for raw, m in read_all(tmp_path / "o", ["/diagnostics"])]
     assert any(d.status[0].level == 1 and "rejected" in d.status[0].message for d in diags)
 
 
-def test_bag_without_metadata_is_read_from_its_storage_file(small_bag, tmp_path, capsys):
+def test_bag_without_metadata_is_read_from_its_storage_file(small_bag, small_direct, tmp_path,
+                                                            capsys):
     bag = tmp_path / "interrupted"
     shutil.copytree(small_bag, bag)
     (bag / "metadata.yaml").unlink()
     status, out, err = run_cli(capsys, bag, "--out", tmp_path / "o")
     assert status == 0
     assert "no metadata.yaml (recording interrupted?): read bag.db3 directly" in err
-    finals = [m.data for raw, m in read_all(tmp_path / "o") if raw.topic == "/final_depth"]
-    direct = replay.replay(small_bag, *replay.load_config(None)[:2])
+    finals = [m.data for raw, m in read_all(tmp_path / "o", ["/final_depth"])]
+    direct = small_direct
     assert finals == [r.prediction.final_depth for r in direct.predictions]
 
 
@@ -797,7 +834,7 @@ def test_garbage_files_are_clear_errors(tmp_path, capsys):
     assert status == 2 and "cannot open the bag" in err
 
 
-def test_remap_renames_recorded_topics(small_bag, tmp_path, capsys):
+def test_remap_renames_recorded_topics(small_bag, small_direct, tmp_path, capsys):
     bag = rewrite(small_bag, tmp_path / "renamed",
                   rename={"/drop_height": "/sensors/altimeter", "/speed": "/ins/velocity"})
     status, _, err = run_cli(capsys, bag, "--out", tmp_path / "a")
@@ -806,8 +843,8 @@ def test_remap_renames_recorded_topics(small_bag, tmp_path, capsys):
                                "/sensors/altimeter:=/drop_height", "--remap",
                                "ins/velocity:=speed")
     assert status == 0
-    direct = replay.replay(small_bag, *replay.load_config(None)[:2])
-    finals = [m.data for raw, m in read_all(tmp_path / "b") if raw.topic == "/final_depth"]
+    direct = small_direct
+    finals = [m.data for raw, m in read_all(tmp_path / "b", ["/final_depth"])]
     assert finals == [r.prediction.final_depth for r in direct.predictions]
     status, _, err = run_cli(capsys, bag, "--out", tmp_path / "c", "--remap",
                              "/sensors/altimeter:=/soil")
@@ -822,7 +859,7 @@ def test_remap_renames_recorded_topics(small_bag, tmp_path, capsys):
     capsys.readouterr()
 
 
-def test_rewound_stamps_reset_the_inputs(params, tmp_path, capsys):
+def test_rewound_stamps_reset_the_inputs(small_bag, tmp_path, capsys):
     """
     Check that rewound stamps reset the inputs.
 
@@ -831,9 +868,7 @@ def test_rewound_stamps_reset_the_inputs(params, tmp_path, capsys):
     tracker resets at the jump and the second pass predicts as the first did; with the
     default timeout the old stamps are refused as stale, as the node would.
     """
-    one = tmp_path / "once"
-    bags.write_simulated_drop(make_drop(params, seed=3), one)
-    with bags.BagReader(one) as reader:
+    with bags.BagReader(small_bag) as reader:   # make_drop(params, seed=3), recorded
         messages = list(reader.messages())
         topics = dict(reader.topics)
     shift = messages[-1].timestamp - messages[0].timestamp + 500_000_000
@@ -851,7 +886,7 @@ def test_rewound_stamps_reset_the_inputs(params, tmp_path, capsys):
     assert status == 0
     assert "input resets: 1" in out
     assert "older than the newest input (time jumped back)" in out
-    finals = [m.data for raw, m in read_all(tmp_path / "o") if raw.topic == "/final_depth"]
+    finals = [m.data for raw, m in read_all(tmp_path / "o", ["/final_depth"])]
     half = len(finals) // 2
     assert len(finals) % 2 == 0 and finals[:half] == finals[half:]
     # Strict: the second pass's stamps are refused as stale, and a refused sample
@@ -929,7 +964,7 @@ def test_a_failure_to_finish_out_is_an_output_not_written(tmp_path, capsys, monk
     assert not (tmp_path / "o").exists()
 
 
-def test_speed_depth_series_is_the_trackers_dead_reckoning():
+def test_speed_depth_series_is_the_trackers_dead_reckoning(sample_run):
     """
     Check that the speed-depth series is the tracker's dead reckoning.
 
@@ -937,8 +972,7 @@ def test_speed_depth_series_is_the_trackers_dead_reckoning():
     (tracking.dead_reckon): its depths in the clay are the in-soil states predicted
     from, exactly, up to the rest.
     """
-    params, settings, _ = replay.load_config(None)
-    run = replay.replay(SAMPLE / "mcap", params, settings)
+    run = sample_run("mcap")
     series = replay.soil_series(run)
     soil = [r.request for r in run.records if r.request.in_soil]
     depths = [d for d in series.depth_m if d > 0.0]
