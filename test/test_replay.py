@@ -393,6 +393,13 @@ def test_output_bag_is_read_by_rosbags_and_rclpy(storage, replayed):
         assert count == reader.message_count > 0
 
 
+def test_no_band_topics_without_varied_parameters(replayed):
+    """The bundled parameters vary none (uncertainty.parameters empty): no band topics."""
+    assert replay.load_config(None)[0].uncertainty_parameters == ()
+    with bags.BagReader(replayed["mcap"]) as reader:   # replay.main(SAMPLE/mcap --out)
+        assert "/profile_band" not in reader.topics
+
+
 def test_mcap_output_is_read_by_mcap_ros2_support(replayed):
     from mcap_ros2.reader import read_ros2_messages
 

@@ -40,6 +40,18 @@ def replayed(tmp_path_factory, band_params):
     return folder / "out"
 
 
+BAND_TOPICS = ("/final_depth_p10", "/final_depth_p50", "/final_depth_p90", "/profile_band")
+
+
+@pytest.fixture(scope="module")
+def band_messages(replayed):
+    """Return the band topics of the output bag, read once: topic -> [(bag time, message)]."""
+    by_topic = {}
+    for raw, msg in read_all(replayed, BAND_TOPICS):
+        by_topic.setdefault(raw.topic, []).append((raw.timestamp, msg))
+    return by_topic
+
+
 @pytest.fixture(scope="module")
 def band_run(band_params):
     """Return the sample replayed once by the library with the band (replay.replay)."""
@@ -69,7 +81,7 @@ def expected_band_times(inputs) -> tuple[list[int], list[tuple]]:
     return due, made
 
 
-def test_band_bag_times_are_those_of_the_input_bag(replayed):
+def test_band_bag_times_are_those_of_the_input_bag(band_messages):
     """
     Check the band topics' bag times against the input bag's, not the replay's own.
 
@@ -79,11 +91,8 @@ def test_band_bag_times_are_those_of_the_input_bag(replayed):
     """
     due, states = expected_band_times(read_all(SAMPLE / "mcap"))
     assert len(due) >= 3
-    by_topic = {}
-    for raw, msg in read_all(replayed):
-        by_topic.setdefault(raw.topic, []).append((raw.timestamp, msg))
-    for topic in ("/final_depth_p10", "/final_depth_p50", "/final_depth_p90",
-                  "/profile_band"):
+    by_topic = band_messages
+    for topic in BAND_TOPICS:
         assert [t for t, _ in by_topic[topic]] == due, topic
     for (_, profile), state in zip(by_topic["/profile_band"], states):
         kind, h_stamp, s_stamp = state[:3]
@@ -91,19 +100,15 @@ def test_band_bag_times_are_those_of_the_input_bag(replayed):
         assert stamp(profile.header) == want
 
 
-def test_band_topics_in_the_output_bag(replayed, band_run):
+def test_band_topics_in_the_output_bag(replayed, band_messages, band_run):
     run, _ = band_run
     assert len(run.bands) >= 2
     times = [t for t, _, _ in run.bands]
     assert all(b - a >= BAND_PERIOD_S * NS_PER_S for a, b in zip(times[:-2], times[1:-1]))
     # The final prediction's state has a band (the last one).
     assert run.bands[-1][1] is run.final.request
-    messages = read_all(replayed)
-    by_topic = {}
-    for raw, msg in messages:
-        by_topic.setdefault(raw.topic, []).append((raw.timestamp, msg))
-    for topic in ("/final_depth_p10", "/final_depth_p50", "/final_depth_p90",
-                  "/profile_band"):
+    by_topic = band_messages
+    for topic in BAND_TOPICS:
         assert [t for t, _ in by_topic[topic]] == times
     for (t, request, done), (_, p50), (_, profile) in zip(
             run.bands, by_topic["/final_depth_p50"], by_topic["/profile_band"]):
@@ -122,13 +127,6 @@ def test_band_topics_in_the_output_bag(replayed, band_run):
     with bags.BagReader(replayed) as reader:
         assert reader.topics["/profile_band"].msgtype == \
             "trajectory_msgs/msg/JointTrajectory"
-
-
-def test_no_band_topics_without_varied_parameters(tmp_path):
-    out = tmp_path / "out"
-    assert replay.main([str(SAMPLE / "mcap"), "--out", str(out)]) == 0
-    with bags.BagReader(out) as reader:
-        assert "/profile_band" not in reader.topics
 
 
 def test_plot_shows_the_band(replayed):
