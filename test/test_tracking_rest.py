@@ -18,8 +18,23 @@ def feed(tracker, drop):
     return finals
 
 
+@pytest.fixture(scope="module")
+def held_at_rest(params):
+    """Return ``get(seed)``: a 30 m drop, 60 s at rest, fed to a default tracker (once a seed)."""
+    made = {}
+
+    def get(seed):
+        if seed not in made:
+            drop = drop_simulation.simulate_drop(params, 30.0, seed=seed, start_ns=T0,
+                                                 rest_time=60.0)
+            tracker = Tracker(params)
+            made[seed] = drop, tracker, feed(tracker, drop)
+        return made[seed]
+    return get
+
+
 @pytest.mark.parametrize("seed", range(3))
-def test_the_final_depth_stops_moving_at_rest(params, seed):
+def test_the_final_depth_stops_moving_at_rest(held_at_rest, seed):
     """
     Check that the final depth stops moving at rest.
 
@@ -28,10 +43,7 @@ def test_the_final_depth_stops_moving_at_rest(params, seed):
     soil) the final state is held: after 60 s at rest the final depth is the one of the
     moment rest was detected, near the simulated final depth, and /diagnostics says so.
     """
-    drop = drop_simulation.simulate_drop(params, 30.0, seed=seed, start_ns=T0,
-                                         rest_time=60.0)
-    tracker = Tracker(params)
-    finals = feed(tracker, drop)
+    drop, tracker, finals = held_at_rest(seed)
     settings = tracker.settings
     status = tracker.status(drop.end_ns)
     values = dict(status.values)
@@ -47,7 +59,7 @@ def test_the_final_depth_stops_moving_at_rest(params, seed):
     assert float(values["rest depth (m)"]) == pytest.approx(finals[-1][1], abs=0.2)
 
 
-def test_without_rest_detection_the_noise_would_move_it(params):
+def test_without_rest_detection_the_noise_would_move_it(params, held_at_rest):
     """
     Check that without rest detection the noise would move the final depth.
 
@@ -55,13 +67,12 @@ def test_without_rest_detection_the_noise_would_move_it(params):
     recording) the final depth keeps moving over those 60 s (the heave rule rectifies
     the noise, the drift adds up), while held it does not move at all.
     """
-    drop = drop_simulation.simulate_drop(params, 30.0, seed=0, start_ns=T0, rest_time=60.0)
+    drop, _, held = held_at_rest(0)    # seed 0, fed to a default tracker
     tracker = Tracker(params, Settings(rest_time=60.0))   # rest never reached in time
     finals = feed(tracker, drop)
     after_rest = [f for s, f in finals if s > drop.rest_ns]
     assert max(after_rest) - min(after_rest) > 0.1
-    held = Tracker(params)
-    assert len({f for s, f in feed(held, drop) if s > drop.rest_ns + 1 * S}) == 0
+    assert len({f for s, f in held if s > drop.rest_ns + 1 * S}) == 0
 
 
 def test_a_new_drop_and_a_reset_start_over(params):
