@@ -46,7 +46,7 @@ ROS_TESTS = frozenset({
     "test_outputs.py::test_the_node_publishes_exactly_the_outputs_with_their_qos",
     "test_replay.py::test_output_bag_is_read_by_rosbags_and_rclpy",
     "test_replay.py::test_outputs_are_filled_exactly_as_the_node_fills_them",
-    "test_replay.py::test_play_of_an_unreadable_bag_is_a_clear_error",  # --play loads rclpy
+    "test_replay_robustness.py::test_play_of_an_unreadable_bag_is_a_clear_error",  # rclpy
     "test_replay_band.py::test_band_messages_are_filled_exactly_as_the_node_fills_them",
     "test_fins.py::test_the_node_declares_the_fin_count_as_an_integer",
 })
@@ -86,6 +86,7 @@ LONG_MODULES = ("test_node.py", "test_node_integration.py", "test_replay.py",
                 "test_calibration.py", "test_direct_solver.py", "test_node_band.py",
                 "test_fins.py", "test_node_demo.py", "test_parallel_domains.py",
                 "test_node_inputs_defects.py", "test_colcon.py", "test_replay_band.py",
+                "test_replay_robustness.py",
                 "test_lint.py", "test_node_plan_profile.py", "test_node_profiles.py",
                 "test_profiles.py", "test_compare_models.py", "test_tracking.py",
                 "test_cli.py")
