@@ -420,3 +420,29 @@ def test_a_failure_to_finish_out_is_an_output_not_written(small_bag, tmp_path, c
     assert status == 1
     assert "cannot finish the bag" in err and "No space left on device" in err
     assert not (tmp_path / "o").exists()
+
+
+def test_the_command_line_opens_the_bag_once(small_bag, small_direct, tmp_path, capsys,
+                                             monkeypatch):
+    """
+    Check that anchor-replay --out opens BAG once: its storage and the replay.
+
+    replay() takes the open bag and leaves it open for its caller; the run is that of the
+    path (the small bag's library replay).
+    """
+    opened = []
+    init = bags.BagReader.__init__
+
+    def counted(self, path):
+        opened.append(Path(path))
+        init(self, path)
+    monkeypatch.setattr(bags.BagReader, "__init__", counted)
+    status, out, _ = run_cli(capsys, small_bag, "--out", tmp_path / "o")
+    assert status == 0 and opened == [small_bag]
+    assert f"predictions written: {len(small_direct.predictions)}" in out
+    with bags.BagReader(small_bag) as reader:
+        run = replay.replay(reader, *replay.load_config(None)[:2])
+        assert reader._reader.is_open
+    assert run.bag == small_direct.bag and run.storage == small_direct.storage
+    assert [(r.bag_time_ns, r.request, r.prediction.final_depth) for r in run.records] == \
+        [(r.bag_time_ns, r.request, r.prediction.final_depth) for r in small_direct.records]

@@ -35,6 +35,7 @@ unreadable bag, a bag with nothing to predict from, or a bad parameter file.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
 import sys
 from pathlib import Path
@@ -130,17 +131,18 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         params, settings, params_path = load_config(args.params_file)
         storage = args.storage
-        if args.out is not None and storage is None:
-            with BagReader(args.bag) as probe:
-                storage = probe.storage
-        if args.out is not None:
-            sink = OutputBag(args.out, storage=storage, force=args.force, custom_data={
-                "anchor_replay_input": str(args.bag), "anchor_replay_parameters":
-                str(params_path)})
-            with sink:
-                run = replay(args.bag, params, settings, remaps, sink)
-        else:
-            run = replay(args.bag, params, settings, remaps)
+        with contextlib.ExitStack() as stack:
+            bag = args.bag
+            if args.out is not None and storage is None:   # OUT in BAG's storage
+                bag = stack.enter_context(BagReader(args.bag))   # opened once
+                storage = bag.storage
+            sink = None
+            if args.out is not None:
+                sink = stack.enter_context(OutputBag(
+                    args.out, storage=storage, force=args.force, custom_data={
+                        "anchor_replay_input": str(args.bag), "anchor_replay_parameters":
+                        str(params_path)}))
+            run = replay(bag, params, settings, remaps, sink)
     except BagWriteError as exc:   # an output not written (disk full, ...)
         report_error(PROG, exc)
         return 1

@@ -18,6 +18,7 @@ coalescing, whose cadence depends on the machine; written at the bag time of its
 
 from __future__ import annotations
 
+import contextlib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Iterable
@@ -185,19 +186,21 @@ def _feed(tracker: Tracker, kind: str, msg, now_ns: int) -> Outcome:
     return tracker.soil(msg.data, now_ns)
 
 
-def replay(bag_path: str | Path, params: Parameters, settings: Settings | None = None,
+def replay(bag: str | Path | BagReader, params: Parameters, settings: Settings | None = None,
            remaps: dict[str, str] | None = None, sink: OutputBag | None = None) -> ReplayRun:
     """
     Replay a bag offline through the node's tracker.
 
-    Outputs go to ``sink`` (None: only the returned :class:`ReplayRun`). Raises BagError
-    for an unreadable bag and ReplayError for a bag without drop heights; a bag that breaks
-    off partway ends the replay there with ``run.broken`` set.
+    ``bag`` is a path, or a bag already open (the caller closes it). Outputs go to
+    ``sink`` (None: only the returned :class:`ReplayRun`). Raises BagError for an
+    unreadable bag and ReplayError for a bag without drop heights; a bag that breaks off
+    partway ends the replay there with ``run.broken`` set.
     """
     remaps = remaps or {}
-    with BagReader(bag_path) as reader:
+    opened = contextlib.nullcontext(bag) if isinstance(bag, BagReader) else BagReader(bag)
+    with opened as reader:
         renamed, source = _renamed_topics(reader, remaps)
-        run = ReplayRun(Path(bag_path), reader.storage, reader.start_time, reader.end_time,
+        run = ReplayRun(reader.path, reader.storage, reader.start_time, reader.end_time,
                         {t: info.msgtype for t, info in reader.topics.items()},
                         {t: 0 for t in INPUT_KINDS})
         if reader.opened_file is not None:
