@@ -76,14 +76,33 @@ def sample_soil():
 
 
 @pytest.fixture(scope="module")
-def replayed(tmp_path_factory):
-    """Both sample storages replayed once by the CLI into OUT bags of their storage."""
-    out = {}
+def cli_runs(tmp_path_factory):
+    """
+    Replay both sample storages once by the CLI into OUT bags of their storage.
+
+    The mcap one also with --csv and --plot (the summary, CSV and plot tests read it):
+    storage -> (the run's status and output, its folder: OUT is ``out``).
+    """
+    runs = {}
     root = tmp_path_factory.mktemp("replayed")
     for storage in STORAGES:
-        target = root / storage
-        assert replay.main([str(SAMPLE / storage), "--out", str(target)]) == 0
-        out[storage] = target
+        folder = root / storage
+        files = ["--csv", folder / "p.csv", "--plot", folder / "p.png"] \
+            if storage == "mcap" else []
+        proc = run_main(replay.main, "anchor-replay",
+                        [SAMPLE / storage, "--out", folder / "out", *files])
+        assert "Traceback" not in proc.stderr + proc.stdout
+        runs[storage] = proc, folder
+    return runs
+
+
+@pytest.fixture(scope="module")
+def replayed(cli_runs):
+    """Return both sample storages' OUT bags (the CLI's, of their storage)."""
+    out = {}
+    for storage, (proc, folder) in cli_runs.items():
+        assert proc.returncode == 0, proc.stderr
+        out[storage] = folder / "out"
     return out
 
 
@@ -457,12 +476,9 @@ def summary_sections(out: str) -> dict[str, list[str]]:
 
 
 @pytest.fixture(scope="module")
-def summarised(tmp_path_factory):
-    """Run anchor-replay once with --csv and --plot: (status, stdout, folder of the files)."""
-    folder = tmp_path_factory.mktemp("summary")
-    proc = run_main(replay.main, "anchor-replay", [SAMPLE / "mcap", "--csv", folder / "p.csv",
-                                                   "--plot", folder / "p.png"])
-    assert "Traceback" not in proc.stderr + proc.stdout
+def summarised(cli_runs):
+    """Return the mcap CLI run (with --csv and --plot): (status, stdout, folder of the files)."""
+    proc, folder = cli_runs["mcap"]
     return proc.returncode, proc.stdout, folder
 
 
