@@ -318,7 +318,7 @@ def test_replay_api_records_match_the_output_bag(replayed_outputs, sample_run):
 
 
 @pytest.mark.parametrize("storage", STORAGES)
-def test_output_bag_is_read_by_rosbags_and_rclpy(storage, replayed):
+def test_output_bag_is_read_by_rosbags_and_rclpy(storage, replayed, replayed_outputs):
     from rclpy.serialization import deserialize_message
     from diagnostic_msgs.msg import DiagnosticArray
     from std_msgs.msg import Float64
@@ -334,8 +334,11 @@ def test_output_bag_is_read_by_rosbags_and_rclpy(storage, replayed):
         latched = reader.topics["/final_depth"].offered_qos[0]
         assert latched.durability.name == "TRANSIENT_LOCAL" and latched.depth == 1
         count = 0
+        # Ours as rosbags read them: those replayed_outputs read already, and the paths.
+        read = {(raw.topic, raw.index): msg for raw, msg in replayed_outputs[storage]}
         for raw in reader.messages():
-            ours = bags.deserialize(raw)
+            ours = read.get((raw.topic, raw.index))
+            ours = bags.deserialize(raw) if ours is None else ours
             theirs = deserialize_message(raw.data, classes[raw.topic])
             if raw.topic == "/profile":
                 assert [p.positions[0] for p in theirs.points] == \
