@@ -13,7 +13,9 @@ which also builds the model's tables) of:
 * input messages per second and predictions per second;
 * the real-time factor: the recording's duration over the replay's wall time (the
   target is at least 50);
-* the same without an output bag (the analysis alone, as with only ``--csv``).
+* the same without an output bag (the analysis alone, as with only ``--csv``);
+* the whole command line in this process (``replay.main``: the parameter file read,
+  BAG opened for its storage and replayed, OUT written, the summary printed).
 
 The figure depends on the recording: almost all the time is the model, about 1 ms per
 prediction, and a prediction is made for every new state (here one per altimeter
@@ -27,7 +29,9 @@ failure); the speed target is reported as met or missed without changing the sta
 from __future__ import annotations
 
 import argparse
+import contextlib
 import gc
+import io
 import statistics
 import sys
 import tempfile
@@ -87,8 +91,15 @@ def main(argv=None) -> int:
             def analysis_only():
                 replay.replay(bag, params, settings)
 
+            def command_line():
+                out = Path(tmp) / f"{storage}_{next(counter)}"
+                with contextlib.redirect_stdout(io.StringIO()), \
+                        contextlib.redirect_stderr(io.StringIO()):
+                    assert replay.main([str(bag), "--out", str(out)]) == 0
+
             full = statistics.median(timed(with_output, args.repeat))
             bare = statistics.median(timed(analysis_only, args.repeat))
+            cli = statistics.median(timed(command_line, args.repeat))
             run = result["run"]
             inputs = sum(run.inputs_read.values())
             made = len(run.predictions)
@@ -98,6 +109,8 @@ def main(argv=None) -> int:
                   f"{made / full:6.0f} predictions/s  {duration / full:5.1f}x real time")
             print(f"  analysis only:  {bare * 1e3:7.1f} ms  {inputs / bare:7.0f} inputs/s  "
                   f"{made / bare:6.0f} predictions/s  {duration / bare:5.1f}x real time")
+            print(f"  command line:   {cli * 1e3:7.1f} ms  {inputs / cli:7.0f} inputs/s  "
+                  f"{made / cli:6.0f} predictions/s  {duration / cli:5.1f}x real time")
             met = duration / full >= TARGET_REALTIME
             print(f"  target >= {TARGET_REALTIME:g}x real time with OUT: "
                   f"{'met' if met else 'MISSED'}")

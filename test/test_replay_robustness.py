@@ -12,6 +12,7 @@ replay and its outputs are in test_replay.py.
 
 from __future__ import annotations
 
+import functools
 import shutil
 from pathlib import Path
 
@@ -54,6 +55,13 @@ def small_direct(small_bag):
     return replay.replay(small_bag, *replay.load_config(None)[:2])
 
 
+@functools.lru_cache(maxsize=4)
+def recorded(path: Path) -> tuple[tuple[bags.RawMessage, ...], dict]:
+    """Return a bag's raw messages and its topics, read once (the variants' source)."""
+    with bags.BagReader(path) as reader:
+        return tuple(reader.messages()), dict(reader.topics)
+
+
 def rewrite(source: Path, target: Path, *, drop=(), rename=None, add=(), edit=None,
             storage="sqlite3") -> Path:
     """
@@ -64,9 +72,7 @@ def rewrite(source: Path, target: Path, *, drop=(), rename=None, add=(), edit=No
     returning replacement bytes (or None to keep).
     """
     rename = rename or {}
-    with bags.BagReader(source) as reader:
-        messages = list(reader.messages())
-        topics = dict(reader.topics)
+    messages, topics = recorded(source)
     ts = bags.typestore()
     with bags.BagWriter(target, storage=storage) as writer:
         for topic, info in topics.items():
@@ -178,8 +184,7 @@ def test_mixed_types_on_one_topic_name_each_bad_message(small_bag, tmp_path, cap
 def test_wrong_type_recorded_first_on_an_input_topic(small_bag, small_direct, tmp_path, capsys):
     """Check that a Range connection that comes second still gives the node's input."""
     f64 = bags.typestore().types["std_msgs/msg/Float64"](data=3.0)
-    with bags.BagReader(small_bag) as reader:
-        messages = list(reader.messages())
+    messages, _ = recorded(small_bag)
     bag = tmp_path / "float_first"
     with bags.BagWriter(bag) as writer:
         writer.add_topic("/drop_height", "std_msgs/msg/Float64")
@@ -325,9 +330,7 @@ def test_rewound_stamps_reset_the_inputs(small_bag, tmp_path, capsys):
     tracker resets at the jump and the second pass predicts as the first did; with the
     default timeout the old stamps are refused as stale, as the node would.
     """
-    with bags.BagReader(small_bag) as reader:   # make_drop(params, seed=3), recorded
-        messages = list(reader.messages())
-        topics = dict(reader.topics)
+    messages, topics = recorded(small_bag)   # make_drop(params, seed=3), recorded
     shift = messages[-1].timestamp - messages[0].timestamp + 500_000_000
     bag = tmp_path / "looped"
     with bags.BagWriter(bag) as writer:
