@@ -400,7 +400,7 @@ def test_outputs_are_filled_exactly_as_the_node_fills_them(sample_run):
     from anchor_predictor.tracking import StatusGate
 
     settings = replay.load_config(None)[1]
-    run = sample_run("sqlite3")
+    run = sample_run("mcap")   # the same messages as the sqlite3 storage's (tested above)
     published = []
     sink = SimpleNamespace(publish=published.append)
     # The node's pipeline and the node itself (active), their publishers the sink.
