@@ -1,10 +1,11 @@
 # Copyright 2026 anchor_predictor developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Tests of anchor-replay offline.
+Tests of anchor-replay offline on the sample recording.
 
 anchor-replay offline: the sample recording, library equality for every state, output
-bag readers, the node's message filling, CSV/plot, and the robustness cases.
+bag readers, the node's message filling, CSV/plot (the robustness cases are in
+test_replay_robustness.py).
 
 No ROS graph here (the live --play tests are in test_replay_live.py). The CLI runs
 in-process through ``replay.main`` so that a traceback would fail the test; one test
@@ -13,8 +14,8 @@ runs the console script itself.
 
 from __future__ import annotations
 
+import importlib.util
 import re
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -25,8 +26,6 @@ import pytest
 import yaml
 
 from anchor_predictor import bags
-
-from anchor_predictor.sim import drop as drop_simulation
 
 from anchor_predictor import replay
 from anchor_predictor.model import predict
@@ -48,9 +47,15 @@ def run_cli(capsys, *args) -> tuple[int, str, str]:
     return status, captured.out, captured.err
 
 
-def read_all(path: Path) -> list[tuple[bags.RawMessage, object]]:
+def read_all(path: Path, topics=None) -> list[tuple[bags.RawMessage, object]]:
+    """
+    Return the messages of ``topics`` (all when None) in bag order, deserialized.
+
+    A test names the topics it reads: a /profile or /predicted_path message of some 300
+    points takes milliseconds to deserialize with rosbags.
+    """
     with bags.BagReader(path) as reader:
-        return [(raw, bags.deserialize(raw)) for raw in reader.messages()]
+        return [(raw, bags.deserialize(raw)) for raw in reader.messages(topics)]
 
 
 def stamp(header) -> int:
@@ -71,66 +76,53 @@ def sample_soil():
 
 
 @pytest.fixture(scope="module")
-def replayed(tmp_path_factory):
-    """Both sample storages replayed once by the CLI into OUT bags of their storage."""
-    out = {}
+def cli_runs(tmp_path_factory):
+    """
+    Replay both sample storages once by the CLI into OUT bags of their storage.
+
+    The mcap one also with --csv and --plot (the summary, CSV and plot tests read it):
+    storage -> (the run's status and output, its folder: OUT is ``out``).
+    """
+    runs = {}
     root = tmp_path_factory.mktemp("replayed")
     for storage in STORAGES:
-        target = root / storage
-        assert replay.main([str(SAMPLE / storage), "--out", str(target)]) == 0
-        out[storage] = target
-    return out
-
-
-def make_drop(params, **kwargs):
-    settings = dict(drop_height=12.0, hang_time=1.0, rest_time=0.5, soil_time=0.2,
-                    imu_offset=0.047, start_ns=1_700_000_000_000_000_000, seed=3)
-    settings.update(kwargs)
-    return drop_simulation.simulate_drop(params, **settings)
+        folder = root / storage
+        files = ["--csv", folder / "p.csv", "--plot", folder / "p.png"] \
+            if storage == "mcap" else []
+        proc = run_main(replay.main, "anchor-replay",
+                        [SAMPLE / storage, "--out", folder / "out", *files])
+        assert "Traceback" not in proc.stderr + proc.stdout
+        runs[storage] = proc, folder
+    return runs
 
 
 @pytest.fixture(scope="module")
-def small_bag(params, tmp_path_factory):
-    """Return a short simulated installation in sqlite3, for the robustness variants."""
-    path = tmp_path_factory.mktemp("small") / "bag"
-    bags.write_simulated_drop(make_drop(params), path)
-    return path
+def replayed(cli_runs):
+    """Return both sample storages' OUT bags (the CLI's, of their storage)."""
+    out = {}
+    for storage, (proc, folder) in cli_runs.items():
+        assert proc.returncode == 0, proc.stderr
+        out[storage] = folder / "out"
+    return out
 
 
-def rewrite(source: Path, target: Path, *, drop=(), rename=None, add=(), edit=None,
-            storage="sqlite3") -> Path:
-    """
-    Copy a bag with topics left out, renamed, added or edited.
+@pytest.fixture(scope="module")
+def replayed_outputs(replayed):
+    """Return the OUTPUT_TOPICS messages of both replayed bags, read once (by storage)."""
+    return {storage: read_all(path, OUTPUT_TOPICS) for storage, path in replayed.items()}
 
-    Copy a bag, leaving out topics in ``drop``, renaming per ``rename``, with extra
-    ``add`` = [(topic, msgtype, msgdef or None, [(bag_time, bytes)])] and ``edit``(raw)
-    returning replacement bytes (or None to keep).
-    """
-    rename = rename or {}
-    with bags.BagReader(source) as reader:
-        messages = list(reader.messages())
-        topics = dict(reader.topics)
-    ts = bags.typestore()
-    with bags.BagWriter(target, storage=storage) as writer:
-        for topic, info in topics.items():
-            if topic not in drop:
-                writer.add_topic(rename.get(topic, topic), info.msgtype, info.offered_qos)
-        for topic, msgtype, msgdef, _ in add:
-            if msgdef is None:
-                writer.add_topic(topic, msgtype)
-            else:   # a type rosbags does not know, as a recorder of custom messages has
-                conn = writer._writer.add_connection(topic, msgtype, msgdef=msgdef,
-                                                     rihs01="RIHS01_" + "0" * 64)
-                writer._connections[topic] = conn
-                writer.counts[topic] = 0
-        rows = [(raw.timestamp, rename.get(raw.topic, raw.topic),
-                 (edit(raw) if edit else None) or raw.data)
-                for raw in messages if raw.topic not in drop]
-        rows += [(t, topic, data) for topic, _, _, msgs in add for t, data in msgs]
-        for t, topic, data in sorted(rows, key=lambda r: r[0]):
-            writer.write_raw(topic, t, data)
-    assert ts is bags.typestore()
-    return target
+
+@pytest.fixture(scope="module")
+def sample_run():
+    """Return a getter of the sample replayed by the library (bundled config), once a storage."""
+    made = {}
+
+    def get(storage):
+        if storage not in made:
+            loaded, settings, _ = replay.load_config(None)
+            made[storage] = replay.replay(SAMPLE / storage, loaded, settings)
+        return made[storage]
+    return get
 
 
 # -- the bundled sample ----------------------------------------------------------------
@@ -153,9 +145,12 @@ def test_sample_recording_is_labelled_synthetic_small_and_the_same_in_both_stora
 
 
 def test_sample_recording_is_what_the_script_writes(tmp_path):
-    result = subprocess.run([sys.executable, str(REPO / "scripts" / "make_sample_bag.py"),
-                             "--out", str(tmp_path)], capture_output=True, text=True,
-                            timeout=60)
+    """The script run in this process (its main, as ``python scripts/make_sample_bag.py``)."""
+    spec = importlib.util.spec_from_file_location("make_sample_bag",
+                                                  REPO / "scripts" / "make_sample_bag.py")
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    result = run_main(script.main, "make_sample_bag.py", ["--out", tmp_path])
     assert result.returncode == 0, result.stderr
     for storage in STORAGES:
         fresh = [(m.topic, m.timestamp, m.data) for m, _ in read_all(tmp_path / storage)]
@@ -235,13 +230,13 @@ def expected_states(inputs, times=None):
 
 
 @pytest.mark.parametrize("storage", STORAGES)
-def test_every_input_state_gets_exactly_the_library_prediction(storage, replayed, params,
-                                                               sample_soil):
+def test_every_input_state_gets_exactly_the_library_prediction(storage, replayed_outputs,
+                                                               params, sample_soil):
     inputs = read_all(SAMPLE / storage)
     heights = {stamp(m.header) for raw, m in inputs if raw.topic == "/drop_height"}
     soil_time = next(raw.timestamp for raw, _ in inputs if raw.topic == "/soil")
     site = params.updated(sample_soil)
-    outputs = read_all(replayed[storage])
+    outputs = replayed_outputs[storage]
     by_topic = {t: [(raw, m) for raw, m in outputs if raw.topic == t] for t in OUTPUT_TOPICS}
     profiles = by_topic["/profile"]
     states = expected_states(inputs)
@@ -301,12 +296,11 @@ def test_every_input_state_gets_exactly_the_library_prediction(storage, replayed
     assert values["impact_speed (m/s)"] == f"{by_topic['/impact_speed'][-1][1].data:.4f}"
 
 
-def test_replay_api_records_match_the_output_bag(replayed, params):
-    loaded, settings, _ = replay.load_config(None)
-    run = replay.replay(SAMPLE / "mcap", loaded, settings)
+def test_replay_api_records_match_the_output_bag(replayed_outputs, sample_run):
+    run = sample_run("mcap")
     assert run.tracker.requests_coalesced == 0
     assert not run.rejected and not run.skipped and not run.broken
-    profiles = [m for raw, m in read_all(replayed["mcap"]) if raw.topic == "/profile"]
+    profiles = [m for raw, m in replayed_outputs["mcap"] if raw.topic == "/profile"]
     assert [stamp(m.header) for m in profiles] == [r.request.stamp_ns for r in run.records]
     # The last prediction is from the tip at rest in the clay, dead-reckoned over the
     # 2.4 s of penetration and the 0.5 s (node.rest_time) it takes to find it at rest,
@@ -324,7 +318,7 @@ def test_replay_api_records_match_the_output_bag(replayed, params):
 
 
 @pytest.mark.parametrize("storage", STORAGES)
-def test_output_bag_is_read_by_rosbags_and_rclpy(storage, replayed):
+def test_output_bag_is_read_by_rosbags_and_rclpy(storage, replayed, replayed_outputs):
     from rclpy.serialization import deserialize_message
     from diagnostic_msgs.msg import DiagnosticArray
     from std_msgs.msg import Float64
@@ -340,8 +334,11 @@ def test_output_bag_is_read_by_rosbags_and_rclpy(storage, replayed):
         latched = reader.topics["/final_depth"].offered_qos[0]
         assert latched.durability.name == "TRANSIENT_LOCAL" and latched.depth == 1
         count = 0
+        # Ours as rosbags read them: those replayed_outputs read already, and the paths.
+        read = {(raw.topic, raw.index): msg for raw, msg in replayed_outputs[storage]}
         for raw in reader.messages():
-            ours = bags.deserialize(raw)
+            ours = read.get((raw.topic, raw.index))
+            ours = bags.deserialize(raw) if ours is None else ours
             theirs = deserialize_message(raw.data, classes[raw.topic])
             if raw.topic == "/profile":
                 assert [p.positions[0] for p in theirs.points] == \
@@ -359,11 +356,20 @@ def test_output_bag_is_read_by_rosbags_and_rclpy(storage, replayed):
         assert count == reader.message_count > 0
 
 
+def test_no_band_topics_without_varied_parameters(replayed):
+    """The bundled parameters vary none (uncertainty.parameters empty): no band topics."""
+    assert replay.load_config(None)[0].uncertainty_parameters == ()
+    with bags.BagReader(replayed["mcap"]) as reader:   # replay.main(SAMPLE/mcap --out)
+        assert "/profile_band" not in reader.topics
+
+
 def test_mcap_output_is_read_by_mcap_ros2_support(replayed):
     from mcap_ros2.reader import read_ros2_messages
 
-    with bags.BagReader(replayed["mcap"]) as reader:
-        ours = [(m.topic, m.timestamp, bags.deserialize(m)) for m in reader.messages()]
+    compared = ("/profile", "/final_depth", "/impact_speed")
+    with bags.BagReader(replayed["mcap"]) as reader:   # ours deserialized where compared
+        ours = [(m.topic, m.timestamp, bags.deserialize(m) if m.topic in compared else None)
+                for m in reader.messages()]
     files = list(replayed["mcap"].glob("*.mcap"))
     theirs = [(m.channel.topic, m.log_time_ns, m.ros_msg)
               for m in read_ros2_messages(str(files[0]))]
@@ -376,7 +382,7 @@ def test_mcap_output_is_read_by_mcap_ros2_support(replayed):
             assert a.data == b.data
 
 
-def test_outputs_are_filled_exactly_as_the_node_fills_them(replayed, params):
+def test_outputs_are_filled_exactly_as_the_node_fills_them(sample_run):
     """
     Check that node.py's publishing code gives the output bag's messages.
 
@@ -393,8 +399,8 @@ def test_outputs_are_filled_exactly_as_the_node_fills_them(replayed, params):
     from anchor_predictor.ros import node, pipeline
     from anchor_predictor.tracking import StatusGate
 
-    loaded, settings, _ = replay.load_config(None)
-    run = replay.replay(SAMPLE / "sqlite3", loaded, settings)
+    settings = replay.load_config(None)[1]
+    run = sample_run("mcap")   # the same messages as the sqlite3 storage's (tested above)
     published = []
     sink = SimpleNamespace(publish=published.append)
     # The node's pipeline and the node itself (active), their publishers the sink.
@@ -473,12 +479,9 @@ def summary_sections(out: str) -> dict[str, list[str]]:
 
 
 @pytest.fixture(scope="module")
-def summarised(tmp_path_factory):
-    """Run anchor-replay once with --csv and --plot: (status, stdout, folder of the files)."""
-    folder = tmp_path_factory.mktemp("summary")
-    proc = run_main(replay.main, "anchor-replay", [SAMPLE / "mcap", "--csv", folder / "p.csv",
-                                                   "--plot", folder / "p.png"])
-    assert "Traceback" not in proc.stderr + proc.stdout
+def summarised(cli_runs):
+    """Return the mcap CLI run (with --csv and --plot): (status, stdout, folder of the files)."""
+    proc, folder = cli_runs["mcap"]
     return proc.returncode, proc.stdout, folder
 
 
@@ -488,7 +491,7 @@ def speed_depth_table(folder: Path) -> np.ndarray:
     return np.array([[float(v) for v in line.split(",")] for line in soil[1:]])
 
 
-def test_summary_numbers_are_the_input_bags_and_the_librarys(summarised, replayed,
+def test_summary_numbers_are_the_input_bags_and_the_librarys(summarised, replayed_outputs,
                                                              params, sample_soil):
     """
     Check the summary's numbers and structure against independent truth.
@@ -511,7 +514,7 @@ def test_summary_numbers_are_the_input_bags_and_the_librarys(summarised, replaye
         counts[raw.topic] = counts.get(raw.topic, 0) + 1
     assert per_topic == counts and int(re.search(r"\d+", line)[0]) == len(inputs)
     # Predictions: as many as the output bag has final depths (one per state).
-    final_depths = [m.data for raw, m in read_all(replayed["mcap"])
+    final_depths = [m.data for raw, m in replayed_outputs["mcap"]
                     if raw.topic == "/final_depth"]
     states = expected_states(inputs)
     (line,) = sections["predictions"]
@@ -597,339 +600,7 @@ def test_console_script_runs(tmp_path):
     assert (tmp_path / "o" / "metadata.yaml").is_file()
 
 
-# -- robustness --------------------------------------------------------------------------
-
-
-def test_existing_out_is_not_overwritten_without_force(tmp_path, capsys):
-    out = tmp_path / "o"
-    assert run_cli(capsys, SAMPLE / "sqlite3", "--out", out)[0] == 0
-    before = (out / "metadata.yaml").read_bytes()
-    status, _, err = run_cli(capsys, SAMPLE / "sqlite3", "--out", out)
-    assert status == 2 and "exists already; pass --force" in err
-    assert (out / "metadata.yaml").read_bytes() == before
-    status, _, err = run_cli(capsys, SAMPLE / "mcap", "--out", out, "--force")
-    assert status == 0
-    assert list(out.glob("*.mcap")) and not list(out.glob("*.db3"))
-    folder = tmp_path / "notes"
-    folder.mkdir()
-    (folder / "keep.txt").write_text("mine")
-    status, _, err = run_cli(capsys, SAMPLE / "mcap", "--out", folder, "--force")
-    assert status == 2 and "not a rosbag2 bag directory" in err
-    assert (folder / "keep.txt").read_text() == "mine"
-    assert {p.name for p in tmp_path.iterdir()} == {"o", "notes"}   # no temporary left
-
-
-def test_bag_without_speed_and_soil_predicts_hanging_at_rest(small_bag, tmp_path, capsys,
-                                                             params):
-    bag = rewrite(small_bag, tmp_path / "heights_only", drop=("/speed", "/soil"))
-    status, out, err = run_cli(capsys, bag, "--out", tmp_path / "o")
-    assert status == 0
-    assert "warning: no /speed topic in the bag: the anchor is taken to hang at rest" in err
-    assert "warning: no /soil topic" in err
-    heights = [m for raw, m in read_all(bag)]
-    finals = [m.data for raw, m in read_all(tmp_path / "o") if raw.topic == "/final_depth"]
-    assert finals == [predict(params, drop_height=float(m.range)).final_depth
-                      for m in heights]
-
-
-def test_bag_without_heights_is_a_clear_error(small_bag, tmp_path, capsys):
-    bag = rewrite(small_bag, tmp_path / "no_heights", drop=("/drop_height",))
-    status, out, err = run_cli(capsys, bag, "--out", tmp_path / "o")
-    assert status == 2
-    assert "no /drop_height topic, nothing to predict from" in err
-    assert "/speed (geometry_msgs/msg/TwistStamped)" in err and "--remap" in err
-    assert not (tmp_path / "o").exists()
-
-
-def test_unknown_extra_topics_are_ignored_with_a_note(small_bag, tmp_path, capsys):
-    log = bags.typestore().types["std_msgs/msg/String"](data="hello")
-    bag = rewrite(small_bag, tmp_path / "extra", add=[
-        ("/rosout_text", "std_msgs/msg/String", None,
-         [(1_700_000_000_100_000_000, bags.serialize(log, "std_msgs/msg/String"))]),
-        ("/sonar", "acme_msgs/msg/Ping", "uint32 strength\n",
-         [(1_700_000_000_200_000_000, b"\x00\x01\x00\x00\x07\x00\x00\x00")])])
-    status, out, err = run_cli(capsys, bag, "--out", tmp_path / "o")
-    assert status == 0
-    assert "ignored topics (not node inputs): /rosout_text, /sonar" in err
-    reference = replay.replay(small_bag, *replay.load_config(None)[:2])
-    assert f"predictions written: {len(reference.predictions)}" in out
-
-
-def test_unexpected_type_on_an_input_topic_is_skipped_by_name(small_bag, tmp_path, capsys):
-    twist = bags.typestore().types["geometry_msgs/msg/Twist"]
-    vec = bags.typestore().types["geometry_msgs/msg/Vector3"]
-    data = bags.serialize(twist(linear=vec(x=0.0, y=0.0, z=-1.0),
-                                angular=vec(x=0.0, y=0.0, z=0.0)), "geometry_msgs/msg/Twist")
-    bag = rewrite(small_bag, tmp_path / "wrong", drop=("/speed",),
-                  add=[("/speed", "geometry_msgs/msg/Twist", None,
-                        [(1_700_000_000_500_000_000 + k, data) for k in range(3)])])
-    status, out, err = run_cli(capsys, bag, "--out", tmp_path / "o")
-    assert status == 0
-    assert "/speed has type geometry_msgs/msg/Twist, not geometry_msgs/msg/TwistStamped" in err
-    assert "skipped messages: 3" in out
-    assert "/speed message #0: type geometry_msgs/msg/Twist, expected " \
-           "geometry_msgs/msg/TwistStamped" in out
-
-
-def test_mixed_types_on_one_topic_name_each_bad_message(small_bag, tmp_path, capsys):
-    f64 = bags.typestore().types["std_msgs/msg/Float64"](data=3.0)
-    bag = rewrite(small_bag, tmp_path / "mixed", add=[
-        ("/drop_height", "std_msgs/msg/Float64", None,
-         [(1_700_000_000_550_000_000, bags.serialize(f64, "std_msgs/msg/Float64"))])])
-    status, out, err = run_cli(capsys, bag, "--out", tmp_path / "o")
-    assert status == 0
-    assert "/drop_height message #6: type std_msgs/msg/Float64, expected " \
-           "sensor_msgs/msg/Range" in out
-
-
-def test_wrong_type_recorded_first_on_an_input_topic(small_bag, tmp_path, capsys):
-    """Check that a Range connection that comes second still gives the node's input."""
-    f64 = bags.typestore().types["std_msgs/msg/Float64"](data=3.0)
-    with bags.BagReader(small_bag) as reader:
-        messages = list(reader.messages())
-    bag = tmp_path / "float_first"
-    with bags.BagWriter(bag) as writer:
-        writer.add_topic("/drop_height", "std_msgs/msg/Float64")
-        for topic, msgtype in bags.INPUT_TYPES.items():
-            if topic == "/drop_height":
-                conn = writer._writer.add_connection(topic, msgtype,
-                                                     typestore=bags.typestore())
-                writer._connections["/drop_height range"] = conn
-                writer.counts["/drop_height range"] = 0
-            else:
-                writer.add_topic(topic, msgtype)
-        writer.write("/drop_height", messages[0].timestamp - 1, f64)
-        for raw in messages:
-            name = "/drop_height range" if raw.topic == "/drop_height" else raw.topic
-            writer.write_raw(name, raw.timestamp, raw.data)
-    status, out, err = run_cli(capsys, bag, "--out", tmp_path / "o")
-    assert status == 0
-    assert "/drop_height message #0: type std_msgs/msg/Float64, expected " \
-           "sensor_msgs/msg/Range" in out
-    direct = replay.replay(small_bag, *replay.load_config(None)[:2])
-    finals = [m.data for raw, m in read_all(tmp_path / "o") if raw.topic == "/final_depth"]
-    assert finals == [r.prediction.final_depth for r in direct.predictions]
-
-
-def test_corrupt_message_is_named_and_skipped(small_bag, tmp_path, capsys):
-    def garble(raw):
-        return b"\x00\x01\x00\x00\xff" if raw.topic == "/speed" and raw.index == 5 else None
-
-    bag = rewrite(small_bag, tmp_path / "garbled", edit=garble)
-    status, out, err = run_cli(capsys, bag, "--out", tmp_path / "o")
-    assert status == 0
-    assert "skipped messages: 1" in out
-    assert "/speed message #5 (geometry_msgs/msg/TwistStamped) cannot be deserialized" in out
-
-
-def test_invalid_readings_are_rejected_with_reasons(small_bag, tmp_path, capsys):
-    types = bags.typestore().types
-
-    def spoil(raw):
-        msg = bags.deserialize(raw)
-        if raw.topic == "/drop_height" and raw.index in (3, 4):
-            msg.range = float("nan") if raw.index == 3 else -2.0
-        elif raw.topic == "/speed" and raw.index == 7:
-            msg.twist.linear.z = 5.0
-        elif raw.topic == "/soil":
-            msg = types["std_msgs/msg/String"](data="soil.density: heavy")
-        else:
-            return None
-        return bags.serialize(msg, raw.msgtype)
-
-    bag = rewrite(small_bag, tmp_path / "spoiled", edit=spoil)
-    status, out, err = run_cli(capsys, bag, "--out", tmp_path / "o")
-    assert status == 0
-    assert "rejected inputs: 4" in out
-    assert "/drop_height message #3: range = nan m: must be finite" in out
-    assert "/drop_height message #4: range = -2.0 m: must be >= 0" in out
-    assert "/speed message #7: twist.linear.z = 5.0 m/s: upward faster than" in out
-    assert "/soil message #0: soil.density = 'heavy'" in out
-    diags = [m for raw, m in read_all(tmp_path / "o") if raw.topic == "/diagnostics"]
-    assert any(d.status[0].level == 1 and "rejected" in d.status[0].message for d in diags)
-
-
-def test_bag_without_metadata_is_read_from_its_storage_file(small_bag, tmp_path, capsys):
-    bag = tmp_path / "interrupted"
-    shutil.copytree(small_bag, bag)
-    (bag / "metadata.yaml").unlink()
-    status, out, err = run_cli(capsys, bag, "--out", tmp_path / "o")
-    assert status == 0
-    assert "no metadata.yaml (recording interrupted?): read bag.db3 directly" in err
-    finals = [m.data for raw, m in read_all(tmp_path / "o") if raw.topic == "/final_depth"]
-    direct = replay.replay(small_bag, *replay.load_config(None)[:2])
-    assert finals == [r.prediction.final_depth for r in direct.predictions]
-
-
-@pytest.mark.parametrize("storage", STORAGES)
-def test_truncated_bag_replays_up_to_the_break_or_says_why(params, tmp_path, capsys,
-                                                           storage):
-    bag = tmp_path / "whole"
-    bags.write_simulated_drop(make_drop(params), bag, storage=storage)
-    (data,) = [p for p in bag.iterdir() if p.suffix in (".db3", ".mcap")]
-    blob = data.read_bytes()
-    data.write_bytes(blob[: len(blob) * 2 // 3])
-    status, out, err = run_cli(capsys, bag, "--out", tmp_path / "o")
-    assert status in (1, 2)
-    if status == 2:   # the storage cannot even be opened: said in one line
-        assert err.startswith("anchor-replay: error: ") and err.count("\n") == 1
-        assert str(bag) in err
-    else:             # replayed up to the break, which is named
-        assert "the bag is truncated or corrupt after /" in err and "message #" in err
-        assert (tmp_path / "o" / "metadata.yaml").is_file()
-
-
-def test_garbage_files_are_clear_errors(tmp_path, capsys):
-    status, _, err = run_cli(capsys, tmp_path / "missing", "--out", tmp_path / "o")
-    assert status == 2 and "no such bag" in err
-    empty = tmp_path / "empty"
-    empty.mkdir()
-    status, _, err = run_cli(capsys, empty, "--out", tmp_path / "o")
-    assert status == 2 and "not a rosbag2 bag" in err
-    junk = tmp_path / "junk"
-    junk.mkdir()
-    (junk / "metadata.yaml").write_text("rosbag2_bagfile_information: [1, 2\n")
-    status, _, err = run_cli(capsys, junk, "--out", tmp_path / "o")
-    assert status == 2 and "cannot open the bag" in err
-    fake = tmp_path / "fake.mcap"
-    fake.write_bytes(b"not an mcap file at all")
-    status, _, err = run_cli(capsys, fake, "--out", tmp_path / "o")
-    assert status == 2 and "cannot open the bag" in err
-
-
-def test_remap_renames_recorded_topics(small_bag, tmp_path, capsys):
-    bag = rewrite(small_bag, tmp_path / "renamed",
-                  rename={"/drop_height": "/sensors/altimeter", "/speed": "/ins/velocity"})
-    status, _, err = run_cli(capsys, bag, "--out", tmp_path / "a")
-    assert status == 2 and "/sensors/altimeter (sensor_msgs/msg/Range)" in err
-    status, out, err = run_cli(capsys, bag, "--out", tmp_path / "b", "--remap",
-                               "/sensors/altimeter:=/drop_height", "--remap",
-                               "ins/velocity:=speed")
-    assert status == 0
-    direct = replay.replay(small_bag, *replay.load_config(None)[:2])
-    finals = [m.data for raw, m in read_all(tmp_path / "b") if raw.topic == "/final_depth"]
-    assert finals == [r.prediction.final_depth for r in direct.predictions]
-    status, _, err = run_cli(capsys, bag, "--out", tmp_path / "c", "--remap",
-                             "/sensors/altimeter:=/soil")
-    assert status == 2
-    assert "--remap: /sensors/altimeter and /soil would both be /soil" in err \
-        or "--remap: /soil and /sensors/altimeter would both be /soil" in err
-    with pytest.raises(SystemExit):
-        replay.main([str(bag), "--out", str(tmp_path / "c"), "--remap", "nothing"])
-    with pytest.raises(SystemExit):
-        replay.main([str(bag), "--out", str(tmp_path / "c"), "--remap", "/a:=/x",
-                     "--remap", "/b:=/x"])
-    capsys.readouterr()
-
-
-def test_rewound_stamps_reset_the_inputs(params, tmp_path, capsys):
-    """
-    Check that rewound stamps reset the inputs.
-
-    A recording of a looped playback made without sim time: bag time runs on, the
-    header stamps start again. With an input timeout that lets old stamps in, the
-    tracker resets at the jump and the second pass predicts as the first did; with the
-    default timeout the old stamps are refused as stale, as the node would.
-    """
-    one = tmp_path / "once"
-    bags.write_simulated_drop(make_drop(params, seed=3), one)
-    with bags.BagReader(one) as reader:
-        messages = list(reader.messages())
-        topics = dict(reader.topics)
-    shift = messages[-1].timestamp - messages[0].timestamp + 500_000_000
-    bag = tmp_path / "looped"
-    with bags.BagWriter(bag) as writer:
-        for topic, info in topics.items():
-            writer.add_topic(topic, info.msgtype, info.offered_qos)
-        for loop in range(2):
-            for raw in messages:   # the same header stamps, later bag time
-                writer.write_raw(raw.topic, raw.timestamp + loop * shift, raw.data)
-    lenient = tmp_path / "lenient.yaml"
-    lenient.write_text("/**:\n  ros__parameters:\n    node: {input_timeout: 3600.0}\n")
-    status, out, err = run_cli(capsys, bag, "--out", tmp_path / "o", "--params-file",
-                               lenient)
-    assert status == 0
-    assert "input resets: 1" in out
-    assert "older than the newest input (time jumped back)" in out
-    finals = [m.data for raw, m in read_all(tmp_path / "o") if raw.topic == "/final_depth"]
-    half = len(finals) // 2
-    assert len(finals) % 2 == 0 and finals[:half] == finals[half:]
-    # Strict: the second pass's stamps are refused as stale, and a refused sample
-    # changes nothing, so no reset (it once reset the inputs before refusing).
-    status, out, err = run_cli(capsys, bag, "--out", tmp_path / "strict")
-    assert status == 0
-    assert "input resets" not in out and "stale: stamp" in out
-
-
-def test_play_of_an_unreadable_bag_is_a_clear_error(tmp_path, capsys):
-    status, _, err = run_cli(capsys, tmp_path / "missing", "--play")
-    assert status == 2 and "no such bag" in err
-
-
-def test_usage_errors(capsys):
-    for args in (["x"], ["x", "--play", "--out", "y"], ["x", "--play", "--rate", "0"]):
-        with pytest.raises(SystemExit) as exc:
-            replay.main(args)
-        assert exc.value.code == 2
-    err = capsys.readouterr().err
-    assert "give --out OUT" in err and "go with offline replay, not --play" in err
-    assert "--rate 0: must be > 0" in err
-
-
-def test_bad_params_file_is_a_clear_error(tmp_path, capsys):
-    bad = tmp_path / "p.yaml"
-    bad.write_text("/**:\n  ros__parameters:\n    anchor: {mass: -1.0}\n")
-    status, _, err = run_cli(capsys, SAMPLE / "mcap", "--out", tmp_path / "o",
-                             "--params-file", bad)
-    assert status == 2 and "anchor.mass = -1.0" in err
-    assert not (tmp_path / "o").exists()
-
-
-def test_partial_params_file_overlays_the_bundled_one(tmp_path, capsys, params):
-    partial = tmp_path / "p.yaml"
-    partial.write_text("/**:\n  ros__parameters:\n    soil: {strength_gradient: 2500.0}\n"
-                       "    node: {frame_id: seabed}\n")
-    loaded, settings, _ = replay.load_config(partial)
-    assert loaded == params.updated({"soil.strength_gradient": 2500.0})
-    assert settings.frame_id == "seabed"
-
-
-def test_a_write_failure_is_an_output_not_written(tmp_path, capsys, monkeypatch):
-    """
-    Check that a write failure is an output not written (exit 1).
-
-    Disk full while writing OUT: one error line naming the bag, no traceback, exit 1
-    (an output not written), nothing left behind.
-    """
-    from rosbags.rosbag2 import Writer
-
-    calls = []
-
-    def full(self, connection, timestamp, data):
-        calls.append(timestamp)
-        if len(calls) > 5:
-            raise OSError(28, "No space left on device")
-    monkeypatch.setattr(Writer, "write", full)
-    status, out, err = run_cli(capsys, SAMPLE / "sqlite3", "--out", tmp_path / "o")
-    assert status == 1
-    assert "cannot write /" in err and "No space left on device" in err
-    assert "Traceback" not in err
-    assert not (tmp_path / "o").exists() and list(tmp_path.iterdir()) == []
-
-
-def test_a_failure_to_finish_out_is_an_output_not_written(tmp_path, capsys, monkeypatch):
-    from rosbags.rosbag2 import Writer
-
-    def broken(self):
-        raise OSError(28, "No space left on device")
-    monkeypatch.setattr(Writer, "close", broken)
-    status, out, err = run_cli(capsys, SAMPLE / "sqlite3", "--out", tmp_path / "o")
-    assert status == 1
-    assert "cannot finish the bag" in err and "No space left on device" in err
-    assert not (tmp_path / "o").exists()
-
-
-def test_speed_depth_series_is_the_trackers_dead_reckoning():
+def test_speed_depth_series_is_the_trackers_dead_reckoning(sample_run):
     """
     Check that the speed-depth series is the tracker's dead reckoning.
 
@@ -937,8 +608,7 @@ def test_speed_depth_series_is_the_trackers_dead_reckoning():
     (tracking.dead_reckon): its depths in the clay are the in-soil states predicted
     from, exactly, up to the rest.
     """
-    params, settings, _ = replay.load_config(None)
-    run = replay.replay(SAMPLE / "mcap", params, settings)
+    run = sample_run("mcap")
     series = replay.soil_series(run)
     soil = [r.request for r in run.records if r.request.in_soil]
     depths = [d for d in series.depth_m if d > 0.0]
