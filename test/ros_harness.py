@@ -100,10 +100,16 @@ class NodeProcess:
 
 
 class Side:
-    """The test's end: publishers to and subscribers from one node, in one domain."""
+    """
+    The test's end: publishers to and subscribers from one node, in one domain.
+
+    ``results=False``: no subscriptions to the latched results (final_depth,
+    impact_speed, profile), for a test that floods the node and reads only /diagnostics:
+    deserialising a 201-point profile per prediction cost such a test most of its CPU.
+    """
 
     def __init__(self, name: str, domain_id: int | None = None, namespace: str = "/",
-                 results_qos: QoSProfile = LATCHED):
+                 results_qos: QoSProfile = LATCHED, results: bool = True):
         self.results_qos = results_qos
         self.context = Context()
         rclpy.init(context=self.context, domain_id=domain_id,
@@ -122,7 +128,8 @@ class Side:
         self.impacts: list[float] = []
         self.profiles: list[JointTrajectory] = []
         self.diagnostics: list = []
-        self.subscribe()
+        if results:
+            self.subscribe()
         self.node.create_subscription(DiagnosticArray, "/diagnostics",
                                       self._on_diagnostics, RELIABLE)
 

@@ -521,7 +521,9 @@ def test_diagnostics_status_is_computed_under_the_publishing_lock(tmp_path, para
     """
     proc = NodeProcess(tmp_path / "node_diag.log", "-r", "__ns:=/diagrace",
                        "-p", "node.diagnostic_period:=0.01")
-    other = Side("diagrace_test", namespace="/diagrace")
+    # Only /diagnostics is read: the results would cost this side (and the node, which
+    # then sends them) far more CPU than the race itself.
+    other = Side("diagrace_test", namespace="/diagrace", results=False)
     try:
         counter = iter(range(10**6))
 
@@ -530,11 +532,17 @@ def test_diagnostics_status_is_computed_under_the_publishing_lock(tmp_path, para
             other.publish_state(15.0 + 0.01 * (k % 500), -3.0)
             other.publish_height(-1.0)          # rejected: range must be >= 0
 
+        seen = {"scanned": 0, "ours": 0, "last": None}    # each status looked at once
+
         def enough():
-            ours = [s for _, s in other.diagnostics
-                    if s.hardware_id == "/diagrace/anchor_predictor"]
-            return len(ours) >= 1000 and int(values_of(ours[-1])["predictions_made"]) >= 200
-        # 120 s: about 15 s on a quiet machine; far more when its cores are shared.
+            for _, status in other.diagnostics[seen["scanned"]:]:
+                if status.hardware_id == "/diagrace/anchor_predictor":
+                    seen["ours"] += 1
+                    seen["last"] = status
+            seen["scanned"] = len(other.diagnostics)
+            return seen["ours"] >= 1000 \
+                and int(values_of(seen["last"])["predictions_made"]) >= 200
+        # 120 s: about 4 s on a quiet machine; far more when its cores are shared.
         assert other.spin_until(enough, 120.0, every=feed, period=0.005), \
             (len(other.diagnostics), proc.output()[-2000:])
         ours = [(stamp.sec * 1_000_000_000 + stamp.nanosec, values_of(status))
