@@ -68,7 +68,10 @@ def test_band_of_the_measured_state_is_published_latched(side, band_params_file)
     params = load_parameters(band_params_file)
     expected = predict_band(params, drop_height=20.0, speed=5.0)
     point = predict(params, drop_height=20.0, speed=5.0)
-    assert side.wait_band(expected, every=lambda: side.publish_state(20.0, -5.0)), \
+    # Re-sent with one stamp: one state, so one band (a fresh stamp each time would
+    # have the node compute a 2048-sample band for every copy while this waits).
+    first = side.now_msg()
+    assert side.wait_band(expected, every=lambda: side.publish_state(20.0, -5.0, first)), \
         side.bands
     assert side.wait_depth(point.final_depth, timeout=5.0)
     assert side.spin_until(lambda: side.band_profiles and side.band_profiles[-1]
@@ -116,7 +119,9 @@ def test_a_burst_ends_with_the_band_of_the_newest_state(side, band_params_file):
         side.publish_state(h, -1.0)
         side.spin_for(0.01)
     expected = predict_band(params, drop_height=heights[-1], speed=1.0)
-    assert side.wait_band(expected, every=lambda: side.publish_state(heights[-1], -1.0))
+    stamp = side.now_msg()      # one state re-sent: one band more at most
+    assert side.wait_band(expected, every=lambda: side.publish_state(heights[-1], -1.0,
+                                                                     stamp))
     status = side.wait_status("", check=lambda s: values_of(s).get(
         "band_final_depth_p50 (m)") == f"{expected.final_depth_p50:.4f}")
     values = values_of(status)
@@ -163,7 +168,8 @@ def test_uncertainty_set_at_runtime_changes_the_band(side, band_params_file):
         "uncertainty.parameters": ["soil.rate_parameter"], "uncertainty.cov": [0.3],
         "uncertainty.samples": 1024})
     expected = predict_band(params, drop_height=14.0, speed=2.0)
-    assert side.wait_band(expected, every=lambda: side.publish_state(14.0, -2.0))
+    stamp = side.now_msg()      # one state re-sent: one band
+    assert side.wait_band(expected, every=lambda: side.publish_state(14.0, -2.0, stamp))
     bad = side.call(client.set_parameters_atomically([
         Parameter("uncertainty.cov", Parameter.Type.DOUBLE_ARRAY, [0.3, 0.2])]))
     assert not bad.result.successful and "uncertainty.cov has 2 values" in bad.result.reason
