@@ -42,9 +42,11 @@ def test_colcon_build_installs_a_node_that_answers(tmp_path):
                                                       os.environ.get("PYTHONPATH")]))
     env["AMENT_PREFIX_PATH"] = os.pathsep.join(
         filter(None, [str(prefix), os.environ.get("AMENT_PREFIX_PATH")]))
-    where = subprocess.run([sys.executable, "-c", "import anchor_predictor.ros.node as n; "
+    # The module the import system finds (not imported: the node started below runs it).
+    where = subprocess.run([sys.executable, "-c", "from importlib.util import find_spec; "
                             "from anchor_predictor.parameter_files import default_params_path "
-                            "as d; print(n.__file__); print(d())"],
+                            "as d; print(find_spec('anchor_predictor.ros.node').origin); "
+                            "print(d())"],
                            env=env, cwd=tmp_path, capture_output=True, text=True,
                            timeout=60)
     module, params_path = where.stdout.split()
