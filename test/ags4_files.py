@@ -7,16 +7,16 @@ Each group is given as ``{heading: (unit, type)}`` and its rows as lists of text
 order of the headings; ``""`` is an empty cell, as in the real files.
 """
 
-import pandas as pd
-
 from anchor_predictor.cli.profile import main
 from anchor_predictor.parameter_files import parameters_from_yaml_text
 
 PROJ = ({"PROJ_ID": ("", "ID"), "PROJ_NAME": ("", "X")}, [["P1", "fixture"]])
 
 
-def frame(columns: dict, rows: list) -> pd.DataFrame:
-    """One group as python-ags4 holds it: HEADING, then the UNIT, TYPE and DATA rows."""
+def frame(columns: dict, rows: list):
+    """One group as python-ags4 holds it (a DataFrame): HEADING, then UNIT, TYPE, DATA rows."""
+    # Imported here: pandas takes about a second, and every xdist worker collects this.
+    import pandas as pd
     names = ["HEADING"] + list(columns)
     data = [dict(zip(names, ["UNIT"] + [u for u, _ in columns.values()])),
             dict(zip(names, ["TYPE"] + [t for _, t in columns.values()]))]

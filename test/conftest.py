@@ -78,19 +78,22 @@ def pytest_ignore_collect(collection_path, config):
     return None
 
 
-# The longest modules (seconds, --durations summed per file, measured under load), run
-# first: with --dist loadfile a worker takes a whole file, so a long file handed out
-# last keeps one worker busy while the other idles. The rest keep their order.
-LONG_MODULES = ("test_node.py", "test_node_integration.py", "test_replay.py",
-                "test_replay_live.py", "test_lifecycle.py", "test_calibration_bayes.py",
-                "test_calibration_misspecified.py", "test_calibration.py",
-                "test_calibration_cli.py", "test_direct_solver.py", "test_node_band.py",
-                "test_fins.py", "test_node_demo.py", "test_parallel_domains.py",
-                "test_node_inputs_defects.py", "test_colcon.py", "test_replay_band.py",
-                "test_replay_robustness.py",
-                "test_lint.py", "test_node_plan_profile.py", "test_node_profiles.py",
-                "test_profiles.py", "test_compare_models.py", "test_tracking.py",
-                "test_cli.py")
+# The longest modules, longest first (seconds of test time per file, summed from
+# --durations on a quiet fresh clone, 2026-12-17): with --dist loadfile a worker takes a
+# whole file, so a long file handed out last keeps one worker busy while the other idles.
+# ROS files (33-5 s) and pure ones (9-3 s) in one order, so that both `make test` and
+# `pytest -m "not ros"` start with their longest. The rest keep their order.
+LONG_MODULES = ("test_node.py", "test_node_integration.py", "test_replay_live.py",
+                "test_lifecycle.py", "test_replay.py", "test_node_band.py",
+                "test_node_demo.py", "test_calibration_misspecified.py", "test_lint.py",
+                "test_node_plan.py", "test_calibration_bayes.py", "test_node_inputs_defects.py",
+                "test_calibration_cli.py", "test_node_plan_profile.py", "test_calibration.py",
+                "test_parallel_domains.py", "test_band.py", "test_outputs.py",
+                "test_node_profiles.py", "test_replay_robustness.py", "test_cli.py",
+                "test_node_padeye.py", "test_parameter_files_rcl.py", "test_planning.py",
+                "test_replay_band.py", "test_colcon.py", "test_layers.py",
+                "test_compare_models.py", "test_tracking_rest.py", "test_tracking_gates.py",
+                "test_cli_band.py", "test_prediction.py", "test_options.py")
 
 
 def pytest_collection_modifyitems(config, items):

@@ -13,7 +13,9 @@ import math
 import numpy as np
 import pytest
 from scipy.optimize import brentq
-from scipy.stats import norm
+# The standard normal's CDF and quantile (what scipy.stats.norm's sf and ppf call), without
+# scipy.stats' second of import in every xdist worker's collection.
+from scipy.special import ndtr, ndtri
 
 from anchor_predictor.model import (ParameterError, PredictionError, load_parameters,
                                     predict, predict_band)
@@ -131,7 +133,7 @@ def test_one_parameter_percentiles_are_scalar_predictions_at_its_quantiles(
     sigma = math.sqrt(math.log1p(cov * cov))
 
     def depth_at(q):
-        return predict(params.updated({name: params[name] * math.exp(sigma * norm.ppf(q))}),
+        return predict(params.updated({name: params[name] * math.exp(sigma * ndtri(q))}),
                        **start).final_depth
 
     for level, pct in ((0.1, result.final_depth_p10), (0.5, result.final_depth_p50),
@@ -186,7 +188,7 @@ def test_samples_outside_the_range_are_clipped_and_counted(params):
     assert x.max() == 1.0
     # Independent count: P(lognormal > 1) with median 0.8 and cov 0.5.
     sigma = math.sqrt(math.log1p(0.25))
-    expected = p.uncertainty_samples * norm.sf(math.log(1.0 / 0.8) / sigma)
+    expected = p.uncertainty_samples * ndtr(-math.log(1.0 / 0.8) / sigma)
     assert ens.clipped["soil.adhesion_factor"] == np.count_nonzero(x == 1.0)
     assert ens.clipped["soil.adhesion_factor"] == pytest.approx(expected, rel=0.01)
     assert predict_band(p, impact_speed=10.0).clipped["soil.adhesion_factor"] > 0
@@ -225,7 +227,7 @@ def test_tornado_rows_are_scalar_predictions_at_p10_and_p90(params):
     for row in result.tornado:
         sigma = math.sqrt(math.log1p(spread[row.parameter] ** 2))
         assert row.low_value == pytest.approx(params[row.parameter]
-                                              * math.exp(sigma * norm.ppf(0.1)))
+                                              * math.exp(sigma * ndtri(0.1)))
         for value, depth in ((row.low_value, row.depth_at_low),
                              (row.high_value, row.depth_at_high)):
             scalar = predict(params.updated({row.parameter: value}), impact_speed=20.0)
@@ -346,7 +348,7 @@ def test_a_known_fraction_of_failures_is_censored_not_dropped(params, failing):
     s_star = math.exp(brentq(excess, 0.0, math.log(10.0), xtol=1e-6))
     cov, n = 0.5, 1024
     sigma = math.sqrt(math.log1p(cov * cov))
-    median = s_star * math.exp(-sigma * norm.ppf(failing))
+    median = s_star * math.exp(-sigma * ndtri(failing))
     p = varied(site, {"soil.strength_scale": cov}, samples=n,
                **{"soil.strength_scale": median})
     result = predict_band(p, impact_speed=5.0)
@@ -360,9 +362,9 @@ def test_a_known_fraction_of_failures_is_censored_not_dropped(params, failing):
                 result.beyond_limit
             continue
         q = 1.0 - level
-        exact = depth(median * math.exp(sigma * norm.ppf(q)))
-        sampling = abs(depth(median * math.exp(sigma * norm.ppf(q + 3.0 / n)))
-                       - depth(median * math.exp(sigma * norm.ppf(q - 3.0 / n))))
+        exact = depth(median * math.exp(sigma * ndtri(q)))
+        sampling = abs(depth(median * math.exp(sigma * ndtri(q + 3.0 / n)))
+                       - depth(median * math.exp(sigma * ndtri(q - 3.0 / n))))
         assert abs(pct - exact) <= sampling + 1e-4 * exact, (level, pct, exact, sampling)
     assert (failing > 0.1) == ("final_depth_p90" in result.beyond_limit)
 

@@ -11,7 +11,6 @@ their leave-one-out bands: test_calibration_misspecified.py).
 
 import math
 
-import emcee
 import numpy as np
 import pytest
 
@@ -93,6 +92,7 @@ def test_one_drop_blends_with_the_prior_as_mcmc_does(site):
     mean = np.array([math.log(result.estimate[n] / site[n]) for n in PAIR])
     sd = np.array([result.standard_error[n] / result.estimate[n] for n in PAIR])
     walkers = 16
+    import emcee  # here: it loads scipy.stats, and every xdist worker collects this file
     sampler = emcee.EnsembleSampler(walkers, 2, log_posterior, vectorize=True)
     sampler.random_state = np.random.RandomState(0).get_state()
     sampler.run_mcmc(mean + sd * np.random.default_rng(0).standard_normal((walkers, 2)),

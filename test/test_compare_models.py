@@ -22,7 +22,6 @@ from anchor_predictor.calibration import (CalibrationError, DropRecord, Noise, c
                                           fit, linearised_band)
 from anchor_predictor.calibration.synthetic import table_records
 from anchor_predictor.model import load_parameters, predict
-from anchor_predictor.plots.model_comparison import impact_speeds
 
 from .cli_run import run_main
 from .helpers import PARAMS_FILE, REPO
@@ -186,6 +185,8 @@ def test_the_cli_json_and_figure(site, close_drops, tmp_path):
 
 def test_the_figure_places_table_drops_at_the_preferred_models_impact_speed(fields):
     """A table's drop height is drawn at the impact speed the preferred model predicts."""
+    # Imported here: the plot module loads matplotlib (a second), and every worker collects.
+    from anchor_predictor.plots.model_comparison import impact_speeds
     records, _, comparison = fields["bearing_friction"]
     best = comparison.fits[comparison.preferred].result.params
     np.testing.assert_allclose(impact_speeds(comparison, records),

@@ -15,7 +15,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from scipy.stats import norm
+# The standard normal's quantile (what scipy.stats.norm.ppf calls), without scipy.stats'
+# second of import in every xdist worker's collection.
+from scipy.special import ndtri
 
 from anchor_predictor.model import (PredictionError, load_parameters, plan_drop, predict,
                                     predict_band)
@@ -116,7 +118,7 @@ def test_one_varied_parameter_plans_to_its_own_quantile(params):
                                 "uncertainty.cov": [cov]})
     plan = plan_drop(uncertain, 36.0, confidence=0.9)
     assert plan.reachable and not plan.deterministic
-    scale_p90 = float(lognormal(1.0, cov, norm.ppf(0.9)))
+    scale_p90 = float(lognormal(1.0, cov, ndtri(0.9)))
     at_quantile = predict(params.updated({"soil.strength_scale": scale_p90}),
                           drop_height=plan.drop_height).final_depth
     assert at_quantile == pytest.approx(36.0, abs=0.03)   # Sobol sampling error

@@ -11,7 +11,6 @@ import sys
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 import pytest
 
 from anchor_predictor.cli import profile as profile_cli
@@ -43,6 +42,7 @@ def soil_of(text):
 
 def write_ags4(path, scpt_rows, extra=None, bden=True):
     """Write an AGS4 file with PROJ, LOCA, SCPG and SCPT groups, by python-ags4."""
+    import pandas as pd  # here: a second to import, and every xdist worker collects this
     from python_ags4 import AGS4
 
     def group(headings, units, types, rows):
@@ -171,6 +171,7 @@ def test_cpt_without_nkt_or_density_is_refused(tmp_path):
 
 
 def test_direct_strength_records_from_vane_and_triaxial(tmp_path):
+    import pandas as pd
     from python_ags4 import AGS4  # noqa: F401  (written through write_ags4)
 
     def group(headings, units, types, rows):
