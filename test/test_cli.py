@@ -25,6 +25,7 @@ from anchor_predictor.physics.parameters import SCHEMA
 from anchor_predictor.cli import predict as predict_cli
 
 from .cli_run import run_main
+from .fresh_imports import loaded_by
 from .helpers import PARAMS_FILE, REPO
 
 SCRIPT = Path(sys.executable).parent / "anchor-predict"
@@ -314,12 +315,9 @@ def test_matplotlib_is_imported_only_for_a_plot(tmp_path):
     code = ("import sys, contextlib, io\n"
             "from anchor_predictor.cli import predict as cli\n"
             "with contextlib.redirect_stdout(io.StringIO()):\n"
-            "    assert cli.main(['--impact-speed', '5', '--json']) == 0\n"
-            "print('matplotlib' in sys.modules)\n")
-    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                          timeout=120, cwd=REPO)
-    assert proc.returncode == 0, proc.stderr
-    assert proc.stdout.strip() == "False"
+            "    assert cli.main(['--impact-speed', '5', '--json']) == 0\n")
+    loaded = loaded_by(code)
+    assert isinstance(loaded, list) and "matplotlib" not in loaded, loaded
 
 
 # --- errors ------------------------------------------------------------------------------

@@ -7,17 +7,15 @@ Two checks. Statically, every ``import`` in every module (at the top or inside a
 function) names only the layers its own layer may use, rclpy and the ROS message
 packages appear under ``ros/`` only, rosbags under ``bags/`` only, matplotlib under
 ``plots/`` only. Dynamically, importing each module outside ``ros/`` in a fresh
-interpreter loads no rclpy, and importing each ``physics/`` module loads none of rclpy,
-rosbags and matplotlib.
+interpreter (a forked clean state, test/fresh_imports.py) loads no rclpy, and importing
+each ``physics/`` module loads none of rclpy, rosbags and matplotlib.
 """
 
 import ast
-import json
-import subprocess
-import sys
 
 import pytest
 
+from .fresh_imports import loaded_by
 from .helpers import REPO
 
 PACKAGE = REPO / "anchor_predictor"
@@ -100,46 +98,8 @@ def test_a_module_imports_only_the_layers_below_it(path):
                 f"{layer} imports {name} ({name} lives in {THIRD_PARTY_HOME[name]}/ only)"
 
 
-# One interpreter for all the physics modules (made at the first test): numpy and the
-# scipy packages the physics modules load at their top, which load none of the three
-# (asserted at the end), imported once; then each module imported in a forked child of
-# that interpreter, from a clean state of anchor_predictor.
-_FORKED_IMPORTS = """
-import importlib, json, os, sys
-import numpy, scipy, scipy.integrate, scipy.interpolate, scipy.optimize, scipy.special
-result = {}
-for name in sys.argv[1:]:
-    read, write = os.pipe()
-    pid = os.fork()
-    if pid == 0:
-        os.close(read)
-        try:
-            importlib.import_module(name)
-            text = json.dumps(sorted(m for m in ('rclpy', 'rosbags', 'matplotlib')
-                                     if m in sys.modules))
-        except BaseException as exc:
-            text = json.dumps('import failed: ' + repr(exc))
-        with os.fdopen(write, 'w') as out:
-            out.write(text)
-        os._exit(0)
-    os.close(write)
-    with os.fdopen(read) as pipe:
-        result[name] = json.loads(pipe.read() or '"no answer"')
-    os.waitpid(pid, 0)
-assert not {'rclpy', 'rosbags', 'matplotlib'} & set(sys.modules)
-print(json.dumps(result))
-"""
-_LOADED: dict[str, list[str]] = {}
-
-
 def _loaded_after_import(module: str) -> list[str]:
-    if not _LOADED:
-        names = [_dotted(p) for p in sorted((PACKAGE / "physics").glob("*.py"))]
-        proc = subprocess.run([sys.executable, "-c", _FORKED_IMPORTS, *names],
-                              capture_output=True, text=True, timeout=300, cwd=REPO)
-        assert proc.returncode == 0, proc.stderr
-        _LOADED.update(json.loads(proc.stdout))
-    return _LOADED[module]
+    return loaded_by(f"import importlib; importlib.import_module({module!r})")
 
 
 def _dotted(path):
@@ -155,12 +115,20 @@ def test_importing_any_module_outside_ros_loads_no_rclpy():
             f"for name in {pure!r}:\n"
             "    importlib.import_module(name)\n"
             "    assert 'rclpy' not in sys.modules, name\n")
-    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                          timeout=300, cwd=REPO)
-    assert proc.returncode == 0, proc.stderr
+    loaded = loaded_by(code)
+    assert isinstance(loaded, list) and "rclpy" not in loaded, loaded
 
 
 @pytest.mark.parametrize("path", sorted((PACKAGE / "physics").glob("*.py")),
                          ids=lambda p: p.name)
 def test_a_physics_module_loads_no_ros_bags_or_plots(path):
     assert _loaded_after_import(_dotted(path)) == []
+
+
+def test_the_import_probe_sees_what_it_is_shown_and_starts_clean_each_time():
+    """The forked probe that the dynamic checks use reports loads, failures, no leftovers."""
+    assert loaded_by("import rosbags") == ["rosbags"]
+    assert loaded_by("import matplotlib.pyplot") == ["matplotlib"]
+    assert loaded_by("pass") == []
+    assert loaded_by("raise ValueError('x')") == "failed: ValueError('x')"
+    assert loaded_by("print('not an answer')") == []

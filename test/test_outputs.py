@@ -2,8 +2,6 @@
 # SPDX-License-Identifier: Apache-2.0
 """The contents of the node's outputs (outputs.py), shared by the node and the replay."""
 
-import subprocess
-import sys
 import time
 from pathlib import Path
 
@@ -14,14 +12,12 @@ from anchor_predictor.model import load_parameters, predict
 from anchor_predictor.parameter_files import default_params_path
 from anchor_predictor.tracking import WARN, Request, Status
 
+from .fresh_imports import loaded_by
+
 
 def test_no_rclpy_or_rosbags_import():
-    code = ("import sys, anchor_predictor.tracking.outputs; print(sorted(m for m in sys.modules "
-            "if m.split('.')[0] in ('rclpy', 'rosbags')))")
-    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                            timeout=60)
-    assert result.returncode == 0, result.stderr
-    assert result.stdout.strip() == "[]"
+    loaded = loaded_by("import anchor_predictor.tracking.outputs")
+    assert isinstance(loaded, list) and not {"rclpy", "rosbags"} & set(loaded), loaded
 
 
 def test_profile_contents_are_the_prediction_with_times_rounded_to_the_ns():

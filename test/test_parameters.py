@@ -12,6 +12,7 @@ from anchor_predictor.parameter_files import (default_params_path, load_paramete
 from anchor_predictor.physics.parameters import (SCHEMA, SPECS, UNCERTAINTY_SCHEMA,
                                                  ParameterError, Parameters, make_parameters)
 
+from .fresh_imports import loaded_by
 from .helpers import PARAMS_FILE
 
 GOOD = """
@@ -149,17 +150,12 @@ def test_schema_is_complete_and_documented():
 
 def test_physics_library_imports_without_ros():
     """Check that the model is a pure library: importing (and using) it loads no rclpy."""
-    import subprocess
-    import sys
-    code = ("import sys; from anchor_predictor.model import load_parameters, predict; "
+    code = ("from anchor_predictor.model import load_parameters, predict; "
             "import anchor_predictor.physics.water, anchor_predictor.cli.predict, "
             "anchor_predictor.tracking.tracker; "
-            f"predict(load_parameters({str(PARAMS_FILE)!r}), drop_height=5.0); "
-            "bad = [m for m in sys.modules if m.split('.')[0] in ('rclpy', 'rosbags')]; "
-            "print(bad); sys.exit(1 if bad else 0)")
-    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         timeout=60)
-    assert run.returncode == 0, run.stdout + run.stderr
+            f"predict(load_parameters({str(PARAMS_FILE)!r}), drop_height=5.0)")
+    loaded = loaded_by(code)
+    assert isinstance(loaded, list) and not {"rclpy", "rosbags"} & set(loaded), loaded
 
 
 def test_parameters_built_directly_are_validated_too():
