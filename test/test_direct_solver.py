@@ -17,10 +17,11 @@ import pytest
 from scipy.integrate import quad
 
 from anchor_predictor.physics import clay, shape
+from anchor_predictor.physics import gauss_kronrod as rule
 from anchor_predictor.physics import reference_solver as direct_solver
+from anchor_predictor.physics.gauss_kronrod import QuadratureShortfall, gauss_kronrod
 from anchor_predictor.model import load_parameters, predict
 from anchor_predictor.parameter_files import default_params_path
-from anchor_predictor.physics.reference_solver import QuadratureShortfall, gauss_kronrod
 from anchor_predictor.physics.resistance import PenetrationResistance
 
 from .helpers import REPO
@@ -103,15 +104,15 @@ def test_refuses_a_negative_impact_speed(base):
 
 
 def test_the_kronrod_rule_is_exact_to_degree_31_around_gauss_legendre_10():
-    nodes, weights = direct_solver.KRONROD_NODES, direct_solver.KRONROD_WEIGHTS
+    nodes, weights = rule.KRONROD_NODES, rule.KRONROD_WEIGHTS
     x10, w10 = np.polynomial.legendre.leggauss(10)
     assert nodes[1::2] == pytest.approx(x10, abs=1e-15)
-    assert direct_solver.GAUSS_WEIGHTS[1::2] == pytest.approx(w10, rel=1e-14)
-    assert not direct_solver.GAUSS_WEIGHTS[::2].any()
+    assert rule.GAUSS_WEIGHTS[1::2] == pytest.approx(w10, rel=1e-14)
+    assert not rule.GAUSS_WEIGHTS[::2].any()
     n = np.arange(32)
     exact = np.where(n % 2 == 0, 2.0 / (n + 1), 0.0)
     assert weights @ nodes[:, None] ** n == pytest.approx(exact, abs=1e-15)
-    assert direct_solver.GAUSS_WEIGHTS @ nodes[:, None] ** n[:20] == pytest.approx(
+    assert rule.GAUSS_WEIGHTS @ nodes[:, None] ** n[:20] == pytest.approx(
         exact[:20], abs=1e-15)
 
 
