@@ -33,7 +33,8 @@ from . import ensemble_integrator, fins, speed_band, water
 from .models import soil_model
 from .parameters import ALL_SPECS, Parameters, has_fins
 from .percentiles import PERCENTILES, beyond, censored_percentiles
-from .prediction import MAX_DEPTH_M, MAX_TIME_S, PredictionError, start_state
+from .prediction import MAX_DEPTH_M, MAX_TIME_S
+from .start_state import PredictionError, start_state
 from .water import WaterColumn
 
 GRID_POINTS = 101

@@ -19,6 +19,7 @@ excluded. Summary values come from the continuous solution, not from the samples
 
 from __future__ import annotations
 
+import contextlib
 import functools
 from dataclasses import dataclass, field
 
@@ -27,9 +28,11 @@ from scipy.optimize import brentq
 
 from . import motion
 from .motion import Crossing
-from .numbers import finite_number
 from .models import soil_model
 from .parameters import Parameters
+# The start state's rules live in start_state; its names are this module's too (old imports).
+from .start_state import (MAX_HEIGHT_M, MAX_SPEED_M_S, MAX_TIP_DEPTH_M,  # noqa: F401
+                          PredictionError, checked_start, start_state)
 from .water import WaterColumn
 
 # Integration tolerances: 1e-8 relative, 1e-6 m and 1e-6 m/s absolute, which keeps the
@@ -39,14 +42,6 @@ ATOL = (1e-6, 1e-6)
 # A prediction that has not come to rest by then describes no real installation.
 MAX_DEPTH_M = 1000.0   # of soil below the start
 MAX_TIME_S = 3600.0
-# Start states beyond these are no installation (and would overflow the arithmetic).
-MAX_SPEED_M_S = 500.0
-MAX_HEIGHT_M = 12000.0
-MAX_TIP_DEPTH_M = 10000.0
-
-
-class PredictionError(ValueError):
-    """A start state the model cannot predict from (bad value, or no rest reached)."""
 
 
 @dataclass(frozen=True)
@@ -102,42 +97,13 @@ class Prediction:
         return max(-self.start_depth, 0.0)
 
 
-def _finite(name: str, value, unit: str, limit: float) -> float:
+@contextlib.contextmanager
+def _overflow_refused():
+    """Turn an overflow of the integration into a PredictionError naming it."""
     try:
-        value = finite_number(value)
-    except (TypeError, ValueError):
-        raise PredictionError(f"{name} = {value!r}: must be a finite number") from None
-    if value < 0.0:
-        raise PredictionError(f"{name} = {value!r} {unit}: must be >= 0")
-    if value > limit:
-        raise PredictionError(f"{name} = {value!r} {unit}: must be <= {limit:g}")
-    return float(value)
-
-
-def start_state(impact_speed=None, drop_height=None, tip_depth=None, speed=None
-                ) -> tuple[float, float]:
-    """
-    Return the checked start state (tip depth m, downward speed m/s) of a prediction.
-
-    Exactly one of impact_speed, drop_height, tip_depth (keywords as :func:`predict`);
-    raises PredictionError naming the value and the rule.
-    """
-    given = [name for name, v in (("impact_speed", impact_speed),
-                                  ("drop_height", drop_height),
-                                  ("tip_depth", tip_depth)) if v is not None]
-    if len(given) != 1:
-        raise PredictionError("give exactly one of impact_speed, drop_height, tip_depth"
-                              f" (got {', '.join(given) or 'none'})")
-    if impact_speed is not None:
-        if speed is not None:
-            raise PredictionError("speed goes with drop_height or tip_depth, "
-                                  "not with impact_speed")
-        return 0.0, _finite("impact_speed", impact_speed, "m/s", MAX_SPEED_M_S)
-    u0 = 0.0 if speed is None else _finite("speed", speed, "m/s", MAX_SPEED_M_S)
-    if drop_height is not None:
-        # 0.0 - height: never -0.0.
-        return 0.0 - _finite("drop_height", drop_height, "m", MAX_HEIGHT_M), u0
-    return _finite("tip_depth", tip_depth, "m", MAX_TIP_DEPTH_M), u0
+        yield
+    except ArithmeticError as exc:
+        raise PredictionError(f"the model overflowed from this state ({exc})") from None
 
 
 @dataclass(frozen=True)
@@ -173,13 +139,10 @@ class Predictor:
     def predict(self, *, impact_speed=None, drop_height=None, tip_depth=None, speed=None,
                 samples: int = 201, water_samples: int = 101) -> Prediction:
         """Predict to rest from one start state (keywords as :func:`predict`)."""
-        if samples < 2 or water_samples < 1:
-            raise PredictionError("samples must be >= 2 and water_samples >= 1")
-        start_depth, start_speed = start_state(impact_speed, drop_height, tip_depth, speed)
-        try:
+        start_depth, start_speed = checked_start(samples, water_samples, impact_speed,
+                                                 drop_height, tip_depth, speed)
+        with _overflow_refused():
             return self._run(start_depth, start_speed, samples, water_samples)
-        except ArithmeticError as exc:
-            raise PredictionError(f"the model overflowed from this state ({exc})") from None
 
     def motion(self, *, impact_speed=None, drop_height=None, tip_depth=None, speed=None,
                samples: int | None = None, water_samples: int = 101) -> Motion:
@@ -191,13 +154,10 @@ class Predictor:
         ``samples=None``: the final state only (empty arrays), what a surveyed embedment
         is compared with.
         """
-        start_depth, start_speed = start_state(impact_speed, drop_height, tip_depth, speed)
-        if samples is not None and (samples < 2 or water_samples < 1):
-            raise PredictionError("samples must be >= 2 and water_samples >= 1")
-        try:
+        start_depth, start_speed = checked_start(samples, water_samples, impact_speed,
+                                                 drop_height, tip_depth, speed)
+        with _overflow_refused():
             water, soil, u_impact = self._phases(start_depth, start_speed)
-        except ArithmeticError as exc:
-            raise PredictionError(f"the model overflowed from this state ({exc})") from None
         empty = np.empty(0)
         water_part = soil_part = (empty, empty, empty)
         if samples is not None:
