@@ -86,20 +86,25 @@ def table_build_time(params, repeat: int = 5) -> float:
 
 
 def fin_cost(params, repeat: int) -> tuple[float, float]:
+    """Return the median CPU times (s) of a finless and a finned prediction from the mudline."""
+    return alternating_cpu(params, params.updated(FINS), repeat)
+
+
+def alternating_cpu(first, second, repeat: int) -> tuple[float, float]:
     """
-    Return the median CPU times (s) of a finless and a finned prediction from the mudline.
+    Return the median CPU times (s) of a mudline prediction under two parameter sets.
 
     Timed in alternating blocks of 20, so that a change in the machine's load reaches
-    both alike.
+    both alike; each set's tables are built before any timing.
     """
-    finned = params.updated(FINS)
-    predictor(finned)
-    plain, fins = [], []
+    predictor(first)
+    predictor(second)
+    times = ([], [])
     for _ in range(max(1, repeat // 20)):
-        for times, p in ((plain, params), (fins, finned)):
-            times += timed_runs(lambda: predict(p, impact_speed=IMPACT_SPEED), 20, 2,
-                                clock=time.process_time)
-    return statistics.median(plain), statistics.median(fins)
+        for runs, p in zip(times, (first, second)):
+            runs += timed_runs(lambda: predict(p, impact_speed=IMPACT_SPEED), 20, 2,
+                               clock=time.process_time)
+    return statistics.median(times[0]), statistics.median(times[1])
 
 
 def bearing_friction(params, repeat: int, direct_repeat: int) -> float:
@@ -109,19 +114,14 @@ def bearing_friction(params, repeat: int, direct_repeat: int) -> float:
     Returns the relative difference of its fast and reference final depths.
     """
     other = params.updated({"model.kind": "bearing_friction"})
-    predictor(other)
-    paper_cpu, bf_cpu = [], []
-    for _ in range(max(1, repeat // 20)):
-        for times, p in ((paper_cpu, params), (bf_cpu, other)):
-            times += timed_runs(lambda: predict(p, impact_speed=IMPACT_SPEED), 20, 2,
-                                clock=time.process_time)
+    paper_s, bf_s = alternating_cpu(params, other, repeat)
     direct_s = median_time(lambda: direct_solver.solve(other, IMPACT_SPEED), direct_repeat,
                            warmup=0)
     fast = predict(other, impact_speed=IMPACT_SPEED)
     direct = direct_solver.solve(other, IMPACT_SPEED)
     rel = abs(fast.final_depth - direct.final_depth) / direct.final_depth
     paper = predict(params, impact_speed=IMPACT_SPEED)
-    bf_ms, paper_ms = (statistics.median(t) * 1e3 for t in (bf_cpu, paper_cpu))
+    bf_ms, paper_ms = bf_s * 1e3, paper_s * 1e3
     print()
     print(f"bearing_friction predict (CPU)           {bf_ms:9.3f} ms  "
           f"({bf_ms / paper_ms:.2f} x sharma2019's {paper_ms:.3f} ms)")
