@@ -137,5 +137,5 @@ def pytest_runtest_call(item):
 def params():
     """Return the bundled parameters (config/params.yaml); a module may define its own."""
     from anchor_predictor.model import load_parameters
-    from anchor_predictor.parameter_files import default_params_path
-    return load_parameters(default_params_path())
+    from .helpers import PARAMS_FILE
+    return load_parameters(PARAMS_FILE)

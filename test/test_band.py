@@ -32,11 +32,6 @@ STARTS = [dict(impact_speed=20.0), dict(impact_speed=0.0), dict(drop_height=30.0
           dict(tip_depth=20.0, speed=0.1), dict(tip_depth=3.0, speed=0.0)]
 
 
-@pytest.fixture(scope="module")
-def params():
-    return load_parameters(PARAMS_FILE)
-
-
 def varied(params, spread: dict, samples=16384, seed=0, **changes):
     return params.updated({**changes, "uncertainty.parameters": list(spread),
                            "uncertainty.cov": list(spread.values()),

@@ -56,11 +56,6 @@ def run_json(*args):
     return json.loads(proc.stdout)
 
 
-@pytest.fixture(scope="module")
-def params():
-    return load_parameters(PARAMS_FILE)
-
-
 def assert_matches(record, result, with_drop=False):
     keys = SUMMARY_KEYS | ({"drop_height_m", "time_to_impact_s"} if with_drop else set())
     assert set(record) == keys

@@ -11,23 +11,14 @@ anchor is really in: 30 m above the mudline at 5 m/s (41.73 m), not 100 m/s (109
 nor at rest (41.35 m). Over DDS: test_node_inputs_defects.py.
 """
 
-import pytest
-
-from anchor_predictor.model import load_parameters, predict
+from anchor_predictor.model import predict
 from anchor_predictor.physics.water import WaterColumn
 from anchor_predictor.tracking import Settings, Tracker
 from anchor_predictor.tracking.gates import RESEED_SAMPLES
 from anchor_predictor.tracking.health import NO_SPEED_PUBLISHER
 
-from .helpers import PARAMS_FILE
-
 NS = 1_000_000_000
 T0 = 1_700_000_000 * NS
-
-
-@pytest.fixture(scope="module")
-def params():
-    return load_parameters(PARAMS_FILE)
 
 
 class Feed:

@@ -28,16 +28,11 @@ from sensor_msgs.msg import Range
 from std_srvs.srv import Trigger
 from std_msgs.msg import String
 
-from anchor_predictor.model import load_parameters, predict
+from anchor_predictor.model import predict
 
-from .ros_harness import (LATE_DEPTH_10, PARAMS_FILE, TEST_TIMEOUT_S, NodeProcess, Side,
+from .ros_harness import (LATE_DEPTH_10, TEST_TIMEOUT_S, NodeProcess, Side,
                           claim_other_domain, open_side, run_node, values_of,
                           wait_loading_rclpy)
-
-
-@pytest.fixture(scope="module")
-def params():
-    return load_parameters(PARAMS_FILE)
 
 
 @pytest.fixture(scope="module")

@@ -15,14 +15,9 @@ from rclpy.parameter import Parameter
 
 import pytest
 
-from anchor_predictor.model import load_parameters, predict
+from anchor_predictor.model import predict
 
-from .ros_harness import PARAMS_FILE, Side, open_side, run_node
-
-
-@pytest.fixture(scope="module")
-def params():
-    return load_parameters(PARAMS_FILE)
+from .ros_harness import Side, open_side, run_node
 
 
 @pytest.fixture(scope="module")

@@ -14,17 +14,10 @@ predicts at speed 0 and says so. The pure tracker: test_input_defects.py.
 
 from __future__ import annotations
 
-import pytest
-
-from anchor_predictor.model import load_parameters, predict
+from anchor_predictor.model import predict
 from anchor_predictor.tracking.health import NO_SPEED_PUBLISHER
 
-from .ros_harness import PARAMS_FILE, NodeProcess, Side, values_of
-
-
-@pytest.fixture(scope="module")
-def params():
-    return load_parameters(PARAMS_FILE)
+from .ros_harness import NodeProcess, Side, values_of
 
 
 def _matched(side: Side) -> bool:

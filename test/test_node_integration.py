@@ -26,20 +26,15 @@ from rclpy.signals import SignalHandlerOptions
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
-from anchor_predictor.model import load_parameters, predict
+from anchor_predictor.model import predict
 from anchor_predictor.ros.rejection_log import RejectionLog, reason_key
 from anchor_predictor.ros.startup import StartupError, check_params_files
 from anchor_predictor.ros.callbacks import OUR_NAMES
-from test.ros_harness import (LATCHED, PARAMS_FILE, RELIABLE, NodeProcess, Side, open_side,
+from test.ros_harness import (LATCHED, RELIABLE, NodeProcess, Side, open_side,
                               run_node, values_of, wait_loading_rclpy)
 
 NS = "/integ"
 FRAME = "seabed"
-
-
-@pytest.fixture(scope="module")
-def params():
-    return load_parameters(PARAMS_FILE)
 
 
 @pytest.fixture(scope="module")

@@ -49,11 +49,6 @@ def run(*args):
 
 
 @pytest.fixture(scope="module")
-def params():
-    return load_parameters(PARAMS_FILE)
-
-
-@pytest.fixture(scope="module")
 def punch(params):
     return params.updated(PUNCH)
 

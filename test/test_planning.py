@@ -33,11 +33,6 @@ COMMAND = ([str(SCRIPT)] if SCRIPT.exists()
            else [sys.executable, "-m", "anchor_predictor.cli.plan"])
 
 
-@pytest.fixture(scope="module")
-def params():
-    return load_parameters(PARAMS_FILE)
-
-
 @pytest.mark.parametrize("target", [31.0, 35.0, 40.0, 50.0, 60.0])
 def test_deterministic_plan_reaches_the_target_when_predicted_forward(params, target):
     plan = plan_drop(params, target)

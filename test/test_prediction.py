@@ -28,11 +28,6 @@ REFERENCE = {
 }
 
 
-@pytest.fixture(scope="module")
-def params():
-    return load_parameters(PARAMS_FILE)
-
-
 @pytest.mark.parametrize("u0", sorted(REFERENCE))
 def test_reference_table_paper_form(params, u0):
     (depth, time, vmax), _ = REFERENCE[u0]

@@ -13,15 +13,8 @@ import numpy as np
 import pytest
 
 from anchor_predictor.physics import motion, shape, water
-from anchor_predictor.model import PredictionError, load_parameters, predict
+from anchor_predictor.model import PredictionError, predict
 from anchor_predictor.physics.water import WaterColumn
-
-from .helpers import PARAMS_FILE
-
-
-@pytest.fixture(scope="module")
-def params():
-    return load_parameters(PARAMS_FILE)
 
 
 def test_water_coefficients_from_parameters(params):

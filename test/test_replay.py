@@ -29,7 +29,6 @@ from anchor_predictor import bags
 
 from anchor_predictor import replay
 from anchor_predictor.model import predict
-from anchor_predictor.parameter_files import load_parameters
 
 from .cli_run import run_main
 
@@ -60,11 +59,6 @@ def read_all(path: Path, topics=None) -> list[tuple[bags.RawMessage, object]]:
 
 def stamp(header) -> int:
     return header.stamp.sec * 1_000_000_000 + header.stamp.nanosec
-
-
-@pytest.fixture(scope="module")
-def params():
-    return load_parameters(PARAMS_FILE)
 
 
 @pytest.fixture(scope="module")

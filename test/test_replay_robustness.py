@@ -24,14 +24,8 @@ from anchor_predictor.sim import drop as drop_simulation
 
 from anchor_predictor import replay
 from anchor_predictor.model import predict
-from anchor_predictor.parameter_files import load_parameters
 
-from .test_replay import PARAMS_FILE, SAMPLE, STORAGES, read_all, run_cli
-
-
-@pytest.fixture(scope="module")
-def params():
-    return load_parameters(PARAMS_FILE)
+from .test_replay import SAMPLE, STORAGES, read_all, run_cli
 
 
 def make_drop(params, **kwargs):
