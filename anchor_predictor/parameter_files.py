@@ -101,8 +101,8 @@ def plain_value(text: str) -> bool | int | float | str:
     return text if value is None else value
 
 
-class _RclLoader(yaml.SafeLoader):
-    """SafeLoader with rcl's value typing; mapping keys stay the text written."""
+class _RclTyping:
+    """A SafeLoader's typing as rcl's: mapping keys stay the text written."""
 
     def resolve(self, kind, value, implicit):
         if kind is yaml.ScalarNode:   # untagged: typed in construct_object
@@ -133,17 +133,38 @@ class _RclLoader(yaml.SafeLoader):
         return mapping
 
 
-_RclLoader.add_constructor("tag:yaml.org,2002:map",
-                           lambda loader, node: loader.construct_mapping(node, deep=True))
+class _RclLoader(_RclTyping, yaml.SafeLoader):
+    """PyYAML's own parser with rcl's typing: the one whose error marks we report."""
+
+
+# libyaml's parser, where PyYAML was built with it, reads a file ten times faster; on a
+# file it refuses, the pure-Python parser reads it again for the error (its marks differ:
+# libyaml puts an unclosed flow sequence on the line after it).
+_FAST_LOADERS = ([] if not getattr(yaml, "__with_libyaml__", False)
+                 else [(yaml.CSafeLoader, type("_FastRclLoader",
+                                               (_RclTyping, yaml.CSafeLoader), {}))])
+for _, _loader in _FAST_LOADERS + [(yaml.SafeLoader, _RclLoader)]:
+    _loader.add_constructor("tag:yaml.org,2002:map",
+                            lambda loader, node: loader.construct_mapping(node, deep=True))
 
 
 def load_yaml(text: str):
     """Parse the YAML text of a ROS 2 parameter file (rcl's value typing; no aliases)."""
-    for event in yaml.parse(text, Loader=yaml.SafeLoader):
+    for plain, typed in _FAST_LOADERS:
+        try:
+            return _load_with(text, plain, typed)
+        except yaml.YAMLError:
+            pass
+    return _load_with(text, yaml.SafeLoader, _RclLoader)
+
+
+def _load_with(text: str, plain, typed):
+    """Refuse aliases (parsing with ``plain``), then load ``text`` with ``typed``."""
+    for event in yaml.parse(text, Loader=plain):
         if isinstance(event, yaml.AliasEvent):
             mark = event.start_mark
             raise yaml.YAMLError(f"line {mark.line + 1}: rcl does not take YAML aliases")
-    return yaml.load(text, Loader=_RclLoader)
+    return yaml.load(text, Loader=typed)
 
 
 def yaml_problem(exc: Exception) -> tuple[int | None, str]:

@@ -14,9 +14,11 @@ import json
 import math
 
 import pytest
+import yaml
 
 from anchor_predictor.cli import calibrate as calibrate_cli
 from anchor_predictor.cli import plan as plan_cli
+from anchor_predictor import parameter_files
 from anchor_predictor.cli import predict as predict_cli
 from anchor_predictor.model import load_parameters, plan_drop, predict
 from anchor_predictor.parameter_files import (document_sections, merge_sections,
@@ -27,7 +29,7 @@ from anchor_predictor.ros.startup import StartupError, check_params_files
 from anchor_predictor.tracking import load_config
 from anchor_predictor.tracking.settings import FRAME_ID_NAME, SETTING_SPECS_BY_NAME
 
-from .helpers import PARAMS_FILE
+from .helpers import PARAMS_FILE, REPO
 from .parameter_file_forms import FORMS, REFUSED, same
 
 
@@ -54,6 +56,33 @@ def test_each_form_gives_the_node_what_rcl_gives_it(form):
 ])
 def test_wildcards_stand_for_whole_names(name, full_name, matches):
     assert section_matches(name, full_name) is matches
+
+
+YAML_FILES = sorted((REPO / "config").rglob("*.yaml")) + sorted((REPO / "data").rglob("*.yaml"))
+
+
+@pytest.mark.parametrize("text", [t for form in sorted(FORMS) for t in FORMS[form][0]]
+                         + [p.read_text() for p in YAML_FILES]
+                         + ["/**:\n  ros__parameters: {a: [1, 2", "a: |\n  0x10\nb: !!str 1\n"])
+def test_libyaml_reads_every_file_as_the_python_parser(text):
+    """
+    Check the fast (libyaml) reading against PyYAML's own parser, value and type.
+
+    On every form of the table, every bundled file and two odd ones: the same
+    parameters, or the same error (a refused file is read again by the pure-Python
+    parser, whose line numbers the messages give).
+    """
+    assert yaml.__with_libyaml__ and parameter_files._FAST_LOADERS  # else nothing is held
+
+    def outcome(load):
+        try:
+            return repr(load(text))
+        except yaml.YAMLError as exc:
+            return f"{type(exc).__name__}: {exc}"
+
+    python = outcome(lambda t: parameter_files._load_with(t, yaml.SafeLoader,
+                                                          parameter_files._RclLoader))
+    assert outcome(parameter_files.load_yaml) == python
 
 
 def test_rcl_typing_of_plain_values():
