@@ -358,6 +358,7 @@ def test_no_band_topics_without_varied_parameters(replayed):
 
 
 def test_mcap_output_is_read_by_mcap_ros2_support(replayed):
+    from mcap.reader import make_reader
     from mcap_ros2.reader import read_ros2_messages
 
     compared = ("/profile", "/final_depth", "/impact_speed")
@@ -365,8 +366,12 @@ def test_mcap_output_is_read_by_mcap_ros2_support(replayed):
         ours = [(m.topic, m.timestamp, bags.deserialize(m) if m.topic in compared else None)
                 for m in reader.messages()]
     files = list(replayed["mcap"].glob("*.mcap"))
+    with open(files[0], "rb") as stream:   # every message listed, none decoded
+        listed = [(c.topic, m.log_time) for _, c, m in make_reader(stream).iter_messages()]
+    assert listed == [(t, n) for t, n, _ in ours]
     theirs = [(m.channel.topic, m.log_time_ns, m.ros_msg)
-              for m in read_ros2_messages(str(files[0]))]
+              for m in read_ros2_messages(str(files[0]), topics=compared)]
+    ours = [m for m in ours if m[0] in compared]
     assert [(t, n) for t, n, _ in theirs] == [(t, n) for t, n, _ in ours]
     for (topic, _, a), (_, _, b) in zip(theirs, ours):
         if topic == "/profile":
