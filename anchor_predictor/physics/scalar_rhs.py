@@ -15,8 +15,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numpy as np
-
 
 def per_interval(c, column):
     """
@@ -71,7 +69,6 @@ def acceleration(tab: ScalarTables):
     u_ref = tab.reference_speed
     inv_u_ref = 1.0 / u_ref
     sqrt, log = math.sqrt, (math.log if tab.rate_law == "ln" else math.log10)
-    float64 = np.float64
     fins = None if tab.fins is None else tab.fins.scalar_force()
     if fins is not None:
         tot0, tot1 = _with_fins(fins, tab, tot0, tot1)
@@ -85,11 +82,7 @@ def acceleration(tab: ScalarTables):
                     i = panels - 1
                 w = s - i * ds
                 p0, p1, p2, p3 = lith[i]
-                # Horner on floats (numpy scalars cost several times more), but du/dt
-                # returned as the numpy scalar it has always been here: the step
-                # control's x ** 2 is a product on it and pow on a float, which differ
-                # in the last bit now and then.
-                a = float64(((p0 * w + p1) * w + p2) * w + p3)
+                a = ((p0 * w + p1) * w + p2) * w + p3
                 p0, p1, p2, p3 = inertia[i]
                 b = ((p0 * w + p1) * w + p2) * w + p3
                 p0, p1, p2, p3 = total[i]
