@@ -18,7 +18,7 @@ import yaml
 
 from anchor_predictor.cli import calibrate as calibrate_cli
 from anchor_predictor.cli import plan as plan_cli
-from anchor_predictor import parameter_files
+from anchor_predictor import rcl_yaml
 from anchor_predictor.cli import predict as predict_cli
 from anchor_predictor.model import load_parameters, plan_drop, predict
 from anchor_predictor.parameter_files import (document_sections, merge_sections,
@@ -72,7 +72,7 @@ def test_libyaml_reads_every_file_as_the_python_parser(text):
     parameters, or the same error (a refused file is read again by the pure-Python
     parser, whose line numbers the messages give).
     """
-    assert yaml.__with_libyaml__ and parameter_files._FAST_LOADERS  # else nothing is held
+    assert yaml.__with_libyaml__ and rcl_yaml._FAST_LOADERS  # else nothing is held
 
     def outcome(load):
         try:
@@ -80,9 +80,8 @@ def test_libyaml_reads_every_file_as_the_python_parser(text):
         except yaml.YAMLError as exc:
             return f"{type(exc).__name__}: {exc}"
 
-    python = outcome(lambda t: parameter_files._load_with(t, yaml.SafeLoader,
-                                                          parameter_files._RclLoader))
-    assert outcome(parameter_files.load_yaml) == python
+    python = outcome(lambda t: rcl_yaml._load_with(t, yaml.SafeLoader, rcl_yaml._RclLoader))
+    assert outcome(rcl_yaml.load_yaml) == python
 
 
 def test_rcl_typing_of_plain_values():
