@@ -1,0 +1,195 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+``anchor-predict``'s outputs of a case: the JSON record, the CSV rows, the readable summary.
+
+Units in the keys and headers (``name_unit``); the keys are listed in ``anchor-predict
+--help``.
+"""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+
+from anchor_predictor.physics.embedment import embedment_record
+from anchor_predictor.physics.parameters import Parameters, has_profile
+from anchor_predictor.physics.prediction import Prediction
+
+# Profile columns: JSON key (also the CSV header: name_unit), Profile attribute.
+PROFILE_COLUMNS = (
+    ("time_s", "time"),
+    ("depth_m", "depth"),
+    ("speed_m_s", "speed"),
+    ("deceleration_m_s2", "deceleration"),
+    ("normal_force_n", "normal_force"),
+    ("shear_force_n", "shear_force"),
+)
+TABLE_ROWS = 10
+
+
+def case_record(kind: str, value: float, result: Prediction, params: Parameters) -> dict:
+    """Return the JSON object of one case (see the --help epilog for the keys)."""
+    record: dict = {}
+    if kind == "drop_height":
+        record["drop_height_m"] = float(value)
+        record["time_to_impact_s"] = float(result.time_to_impact)
+    record.update({
+        "impact_speed_m_s": float(result.impact_speed),
+        "final_depth_m": float(result.final_depth),
+        "time_to_rest_s": float(result.time_to_rest),
+        "max_speed_m_s": float(result.max_speed),
+        "depth_at_max_speed_m": float(result.depth_at_max_speed),
+        "beyond_profile": bool(result.beyond_profile),
+    })
+    # Of the final state; padeye_depth_m is null without anchor.padeye_offset.
+    record.update(embedment_record(params, float(result.final_depth)))
+    profile = {key: getattr(result.profile, attr).astype(float).tolist()
+               for key, attr in PROFILE_COLUMNS}
+    if kind == "drop_height":
+        profile["phase"] = [str(p) for p in result.profile.phase]
+    record["profile"] = profile
+    return record
+
+
+def write_csv(path: Path, kind: str, values: Sequence[float],
+              results: Sequence[Prediction], params: Parameters) -> None:
+    """Write all profiles to one CSV, one row per profile sample, the case in the first column."""
+    case_column = "impact_speed_m_s" if kind == "impact_speed" else "drop_height_m"
+    header = [case_column] + [key for key, _ in PROFILE_COLUMNS]
+    if kind == "drop_height":
+        header.append("phase")
+    header += ["beyond_profile", "top_depth_m", "padeye_depth_m"]
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "w", newline="", encoding="utf-8") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(header)
+        for value, result in zip(values, results):
+            # The final state's, on every row of the case; padeye empty without an offset.
+            final = [_cell(v) for v in embedment_record(
+                params, float(result.final_depth)).values()]
+            columns = [getattr(result.profile, attr) for _, attr in PROFILE_COLUMNS]
+            for i in range(len(result.profile.time)):
+                row = [repr(float(value))] + [repr(float(c[i])) for c in columns]
+                if kind == "drop_height":
+                    row.append(str(result.profile.phase[i]))
+                row.append(str(bool(result.beyond_profile)).lower())
+                writer.writerow(row + final)
+
+
+def _cell(value: float | None) -> str:
+    return "" if value is None else repr(float(value))
+
+
+def _nearest(t: np.ndarray, targets: np.ndarray, offset: int) -> set[int]:
+    return {offset + int(np.argmin(np.abs(t - x))) for x in targets}
+
+
+def _table_rows(result: Prediction) -> list[int]:
+    """
+    About TABLE_ROWS sample indices, evenly spaced in time within each phase.
+
+    The soil phase is what the table is for, so a fall gets only a few rows (its start
+    included) and the soil phase keeps most of them, its impact and rest instants
+    included, however long the fall took.
+    """
+    pr = result.profile
+    soil = np.flatnonzero(pr.phase == "soil")
+    first = int(soil[0])
+    rows: set[int] = set()
+    soil_rows = TABLE_ROWS
+    if first > 0:
+        water_rows = 3
+        soil_rows = TABLE_ROWS + 1 - water_rows
+        t_w = pr.time[:first]
+        rows |= _nearest(t_w, np.linspace(t_w[0], result.time_to_impact, water_rows,
+                                          endpoint=False), 0)
+    t_s = pr.time[first:]
+    rows |= _nearest(t_s, np.linspace(t_s[0], t_s[-1], soil_rows), first)
+    return sorted(rows)
+
+
+def summary_header(params: Parameters, params_path: Path) -> str:
+    p = params
+    if has_profile(p):
+        density = ("density profile" if p.soil_profile_density
+                   else f"density {p.soil_density:g} kg/m^3")
+        clay = (f"site profile of {len(p.soil_profile_depth)} points to "
+                f"{p.soil_profile_depth[-1]:g} m (s_u {min(p.soil_profile_strength):g} to "
+                f"{max(p.soil_profile_strength):g} Pa), {density}")
+    else:
+        clay = (f"density {p.soil_density:g} kg/m^3, strength gradient "
+                f"{p.soil_strength_gradient:g} Pa/m, mudline strength "
+                f"{p.soil_mudline_strength:g} Pa")
+    scale = (f", strength scale {p.soil_strength_scale:g}"
+             if p.soil_strength_scale != 1.0 else "")
+    return (f"Parameters: {params_path}\n"
+            f"  anchor: mass {p.anchor_mass:g} kg, radius {p.anchor_radius:g} m, "
+            f"length {p.anchor_length:g} m\n"
+            f"  clay:   {clay}{scale}, adhesion {p.soil_adhesion_factor:g}, "
+            f"rate parameter {p.soil_rate_parameter:g}\n"
+            f"  {_model_line(p)}")
+
+
+def _model_line(p: Parameters) -> str:
+    """Return the header's model line: the paper's surface form, or the other model (C15)."""
+    if p.model_kind == "bearing_friction":
+        return (f"model: bearing_friction, tip bearing factor {p.model_tip_bearing_factor:g}, "
+                f"soil drag coefficient {p.model_soil_drag_coefficient:g}")
+    return f"traction integral: {p.model_traction_integral}"
+
+
+def _embedment_lines(params: Parameters, final_depth: float) -> list[str]:
+    """Return the text lines of the top's (with anchor.padeye_offset, the padeye's) final depth."""
+    depths = embedment_record(params, final_depth)
+    lines = [f"  top depth           {depths['top_depth_m']:9.3f} m "
+             f"(tip depth - length {params.anchor_length:g} m)"]
+    if depths["padeye_depth_m"] is not None:
+        lines.append(f"  padeye depth        {depths['padeye_depth_m']:9.3f} m "
+                     f"(tip depth - padeye offset {params.anchor_padeye_offset:g} m)")
+    return lines
+
+
+def format_case(kind: str, value: float, start_speed: float | None,
+                result: Prediction, params: Parameters, extrapolation: str = "") -> str:
+    """
+    Readable summary and short profile table of one case.
+
+    ``extrapolation`` (profile.held_tail_note) is added to the beyond_profile warning.
+    """
+    lines = []
+    if kind == "impact_speed":
+        lines.append(f"Impact at the mudline at {value:g} m/s")
+        lines.append(f"  impact speed        {result.impact_speed:9.3f} m/s")
+        since = "since impact"
+    else:
+        released = ("at rest" if not start_speed
+                    else f"moving down at {start_speed:g} m/s")
+        lines.append(f"Drop from {value:g} m above the mudline, released {released}")
+        lines.append(f"  time to impact      {result.time_to_impact:9.3f} s")
+        lines.append(f"  impact speed        {result.impact_speed:9.3f} m/s")
+        since = "since release"
+    lines.append(f"  final tip depth     {result.final_depth:9.3f} m below the mudline")
+    if result.beyond_profile:
+        lines.append("  WARNING: the final depth is below the last point of the site profile;"
+                     " the strength there is extrapolated"
+                     + (f": {extrapolation}" if extrapolation else ""))
+    lines += _embedment_lines(params, result.final_depth)
+    lines.append(f"  time to rest        {result.time_to_rest:9.3f} s ({since})")
+    lines.append(f"  max speed           {result.max_speed:9.3f} m/s at tip depth "
+                 f"{result.depth_at_max_speed:.3f} m")
+    pr = result.profile
+    with_phase = bool(np.any(pr.phase == "water"))
+    head = (f"  {'time s':>8} {'depth m':>9} {'speed m/s':>10} {'decel m/s^2':>12} "
+            f"{'normal kN':>10} {'shear kN':>10}")
+    lines.append("  profile:")
+    lines.append(head + ("  phase" if with_phase else ""))
+    for i in _table_rows(result):
+        row = (f"  {pr.time[i]:8.3f} {pr.depth[i]:9.3f} {pr.speed[i]:10.3f} "
+               f"{pr.deceleration[i]:12.3f} {pr.normal_force[i] / 1e3:10.1f} "
+               f"{pr.shear_force[i] / 1e3:10.1f}")
+        lines.append(row + (f"  {pr.phase[i]}" if with_phase else ""))
+    return "\n".join(lines)
