@@ -64,3 +64,18 @@ def finite(kind: str, what: str, value: Any, unit: str) -> float:
     except ValueError:
         raise InputRejected(kind, f"{what} = {float(value)!r} {unit}: must be finite") \
             from None
+
+
+def vertical_speed(vz: Any, upward_tolerance: float) -> float:
+    """
+    Return ``twist.linear.z`` (m/s, z up, REP 103) as a finite float.
+
+    InputRejected unless finite and at most ``upward_tolerance`` (m/s) upward: heave of
+    a hanging anchor within it is taken as at rest by the caller.
+    """
+    value = finite(SPEED, "twist.linear.z", vz, "m/s")
+    if value > upward_tolerance:
+        raise InputRejected(SPEED, f"twist.linear.z = {value!r} m/s: upward "
+                                   f"faster than node.upward_speed_tolerance "
+                                   f"= {upward_tolerance:g} m/s (z is up, REP 103)")
+    return value

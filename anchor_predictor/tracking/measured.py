@@ -20,8 +20,9 @@ from anchor_predictor.physics.parameters import Parameters
 from anchor_predictor.stamps import NS_PER_S
 
 from .dead_reckoning import DeadReckoning
-from .gates import Gates, Reseed
-from .inputs import Sample
+from .gates import GapLimits, Gates, Reseed, gap_limits
+from .health import Snapshot
+from .inputs import HEIGHT, Sample
 from .pairing import PAIRED, WAITING, PairingWait, not_paired_message, pair_speed
 from .requests import Request
 from .rest import RestDetector
@@ -168,6 +169,36 @@ class Measured:
                      sample.stamp_ns, height, sample, tip_depth=depth,
                      source="dead reckoning")
 
+    def pass_gates(self, kind: str, stamp_ns: int, value: float, params: Parameters,
+                   settings: Settings) -> None:
+        """
+        Pass a height or speed sample through the plausibility gates (.gates).
+
+        Raises InputRejected when they refuse it; the gates take it as their reference
+        otherwise. A speed after a gap is held to the physical limits of the medium the
+        tip can be in (:meth:`_gap_limits`).
+        """
+        gates = self.gates
+        if kind == HEIGHT:
+            gates.check_height(stamp_ns, value, settings)
+            gates.accept_height(stamp_ns, value)
+            return
+        gates.check_speed(stamp_ns, value, settings,
+                          lambda ref_vz: self._gap_limits(ref_vz, stamp_ns, params, settings))
+        gates.accept_speed(stamp_ns, value)
+
+    def _gap_limits(self, ref_vz: float, stamp_ns: int, params: Parameters,
+                    settings: Settings) -> GapLimits:
+        """Return the speed's physical limits over a gap (.gates), soil or water."""
+        limits = gap_limits(params, ref_vz, True, settings)
+        if self.height is not None and not self.dr.in_soil:
+            t = max(stamp_ns - self.height.stamp_ns, 0) / NS_PER_S
+            # At most this far can the tip have fallen since the height was measured.
+            reach = (max(-ref_vz, 0.0) + limits.gain * t) * t
+            if reach < self.height.value:
+                limits = gap_limits(params, ref_vz, False, settings)
+        return limits
+
     def reseeded(self, reseed: Reseed, input_timeout: float) -> None:
         """
         Drop the speed gate's outlier reference and take the samples that agreed (.gates).
@@ -185,3 +216,15 @@ class Measured:
         if self.pair_wait.expired(now_ns, max_skew):
             self.pair_wait.clear()
             self.problem = not_paired_message(max_skew)
+
+    def snapshot(self, now_ns: int | None, requests_coalesced: int,
+                 settings: Settings) -> Snapshot:
+        """Return what the status shows of this state at node time ``now_ns``, frozen."""
+        self.expire_pair_wait(now_ns, settings.max_skew)
+        rest = self.rest
+        return Snapshot(
+            now_ns, self.newest_stamp_ns, self.height is not None, self.problem,
+            rest.at_rest, rest.depth if rest.at_rest else None,
+            rest.sample.stamp_ns if rest.at_rest else None,
+            tuple(self.gates.refused.items()), requests_coalesced, settings.input_timeout,
+            self.gates.reseeds, self.gates.last_reseed, self.speed_source)

@@ -9,23 +9,12 @@ heights and speeds as floats, soil updates as text. The tracker validates every 
 pairs height with speed, notices backward time jumps, keeps the one newest prediction
 request (counting the ones it supersedes) and reports health.
 
-Rules (also in docs/ros_interface.md, "Input rules"):
-
-* a prediction needs a drop height; the newest accepted height is paired with the
-  accepted speed sample whose stamp is nearest to the height's, if the two stamps are
-  at most ``node.max_skew`` apart; a height may wait briefly for a speed sample at or
-  after its stamp, without a warning; otherwise there is no new prediction (WARN) until
-  a pair exists (rules in :mod:`.pairing`);
-* before any speed has arrived (since start or the last reset) the first height waits
-  for its speed sample like every later one when a speed publisher exists
-  (:meth:`Tracker.speed_source`); with none the anchor is taken to hang at rest:
-  speed 0 (the status says so);
-* the request is stamped with the newer of the two stamps ("newest measurement used");
-* stamps and the node clock (stale, future, time jumps): rules in :mod:`.timing`.
-
-Dead reckoning below the mudline: rules in :mod:`.dead_reckoning`; plausibility gates
-in :mod:`.gates`; altimeter readings (REP 117) in :mod:`.altimeter`; rest after the
-penetration in :mod:`.rest`.
+The rules, each in the module that applies it (and in docs/ros_interface.md, "Input
+rules"): pairing a height with a speed, or speed 0 for a hanging anchor without a speed
+publisher (:mod:`.pairing`); stamps, the node clock and time jumps (:mod:`.timing`);
+plausibility gates (:mod:`.gates`); altimeter readings, REP 117 (:mod:`.altimeter`);
+dead reckoning below the mudline (:mod:`.dead_reckoning`); rest after the penetration
+(:mod:`.rest`). A request is stamped with the newest measurement it uses.
 
 Heights are of the anchor tip above the mudline (m, >= 0). Vertical velocity is z up
 (REP 103), so a falling anchor has negative ``vz``; the model's speed is downward,
@@ -59,13 +48,12 @@ from typing import Any, Mapping
 
 from anchor_predictor.physics.parameters import Parameters
 from anchor_predictor.physics.prediction import Prediction, PredictionError
-from anchor_predictor.stamps import NS_PER_S
 
 from . import parameter_updates
 from .altimeter import read_range
-from .gates import GapLimits, gap_limits
-from .health import Health, Snapshot
-from .inputs import HEIGHT, PARAMETER, SOIL, SPEED, InputRejected, Outcome, Sample, finite
+from .health import Health
+from .inputs import (HEIGHT, PARAMETER, SOIL, SPEED, InputRejected, Outcome, Sample,
+                     vertical_speed)
 from .latest_slot import LatestSlot
 from .measured import Measured
 from .requests import Request, Result, timed_prediction
@@ -172,12 +160,7 @@ class Tracker:
         with self._lock:
             reset = self._clock_locked(now_ns)
             try:
-                value = finite(SPEED, "twist.linear.z", vz, "m/s")
-                tolerance = self.settings.upward_speed_tolerance
-                if value > tolerance:
-                    raise InputRejected(SPEED, f"twist.linear.z = {value!r} m/s: upward "
-                                               f"faster than node.upward_speed_tolerance "
-                                               f"= {tolerance:g} m/s (z is up, REP 103)")
+                value = vertical_speed(vz, self.settings.upward_speed_tolerance)
                 reset = self._check_time_locked(SPEED, stamp_ns, now_ns) or reset
             except InputRejected as exc:
                 return self._reject_locked(exc, now_ns, reset)
@@ -334,17 +317,8 @@ class Tracker:
 
     def status(self, now_ns: int | None = None, values: bool = True) -> Status:
         """Level, message and key values at node time ``now_ns`` (``values``: Health.status)."""
-        m = self.measured
         with self._lock:
-            m.expire_pair_wait(now_ns, self.settings.max_skew)
-            rest = m.rest
-            snapshot = Snapshot(
-                now_ns, m.newest_stamp_ns, m.height is not None, m.problem, rest.at_rest,
-                rest.depth if rest.at_rest else None,
-                rest.sample.stamp_ns if rest.at_rest else None,
-                tuple(m.gates.refused.items()), self._slot.coalesced,
-                self.settings.input_timeout, m.gates.reseeds, m.gates.last_reseed,
-                m.speed_source)
+            snapshot = self.measured.snapshot(now_ns, self._slot.coalesced, self.settings)
             return self.health.status(snapshot, values)
 
     # -- internals (lock held) -----------------------------------------------------
@@ -366,29 +340,11 @@ class Tracker:
             self.health.ignored_out_of_order()
             return Outcome(False, kind, f"older than the newest {kind}: ignored",
                            reset=reset, ignored=True)
-        gates = self.measured.gates
-        check, accept = ((gates.check_height, gates.accept_height) if kind == HEIGHT
-                         else (gates.check_speed, gates.accept_speed))
-        after_gap = (() if kind == HEIGHT else
-                     (lambda ref_vz: self._gap_limits_locked(ref_vz, stamp_ns),))
         try:
-            check(stamp_ns, value, self.settings, *after_gap)
+            self.measured.pass_gates(kind, stamp_ns, value, self.params, self.settings)
         except InputRejected as exc:
             return self._reject_locked(exc, now_ns, reset)
-        accept(stamp_ns, value)
         return None
-
-    def _gap_limits_locked(self, ref_vz: float, stamp_ns: int) -> GapLimits:
-        """Return the speed's physical limits over a gap (.gates), soil or water."""
-        height, dr = self.measured.height, self.measured.dr
-        limits = gap_limits(self.params, ref_vz, True, self.settings)
-        if height is not None and not dr.in_soil:
-            t = max(stamp_ns - height.stamp_ns, 0) / NS_PER_S
-            # At most this far can the tip have fallen since the height was measured.
-            reach = (max(-ref_vz, 0.0) + limits.gain * t) * t
-            if reach < height.value:
-                limits = gap_limits(self.params, ref_vz, False, self.settings)
-        return limits
 
     def _accepted_locked(self, kind: str, stamp_ns: int) -> None:
         self.health.accepted(kind)
