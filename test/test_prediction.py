@@ -15,6 +15,7 @@ from scipy.integrate import solve_ivp
 
 from anchor_predictor.physics import motion
 from anchor_predictor.model import PredictionError, load_parameters, predict
+from anchor_predictor.physics.models import soil_model
 from anchor_predictor.physics.resistance import PenetrationResistance
 
 from .helpers import PARAMS_FILE
@@ -184,6 +185,27 @@ def test_solver_matches_scipy_solve_ivp_on_the_same_right_hand_side(params):
         d_ref, u_ref = ref.sol(r.time)
         assert np.allclose(r.depth, d_ref, rtol=0, atol=1e-4)
         assert np.allclose(r.speed, u_ref, rtol=0, atol=1e-4)
+
+
+@pytest.mark.parametrize("scenario", [None, "finned_dpa.yaml", "layered_site.yaml"])
+@pytest.mark.parametrize("kind", ["sharma2019", "bearing_friction"])
+def test_the_scalar_right_hand_side_is_plain_floats_everywhere(params, scenario, kind):
+    """
+    Check that du/dt is a Python float in every range of depth and speed.
+
+    At the mudline, entering, on a site profile's range and beyond, below and above the
+    rate law's threshold: a numpy scalar here would make every DOPRI step's arithmetic
+    numpy-scalar arithmetic (twice the cost of a step, with the same numbers).
+    """
+    base = params if scenario is None else load_parameters(
+        PARAMS_FILE.parent / "scenarios" / scenario)
+    p = base.updated({"model.kind": kind})
+    acc = soil_model(p).resistance(p).scalar_acceleration()
+    depths = [0.0, 1e-3, 0.5 * base.anchor_length, base.anchor_length,
+              base.anchor_length + 2.0, 3.0 * base.anchor_length, 200.0]
+    for d in depths:
+        for u in (0.0, 0.05, 1.0, 20.0):
+            assert type(acc(d, u)) is float, (d, u, type(acc(d, u)))
 
 
 def test_dopri_solves_a_linear_oscillator_exactly():
