@@ -110,19 +110,23 @@ class _RclLoader(_RclTyping, yaml.SafeLoader):
 # libyaml's parser, where PyYAML was built with it, reads a file ten times faster; on a
 # file it refuses, the pure-Python parser reads it again for the error (its marks differ:
 # libyaml puts an unclosed flow sequence on the line after it).
-_FAST_LOADERS = ([] if not getattr(yaml, "__with_libyaml__", False)
-                 else [(yaml.CSafeLoader, type("_FastRclLoader",
-                                               (_RclTyping, yaml.CSafeLoader), {}))])
-for _, _loader in _FAST_LOADERS + [(yaml.SafeLoader, _RclLoader)]:
-    _loader.add_constructor("tag:yaml.org,2002:map",
-                            lambda loader, node: loader.construct_mapping(node, deep=True))
+_FAST = None
+if getattr(yaml, "__with_libyaml__", False):
+    class _FastRclLoader(_RclTyping, yaml.CSafeLoader):
+        """libyaml's parser with rcl's typing."""
+
+    _FAST = (yaml.CSafeLoader, _FastRclLoader)
+    _FastRclLoader.add_constructor("tag:yaml.org,2002:map",
+                                   lambda loader, node: loader.construct_mapping(node, True))
+_RclLoader.add_constructor("tag:yaml.org,2002:map",
+                           lambda loader, node: loader.construct_mapping(node, deep=True))
 
 
 def load_yaml(text: str):
     """Parse the YAML text of a ROS 2 parameter file (rcl's value typing; no aliases)."""
-    for plain, typed in _FAST_LOADERS:
+    if _FAST is not None:
         try:
-            return _load_with(text, plain, typed)
+            return _load_with(text, *_FAST)
         except yaml.YAMLError:
             pass
     return _load_with(text, yaml.SafeLoader, _RclLoader)

@@ -72,7 +72,7 @@ def test_libyaml_reads_every_file_as_the_python_parser(text):
     parameters, or the same error (a refused file is read again by the pure-Python
     parser, whose line numbers the messages give).
     """
-    assert yaml.__with_libyaml__ and rcl_yaml._FAST_LOADERS  # else nothing is held
+    assert yaml.__with_libyaml__ and rcl_yaml._FAST is not None  # else nothing is held
 
     def outcome(load):
         try:

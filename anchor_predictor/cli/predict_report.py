@@ -113,6 +113,7 @@ def _table_rows(result: Prediction) -> list[int]:
 
 
 def summary_header(params: Parameters, params_path: Path) -> str:
+    """Return the summary's head: the parameter file, the anchor, the clay and the model."""
     p = params
     if has_profile(p):
         density = ("density profile" if p.soil_profile_density
