@@ -203,6 +203,34 @@ def test_record_from_a_field_bag_matches_its_truth(site, truth):
     assert np.all(np.diff(record.soil_time) > 0) and record.reckon_start < record.soil_time[0]
 
 
+@pytest.mark.parametrize("drop", ["drop1", "drop3"])
+def test_a_record_is_the_one_of_the_replay_that_predicts(drop):
+    """
+    Check that the record, taken from a replay that predicts nothing, is that of one that does.
+
+    The tracker's accepted inputs, resets and dead reckoning do not depend on its
+    predictions: every field of the record is the same, array for array, on the site
+    file with its uncertainty.* (whose bands the predicting replay also computes).
+    """
+    from dataclasses import fields
+
+    from anchor_predictor.calibration.records import record_from_run
+    from anchor_predictor.replay import replay
+
+    bag, site = FIELD / drop, load_parameters(FIELD / "site.yaml")
+    assert site.uncertainty_parameters
+    full = replay(bag, site)
+    assert full.predictions and full.bands
+    quick = replay(bag, site, predictions=False)
+    assert not quick.records and not quick.bands
+    assert (quick.heights, quick.speeds, quick.resets) == (full.heights, full.speeds,
+                                                           full.resets)
+    expected, record = record_from_run(full, drop, 41.0), record_from_bag(bag, site, None, 41.0)
+    for f in fields(expected):
+        a, b = getattr(expected, f.name), getattr(record, f.name)
+        assert np.array_equal(a, b) if isinstance(a, np.ndarray) else a == b, f.name
+
+
 def test_noise_free_recordings_recover_truth_to_1_percent(site, truth, tmp_path):
     """
     Recover the truth to 1 % from noise-free recordings.

@@ -176,7 +176,7 @@ def record_from_run(run, name: str, final_depth: float | None = None,
     The run is a :class:`~anchor_predictor.replay.ReplayRun`; the record holds its accepted heights
     and speeds, and the tracker's dead reckoning in the soil.
     """
-    from anchor_predictor.replay import soil_series  # replay layer, no rclpy
+    from anchor_predictor.replay import measured_soil  # replay layer, no rclpy
 
     if len(run.speeds) < 2 or not run.heights:
         raise RecordError(f"{name}: the tracker accepted {len(run.heights)} heights and "
@@ -195,7 +195,7 @@ def record_from_run(run, name: str, final_depth: float | None = None,
         (heights < release_height - WATER_SKIP)
     # The speed at each height's instant, interpolated in the accepted speeds.
     water_speed = np.interp(h_stamps[falling].astype(float), v_stamps.astype(float), down)
-    series = soil_series(run)
+    series = measured_soil(run)
     soil_depth = soil_speed = soil_time = np.empty(0)
     impact = impact_time = reckon_start = None
     if series is not None:
@@ -228,12 +228,9 @@ def record_from_bag(bag: str | Path, params: Parameters, settings=None,
     from anchor_predictor.replay import ReplayError, replay
     from anchor_predictor.bags import BagError
 
-    # The records need the tracker's states only: no band (the site's uncertainty.*).
-    if params.uncertainty_parameters:
-        params = params.updated({"uncertainty.parameters": [], "uncertainty.cov": [],
-                                 "uncertainty.correlation": []})
     try:
-        run = replay(bag, params, settings)
+        # A record needs the tracker's states only: no prediction (nor band) from them.
+        run = replay(bag, params, settings, predictions=False)
     except (BagError, ReplayError) as exc:
         raise RecordError(f"{bag}: {exc}") from None
     if run.broken:

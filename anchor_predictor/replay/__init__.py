@@ -16,9 +16,10 @@ from .offline import INPUT_KINDS, Problem, Record, ReplayError, ReplayRun, parse
 from .output_bag import (OUTPUT_QOS, OUTPUT_TYPES, OutputBag, diagnostics_cdr, float64_cdr,
                          path_cdr, profile_cdr)
 from .report import PREDICTION_COLUMNS, print_summary, write_csv
-from .soil_series import SoilSeries, soil_series
+from .soil_series import MeasuredSoil, SoilSeries, measured_soil, soil_series
 
-__all__ = ["INPUT_KINDS", "OUTPUT_QOS", "OUTPUT_TYPES", "OutputBag", "PREDICTION_COLUMNS",
-           "Problem", "Record", "ReplayError", "ReplayRun", "SoilSeries", "diagnostics_cdr",
-           "float64_cdr", "load_config", "main", "parse_remaps", "path_cdr",
-           "print_summary", "profile_cdr", "replay", "soil_series", "write_csv"]
+__all__ = ["INPUT_KINDS", "MeasuredSoil", "OUTPUT_QOS", "OUTPUT_TYPES", "OutputBag",
+           "PREDICTION_COLUMNS", "Problem", "Record", "ReplayError", "ReplayRun", "SoilSeries",
+           "diagnostics_cdr", "float64_cdr", "load_config", "main", "measured_soil",
+           "parse_remaps", "path_cdr", "print_summary", "profile_cdr", "replay",
+           "soil_series", "write_csv"]

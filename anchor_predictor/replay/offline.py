@@ -187,14 +187,17 @@ def _feed(tracker: Tracker, kind: str, msg, now_ns: int) -> Outcome:
 
 
 def replay(bag: str | Path | BagReader, params: Parameters, settings: Settings | None = None,
-           remaps: dict[str, str] | None = None, sink: OutputBag | None = None) -> ReplayRun:
+           remaps: dict[str, str] | None = None, sink: OutputBag | None = None,
+           predictions: bool = True) -> ReplayRun:
     """
     Replay a bag offline through the node's tracker.
 
     ``bag`` is a path, or a bag already open (the caller closes it). Outputs go to
     ``sink`` (None: only the returned :class:`ReplayRun`). Raises BagError for an
     unreadable bag and ReplayError for a bag without drop heights; a bag that breaks off
-    partway ends the replay there with ``run.broken`` set.
+    partway ends the replay there with ``run.broken`` set. ``predictions=False`` tracks
+    the inputs without predicting from them (``run.records`` stays empty): what a
+    calibration record takes.
     """
     remaps = remaps or {}
     opened = contextlib.nullcontext(bag) if isinstance(bag, BagReader) else BagReader(bag)
@@ -230,6 +233,9 @@ def replay(bag: str | Path | BagReader, params: Parameters, settings: Settings |
                     run.resets.append(Problem(raw.where, now, outcome.reset))
                 _note(run, raw, kind, msg, outcome)
                 diagnostics.publish(now)
+                if not predictions:
+                    tracker.take(timeout=0)     # the state is tracked, not predicted
+                    continue
                 done = tracker.run_pending()
                 if done is None:
                     continue

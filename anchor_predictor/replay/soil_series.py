@@ -41,8 +41,23 @@ class SoilSeries:
     mudline_speed_m_s: float          # measured, interpolated where the depth is 0
 
 
-def soil_series(run: ReplayRun) -> SoilSeries | None:
-    """Return the measured speed after impact, or None when the recording holds none."""
+@dataclass(frozen=True)
+class MeasuredSoil:
+    """The measured half of a :class:`SoilSeries` (its fields of the same names)."""
+
+    time_s: np.ndarray
+    depth_m: np.ndarray
+    measured_speed_m_s: np.ndarray
+    mudline_speed_m_s: float
+
+
+def measured_soil(run: ReplayRun) -> MeasuredSoil | None:
+    """
+    Return the measured speed after impact against dead-reckoned depth, or None.
+
+    None when the recording holds none. No prediction needed: what a calibration record
+    takes from a replay that predicted nothing.
+    """
     above = [(s, h) for s, h in run.heights if h > 0.0]
     if not above or len(run.speeds) < 2:
         return None
@@ -66,6 +81,18 @@ def soil_series(run: ReplayRun) -> SoilSeries | None:
     last = first + (stopped[0] if stopped.size else u.size - first - 1)
     if last - first < 1:
         return None
+    sel = slice(first, last + 1)
+    # The depth grows with time until rest, so it can be interpolated in.
+    at_mudline = float(np.interp(0.0, depth[: first + 1], u[: first + 1])) if first else \
+        float(u[first])
+    return MeasuredSoil((t[sel] - run.start_ns) / NS_PER_S, depth[sel], u[sel], at_mudline)
+
+
+def soil_series(run: ReplayRun) -> SoilSeries | None:
+    """Return the measured speed after impact, or None when the recording holds none."""
+    measured = measured_soil(run)
+    if measured is None:
+        return None
     made_above = [r for r in run.predictions
                   if r.request.drop_height is not None and r.request.drop_height > 0.0]
     if not made_above:
@@ -73,12 +100,7 @@ def soil_series(run: ReplayRun) -> SoilSeries | None:
     pred = made_above[-1]
     prof = pred.prediction.profile
     soil = prof.depth >= 0.0
-    sel = slice(first, last + 1)
-    depths = depth[sel]
     # Past the predicted rest the prediction's speed is 0.
-    predicted = np.interp(depths, prof.depth[soil], prof.speed[soil], right=0.0)
-    # The depth grows with time until rest, so it can be interpolated in.
-    at_mudline = float(np.interp(0.0, depth[: first + 1], u[: first + 1])) if first else \
-        float(u[first])
-    return SoilSeries((t[sel] - run.start_ns) / NS_PER_S, depths, u[sel], predicted, pred,
-                      at_mudline)
+    predicted = np.interp(measured.depth_m, prof.depth[soil], prof.speed[soil], right=0.0)
+    return SoilSeries(measured.time_s, measured.depth_m, measured.measured_speed_m_s,
+                      predicted, pred, measured.mudline_speed_m_s)
