@@ -116,9 +116,8 @@ if getattr(yaml, "__with_libyaml__", False):
         """libyaml's parser with rcl's typing."""
 
     _FAST = (yaml.CSafeLoader, _FastRclLoader)
-    _FastRclLoader.add_constructor("tag:yaml.org,2002:map",
-                                   lambda loader, node: loader.construct_mapping(node, True))
-_RclLoader.add_constructor("tag:yaml.org,2002:map",
+for _typed in (_RclLoader,) + (() if _FAST is None else (_FAST[1],)):
+    _typed.add_constructor("tag:yaml.org,2002:map",
                            lambda loader, node: loader.construct_mapping(node, deep=True))
 
 
