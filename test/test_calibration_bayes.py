@@ -3,8 +3,8 @@
 """
 The calibration as Bayesian inference, and its honesty (issue 18).
 
-The site file's uncertainty.* as the prior against an MCMC of the same posterior
-(emcee), the calibrated file's band against the posterior it was written from, and the
+The site file's uncertainty.* as the prior against the same posterior integrated on a
+grid, the calibrated file's band against the posterior it was written from, and the
 model-adequacy warning on drops the model cannot represent (misspecified fields and
 their leave-one-out bands: test_calibration_misspecified.py).
 """
@@ -41,9 +41,9 @@ def with_prior(params, names, cov=0.25):
 
 
 @pytest.mark.parametrize("changes", [{}, {"soil.mudline_strength": 5000.0}])
-def test_the_mcmcs_final_depths_are_predicts_row_by_row(site, changes):
+def test_the_posteriors_final_depths_are_predicts_row_by_row(site, changes):
     """
-    Hold band.final_depths, the MCMC's likelihood below, to predict sample by sample.
+    Hold band.final_depths, the likelihood of the integrated posterior below, to predict.
 
     Each call re-weights the parameter set's unit tables (built once per set): a first
     and a later call on the same set give predict's depth of every row.
@@ -59,17 +59,21 @@ def test_the_mcmcs_final_depths_are_predicts_row_by_row(site, changes):
             assert depth == pytest.approx(scalar.final_depth, rel=1e-4)
 
 
-def test_one_drop_blends_with_the_prior_as_mcmc_does(site):
+def test_one_drop_blends_with_the_prior_as_the_integrated_posterior_does(site):
     """
-    Check the Laplace posterior of one drop against an MCMC of the same posterior.
+    Check the Laplace posterior of one drop against the same posterior integrated on a grid.
 
     One final depth cannot separate strength scale and rate: without a prior one of them
     is refused (the identifiability cliff); with the site's lognormal prior (CoV 0.25)
-    both are reported. The log posterior is written here independently (the
-    final depths by the band's ensemble integrator, a second implementation of predict;
-    the survey error; the prior in log space) and sampled by emcee (16 walkers, 160
-    steps, seeded): mean and SD in log space, and the correlation, agree with the
-    Laplace approximation within the chain's error.
+    both are reported. The log posterior is written here independently (the final
+    depths by the band's ensemble integrator, a second implementation of predict; the
+    survey error; the prior in log space) and summed on a 141 x 141 grid over 7 Laplace
+    SD each way in log space (the ridge is 0.13 SD wide across, 0.1 SD between nodes):
+    the grid holds the posterior (edge mass < 1e-6) and half its nodes give the same
+    moments (SDs within 1 %; measured 0.4 %), so these are the posterior's, without a
+    sampler's error. Laplace mean, SD
+    and correlation agree with them within what the approximation itself misses
+    (measured: means 0.03 SD apart, SDs within 1 %, correlations 0.003).
     """
     truth = site.updated({"soil.strength_scale": 1.3, "soil.rate_parameter": 0.15})
     records, _ = table_records(truth, [30.0], seed=1)
@@ -83,24 +87,36 @@ def test_one_drop_blends_with_the_prior_as_mcmc_does(site):
     observed = records[0].final_depth
 
     def log_posterior(u):
-        """All walkers at once: the band's ensemble integrator predicts their depths."""
+        """All nodes at once: the band's ensemble integrator predicts their depths."""
         depth = final_depths(site, {n: site[n] * np.exp(u[:, i]) for i, n in enumerate(PAIR)},
                              drop_height=30.0)
         out = -0.5 * ((observed - depth) / 0.2) ** 2 - 0.5 * np.sum((u / sd_prior) ** 2, 1)
-        return np.where(np.isfinite(out) & np.all(np.abs(u) < 8 * sd_prior, 1), out, -np.inf)
+        return np.where(np.isfinite(out), out, -np.inf)
 
     mean = np.array([math.log(result.estimate[n] / site[n]) for n in PAIR])
     sd = np.array([result.standard_error[n] / result.estimate[n] for n in PAIR])
-    walkers = 16
-    import emcee  # here: it loads scipy.stats, and every xdist worker collects this file
-    sampler = emcee.EnsembleSampler(walkers, 2, log_posterior, vectorize=True)
-    sampler.random_state = np.random.RandomState(0).get_state()
-    sampler.run_mcmc(mean + sd * np.random.default_rng(0).standard_normal((walkers, 2)),
-                     160)
-    chain = sampler.get_chain(discard=60, flat=True)
-    assert np.all(np.abs(chain.mean(axis=0) - mean) < 0.5 * sd), (chain.mean(axis=0), mean)
-    assert np.allclose(chain.std(axis=0), sd, rtol=0.25), (chain.std(axis=0), sd)
-    assert abs(np.corrcoef(chain.T)[0, 1] - result.correlation[0, 1]) < 0.05
+    axes = [np.linspace(m - 7.0 * s, m + 7.0 * s, 141) for m, s in zip(mean, sd)]
+    nodes = np.stack(np.meshgrid(*axes, indexing="ij"), -1)
+    log_p = log_posterior(nodes.reshape(-1, 2)).reshape(141, 141)
+    weight = np.exp(log_p - log_p.max())
+    edge = weight[[0, -1], :].sum() + weight[1:-1, [0, -1]].sum()
+    assert edge < 1e-6 * weight.sum()
+
+    def moments(w, u):
+        """Mean, SD and correlation of the nodes u (n, 2) weighted w (n)."""
+        w = w / w.sum()
+        m = w @ u
+        c = (u - m).T @ ((u - m) * w[:, None])
+        s = np.sqrt(np.diag(c))
+        return m, s, c[0, 1] / (s[0] * s[1])
+
+    post_mean, post_sd, post_corr = moments(weight.ravel(), nodes.reshape(-1, 2))
+    half = moments(weight[::2, ::2].ravel(), nodes[::2, ::2].reshape(-1, 2))
+    assert np.allclose(half[0], post_mean, atol=0.02 * sd) and abs(half[2] - post_corr) < 2e-3
+    assert np.allclose(half[1], post_sd, rtol=0.01)
+    assert np.all(np.abs(post_mean - mean) < 0.1 * sd), (post_mean, mean)
+    assert np.allclose(post_sd, sd, rtol=0.05), (post_sd, sd)
+    assert abs(post_corr - result.correlation[0, 1]) < 0.01, (post_corr, result.correlation)
     for i, name in enumerate(PAIR):
         assert report[name]["sd_ratio"] == pytest.approx(sd[i] / sd_prior)
         assert report[name]["shift_prior_sd"] == pytest.approx(mean[i] / sd_prior)
