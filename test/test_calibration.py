@@ -210,14 +210,16 @@ def test_a_record_is_the_one_of_the_replay_that_predicts(drop):
 
     The tracker's accepted inputs, resets and dead reckoning do not depend on its
     predictions: every field of the record is the same, array for array, on the site
-    file with its uncertainty.* (whose bands the predicting replay also computes).
+    file with its uncertainty.* (whose bands the predicting replay also computes, here
+    on 1024 samples instead of the file's 16384: what they hold is not compared).
     """
     from dataclasses import fields
 
     from anchor_predictor.calibration.records import record_from_run
     from anchor_predictor.replay import replay
 
-    bag, site = FIELD / drop, load_parameters(FIELD / "site.yaml")
+    bag = FIELD / drop
+    site = load_parameters(FIELD / "site.yaml").updated({"uncertainty.samples": 1024})
     assert site.uncertainty_parameters
     full = replay(bag, site)
     assert full.predictions and full.bands
