@@ -22,6 +22,7 @@ from scipy.special import ndtri
 from anchor_predictor.model import (PredictionError, load_parameters, plan_drop, predict,
                                     predict_band)
 from anchor_predictor.physics.band import lognormal
+from anchor_predictor.physics.planning import COARSE_SAMPLES
 from anchor_predictor.physics.prediction import MAX_HEIGHT_M
 
 from .cli_run import run_main
@@ -120,7 +121,15 @@ def test_one_varied_parameter_plans_to_its_own_quantile(params):
 
 
 def test_the_band_at_the_plan_has_its_quantile_at_the_target():
-    uncertain = load_parameters(UNCERTAIN)
+    """
+    Check that the band recomputed at the planned height has its P10 at the target.
+
+    The scenario's three varied parameters on 4096 samples (the file's 16384 would only
+    make each band four times dearer: the plan and the band share their ensemble, still
+    larger than the plan's coarse prefix).
+    """
+    uncertain = load_parameters(UNCERTAIN).updated({"uncertainty.samples": 4096})
+    assert uncertain.uncertainty_samples > COARSE_SAMPLES
     plan = plan_drop(uncertain, 35.0, confidence=0.9)
     band = predict_band(uncertain, drop_height=plan.drop_height)
     depths = band.final_depth[np.isfinite(band.final_depth)]
