@@ -86,14 +86,15 @@ def pytest_ignore_collect(collection_path, config):
 LONG_MODULES = ("test_node.py", "test_node_integration.py", "test_replay_live.py",
                 "test_lifecycle.py", "test_replay.py", "test_node_band.py",
                 "test_node_demo.py", "test_calibration_misspecified.py", "test_lint.py",
-                "test_node_plan.py", "test_calibration_bayes.py", "test_node_inputs_defects.py",
+                "test_node_plan.py", "test_node_inputs_defects.py",
                 "test_calibration_cli.py", "test_node_plan_profile.py", "test_calibration.py",
                 "test_parallel_domains.py", "test_band.py", "test_outputs.py",
                 "test_node_profiles.py", "test_replay_robustness.py", "test_cli.py",
                 "test_node_padeye.py", "test_parameter_files_rcl.py", "test_planning.py",
-                "test_replay_band.py", "test_colcon.py", "test_layers.py",
-                "test_compare_models.py", "test_tracking_rest.py", "test_tracking_gates.py",
-                "test_cli_band.py", "test_prediction.py", "test_options.py")
+                "test_replay_band.py", "test_calibration_bayes.py", "test_colcon.py",
+                "test_layers.py", "test_compare_models.py", "test_tracking_rest.py",
+                "test_tracking_gates.py", "test_cli_band.py", "test_prediction.py",
+                "test_options.py")
 
 
 def pytest_collection_modifyitems(config, items):
