@@ -71,9 +71,9 @@ def test_one_drop_blends_with_the_prior_as_the_integrated_posterior_does(site):
     SD each way in log space (the ridge is 0.13 SD wide across, 0.1 SD between nodes):
     the grid holds the posterior (edge mass < 1e-6) and half its nodes give the same
     moments (SDs within 1 %; measured 0.4 %), so these are the posterior's, without a
-    sampler's error. Laplace mean, SD
-    and correlation agree with them within what the approximation itself misses
-    (measured: means 0.03 SD apart, SDs within 1 %, correlations 0.003).
+    sampler's error. Laplace mean, SD and correlation agree with them within what the
+    approximation itself misses (measured: means 0.03 SD apart, SDs within 1 %,
+    correlations 0.003).
     """
     truth = site.updated({"soil.strength_scale": 1.3, "soil.rate_parameter": 0.15})
     records, _ = table_records(truth, [30.0], seed=1)
