@@ -145,6 +145,8 @@ def integrate(acceleration: Callable[[float, float], float], d0: float, u0: floa
     a = a_fun(d, u)
     traj = Trajectory([t], [d], [u], [a], [], [])
     h = first_step if first_step else dopri.initial_step(a_fun, d, u, a, rtol, atol_d, atol_u)
+    # Each step looks at every event: plain tuples, not attribute lookups.
+    crossings = [(ev.component, ev.value, ev.direction) for ev in events]
     steps = 0
     while True:
         steps += 1
@@ -153,7 +155,7 @@ def integrate(acceleration: Callable[[float, float], float], d0: float, u0: floa
                                                               atol_d, atol_u, t)
         traj.stages.append(stages)
         traj.h.append(h)
-        index, x = _earliest_crossing(events, stages, d, u, dn, un, h)
+        index, x = _earliest_crossing(crossings, stages, d, u, dn, un, h)
         if index >= 0:
             comp, value = events[index].component, events[index].value
             dx = value if comp == 0 else d + h * _dense_component(stages, 0, x)
@@ -240,11 +242,14 @@ def _try_step(a_fun, d, u, a, h, rtol, atol_d, atol_u):
     return dn, un, an, err, stages
 
 
-def _earliest_crossing(events, stages, d, u, dn, un, h) -> tuple[int, float]:
-    """(index, step fraction) of the earliest event crossed within the step; (-1, 2)."""
+def _earliest_crossing(crossings, stages, d, u, dn, un, h) -> tuple[int, float]:
+    """
+    (index, step fraction) of the earliest event crossed within the step; (-1, 2).
+
+    ``crossings`` are the events as (component, value, direction) tuples.
+    """
     index, x = -1, 2.0
-    for i, ev in enumerate(events):
-        comp, value, sign = ev.component, ev.value, ev.direction
+    for i, (comp, value, sign) in enumerate(crossings):
         y_old = u if comp else d
         y_new = un if comp else dn
         if sign * (y_old - value) < 0.0 <= sign * (y_new - value):

@@ -318,10 +318,10 @@ class PenetrationResistance:
         """
         column = {f: i for i, f in enumerate(_FIELDS)}
         length = self.length
-        deep, d_step = ([], [], [], []), 1.0
+        deep, d_step = [], 1.0
         if self._deep is not None:
             deep = scalar_rhs.per_interval(self._deep.c, column)
-            d_step = (self.switch_depth - length) / len(deep[0])
+            d_step = (self.switch_depth - length) / len(deep)
         # Beyond: coefficients affine in h, value at h0 and slope per metre.
         v0, dv = self._value0, self._slope
         beyond = (float(v0[column["lithostatic"]]), float(dv[column["lithostatic"]]),

@@ -15,29 +15,31 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 
 def per_interval(c, column):
     """
-    Return the spline coefficients per field and interval, as plain floats.
+    Return the spline coefficients per interval, as one tuple of plain floats each.
 
-    (4, intervals, field) -> (lithostatic, inertia, added mass, strength + friction),
-    each a list over intervals of (c0, c1, c2, c3), value = ((c0 t + c1) t + c2) t + c3.
+    (4, intervals, field) -> per interval (c0, c1, c2, c3) of the lithostatic, inertia,
+    strength + friction and added-mass coefficients in that order, 16 floats, value =
+    ((c0 t + c1) t + c2) t + c3: one index and one unpacking per evaluation.
     """
-    def one(poly):
-        return list(zip(*poly.tolist()))
-    fields = ("lithostatic", "inertia", "added_mass")
-    return tuple([one(c[:, :, column[f]]) for f in fields]
-                 + [one(c[:, :, column["strength_normal"]] + c[:, :, column["friction"]])])
+    fields = [c[:, :, column["lithostatic"]], c[:, :, column["inertia"]],
+              c[:, :, column["strength_normal"]] + c[:, :, column["friction"]],
+              c[:, :, column["added_mass"]]]
+    return [tuple(row) for row in np.concatenate(fields, axis=0).T.tolist()]
 
 
 @dataclass(frozen=True)
 class ScalarTables:
     """What the scalar right-hand side evaluates, in plain floats (SI units)."""
 
-    entering: tuple     # per_interval of the splines in s = sqrt(d), d < length
+    entering: list      # per_interval of the splines in s = sqrt(d), d < length
     panels: int         # intervals of ``entering``
     ds: float           # their width in s (m^0.5)
-    deep: tuple         # per_interval of the profile-range splines in d (or empty)
+    deep: list          # per_interval of the profile-range splines in d (or empty)
     d_step: float       # their width in d (m)
     beyond: tuple       # A(h0), dA/dh, C(h0), dC/dh, B, M_a, h0 (C = C_n + C_s)
     length: float       # overall length (m): full embedment
@@ -58,10 +60,9 @@ def acceleration(tab: ScalarTables):
     Every lookup is bound to a local, since this runs several hundred times per
     prediction.
     """
-    lith, inertia, added, total = tab.entering
-    d_lith, d_inertia, d_added, d_total = tab.deep
+    rows, d_rows = tab.entering, tab.deep
     panels, ds, d_step = tab.panels, tab.ds, tab.d_step
-    inv_ds, d_intervals = 1.0 / ds, len(d_lith)
+    inv_ds, d_intervals = 1.0 / ds, len(d_rows)
     inv_d_step = 1.0 / d_step
     lith0, lith1, tot0, tot1, inertia_full, added_full, h0 = tab.beyond
     length, half_radius, switch = tab.length, tab.half_radius, tab.switch
@@ -81,14 +82,12 @@ def acceleration(tab: ScalarTables):
                 if i >= panels:
                     i = panels - 1
                 w = s - i * ds
-                p0, p1, p2, p3 = lith[i]
-                a = ((p0 * w + p1) * w + p2) * w + p3
-                p0, p1, p2, p3 = inertia[i]
-                b = ((p0 * w + p1) * w + p2) * w + p3
-                p0, p1, p2, p3 = total[i]
-                c = ((p0 * w + p1) * w + p2) * w + p3
-                p0, p1, p2, p3 = added[i]
-                ma = ((p0 * w + p1) * w + p2) * w + p3
+                (a0, a1, a2, a3, b0, b1, b2, b3, c0, c1, c2, c3,
+                 m0, m1, m2, m3) = rows[i]
+                a = ((a0 * w + a1) * w + a2) * w + a3
+                b = ((b0 * w + b1) * w + b2) * w + b3
+                c = ((c0 * w + c1) * w + c2) * w + c3
+                ma = ((m0 * w + m1) * w + m2) * w + m3
                 if fins is not None:
                     c += fins(d)
             else:
@@ -99,14 +98,12 @@ def acceleration(tab: ScalarTables):
             if i >= d_intervals:
                 i = d_intervals - 1
             w = x - i * d_step
-            p0, p1, p2, p3 = d_lith[i]
-            a = ((p0 * w + p1) * w + p2) * w + p3
-            p0, p1, p2, p3 = d_inertia[i]
-            b = ((p0 * w + p1) * w + p2) * w + p3
-            p0, p1, p2, p3 = d_total[i]
-            c = ((p0 * w + p1) * w + p2) * w + p3
-            p0, p1, p2, p3 = d_added[i]
-            ma = ((p0 * w + p1) * w + p2) * w + p3
+            (a0, a1, a2, a3, b0, b1, b2, b3, c0, c1, c2, c3,
+             m0, m1, m2, m3) = d_rows[i]
+            a = ((a0 * w + a1) * w + a2) * w + a3
+            b = ((b0 * w + b1) * w + b2) * w + b3
+            c = ((c0 * w + c1) * w + c2) * w + c3
+            ma = ((m0 * w + m1) * w + m2) * w + m3
             if fins is not None:
                 c += fins(d)
         else:
