@@ -212,7 +212,23 @@ class Side:
     def parameters(self, node_name="/anchor_predictor") -> AsyncParameterClient:
         client = AsyncParameterClient(self.node, node_name)
         assert self.spin_until(client.services_are_ready, 10.0)
+        self.until_answered(lambda: client.get_parameters(["use_sim_time"]))
         return client
+
+    def until_answered(self, ask, timeout: float = 20.0) -> None:
+        """
+        Ask a read-only service (``ask()`` returns the call's future) until it answers.
+
+        A service is ready once the server's request reader is matched, but Fast DDS
+        drops a reply when the server has not yet matched this side's reply reader (it
+        waits 100 ms, then logs "client will not receive response"): under load the
+        first call that changes something could run and its reply be lost. A side's
+        clients of one server are announced together; an answered read shows replies
+        reach this side.
+        """
+        deadline = time.monotonic() + timeout
+        while not self.spin_until(ask().done, 1.0):
+            assert time.monotonic() < deadline, "no reply from the service"
 
     def call(self, future, timeout=10.0):
         assert self.spin_until(future.done, timeout), "service call timed out"

@@ -12,8 +12,6 @@ window in which the node's own periodic /diagnostics statuses (period 0.2 s) pro
 was running and had the inputs.
 """
 
-import time
-
 import pytest
 from diagnostic_msgs.msg import DiagnosticArray
 from lifecycle_msgs.msg import TransitionEvent
@@ -52,26 +50,12 @@ class Lifecycle:
                                      RELIABLE)]
         for client in (self.change, self.get, self.available, self.reset_client):
             assert side.spin_until(client.service_is_ready, 20.0), client.srv_name
-        self._until_replies_arrive()
+        # Replies reach this side before any transition (a lost configure reply, once).
+        side.until_answered(lambda: self.get.call_async(GetState.Request()))
+        side.until_answered(lambda: self.available.call_async(GetAvailableTransitions.Request()))
         # Matched before any transition, so that no event or status is missed.
         assert side.spin_until(lambda: all(s.get_publisher_count() for s in subscriptions),
                                20.0)
-
-    def _until_replies_arrive(self) -> None:
-        """
-        Ask the two read-only services until each has answered once.
-
-        A service is "ready" once the server's request reader is matched, but Fast DDS
-        drops a reply when the server has not yet matched this client's reply reader (it
-        waits 100 ms, then logs "client will not receive response"): under load a
-        configure could run and its reply be lost. The clients' readers were announced
-        together; answered reads show replies reach this side before any transition.
-        """
-        for client, request in ((self.get, GetState.Request()),
-                                (self.available, GetAvailableTransitions.Request())):
-            deadline = time.monotonic() + 20.0
-            while not self.side.spin_until(client.call_async(request).done, 1.0):
-                assert time.monotonic() < deadline, f"{client.srv_name}: no reply"
 
     def _on_diagnostics(self, msg: DiagnosticArray):
         self.statuses += [s for s in msg.status if s.hardware_id == NODE]
