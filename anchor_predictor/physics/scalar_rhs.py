@@ -75,6 +75,8 @@ def acceleration(tab: ScalarTables):
         tot0, tot1 = _with_fins(fins, tab, tot0, tot1)
 
     def acceleration(d, u):
+        # The spline row and the local coordinate: in s = sqrt(d) while the anchor
+        # enters, in d on a site profile's range; none at or above the mudline, beyond.
         if d < length:
             if d > 0.0:
                 s = sqrt(d)
@@ -82,31 +84,30 @@ def acceleration(tab: ScalarTables):
                 if i >= panels:
                     i = panels - 1
                 w = s - i * ds
-                (a0, a1, a2, a3, b0, b1, b2, b3, c0, c1, c2, c3,
-                 m0, m1, m2, m3) = rows[i]
-                a = ((a0 * w + a1) * w + a2) * w + a3
-                b = ((b0 * w + b1) * w + b2) * w + b3
-                c = ((c0 * w + c1) * w + c2) * w + c3
-                ma = ((m0 * w + m1) * w + m2) * w + m3
-                if fins is not None:
-                    c += fins(d)
+                row = rows[i]
             else:
-                a = b = c = ma = 0.0
+                row = None
         elif d < switch:
             x = d - length
             i = int(x * inv_d_step)
             if i >= d_intervals:
                 i = d_intervals - 1
             w = x - i * d_step
-            (a0, a1, a2, a3, b0, b1, b2, b3, c0, c1, c2, c3,
-             m0, m1, m2, m3) = d_rows[i]
+            row = d_rows[i]
+        else:
+            row = None
+        if row is not None:
+            a0, a1, a2, a3, b0, b1, b2, b3, c0, c1, c2, c3, m0, m1, m2, m3 = row
             a = ((a0 * w + a1) * w + a2) * w + a3
             b = ((b0 * w + b1) * w + b2) * w + b3
             c = ((c0 * w + c1) * w + c2) * w + c3
             ma = ((m0 * w + m1) * w + m2) * w + m3
             if fins is not None:
                 c += fins(d)
+        elif d < length:
+            a = b = c = ma = 0.0
         else:
+            # Beyond the tables (a non-finite depth too, as NaN fails every test above).
             h = d - half_radius - h0
             a = lith0 + lith1 * h
             b = inertia_full
