@@ -34,12 +34,13 @@ bearing_friction`` selects the tip-bearing and shaft-friction model of docs/mode
 """
 
 from anchor_predictor.parameter_files import load_parameters
-from anchor_predictor.physics.parameters import (MODEL_KINDS, SCHEMA, ParameterError,
-                                                 Parameters, make_parameters)
-from anchor_predictor.physics.prediction import (Prediction, PredictionError, Predictor, Profile,
-                                                 predict)
-from anchor_predictor.physics.band import BandPrediction, Tornado, predict_band
-from anchor_predictor.physics.planning import DropPlan, plan_drop
+from anchor_predictor.physics.prediction.predictor import Prediction, Predictor, Profile, predict
+from anchor_predictor.physics.prediction.start import PredictionError
+from anchor_predictor.physics.schema.entries import MODEL_KINDS, SCHEMA
+from anchor_predictor.physics.schema.parameters import Parameters, make_parameters
+from anchor_predictor.physics.schema.specs import ParameterError
+from anchor_predictor.physics.studies.band import BandPrediction, Tornado, predict_band
+from anchor_predictor.physics.studies.planning import DropPlan, plan_drop
 
 __all__ = ["MODEL_KINDS", "SCHEMA", "BandPrediction", "DropPlan", "ParameterError",
            "Parameters", "Prediction", "PredictionError", "Predictor", "Profile", "Tornado",

@@ -34,9 +34,9 @@ from typing import Any, Iterable, Mapping
 
 import yaml
 
-from anchor_predictor.physics.parameters import (ParameterError, Parameters, flatten,
-                                                 make_parameters)
-from anchor_predictor.physics.specs import short_repr
+from anchor_predictor.physics.schema.parameters import Parameters, flatten, make_parameters
+from anchor_predictor.physics.schema.specs import ParameterError
+from anchor_predictor.physics.schema.specs import short_repr
 # The YAML reading is rcl_yaml's; plain_value stays importable from here (old imports).
 from anchor_predictor.rcl_yaml import load_yaml, plain_value, yaml_problem  # noqa: F401
 

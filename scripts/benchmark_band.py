@@ -34,8 +34,8 @@ import numpy as np
 from bench_common import machine, timed_runs
 
 from anchor_predictor.model import load_parameters, predict, predict_band
-from anchor_predictor.physics import band
 from anchor_predictor.parameter_files import default_params_path
+from anchor_predictor.physics.studies import band
 
 # Issue 11: 10,000 samples from a mudline state cost at most 150 scalar predicts, target 100.
 LIMIT, TARGET = 150.0, 100.0

@@ -41,12 +41,12 @@ import time
 
 from bench_common import machine, timed_runs
 
-from anchor_predictor.physics import reference_solver as direct_solver
 
-from anchor_predictor.physics import resistance
 from anchor_predictor.model import load_parameters, predict
 from anchor_predictor.parameter_files import default_params_path
-from anchor_predictor.physics.prediction import Predictor, predictor
+from anchor_predictor.physics.models import solve_reference
+from anchor_predictor.physics.models.sharma2019 import resistance
+from anchor_predictor.physics.prediction.predictor import Predictor, predictor
 
 IMPACT_SPEED = 20.0      # m/s
 DROP_HEIGHT = 30.0       # m, released at rest
@@ -115,10 +115,10 @@ def bearing_friction(params, repeat: int, direct_repeat: int) -> float:
     """
     other = params.updated({"model.kind": "bearing_friction"})
     paper_s, bf_s = alternating_cpu(params, other, repeat)
-    direct_s = median_time(lambda: direct_solver.solve(other, IMPACT_SPEED), direct_repeat,
+    direct_s = median_time(lambda: solve_reference(other, IMPACT_SPEED), direct_repeat,
                            warmup=0)
     fast = predict(other, impact_speed=IMPACT_SPEED)
-    direct = direct_solver.solve(other, IMPACT_SPEED)
+    direct = solve_reference(other, IMPACT_SPEED)
     rel = abs(fast.final_depth - direct.final_depth) / direct.final_depth
     paper = predict(params, impact_speed=IMPACT_SPEED)
     bf_ms, paper_ms = bf_s * 1e3, paper_s * 1e3
@@ -161,12 +161,12 @@ def main(argv=None) -> int:
                          args.repeat, warmup=20)
     release_s = median_time(lambda: predict(params, drop_height=DROP_HEIGHT),
                             args.repeat, warmup=20)
-    direct_s = median_time(lambda: direct_solver.solve(params, IMPACT_SPEED),
+    direct_s = median_time(lambda: solve_reference(params, IMPACT_SPEED),
                            args.direct_repeat, warmup=0)
     plain_cpu, fins_cpu = fin_cost(params, args.repeat)
 
     fast = predict(params, impact_speed=IMPACT_SPEED)
-    direct = direct_solver.solve(params, IMPACT_SPEED)
+    direct = solve_reference(params, IMPACT_SPEED)
     rel = abs(fast.final_depth - direct.final_depth) / direct.final_depth
     speedup = direct_s / fast_s
     release_ratio = release_s / fast_s

@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from anchor_predictor.model import load_parameters, plan_drop, predict, predict_band
-from anchor_predictor.physics import band
+from anchor_predictor.physics.studies import band
 
 REPO = Path(__file__).resolve().parent.parent
 TARGET_S = 2.0

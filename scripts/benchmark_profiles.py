@@ -31,9 +31,9 @@ import numpy as np
 from bench_common import timed_runs
 
 from anchor_predictor.model import load_parameters
-from anchor_predictor.physics import resistance
 from anchor_predictor.parameter_files import default_params_path
-from anchor_predictor.physics.prediction import Predictor
+from anchor_predictor.physics.models.sharma2019 import resistance
+from anchor_predictor.physics.prediction.predictor import Predictor
 
 IMPACT_SPEED = 20.0
 TARGET_COLD = 2.0

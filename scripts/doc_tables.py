@@ -36,13 +36,14 @@ REPO = Path(__file__).resolve().parents[1]
 if str(REPO) not in sys.path:  # run as a script from a source tree
     sys.path.insert(0, str(REPO))
 
+from anchor_predictor import tracking  # noqa: E402
 from anchor_predictor.parameter_files import read_parameter_file  # noqa: E402
-from anchor_predictor.physics.parameters import (SCHEMA, UNCERTAINTY_SCHEMA,  # noqa: E402
-                                                 ParameterSpec, requirement)
+from anchor_predictor.physics.schema.entries import SCHEMA, UNCERTAINTY_SCHEMA  # noqa: E402
+from anchor_predictor.physics.schema.parameters import requirement  # noqa: E402
+from anchor_predictor.physics.schema.specs import ParameterSpec  # noqa: E402
 from anchor_predictor.tracking import outputs  # noqa: E402
 from anchor_predictor.tracking import band as band_outputs  # noqa: E402
 from anchor_predictor.tracking import plan as plan_outputs  # noqa: E402
-from anchor_predictor import tracking  # noqa: E402
 from anchor_predictor.tracking.health import REJECTION_HOLD_S  # noqa: E402
 
 REGENERATE = "python scripts/doc_tables.py"

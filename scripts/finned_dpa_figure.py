@@ -28,8 +28,8 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from anchor_predictor.model import load_parameters, predict  # noqa: E402
-from anchor_predictor.physics.clay import rate_factor  # noqa: E402
-from anchor_predictor.physics.fins import Fins  # noqa: E402
+from anchor_predictor.physics.anchor.fins import Fins  # noqa: E402
+from anchor_predictor.physics.soil.rate_law import rate_factor  # noqa: E402
 
 SCENARIO = ROOT / "config" / "scenarios" / "finned_dpa.yaml"
 OUT = ROOT / "docs" / "img" / "finned_dpa.png"

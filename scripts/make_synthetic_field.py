@@ -34,7 +34,8 @@ sys.path.insert(0, str(ROOT))
 
 from anchor_predictor.calibration.synthetic import SENSORS, write_drop_bag  # noqa: E402
 from anchor_predictor.parameter_files import default_params_path, load_parameters  # noqa: E402
-from anchor_predictor.physics.parameters import SPECS, ParameterError  # noqa: E402
+from anchor_predictor.physics.schema.entries import SPECS  # noqa: E402
+from anchor_predictor.physics.schema.specs import ParameterError  # noqa: E402
 
 # The truth of the field (the site file says strength scale 1, 0.2, 0.4, 0.7).
 TRUTH = {"soil.strength_scale": 1.3, "soil.rate_parameter": 0.15,

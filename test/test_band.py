@@ -19,7 +19,7 @@ from scipy.special import ndtr, ndtri
 
 from anchor_predictor.model import (ParameterError, PredictionError, load_parameters,
                                     predict, predict_band)
-from anchor_predictor.physics import band
+from anchor_predictor.physics.studies import band
 
 from .helpers import PARAMS_FILE
 

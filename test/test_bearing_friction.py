@@ -17,11 +17,12 @@ import numpy as np
 import pytest
 
 from anchor_predictor.model import load_parameters, predict
-from anchor_predictor.physics import reference_solver
 from anchor_predictor.physics.models import MODELS, soil_model
-from anchor_predictor.physics.models.bearing_friction import BearingFrictionResistance
-from anchor_predictor.physics.models.bearing_friction_reference import DirectBearingFriction
-from anchor_predictor.physics.prediction import PredictionError, predictor
+from anchor_predictor.physics.models import solve_reference
+from anchor_predictor.physics.models.bearing_friction.reference import DirectBearingFriction
+from anchor_predictor.physics.models.bearing_friction.resistance import BearingFrictionResistance
+from anchor_predictor.physics.prediction.predictor import predictor
+from anchor_predictor.physics.prediction.start import PredictionError
 
 from .helpers import PARAMS_FILE, REPO
 
@@ -53,7 +54,7 @@ def test_the_registry_has_both_models_as_peers():
 def test_fast_path_agrees_with_the_reference_solver(where, speed, fins, law):
     params = site(where, **{"soil.rate_law": law}, **(FINS if fins else {}))
     fast = predict(params, impact_speed=speed, samples=4001)
-    direct = reference_solver.solve(params, speed)
+    direct = solve_reference(params, speed)
     assert fast.final_depth == pytest.approx(direct.final_depth, rel=1e-4)
     assert fast.time_to_rest == pytest.approx(direct.time_to_rest, rel=1e-4)
     assert fast.max_speed == pytest.approx(direct.max_speed, rel=1e-4)
@@ -126,7 +127,7 @@ def test_constant_strength_rest_depth_is_the_closed_form(changes):
                           **changes})
     want = stop_depth(p, 18.0)
     assert predict(p, impact_speed=18.0).final_depth == pytest.approx(want, rel=1e-6)
-    assert reference_solver.solve(p, 18.0).final_depth == pytest.approx(want, rel=1e-6)
+    assert solve_reference(p, 18.0).final_depth == pytest.approx(want, rel=1e-6)
 
 
 def test_work_balances_the_energy_along_the_run():

@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 
 from anchor_predictor.model import load_parameters, predict, predict_band
-from anchor_predictor.physics import band
-from anchor_predictor.physics.models.bearing_friction_ensemble import BearingFrictionTables
+from anchor_predictor.physics.models.bearing_friction.tables import BearingFrictionTables
+from anchor_predictor.physics.studies import band
 
 from .helpers import PARAMS_FILE, REPO
 

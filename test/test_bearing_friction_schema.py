@@ -5,14 +5,18 @@ The schema entries of the bearing-friction model (docs/model.md C15, C16).
 
 ``model.kind``, ``model.tip_bearing_factor`` and ``model.soil_drag_coefficient`` in the one
 schema: defaults, one-line refusals, the uncertainty rule, and the split of the schema
-into modules keeping the old imports.
+into modules, each name defined in exactly one of them.
 """
+
+import ast
+import pathlib
 
 import pytest
 
 from anchor_predictor.model import MODEL_KINDS, SCHEMA, load_parameters
-from anchor_predictor.physics import parameters
-from anchor_predictor.physics.parameters import ALL_SPECS, ParameterError, SPECS
+from anchor_predictor.physics import schema
+from anchor_predictor.physics.schema.entries import ALL_SPECS, SPECS
+from anchor_predictor.physics.schema.specs import ParameterError
 
 from .helpers import PARAMS_FILE
 
@@ -61,11 +65,28 @@ def test_bearing_friction_factors_vary_only_under_that_model(base, name):
     assert varied.uncertainty_parameters == (name,)
 
 
-def test_the_split_schema_keeps_every_old_name():
+def _definitions(module_path):
+    """Return the names a module defines at its top level (not those it imports)."""
+    tree = ast.parse(module_path.read_text(encoding="utf-8"))
+    names = set()
+    for node in tree.body:
+        if isinstance(node, (ast.FunctionDef, ast.ClassDef)):
+            names.add(node.name)
+        elif isinstance(node, (ast.Assign, ast.AnnAssign)):
+            targets = node.targets if isinstance(node, ast.Assign) else [node.target]
+            names |= {t.id for t in targets if isinstance(t, ast.Name)}
+    return names
+
+
+def test_the_split_schema_defines_every_name_once():
+    # The schema's one place: each of its names has exactly one home module in
+    # physics/schema/ (no re-export front holds a second copy of it).
+    homes = {path.stem: _definitions(path)
+             for path in pathlib.Path(schema.__path__[0]).glob("*.py")}
     for name in ("SCHEMA", "SPECS", "ALL_SPECS", "UNCERTAINTY_SCHEMA", "UNCERTAINTY_VARIABLE",
                  "PROFILE_MAX_POINTS", "FIN_MAX_COUNT", "UNUSED_WITH_PROFILE", "Parameters",
                  "ParameterSpec", "IntegerSpec", "ArraySpec", "make_parameters", "flatten",
                  "requirement", "check_profile", "check_consistency", "check_uncertainty",
                  "check_correlation", "has_profile", "has_fins", "fin_volume", "short_repr"):
-        assert hasattr(parameters, name), name
+        assert len([m for m, names in homes.items() if name in names]) == 1, name
     assert list(ALL_SPECS)[:len(SCHEMA)] == [s.name for s in SCHEMA]

@@ -13,8 +13,8 @@ clock.
 
 import pytest
 
-from anchor_predictor.physics.parameters import (ALL_SPECS, ArraySpec, IntegerSpec,
-                                                 ParameterError)
+from anchor_predictor.physics.schema.entries import ALL_SPECS
+from anchor_predictor.physics.schema.specs import ArraySpec, IntegerSpec, ParameterError
 from anchor_predictor.tracking import Settings, Tracker
 from anchor_predictor.tracking.settings import SETTING_SPECS
 from test.tracking_feed import MS, S, T0

@@ -26,7 +26,7 @@ from anchor_predictor.calibration.residuals import compare, misfit
 from anchor_predictor.calibration.synthetic import (NOISE_FREE, simulated_record,
                                                     table_records)
 from anchor_predictor.model import load_parameters, predict
-from anchor_predictor.physics.prediction import predictor
+from anchor_predictor.physics.prediction.predictor import predictor
 
 from .calibration_cases import FIELD, HEIGHTS, TABLE_FIT, TRUTH, write_table
 from .helpers import PARAMS_FILE

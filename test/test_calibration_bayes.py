@@ -21,7 +21,7 @@ from anchor_predictor.calibration.noise import DEFAULT_MODEL_ERROR
 from anchor_predictor.calibration.report import Z90
 from anchor_predictor.calibration.synthetic import table_records
 from anchor_predictor.model import load_parameters, predict, predict_band
-from anchor_predictor.physics.band import final_depths
+from anchor_predictor.physics.studies.band import final_depths
 
 from .helpers import PARAMS_FILE, REPO
 

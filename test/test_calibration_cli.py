@@ -19,7 +19,7 @@ from anchor_predictor.calibration.report import uncertainty_names
 from anchor_predictor.calibration.synthetic import table_records
 from anchor_predictor.model import load_parameters
 from anchor_predictor.parameter_files import load_yaml, model_values
-from anchor_predictor.physics.parameters import flatten, make_parameters
+from anchor_predictor.physics.schema.parameters import flatten, make_parameters
 
 from .calibration_cases import FIELD, HEIGHTS, TABLE_FIT, TRUTH, write_table
 from .cli_run import run_main

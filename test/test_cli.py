@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 
 from anchor_predictor.model import load_parameters, predict
-from anchor_predictor.physics.parameters import SCHEMA
+from anchor_predictor.physics.schema.entries import SCHEMA
 
 from anchor_predictor.cli import predict as predict_cli
 

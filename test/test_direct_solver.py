@@ -16,13 +16,15 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from anchor_predictor.physics import clay, shape
-from anchor_predictor.physics import gauss_kronrod as rule
-from anchor_predictor.physics import reference_solver as direct_solver
-from anchor_predictor.physics.gauss_kronrod import QuadratureShortfall, gauss_kronrod
 from anchor_predictor.model import load_parameters, predict
 from anchor_predictor.parameter_files import default_params_path
-from anchor_predictor.physics.resistance import PenetrationResistance
+from anchor_predictor.physics import shape
+from anchor_predictor.physics.integrate import quadrature as rule
+from anchor_predictor.physics.integrate.quadrature import QuadratureShortfall, gauss_kronrod
+from anchor_predictor.physics.models import solve_reference
+from anchor_predictor.physics.models.sharma2019 import clay
+from anchor_predictor.physics.models.sharma2019 import reference as direct_solver
+from anchor_predictor.physics.models.sharma2019.resistance import PenetrationResistance
 
 from .helpers import REPO
 
@@ -40,7 +42,7 @@ def base():
 @pytest.mark.parametrize("impact_speed", [0.0, 20.0])
 def test_final_depth_and_time_to_rest_agree_with_predict(base, form, impact_speed):
     params = base.updated({"model.traction_integral": form})
-    direct = direct_solver.solve(params, impact_speed)
+    direct = solve_reference(params, impact_speed)
     fast = predict(params, impact_speed=impact_speed)
     assert direct.final_depth == pytest.approx(fast.final_depth, rel=1e-4)
     assert direct.time_to_rest == pytest.approx(fast.time_to_rest, rel=1e-4)
@@ -59,7 +61,7 @@ def test_final_depth_and_time_to_rest_agree_with_predict(base, form, impact_spee
 def test_agreement_with_mudline_strength_and_another_geometry(base, changes):
     """s_u0 > 0 (docs/model.md C9) and the Tyro 86 geometry, one impact speed each."""
     params = base.updated(changes)
-    direct = direct_solver.solve(params, 15.0)
+    direct = solve_reference(params, 15.0)
     fast = predict(params, impact_speed=15.0)
     assert direct.final_depth == pytest.approx(fast.final_depth, rel=1e-4)
     assert direct.time_to_rest == pytest.approx(fast.time_to_rest, rel=1e-4)
@@ -98,9 +100,9 @@ def test_no_soil_force_at_the_mudline(base):
 
 def test_refuses_a_negative_impact_speed(base):
     with pytest.raises(ValueError, match="impact_speed"):
-        direct_solver.solve(base, -1.0)
+        solve_reference(base, -1.0)
     with pytest.raises(ValueError, match="impact_speed"):
-        direct_solver.solve(base, math.nan)
+        solve_reference(base, math.nan)
 
 
 def test_the_kronrod_rule_is_exact_to_degree_31_around_gauss_legendre_10():

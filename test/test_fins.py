@@ -17,12 +17,14 @@ from scipy.integrate import trapezoid
 from anchor_predictor.calibration import fit
 from anchor_predictor.calibration.synthetic import table_records
 from anchor_predictor.model import load_parameters, predict
-from anchor_predictor.physics import reference_solver, shape
-from anchor_predictor.physics.band import ensemble_for, predict_band
-from anchor_predictor.physics.fins import Fins
-from anchor_predictor.physics.parameters import ParameterError
-from anchor_predictor.physics.prediction import predictor
-from anchor_predictor.physics.water import WaterColumn
+from anchor_predictor.physics import shape
+from anchor_predictor.physics.anchor.fins import Fins
+from anchor_predictor.physics.anchor.water import WaterColumn
+from anchor_predictor.physics.models import solve_reference
+from anchor_predictor.physics.models.sharma2019 import reference as reference_solver
+from anchor_predictor.physics.prediction.predictor import predictor
+from anchor_predictor.physics.schema.specs import ParameterError
+from anchor_predictor.physics.studies.band import ensemble_for, predict_band
 
 from .helpers import PARAMS_FILE, REPO
 
@@ -49,7 +51,7 @@ def layered():
 @pytest.mark.parametrize("site, speed", [("linear", 20.0), ("layered", 15.0)])
 def test_fast_path_agrees_with_the_reference_solver(request, site, speed, form):
     params = request.getfixturevalue(site).updated({"model.traction_integral": form})
-    direct = reference_solver.solve(params, speed)
+    direct = solve_reference(params, speed)
     fast = predict(params, impact_speed=speed)
     assert direct.final_depth == pytest.approx(fast.final_depth, rel=1e-4)
     assert direct.time_to_rest == pytest.approx(fast.time_to_rest, rel=1e-4)
@@ -228,7 +230,7 @@ def test_the_node_declares_the_fin_count_as_an_integer():
     from rcl_interfaces.msg import ParameterType
     from rclpy.parameter import Parameter
 
-    from anchor_predictor.physics.parameters import SPECS
+    from anchor_predictor.physics.schema.entries import SPECS
     from anchor_predictor.ros.descriptors import (as_declared_type, descriptor, format_value,
                                                   model_parameter)
 

@@ -12,7 +12,7 @@ nor at rest (41.35 m). Over DDS: test_node_inputs_defects.py.
 """
 
 from anchor_predictor.model import predict
-from anchor_predictor.physics.water import WaterColumn
+from anchor_predictor.physics.anchor.water import WaterColumn
 from anchor_predictor.tracking import Settings, Tracker
 from anchor_predictor.tracking.gates import RESEED_SAMPLES
 from anchor_predictor.tracking.health import NO_SPEED_PUBLISHER

@@ -20,7 +20,7 @@ from std_msgs.msg import String
 
 from anchor_predictor.model import load_parameters, predict
 from anchor_predictor.parameter_files import parameters_from_yaml_text
-from anchor_predictor.physics.parameters import make_parameters
+from anchor_predictor.physics.schema.parameters import make_parameters
 
 from .ros_harness import PARAMS_FILE, NodeProcess, Side, open_side, run_node, values_of
 

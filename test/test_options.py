@@ -27,7 +27,7 @@ from anchor_predictor.cli import plan as plan_cli
 from anchor_predictor.cli import profile as profile_cli
 from anchor_predictor.model import plan_drop, predict
 from anchor_predictor.physics import shape
-from anchor_predictor.physics.parameters import ParameterError
+from anchor_predictor.physics.schema.specs import ParameterError
 from anchor_predictor.tracking import Settings, load_config
 
 from .cli_run import run_main

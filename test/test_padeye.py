@@ -25,8 +25,8 @@ from anchor_predictor import replay
 from anchor_predictor.cli import plan as plan_cli
 from anchor_predictor.cli import predict as predict_cli
 from anchor_predictor.model import load_parameters, predict
-from anchor_predictor.physics.embedment import padeye_depth_m, top_depth_m
-from anchor_predictor.physics.parameters import ParameterError
+from anchor_predictor.physics.anchor.embedment import padeye_depth_m, top_depth_m
+from anchor_predictor.physics.schema.specs import ParameterError
 from anchor_predictor.tracking import Tracker
 
 from .cli_run import run_main

@@ -16,15 +16,16 @@ import math
 import pytest
 import yaml
 
+from anchor_predictor import rcl_yaml
 from anchor_predictor.cli import calibrate as calibrate_cli
 from anchor_predictor.cli import plan as plan_cli
-from anchor_predictor import rcl_yaml
 from anchor_predictor.cli import predict as predict_cli
 from anchor_predictor.model import load_parameters, plan_drop, predict
 from anchor_predictor.parameter_files import (document_sections, merge_sections,
                                               node_parameters, parameters_from_yaml_text,
                                               plain_value, section_matches)
-from anchor_predictor.physics.parameters import ALL_SPECS, ParameterError
+from anchor_predictor.physics.schema.entries import ALL_SPECS
+from anchor_predictor.physics.schema.specs import ParameterError
 from anchor_predictor.ros.startup import StartupError, check_params_files
 from anchor_predictor.tracking import load_config
 from anchor_predictor.tracking.settings import FRAME_ID_NAME, SETTING_SPECS_BY_NAME

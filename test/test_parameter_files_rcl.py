@@ -21,7 +21,9 @@ from anchor_predictor.model import load_parameters, predict
 from anchor_predictor.parameter_files import (document_sections, merge_sections,
                                               model_values, node_parameters,
                                               parameters_from_yaml_text, read_parameter_file)
-from anchor_predictor.physics.parameters import SCHEMA, ParameterError, make_parameters
+from anchor_predictor.physics.schema.entries import SCHEMA
+from anchor_predictor.physics.schema.parameters import make_parameters
+from anchor_predictor.physics.schema.specs import ParameterError
 
 from .parameter_file_forms import FORMS, REFUSED, same
 

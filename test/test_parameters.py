@@ -9,8 +9,9 @@ import pytest
 
 from anchor_predictor.parameter_files import (default_params_path, load_parameters,
                                               parameters_from_yaml_text)
-from anchor_predictor.physics.parameters import (SCHEMA, SPECS, UNCERTAINTY_SCHEMA,
-                                                 ParameterError, Parameters, make_parameters)
+from anchor_predictor.physics.schema.entries import SCHEMA, SPECS, UNCERTAINTY_SCHEMA
+from anchor_predictor.physics.schema.parameters import Parameters, make_parameters
+from anchor_predictor.physics.schema.specs import ParameterError
 
 from .fresh_imports import loaded_by
 from .helpers import PARAMS_FILE
@@ -151,7 +152,7 @@ def test_schema_is_complete_and_documented():
 def test_physics_library_imports_without_ros():
     """Check that the model is a pure library: importing (and using) it loads no rclpy."""
     code = ("from anchor_predictor.model import load_parameters, predict; "
-            "import anchor_predictor.physics.water, anchor_predictor.cli.predict, "
+            "import anchor_predictor.physics.anchor.water, anchor_predictor.cli.predict, "
             "anchor_predictor.tracking.tracker; "
             f"predict(load_parameters({str(PARAMS_FILE)!r}), drop_height=5.0)")
     loaded = loaded_by(code)

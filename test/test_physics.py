@@ -13,11 +13,12 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from anchor_predictor.physics import clay
+from anchor_predictor.physics.models.sharma2019 import clay
 
-from anchor_predictor.physics import flow
+from anchor_predictor.physics.models.sharma2019 import flow
 
 from anchor_predictor.physics import shape
+from anchor_predictor.physics.soil import rate_law
 
 R = 0.6
 
@@ -169,7 +170,7 @@ def test_traction_split_equals_equation_2_14_from_the_stresses():
 def test_rate_factor_law():
     gref = 0.17
     u_ref = 2 * R * gref
-    assert clay.rate_factor(0.0, R, 0.2, gref) == 1.0
-    assert clay.rate_factor(0.5 * u_ref, R, 0.2, gref) == 1.0  # no weakening below reference
-    assert clay.rate_factor(math.e * u_ref, R, 0.2, gref) == pytest.approx(1.2)
-    assert clay.rate_factor(math.e ** 3 * u_ref, R, 0.5, gref) == pytest.approx(2.5)
+    assert rate_law.rate_factor(0.0, R, 0.2, gref) == 1.0
+    assert rate_law.rate_factor(0.5 * u_ref, R, 0.2, gref) == 1.0  # no weakening below reference
+    assert rate_law.rate_factor(math.e * u_ref, R, 0.2, gref) == pytest.approx(1.2)
+    assert rate_law.rate_factor(math.e ** 3 * u_ref, R, 0.5, gref) == pytest.approx(2.5)

@@ -21,9 +21,9 @@ from scipy.special import ndtri
 
 from anchor_predictor.model import (PredictionError, load_parameters, plan_drop, predict,
                                     predict_band)
-from anchor_predictor.physics.band import lognormal
-from anchor_predictor.physics.planning import COARSE_SAMPLES
-from anchor_predictor.physics.prediction import MAX_HEIGHT_M
+from anchor_predictor.physics.prediction.start import MAX_HEIGHT_M
+from anchor_predictor.physics.studies.band import lognormal
+from anchor_predictor.physics.studies.planning import COARSE_SAMPLES
 
 from .cli_run import run_main
 from .helpers import PARAMS_FILE, REPO
@@ -190,7 +190,7 @@ def test_cli_plot_is_a_png(tmp_path):
                                         ("plan.confidence", math.nan),
                                         ("plan.target_depth", -1.0)])
 def test_the_nodes_plan_settings_refuse_bad_values_by_name(name, value):
-    from anchor_predictor.physics.parameters import ParameterError
+    from anchor_predictor.physics.schema.specs import ParameterError
     from anchor_predictor.tracking import Settings
     with pytest.raises(ParameterError, match=name.replace(".", r"\.")):
         Settings().updated({name: value})
@@ -211,8 +211,8 @@ def test_the_plan_quantile_ranks_failed_samples_deepest(params):
     """Failed samples count as deeper than every resting one in D_q, not dropped."""
     from types import SimpleNamespace
 
-    from anchor_predictor.physics.planning import _Quantile
-    from anchor_predictor.physics.prediction import MAX_DEPTH_M
+    from anchor_predictor.physics.studies.planning import _Quantile
+    from anchor_predictor.physics.prediction.predictor import MAX_DEPTH_M
 
     resting = np.arange(1.0, 11.0)           # 10 samples that rest, 1..10 m
     depths = np.concatenate([resting, [np.nan] * 3])

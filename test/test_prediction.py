@@ -13,10 +13,10 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from anchor_predictor.physics import motion
 from anchor_predictor.model import PredictionError, load_parameters, predict
+from anchor_predictor.physics.integrate import scalar as motion
 from anchor_predictor.physics.models import soil_model
-from anchor_predictor.physics.resistance import PenetrationResistance
+from anchor_predictor.physics.models.sharma2019.resistance import PenetrationResistance
 
 from .helpers import PARAMS_FILE
 
@@ -143,7 +143,7 @@ def test_forces_balance_the_motion(params, form):
     (2.15) and the added mass (none of resistance.py), with the added-mass reaction
     M_a du/dt at the profile's du/dt in the normal part.
     """
-    from anchor_predictor.physics.reference_solver import DirectModel
+    from anchor_predictor.physics.models.sharma2019.reference import DirectModel
 
     p = params.updated({"model.traction_integral": form})
     prof = predict(p, impact_speed=20).profile

@@ -20,8 +20,10 @@ from anchor_predictor import bags, replay
 from anchor_predictor.cli import predict as predict_cli
 from anchor_predictor.model import PredictionError, load_parameters, predict
 from anchor_predictor.parameter_files import parameters_from_yaml_text
-from anchor_predictor.physics.parameters import SCHEMA, ParameterError, make_parameters
-from anchor_predictor.physics.profile import SoilProfile
+from anchor_predictor.physics.schema.entries import SCHEMA
+from anchor_predictor.physics.schema.parameters import make_parameters
+from anchor_predictor.physics.schema.specs import ParameterError
+from anchor_predictor.physics.soil.profile import SoilProfile
 from anchor_predictor.sim import drop as drop_simulation
 from anchor_predictor.tracking import Settings, Tracker
 from anchor_predictor.tracking.health import BEYOND_PROFILE

@@ -15,11 +15,13 @@ import pytest
 from scipy.integrate import quad
 
 from anchor_predictor.model import load_parameters, predict
-from anchor_predictor.physics import clay, reference_solver, shape
 from anchor_predictor.parameter_files import parameters_from_yaml_text
-from anchor_predictor.physics.parameters import ParameterError
-from anchor_predictor.physics.profile import SoilProfile
-from anchor_predictor.physics.resistance import PenetrationResistance
+from anchor_predictor.physics import shape
+from anchor_predictor.physics.models import solve_reference
+from anchor_predictor.physics.models.sharma2019 import clay, reference as reference_solver
+from anchor_predictor.physics.models.sharma2019.resistance import PenetrationResistance
+from anchor_predictor.physics.schema.specs import ParameterError
+from anchor_predictor.physics.soil.profile import SoilProfile
 
 from .helpers import PARAMS_FILE
 
@@ -95,7 +97,7 @@ def test_profile_arrays_from_a_ros2_parameter_file():
           profile_density: [1600.0, 1700.0, 1900.0]
     """)
     flat = parameters_from_yaml_text(text)
-    from anchor_predictor.physics.parameters import make_parameters
+    from anchor_predictor.physics.schema.parameters import make_parameters
     p = make_parameters(flat)
     assert p.soil_profile_depth == (0.0, 3.0, 20.0)
     assert p.soil_profile_strength == (1e3, 4e3, 3e4)
@@ -209,7 +211,7 @@ def test_forces_agree_with_the_plain_solver_pointwise(base, depth, speed):
 @pytest.mark.parametrize("impact_speed", [5.0, 25.0])
 def test_layered_site_agrees_with_the_plain_solver(base, impact_speed):
     params = base.updated(LAYERED)
-    direct = reference_solver.solve(params, impact_speed)
+    direct = solve_reference(params, impact_speed)
     fast = predict(params, impact_speed=impact_speed)
     assert fast.final_depth == pytest.approx(direct.final_depth, rel=1e-4)
     assert fast.time_to_rest == pytest.approx(direct.time_to_rest, rel=1e-4)

@@ -8,9 +8,11 @@ import numpy as np
 import pytest
 
 from anchor_predictor.model import load_parameters, predict
-from anchor_predictor.physics import clay, reference_solver
-from anchor_predictor.physics.band import ensemble_for, predict_band
-from anchor_predictor.physics.resistance import PenetrationResistance
+from anchor_predictor.physics.models import solve_reference
+from anchor_predictor.physics.models.sharma2019 import reference as reference_solver
+from anchor_predictor.physics.models.sharma2019.resistance import PenetrationResistance
+from anchor_predictor.physics.soil import rate_law
+from anchor_predictor.physics.studies.band import ensemble_for, predict_band
 
 from .helpers import PARAMS_FILE
 
@@ -32,7 +34,7 @@ def test_log10_rate_factor_is_the_closed_form(params, speed):
     radius, lam, ref = 0.6, 0.2, 0.17
     rate = speed / (2 * radius) / ref
     expected = 1.0 + lam * max(math.log10(rate), 0.0) if speed > 0 else 1.0
-    assert float(clay.rate_factor(speed, radius, lam, ref, "log10")) == \
+    assert float(rate_law.rate_factor(speed, radius, lam, ref, "log10")) == \
         pytest.approx(expected, rel=1e-15)
     log10 = params.updated({"soil.rate_law": "log10"})
     assert float(PenetrationResistance(log10).rate_factor(speed)) == \
@@ -73,6 +75,6 @@ def test_the_band_uses_the_rate_law_sample_by_sample(params):
 
 def test_the_reference_solver_uses_the_rate_law(params):
     log10 = params.updated({"soil.rate_law": "log10"})
-    direct = reference_solver.solve(log10, 20.0)
+    direct = solve_reference(log10, 20.0)
     assert direct.final_depth == pytest.approx(predict(log10, impact_speed=20.0).final_depth,
                                                rel=1e-4)

@@ -12,9 +12,11 @@ import math
 import numpy as np
 import pytest
 
-from anchor_predictor.physics import motion, shape, water
 from anchor_predictor.model import PredictionError, predict
-from anchor_predictor.physics.water import WaterColumn
+from anchor_predictor.physics import shape
+from anchor_predictor.physics.anchor import water
+from anchor_predictor.physics.anchor.water import WaterColumn
+from anchor_predictor.physics.integrate import scalar as motion
 
 
 def test_water_coefficients_from_parameters(params):
@@ -133,7 +135,7 @@ def test_repredicting_from_any_sample_agrees(params, start):
 
 
 def test_anchor_lighter_than_water_is_refused_before_predicting(params):
-    from anchor_predictor.physics.parameters import ParameterError
+    from anchor_predictor.physics.schema.specs import ParameterError
     with pytest.raises(ParameterError, match="does not sink"):
         params.updated({"anchor.mass": 15000.0})
 

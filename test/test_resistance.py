@@ -8,11 +8,13 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from anchor_predictor.physics import clay
+from anchor_predictor.physics.models.sharma2019 import clay
 
-from anchor_predictor.physics import shape
 from anchor_predictor.model import load_parameters
-from anchor_predictor.physics.resistance import PenetrationResistance, geometry_table
+from anchor_predictor.physics import shape
+from anchor_predictor.physics.models.sharma2019.resistance import (PenetrationResistance,
+                                                                   geometry_table)
+from anchor_predictor.physics.soil import rate_law
 
 from .helpers import PARAMS_FILE
 
@@ -28,8 +30,8 @@ def direct_force(p, tip_depth, speed, dudt, area_weighted):
     z_s, tail = -radius / 2, p.anchor_length - radius / 2
     h = tip_depth - radius / 2
     upper = min(tail, h)
-    rf = float(clay.rate_factor(speed, radius, p.soil_rate_parameter,
-                                p.soil_reference_strain_rate))
+    rf = float(rate_law.rate_factor(speed, radius, p.soil_rate_parameter,
+                                    p.soil_reference_strain_rate))
 
     def integrand(s, part):
         z = z_s + s * s
@@ -82,7 +84,7 @@ def test_geometry_quadrature_converges(area_weighted):
     rough = [geometry_table(radius, length, 4.0, area_weighted, panels=n, gauss_points=2).full
              for n in (2, 8, 32)]
     fine = geometry_table(radius, length, 4.0, area_weighted, panels=256).full
-    from anchor_predictor.physics.resistance import surface_integrands
+    from anchor_predictor.physics.models.sharma2019.resistance import surface_integrands
     for name in ("p", "p_log", "n", "s", "added"):
         exact, _ = quad(lambda s: float(surface_integrands(-radius / 2 + s * s, radius,
                                                            4 * radius, area_weighted)[name])

@@ -16,7 +16,7 @@ import pytest
 from anchor_predictor.cli import profile as profile_cli
 from anchor_predictor.model import load_parameters, predict
 from anchor_predictor.parameter_files import parameters_from_yaml_text
-from anchor_predictor.physics.parameters import make_parameters
+from anchor_predictor.physics.schema.parameters import make_parameters
 from anchor_predictor.site.simplify import simplify
 
 from .cli_run import run_main

@@ -5,9 +5,9 @@
 import pytest
 
 from anchor_predictor.model import load_parameters, predict
-from anchor_predictor.physics import reference_solver
-from anchor_predictor.physics.parameters import ParameterError
-from anchor_predictor.physics.resistance import PenetrationResistance
+from anchor_predictor.physics.models import solve_reference
+from anchor_predictor.physics.models.sharma2019.resistance import PenetrationResistance
+from anchor_predictor.physics.schema.specs import ParameterError
 
 from .helpers import PARAMS_FILE
 
@@ -56,7 +56,7 @@ def test_scale_leaves_the_lithostatic_and_inertia_terms_alone(base):
 
 def test_reference_solver_agrees_with_a_scaled_site(base):
     params = base.updated({"soil.strength_scale": 1.7})
-    direct = reference_solver.solve(params, 15.0)
+    direct = solve_reference(params, 15.0)
     fast = predict(params, impact_speed=15.0)
     assert direct.final_depth == pytest.approx(fast.final_depth, rel=1e-4)
     assert direct.time_to_rest == pytest.approx(fast.time_to_rest, rel=1e-4)

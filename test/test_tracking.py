@@ -258,7 +258,7 @@ def test_settings_from_params_file_values():
 
 def test_node_defaults_and_replay_config_are_the_bundled_file(params):
     from anchor_predictor.parameter_files import model_values
-    from anchor_predictor.physics.parameters import make_parameters
+    from anchor_predictor.physics.schema.parameters import make_parameters
     from anchor_predictor.tracking import bundled_defaults, load_config
 
     defaults = bundled_defaults()

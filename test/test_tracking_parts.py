@@ -12,9 +12,9 @@ import dataclasses
 
 import pytest
 
-from anchor_predictor.physics.prediction import predict
-from anchor_predictor.ros.entry import EXECUTABLES, started_as_executable
 from anchor_predictor.parameter_files import default_params_path, load_parameters
+from anchor_predictor.physics.prediction.predictor import predict
+from anchor_predictor.ros.entry import EXECUTABLES, started_as_executable
 from anchor_predictor.tracking import (HEIGHT, PARAMETER, SOIL, SPEED, ERROR, OK, WARN,
                                        InputRejected, Sample, Settings, Tracker, load_config)
 from anchor_predictor.tracking import parameter_updates

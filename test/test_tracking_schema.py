@@ -8,7 +8,7 @@ A seabed lighter than the sea water, an empty frame id.
 
 import pytest
 
-from anchor_predictor.physics.parameters import ParameterError
+from anchor_predictor.physics.schema.specs import ParameterError
 from anchor_predictor.tracking import InputRejected, Settings, Tracker
 
 

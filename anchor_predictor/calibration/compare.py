@@ -24,7 +24,9 @@ import time
 from dataclasses import dataclass
 from typing import Mapping, Sequence
 
-from anchor_predictor.physics.parameters import SPECS, ParameterError, Parameters
+from anchor_predictor.physics.schema.entries import SPECS
+from anchor_predictor.physics.schema.parameters import Parameters
+from anchor_predictor.physics.schema.specs import ParameterError
 
 from .adequacy import model_adequacy
 from .fit import CalibrationError, FitResult, fit

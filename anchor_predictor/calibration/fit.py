@@ -53,8 +53,10 @@ from typing import Sequence
 import numpy as np
 from scipy.optimize import least_squares
 
-from anchor_predictor.physics.parameters import SPECS, ParameterError, Parameters
-from anchor_predictor.physics.prediction import PredictionError
+from anchor_predictor.physics.prediction.start import PredictionError
+from anchor_predictor.physics.schema.entries import SPECS
+from anchor_predictor.physics.schema.parameters import Parameters
+from anchor_predictor.physics.schema.specs import ParameterError
 
 from .noise import Noise, PathPoints, Whitener
 from .prior import Prior

@@ -17,7 +17,7 @@ from typing import Sequence
 import numpy as np
 from scipy.linalg import solve_triangular
 
-from anchor_predictor.physics.parameters import Parameters
+from anchor_predictor.physics.schema.parameters import Parameters
 
 
 @dataclass(frozen=True)

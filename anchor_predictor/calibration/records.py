@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from anchor_predictor.physics.parameters import Parameters
+from anchor_predictor.physics.schema.parameters import Parameters
 
 # Release detection in a recording: the fall starts at the first accepted speed sample
 # faster than FALL_SPEED downward; the release is the last sample before it slower than

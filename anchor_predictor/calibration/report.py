@@ -24,11 +24,12 @@ from typing import Sequence
 import numpy as np
 import yaml
 
-from anchor_predictor.physics import parameters as schema
 from anchor_predictor.parameter_files import (NODE_FULL_NAME, PARAMS_KEY, load_yaml, read_text,
                                               section_matches, sections)
-from anchor_predictor.physics.parameters import ParameterError, Parameters
-from anchor_predictor.physics.prediction import predictor
+from anchor_predictor.physics.prediction.predictor import predictor
+from anchor_predictor.physics.schema import entries as schema
+from anchor_predictor.physics.schema.parameters import Parameters
+from anchor_predictor.physics.schema.specs import ParameterError
 
 from .adequacy import model_adequacy, prior_report
 from .fit import FitResult, fit

@@ -14,8 +14,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from anchor_predictor.physics.parameters import Parameters
-from anchor_predictor.physics.prediction import Motion, Prediction, predict, predictor
+from anchor_predictor.physics.prediction.predictor import Motion, Prediction, predict, predictor
+from anchor_predictor.physics.schema.parameters import Parameters
 
 from .records import DropRecord
 

@@ -21,8 +21,8 @@ from pathlib import Path
 
 import numpy as np
 
-from anchor_predictor.physics.parameters import Parameters
-from anchor_predictor.physics.prediction import predictor
+from anchor_predictor.physics.prediction.predictor import predictor
+from anchor_predictor.physics.schema.parameters import Parameters
 from anchor_predictor.sim import drop as drop_simulation
 
 from .records import DropRecord, record_from_bag

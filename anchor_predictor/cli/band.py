@@ -15,9 +15,10 @@ import math
 from typing import Sequence
 
 from anchor_predictor.model import predict_band
-from anchor_predictor.physics.band import BandPrediction
-from anchor_predictor.physics.percentiles import BEYOND_LIMIT
-from anchor_predictor.physics.parameters import ParameterError, Parameters
+from anchor_predictor.physics.schema.parameters import Parameters
+from anchor_predictor.physics.schema.specs import ParameterError
+from anchor_predictor.physics.studies.band import BandPrediction
+from anchor_predictor.physics.studies.percentiles import BEYOND_LIMIT
 
 EPILOG = """\
 band (--band):

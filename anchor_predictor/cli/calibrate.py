@@ -34,13 +34,13 @@ from anchor_predictor.calibration import (FITTABLE, CalibrationError, Noise, Noi
                                           RecordError, as_json, fit, leave_one_out,
                                           parse_drop_argument, read_table, record_from_bag,
                                           summary_lines, write_calibrated)
-from anchor_predictor.calibration.fit import MAX_RELATIVE_SE
 from anchor_predictor.calibration.adequacy import model_adequacy
 from anchor_predictor.calibration.compare import (ModelFit, check_kinds, compare_models,
                                                   model_kinds)
+from anchor_predictor.calibration.fit import MAX_RELATIVE_SE
 from anchor_predictor.calibration.noise import DEFAULT_MODEL_ERROR, DEFAULTS, UNITS
 from anchor_predictor.parameter_files import OneParamsFile, default_params_path
-from anchor_predictor.physics.parameters import ParameterError
+from anchor_predictor.physics.schema.specs import ParameterError
 from anchor_predictor.tracking import load_config
 
 PROG = "anchor-calibrate"

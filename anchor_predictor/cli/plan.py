@@ -25,11 +25,12 @@ from typing import Sequence
 from anchor_predictor.console import report_error, report_write_error
 from anchor_predictor.model import load_parameters, plan_drop
 from anchor_predictor.parameter_files import OneParamsFile, default_params_path
-from anchor_predictor.physics.embedment import embedment_record
-from anchor_predictor.physics.parameters import ParameterError, Parameters
-from anchor_predictor.physics.planning import DropPlan
-from anchor_predictor.physics.prediction import PredictionError
-from anchor_predictor.physics.profile import held_tail_note
+from anchor_predictor.physics.anchor.embedment import embedment_record
+from anchor_predictor.physics.prediction.start import PredictionError
+from anchor_predictor.physics.schema.parameters import Parameters
+from anchor_predictor.physics.schema.specs import ParameterError
+from anchor_predictor.physics.soil.profile import held_tail_note
+from anchor_predictor.physics.studies.planning import DropPlan
 
 PROG = "anchor-plan"
 

@@ -24,15 +24,18 @@ import textwrap
 from pathlib import Path
 from typing import Sequence
 
-from anchor_predictor.console import report_error, report_write_error
 from anchor_predictor.cli import band as band_cli
 from anchor_predictor.cli.predict_report import (case_record, format_case, summary_header,
                                                  write_csv)
+from anchor_predictor.console import report_error, report_write_error
 from anchor_predictor.model import load_parameters, predict
 from anchor_predictor.parameter_files import OneParamsFile, default_params_path
-from anchor_predictor.physics.parameters import SCHEMA, ParameterError, Parameters, requirement
-from anchor_predictor.physics.prediction import Prediction, PredictionError
-from anchor_predictor.physics.profile import held_tail_note
+from anchor_predictor.physics.prediction.predictor import Prediction
+from anchor_predictor.physics.prediction.start import PredictionError
+from anchor_predictor.physics.schema.entries import SCHEMA
+from anchor_predictor.physics.schema.parameters import Parameters, requirement
+from anchor_predictor.physics.schema.specs import ParameterError
+from anchor_predictor.physics.soil.profile import held_tail_note
 
 PROG = "anchor-predict"
 

@@ -15,9 +15,10 @@ from typing import Sequence
 
 import numpy as np
 
-from anchor_predictor.physics.embedment import embedment_record
-from anchor_predictor.physics.parameters import Parameters, has_profile
-from anchor_predictor.physics.prediction import Prediction
+from anchor_predictor.physics.anchor.embedment import embedment_record
+from anchor_predictor.physics.prediction.predictor import Prediction
+from anchor_predictor.physics.schema.parameters import Parameters
+from anchor_predictor.physics.schema.rules import has_profile
 
 # Profile columns: JSON key (also the CSV header: name_unit), Profile attribute.
 PROFILE_COLUMNS = (

@@ -26,8 +26,9 @@ from typing import Sequence
 
 import numpy as np
 
-from anchor_predictor.physics.parameters import (ParameterError, PROFILE_MAX_POINTS, SPECS,
-                                                 check_profile)
+from anchor_predictor.physics.schema.entries import PROFILE_MAX_POINTS, SPECS
+from anchor_predictor.physics.schema.rules import check_profile
+from anchor_predictor.physics.schema.specs import ParameterError
 from anchor_predictor.site.simplify import simplify
 from anchor_predictor.site.sources import (GROUPS, SiteDataError, SiteSeries, read_ags4_cpt,
                                            read_ags4_direct, read_csv)

@@ -14,7 +14,7 @@ from typing import Sequence
 
 import numpy as np
 
-from anchor_predictor.physics.band import BandPrediction
+from anchor_predictor.physics.studies.band import BandPrediction
 
 
 def draw_speed_band(ax, bands: Sequence[BandPrediction], colours) -> None:

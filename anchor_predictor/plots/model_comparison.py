@@ -24,7 +24,8 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from anchor_predictor.calibration.compare import Comparison
-from anchor_predictor.physics.prediction import PredictionError, predict
+from anchor_predictor.physics.prediction.predictor import predict
+from anchor_predictor.physics.prediction.start import PredictionError
 
 DPI = 130
 GRID_POINTS = 25

@@ -17,10 +17,10 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from anchor_predictor.physics.band import predict_band
-from anchor_predictor.physics.parameters import Parameters
-from anchor_predictor.physics.planning import COARSE_SAMPLES, HEIGHT_TOLERANCE_M, DropPlan
-from anchor_predictor.physics.prediction import predict
+from anchor_predictor.physics.prediction.predictor import predict
+from anchor_predictor.physics.schema.parameters import Parameters
+from anchor_predictor.physics.studies.band import predict_band
+from anchor_predictor.physics.studies.planning import COARSE_SAMPLES, HEIGHT_TOLERANCE_M, DropPlan
 
 DPI = 130
 GRID_POINTS = 31

@@ -22,8 +22,9 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from anchor_predictor.physics.parameters import Parameters, has_profile
-from anchor_predictor.physics.prediction import Prediction
+from anchor_predictor.physics.prediction.predictor import Prediction
+from anchor_predictor.physics.schema.parameters import Parameters
+from anchor_predictor.physics.schema.rules import has_profile
 from anchor_predictor.plots.profile import draw_strength_profile
 
 DPI = 130

@@ -15,9 +15,9 @@ from typing import Sequence
 
 import numpy as np
 
-from anchor_predictor.physics.parameters import Parameters
-from anchor_predictor.physics.prediction import Prediction
-from anchor_predictor.physics.profile import SoilProfile
+from anchor_predictor.physics.prediction.predictor import Prediction
+from anchor_predictor.physics.schema.parameters import Parameters
+from anchor_predictor.physics.soil.profile import SoilProfile
 
 
 def draw_strength_profile(ax, params: Parameters, results: Sequence[Prediction],

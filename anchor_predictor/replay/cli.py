@@ -41,11 +41,11 @@ import sys
 from pathlib import Path
 from typing import Sequence
 
-from anchor_predictor.console import report_error, report_write_error
 from anchor_predictor import bags
 from anchor_predictor.bags import BagError, BagReader, BagWriteError
+from anchor_predictor.console import report_error, report_write_error
 from anchor_predictor.parameter_files import OneParamsFile
-from anchor_predictor.physics.parameters import ParameterError
+from anchor_predictor.physics.schema.specs import ParameterError
 from anchor_predictor.tracking import load_config
 
 from .offline import ReplayError, parse_remaps, replay

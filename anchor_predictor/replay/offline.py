@@ -26,8 +26,8 @@ from typing import TYPE_CHECKING, Iterable
 from anchor_predictor import bags
 from anchor_predictor.bags import BagError, BagReader, BagWriteError, RawMessage
 from anchor_predictor.bags.recording import INPUT_TYPES
-from anchor_predictor.physics.parameters import Parameters
-from anchor_predictor.physics.prediction import Prediction
+from anchor_predictor.physics.prediction.predictor import Prediction
+from anchor_predictor.physics.schema.parameters import Parameters
 from anchor_predictor.stamps import NS_PER_S, to_ns
 from anchor_predictor.tracking import (HEIGHT, SOIL, SPEED, Outcome, Request, Settings,
                                        StatusGate, Tracker)

@@ -16,7 +16,7 @@ import numpy as np
 
 from anchor_predictor import bags
 from anchor_predictor.parameter_files import NODE_NAME
-from anchor_predictor.physics.prediction import Prediction
+from anchor_predictor.physics.prediction.predictor import Prediction
 from anchor_predictor.tracking import Request, Status, outputs
 from anchor_predictor.tracking import band as band_outputs
 

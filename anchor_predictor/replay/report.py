@@ -8,8 +8,8 @@ import csv
 from pathlib import Path
 from typing import Sequence, TextIO
 
-from anchor_predictor.physics.embedment import embedment_record
-from anchor_predictor.physics.profile import held_tail_note
+from anchor_predictor.physics.anchor.embedment import embedment_record
+from anchor_predictor.physics.soil.profile import held_tail_note
 from anchor_predictor.stamps import NS_PER_S
 
 from .offline import Problem, Record, ReplayRun

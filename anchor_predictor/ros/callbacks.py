@@ -16,7 +16,7 @@ from typing import Any
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.parameter import Parameter
 
-from anchor_predictor.physics.parameters import ALL_SPECS
+from anchor_predictor.physics.schema.entries import ALL_SPECS
 from anchor_predictor.ros.descriptors import as_declared_type, model_parameter
 from anchor_predictor.tracking import (FRAME_ID_NAME, PARAMETER, SETTING_SPECS_BY_NAME, SOIL,
                                        InputRejected)

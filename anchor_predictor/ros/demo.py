@@ -25,10 +25,10 @@ import sys
 import time
 from pathlib import Path
 
-from anchor_predictor.ros import domain as ros_domain
 from anchor_predictor.parameter_files import (OneParamsFile, default_params_path,
                                               load_parameters)
-from anchor_predictor.physics.parameters import ParameterError
+from anchor_predictor.physics.schema.specs import ParameterError
+from anchor_predictor.ros import domain as ros_domain
 
 STOP_TIMEOUT_S = 5.0
 

@@ -22,8 +22,8 @@ import math
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, ParameterType
 from rclpy.parameter import Parameter
 
-from anchor_predictor.physics.parameters import (SCHEMA, UNCERTAINTY_SCHEMA, ArraySpec,
-                                                 IntegerSpec, ParameterSpec)
+from anchor_predictor.physics.schema.entries import SCHEMA, UNCERTAINTY_SCHEMA
+from anchor_predictor.physics.schema.specs import ArraySpec, IntegerSpec, ParameterSpec
 from anchor_predictor.tracking import (FRAME_ID_DEFAULT, FRAME_ID_DESCRIPTION, FRAME_ID_NAME,
                                        SETTING_SPECS)
 

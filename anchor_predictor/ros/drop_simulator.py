@@ -41,11 +41,11 @@ from rclpy.qos import qos_profile_sensor_data
 from sensor_msgs.msg import Range
 from std_msgs.msg import String
 
-from anchor_predictor.sim import drop as sim
-from anchor_predictor.ros.qos import LATCHED_QOS as LATCHED
-from anchor_predictor.ros import runtime
 from anchor_predictor.parameter_files import default_params_path, load_parameters
-from anchor_predictor.physics.parameters import ParameterError
+from anchor_predictor.physics.schema.specs import ParameterError
+from anchor_predictor.ros import runtime
+from anchor_predictor.ros.qos import LATCHED_QOS as LATCHED
+from anchor_predictor.sim import drop as sim
 from anchor_predictor.tracking import InputRejected, parse_soil
 
 # The simulated site: stiffer than the params file's Kaolin, with some mudline strength.

@@ -43,8 +43,9 @@ from sensor_msgs.msg import Range
 from std_msgs.msg import String
 
 from anchor_predictor.parameter_files import NODE_NAME, model_values
-from anchor_predictor.physics.parameters import ParameterError, make_parameters
-from anchor_predictor.physics.prediction import PredictionError
+from anchor_predictor.physics.prediction.start import PredictionError
+from anchor_predictor.physics.schema.parameters import make_parameters
+from anchor_predictor.physics.schema.specs import ParameterError
 from anchor_predictor.ros import runtime
 from anchor_predictor.ros.callbacks import OUR_NAMES, ParameterInterface, guarded
 from anchor_predictor.ros.descriptors import as_declared_type, declarations, format_value

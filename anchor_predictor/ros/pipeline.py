@@ -24,9 +24,9 @@ from std_msgs.msg import Float64
 from trajectory_msgs.msg import JointTrajectory
 
 from anchor_predictor.cdr import joint_trajectory_cdr, path_cdr
-from anchor_predictor.physics import prediction as model
-from anchor_predictor.physics.parameters import Parameters
-from anchor_predictor.physics.prediction import PredictionError
+from anchor_predictor.physics.prediction import predictor as model
+from anchor_predictor.physics.prediction.start import PredictionError
+from anchor_predictor.physics.schema.parameters import Parameters
 from anchor_predictor.ros.band_worker import BandWorker
 from anchor_predictor.ros.plan_worker import PlanWorker
 from anchor_predictor.ros.qos import input_qos

@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import Any, Iterable
 
 from anchor_predictor.parameter_files import NODE_NAME, document_sections, node_parameters
-from anchor_predictor.physics.parameters import ParameterError
+from anchor_predictor.physics.schema.specs import ParameterError
 
 # Parameters every rclpy node has or reads; not the node's own, never a typo.
 ROS_NAMES = ("use_sim_time", "start_type_description_service")

@@ -65,8 +65,9 @@ import numpy as np
 import yaml
 from scipy.interpolate import CubicHermiteSpline
 
-from anchor_predictor.physics.parameters import SCHEMA, Parameters
-from anchor_predictor.physics.prediction import Prediction, predict
+from anchor_predictor.physics.prediction.predictor import Prediction, predict
+from anchor_predictor.physics.schema.entries import SCHEMA
+from anchor_predictor.physics.schema.parameters import Parameters
 
 # sensor_msgs/Range metadata of the simulated altimeter (what the simulator node and the
 # sample bag put in min_range, max_range, field_of_view, radiation_type).

@@ -30,7 +30,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from anchor_predictor.physics.band import BandPrediction, predict_band
+from anchor_predictor.physics.studies.band import BandPrediction, predict_band
 
 from .latest_slot import LatestSlot
 from .outputs import LATCHED, QosSpec

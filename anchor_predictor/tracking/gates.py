@@ -47,9 +47,9 @@ from __future__ import annotations
 from collections import deque
 from dataclasses import dataclass
 
-from anchor_predictor.physics.parameters import Parameters
-from anchor_predictor.physics.prediction import MAX_HEIGHT_M, MAX_SPEED_M_S
-from anchor_predictor.physics.water import WaterColumn
+from anchor_predictor.physics.anchor.water import WaterColumn
+from anchor_predictor.physics.prediction.start import MAX_HEIGHT_M, MAX_SPEED_M_S
+from anchor_predictor.physics.schema.parameters import Parameters
 from anchor_predictor.stamps import NS_PER_S
 
 from .inputs import HEIGHT, SPEED, InputRejected, Sample

@@ -19,9 +19,9 @@ from collections import OrderedDict
 from dataclasses import dataclass
 from typing import Callable, Iterable
 
-from anchor_predictor.physics.embedment import padeye_depth_m, top_depth_m
-from anchor_predictor.physics.prediction import Prediction
-from anchor_predictor.physics.profile import held_tail_note
+from anchor_predictor.physics.anchor.embedment import padeye_depth_m, top_depth_m
+from anchor_predictor.physics.prediction.predictor import Prediction
+from anchor_predictor.physics.soil.profile import held_tail_note
 from anchor_predictor.stamps import NS_PER_S
 
 from .altimeter import NO_RETURN, TOO_CLOSE

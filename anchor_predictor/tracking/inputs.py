@@ -11,7 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from anchor_predictor.physics.numbers import finite_number
+from anchor_predictor.physics.schema.numbers import finite_number
 
 # Input kinds, as they appear in rejections and diagnostics.
 HEIGHT, SPEED, SOIL, PARAMETER = "drop_height", "speed", "soil", "parameter"

@@ -16,7 +16,7 @@ from __future__ import annotations
 from collections import deque
 from dataclasses import dataclass
 
-from anchor_predictor.physics.parameters import Parameters
+from anchor_predictor.physics.schema.parameters import Parameters
 from anchor_predictor.stamps import NS_PER_S
 
 from .dead_reckoning import DeadReckoning

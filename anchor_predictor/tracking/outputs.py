@@ -18,7 +18,7 @@ from typing import NamedTuple
 import numpy as np
 
 from anchor_predictor.parameter_files import NODE_NAME
-from anchor_predictor.physics.prediction import Prediction
+from anchor_predictor.physics.prediction.predictor import Prediction
 from anchor_predictor.stamps import NS_PER_S
 
 from .requests import Request

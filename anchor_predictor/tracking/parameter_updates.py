@@ -13,8 +13,9 @@ from __future__ import annotations
 
 from typing import Any, Mapping
 
-from anchor_predictor.physics.parameters import (ALL_SPECS, ParameterError, Parameters,
-                                                 make_parameters)
+from anchor_predictor.physics.schema.entries import ALL_SPECS
+from anchor_predictor.physics.schema.parameters import Parameters, make_parameters
+from anchor_predictor.physics.schema.specs import ParameterError
 
 from .inputs import PARAMETER, SOIL, InputRejected
 from .settings import SETTING_PREFIXES, Settings

@@ -25,8 +25,8 @@ import math
 import time
 from dataclasses import dataclass
 
-from anchor_predictor.physics.parameters import Parameters
-from anchor_predictor.physics.planning import DropPlan, plan_drop
+from anchor_predictor.physics.schema.parameters import Parameters
+from anchor_predictor.physics.studies.planning import DropPlan, plan_drop
 
 from .outputs import LATCHED, QosSpec
 from .status import fmt

@@ -7,8 +7,8 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 
-from anchor_predictor.physics.parameters import Parameters
-from anchor_predictor.physics.prediction import Prediction, predict
+from anchor_predictor.physics.prediction.predictor import Prediction, predict
+from anchor_predictor.physics.schema.parameters import Parameters
 
 
 @dataclass(frozen=True)

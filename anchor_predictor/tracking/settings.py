@@ -15,8 +15,9 @@ from typing import Any, Mapping
 
 from anchor_predictor.parameter_files import (default_params_path, model_values,
                                               read_parameter_file)
-from anchor_predictor.physics.parameters import (SCHEMA, UNCERTAINTY_SCHEMA, ParameterError,
-                                                 Parameters, ParameterSpec, make_parameters)
+from anchor_predictor.physics.schema.entries import SCHEMA, UNCERTAINTY_SCHEMA
+from anchor_predictor.physics.schema.parameters import Parameters, make_parameters
+from anchor_predictor.physics.schema.specs import ParameterError, ParameterSpec
 
 
 SETTING_SPECS: tuple[ParameterSpec, ...] = (

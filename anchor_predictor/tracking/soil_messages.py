@@ -14,7 +14,9 @@ from typing import Any, Mapping
 
 import yaml
 
-from anchor_predictor.physics.parameters import SPECS, ParameterError, flatten
+from anchor_predictor.physics.schema.entries import SPECS
+from anchor_predictor.physics.schema.parameters import flatten
+from anchor_predictor.physics.schema.specs import ParameterError
 
 from .inputs import SOIL, InputRejected
 

@@ -46,8 +46,9 @@ import threading
 from dataclasses import dataclass
 from typing import Any, Mapping
 
-from anchor_predictor.physics.parameters import Parameters
-from anchor_predictor.physics.prediction import Prediction, PredictionError
+from anchor_predictor.physics.prediction.predictor import Prediction
+from anchor_predictor.physics.prediction.start import PredictionError
+from anchor_predictor.physics.schema.parameters import Parameters
 
 from . import parameter_updates
 from .altimeter import read_range

@@ -1,25 +1,41 @@
 # Copyright 2026 anchor_predictor developers
 # SPDX-License-Identifier: Apache-2.0
 """
-The soil models as peers behind one interface, looked up by ``model.kind`` (C15).
+The soil models as peers behind one contract, looked up by ``model.kind`` (C15).
 
-``sharma2019``: the paper's hydrodynamic model (docs/model.md, C1-C14);
-``bearing_friction``: the classical tip-bearing and shaft-friction model (C15, C16).
-Everything that integrates a soil phase (``prediction``, ``band``, ``reference_solver``)
-asks :func:`soil_model` for the parameter set's model and uses the interface of
-:mod:`.base`; no integrator looks at the kind itself.
+Each model is a folder here holding its whole physics (the fast path, the band's tables,
+the plain reference) and declaring one ``integrate.contract.SoilModel`` as ``MODEL``;
+this registry is the one list of them. ``sharma2019``: the paper's hydrodynamic model
+(docs/model.md, C1-C14); ``bearing_friction``: the classical tip-bearing and
+shaft-friction model (C15, C16). Everything that integrates a soil phase asks
+:func:`soil_model` for the parameter set's model; no integrator looks at the kind itself,
+and no model imports another (shared pieces: ``models.base``, ``soil``, ``anchor``).
 """
 
 from __future__ import annotations
 
-from . import bearing_friction, sharma2019
-from .base import EnsembleSoil, SoilModel
+from anchor_predictor.physics.integrate import reference
+from anchor_predictor.physics.integrate.contract import SoilModel
+from anchor_predictor.physics.models import bearing_friction, sharma2019
+from anchor_predictor.physics.schema.parameters import Parameters
 
 MODELS: dict[str, SoilModel] = {m.kind: m for m in (sharma2019.MODEL, bearing_friction.MODEL)}
 
-__all__ = ["MODELS", "EnsembleSoil", "SoilModel", "soil_model"]
+__all__ = ["MODELS", "soil_model", "solve_reference"]
 
 
-def soil_model(params) -> SoilModel:
+def soil_model(params: Parameters) -> SoilModel:
     """Return the soil model of a parameter set (its ``model.kind``)."""
     return MODELS[params.model_kind]
+
+
+def solve_reference(params: Parameters, impact_speed: float, max_time_s: float = 3600.0
+                    ) -> reference.DirectResult:
+    """
+    Integrate the plain reference of the parameter set's model from the mudline to rest.
+
+    ``integrate.reference.solve`` on the model's ``reference(params)``: the tip at the
+    mudline moving down at ``impact_speed`` (m/s >= 0) until it rests; RuntimeError if
+    not by ``max_time_s`` (s).
+    """
+    return reference.solve(soil_model(params).reference(params), impact_speed, max_time_s)

@@ -1,0 +1,37 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Where the anchor's top and padeye end up, from its tip depth (issue 17).
+
+Depths in metres below the mudline, positive down, negative above it (as the tip depth
+everywhere). The anchor is straight and vertical, as the model assumes: a point at a
+distance s from the tip along the axis is s shallower than the tip. Not a model input:
+these are read off a prediction's final tip depth.
+"""
+
+from __future__ import annotations
+
+from anchor_predictor.physics.schema.parameters import Parameters
+
+
+def top_depth_m(params: Parameters, tip_depth_m: float) -> float:
+    """Depth (m) of the anchor's top (tail end): tip depth minus ``anchor.length``."""
+    return tip_depth_m - params.anchor_length
+
+
+def padeye_depth_m(params: Parameters, tip_depth_m: float) -> float | None:
+    """
+    Depth (m) of the padeye: tip depth minus ``anchor.padeye_offset``.
+
+    None when no offset is given (``anchor.padeye_offset`` = 0, its default).
+    """
+    offset = params.anchor_padeye_offset
+    return None if offset == 0.0 else tip_depth_m - offset
+
+
+def embedment_record(params: Parameters, tip_depth_m: float | None) -> dict:
+    """Return ``{top_depth_m, padeye_depth_m}`` for a tip depth (m); None values for None."""
+    if tip_depth_m is None:
+        return {"top_depth_m": None, "padeye_depth_m": None}
+    return {"top_depth_m": top_depth_m(params, tip_depth_m),
+            "padeye_depth_m": padeye_depth_m(params, tip_depth_m)}

@@ -1,0 +1,183 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+The entries of the one parameter schema: the model inputs (SCHEMA) and the band's block.
+
+Every model input has a dotted name (``anchor.mass``), an SI unit, a physical range and,
+where the paper or docs/model.md fixes one, a default; the ``uncertainty.*`` entries
+(docs/uncertainty.md) are the band's settings. ``Parameters`` is :mod:`.parameters`, the
+rules across entries :mod:`.rules` and :mod:`.uncertainty_rules`. No rclpy import here.
+"""
+
+from __future__ import annotations
+
+from anchor_predictor.physics.schema.specs import ArraySpec, IntegerSpec, ParameterSpec
+
+
+def _spec(name, unit, description, default=None, **limits) -> ParameterSpec:
+    return ParameterSpec(name, unit, description, default, **limits)
+
+
+# The soil models (docs/model.md C15), the default first.
+MODEL_KINDS = ("sharma2019", "bearing_friction")
+
+# Fins (docs/model.md C12): at most this many.
+FIN_MAX_COUNT = 64
+
+# Site profiles (docs/model.md C11): arrays of equal length; at most this many points.
+PROFILE_MAX_POINTS = 1000
+PROFILE_UNUSED = ("When soil.profile_depth is given, soil.mudline_strength and "
+                  "soil.strength_gradient are not used.")
+# Required only without a site profile; absent with one, they are 0 (and unused).
+UNUSED_WITH_PROFILE = ("soil.strength_gradient", "soil.mudline_strength")
+
+
+SCHEMA: tuple[ParameterSpec, ...] = (
+    # Upper (and some lower) bounds are far outside any installation, and keep the
+    # arithmetic finite: an anchor of 1e300 m overflows the volume formula.
+    _spec("anchor.mass", "kg", "Anchor mass m (dry, in air).",
+          minimum=0.0, minimum_inclusive=False, maximum=1e7),
+    _spec("anchor.radius", "m", "Shank radius R of the Rankine-ovoid body (2.8).",
+          minimum=1e-3, maximum=10.0),
+    _spec("anchor.length", "m", "Overall length, tip to tail (docs/model.md C2: the paper's "
+          "L is this minus R/2). Must exceed anchor.radius.",
+          minimum=0.0, minimum_inclusive=False, maximum=500.0),
+    _spec("anchor.padeye_offset", "m", "Distance along the axis from the tip to the padeye "
+          "(the mooring line's attachment), at most anchor.length; results then add the "
+          "padeye's final depth, padeye_depth_m. 0 = not given: no padeye depth reported. "
+          "Not a model input.", default=0.0, minimum=0.0, maximum=500.0),
+    _spec("anchor.volume", "m^3", "Displaced volume for buoyancy and added mass in the "
+          "water; 0 = volume of the Rankine-ovoid body from tip to tail.",
+          default=0.0, minimum=0.0, maximum=1e5),
+    _spec("anchor.drag_coefficient", "", "Axial drag coefficient C_D in water, on the "
+          "frontal area pi R^2. Calibrate for a given anchor.",
+          default=0.7, minimum=0.0, maximum=10.0),
+    _spec("anchor.added_mass_coefficient", "", "Axial added-mass coefficient C_a in "
+          "water (added mass C_a rho_w V). Calibrate for a given anchor.",
+          default=0.02, minimum=0.0, maximum=10.0),
+    # Fins (docs/model.md C12, ours, not the paper's): thin flat plates along the axis.
+    IntegerSpec("anchor.fin_count", "", "Number n of fins (docs/model.md C12); 0 = the "
+                "paper's finless body.", default=0, minimum=0, maximum=FIN_MAX_COUNT),
+    _spec("anchor.fin_length", "m", "Length L_f of each fin along the axis (C12). "
+          "anchor.fin_offset + this must not exceed anchor.length.",
+          default=0.0, minimum=0.0, maximum=500.0),
+    _spec("anchor.fin_span", "m", "Span w of each fin: its radial extent beyond the shaft "
+          "surface (C12); > 0 with fins.", default=0.0, minimum=0.0, maximum=100.0),
+    _spec("anchor.fin_thickness", "m", "Thickness t of each fin (C12): its leading edge "
+          "bears on area w t; > 0 with fins.", default=0.0, minimum=0.0, maximum=10.0),
+    _spec("anchor.fin_offset", "m", "Distance along the axis from the tip to the fins' "
+          "leading (lower) edge (C12): they engage once the tip is this deep.",
+          default=0.0, minimum=0.0, maximum=500.0),
+    _spec("anchor.fin_bearing_factor", "", "Bearing factor N_c on the fins' leading edges "
+          "(C12); 7.5 = Skempton's deep strip.", default=7.5, minimum=0.0, maximum=100.0),
+    _spec("soil.density", "kg/m^3", "Bulk density rho_s of the seabed clay. Not used "
+          "when soil.profile_density is given.",
+          minimum=0.0, minimum_inclusive=False, maximum=5000.0),
+    _spec("soil.strength_gradient", "Pa/m", "Shear strength gradient k with depth (2.10). "
+          "Not used when soil.profile_depth is given.",
+          minimum=0.0, maximum=1e6),
+    _spec("soil.mudline_strength", "Pa", "Undrained shear strength s_u0 at the mudline "
+          "(docs/model.md C9: K = R_f (s_u0 + k d)). Not used when soil.profile_depth is "
+          "given.", default=0.0, minimum=0.0, maximum=1e7),
+    _spec("soil.profile_depth", "m", "Site profile: depths below the mudline of its "
+          "points, strictly increasing from 0; empty = the linear profile of "
+          "soil.mudline_strength and soil.strength_gradient. " + PROFILE_UNUSED,
+          default=(), minimum=0.0, maximum=1000.0, array=True,
+          max_items=PROFILE_MAX_POINTS),
+    _spec("soil.profile_strength", "Pa", "Site profile: undrained shear strength s_u at "
+          "each soil.profile_depth, linear between points; below the last point it "
+          "continues with the last segment's gradient (constant for one point), or stays "
+          "at its last value when that segment falls (docs/model.md C14).",
+          default=(), minimum=0.0, maximum=1e7, array=True, max_items=PROFILE_MAX_POINTS),
+    _spec("soil.profile_density", "kg/m^3", "Site profile: bulk density at each "
+          "soil.profile_depth, linear between points, the last value below; empty = "
+          "the constant soil.density.", default=(), minimum=0.0, minimum_inclusive=False,
+          maximum=5000.0, array=True, max_items=PROFILE_MAX_POINTS),
+    _spec("soil.strength_scale", "", "Multiplier on the whole strength profile (linear "
+          "or tabulated): K = R_f x scale x s_u(d) (docs/model.md C11). 1 = the design "
+          "line; vary it for a site stronger or weaker than that.", default=1.0,
+          minimum=0.0, minimum_inclusive=False, maximum=100.0),
+    _spec("soil.adhesion_factor", "", "Adhesion factor alpha, tau = alpha K (2.13).",
+          minimum=0.0, maximum=1.0),
+    _spec("soil.rate_parameter", "", "Rate parameter lambda of (2.11): the strength "
+          "increase per natural-log cycle (e-fold) of strain rate with soil.rate_law = ln, "
+          "per decade with log10 (docs/model.md C13).", minimum=0.0, maximum=5.0),
+    _spec("soil.rate_law", "", "Logarithm of the rate law (docs/model.md C13): 'ln', the "
+          "paper's (2.11), R_f = 1 + lambda max(ln(rate/ref), 0); 'log10', R_f = 1 + lambda "
+          "max(log10(rate/ref), 0). A laboratory lambda quoted per decade of strain rate "
+          "needs 'log10', one per natural-log cycle 'ln' (per decade = 2.303 x per "
+          "e-fold).", default="ln", choices=("ln", "log10")),
+    _spec("soil.reference_strain_rate", "1/s", "Reference strain rate of the rate law "
+          "(2.11).", default=0.17, minimum=1e-6, maximum=1e3),
+    _spec("soil.plastic_radius_ratio", "", "Plastic radius r_p / R where (2.17) is "
+          "integrated to (the paper sets 4).", default=4.0, minimum=1.0,
+          minimum_inclusive=False, maximum=100.0),
+    _spec("water.density", "kg/m^3", "Sea water density rho_w for the free fall.",
+          default=1025.0, minimum=0.0, maximum=1500.0),
+    _spec("model.traction_integral", "", "Surface form of (2.15): 'paper' integrates "
+          "T F dz as the paper does; 'area_weighted' includes sqrt(1 + F'^2) (docs/model.md "
+          "item 5).", default="paper", choices=("paper", "area_weighted")),
+    # The soil model (docs/model.md C15): the paper's, or the classical bearing-friction
+    # model beside it (ours, in the line of True 1976 and O'Loughlin et al. 2013).
+    _spec("model.kind", "", "Soil model (docs/model.md C15): 'sharma2019', the paper's "
+          "hydrodynamic model (2.1)-(2.18); 'bearing_friction', tip bearing N_c s_u A plus "
+          "shaft friction alpha s_u over the embedded length, times R_f (2.11), plus soil "
+          "drag and buoyancy. The water phase is the same for both.",
+          default=MODEL_KINDS[0], choices=MODEL_KINDS),
+    _spec("model.tip_bearing_factor", "", "Bearing factor N_c on the tip area pi R^2 in "
+          "model.kind = bearing_friction (C15); 12 = deep bearing of a penetrating tip "
+          "(O'Loughlin et al. 2013; an assumption, calibrate). Unused by sharma2019.",
+          default=12.0, minimum=0.0, maximum=100.0),
+    _spec("model.soil_drag_coefficient", "", "Drag coefficient C_d of the inertial soil "
+          "drag 1/2 C_d rho_s pi R^2 u^2 in model.kind = bearing_friction (C15); 0.24 as "
+          "O'Loughlin et al. 2013 (an assumption, calibrate). Unused by sharma2019.",
+          default=0.24, minimum=0.0, maximum=10.0),
+    _spec("gravity", "m/s^2", "Gravitational acceleration g.", default=9.81,
+          minimum=0.0, minimum_inclusive=False, maximum=100.0),
+)
+
+SPECS: dict[str, ParameterSpec] = {spec.name: spec for spec in SCHEMA}
+
+
+# --- uncertainty.* (issue 11, docs/uncertainty.md): settings of the band, not model
+# inputs. They are Parameters fields (a file, the node and the API carry them with the
+# model), but kept out of SCHEMA, which lists the scalar model inputs that the node
+# declares as doubles/strings and the soil topic may change.
+UNCERTAINTY_VARIABLE = ("soil.strength_scale", "soil.strength_gradient",
+                        "soil.mudline_strength", "soil.adhesion_factor",
+                        "soil.rate_parameter", "soil.density", "anchor.drag_coefficient",
+                        "anchor.fin_bearing_factor", "model.tip_bearing_factor",
+                        "model.soil_drag_coefficient")
+
+
+def uncertainty_schema() -> tuple[ParameterSpec, ...]:
+    """Return the uncertainty.* entries; the variable names are those of SCHEMA that exist."""
+    variable = tuple(n for n in UNCERTAINTY_VARIABLE if n in SPECS)
+    return (
+        ArraySpec("uncertainty.parameters", "", "Model parameters varied for the "
+                  "P10/P50/P90 band (empty: no band); each is lognormal with its nominal "
+                  "value as median.", default=(), choices=variable),
+        ArraySpec("uncertainty.cov", "", "Coefficient of variation of each varied "
+                  "parameter, same length as uncertainty.parameters.", default=(),
+                  minimum=0.0, maximum=10.0),
+        ArraySpec("uncertainty.correlation", "", "Correlation matrix of the normals "
+                  "ln(x / x_0) of the varied parameters, flattened row-major (n x n for "
+                  "the n uncertainty.parameters); symmetric, unit diagonal, positive "
+                  "definite; empty = independent (unused without parameters).", default=(),
+                  minimum=-1.0, maximum=1.0),
+        IntegerSpec("uncertainty.samples", "", "Ensemble size (scrambled Sobol points).",
+                    default=16384, minimum=16, maximum=1 << 20),
+        IntegerSpec("uncertainty.seed", "", "Seed of the Sobol scrambling (the same seed "
+                    "gives the same points).", default=0, minimum=0, maximum=2 ** 32 - 1),
+        ParameterSpec("calibration.model_error", "m", "Model discrepancy: standard "
+                      "deviation of the final depth the model cannot represent, added "
+                      "(normal, independent) to every sample of the band; anchor-calibrate "
+                      "adds it to each drop's final-depth error and writes it (0 = "
+                      "parameter uncertainty only).", default=0.0, minimum=0.0,
+                      maximum=100.0),
+    )
+
+
+UNCERTAINTY_SCHEMA = uncertainty_schema()
+ALL_SPECS: dict[str, ParameterSpec] = {**SPECS,
+                                       **{s.name: s for s in UNCERTAINTY_SCHEMA}}

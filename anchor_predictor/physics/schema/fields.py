@@ -1,0 +1,82 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+The fields of a parameter set: one per schema entry, named as the entry with ``_``.
+
+The typed values the rules across entries read; ``Parameters`` adds the validation.
+No rclpy import here.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from anchor_predictor.physics.schema.entries import ALL_SPECS, SCHEMA
+
+
+def field_name(name: str) -> str:
+    """Return the Parameters field of a dotted name (``anchor.mass`` -> ``anchor_mass``)."""
+    return name.replace(".", "_")
+
+
+def _default(field: str) -> float | str:
+    """Return the schema's default of a Parameters field (stated once, in SCHEMA)."""
+    (spec,) = [s for s in SCHEMA if field_name(s.name) == field]
+    return spec.default
+
+
+@dataclass(frozen=True)
+class ParameterFields:
+    """
+    The values of a parameter set, one field per schema entry (SI units; see SCHEMA).
+
+    Unvalidated: ``Parameters`` (:mod:`.parameters`) is the validated set that the
+    rules across entries (:mod:`.rules`) are typed to read.
+    """
+
+    anchor_mass: float
+    anchor_radius: float
+    anchor_length: float
+    soil_density: float
+    soil_strength_gradient: float
+    soil_adhesion_factor: float
+    soil_rate_parameter: float
+    anchor_volume: float = _default("anchor_volume")
+    anchor_padeye_offset: float = _default("anchor_padeye_offset")
+    anchor_drag_coefficient: float = _default("anchor_drag_coefficient")
+    anchor_added_mass_coefficient: float = _default("anchor_added_mass_coefficient")
+    anchor_fin_count: int = _default("anchor_fin_count")
+    anchor_fin_length: float = _default("anchor_fin_length")
+    anchor_fin_span: float = _default("anchor_fin_span")
+    anchor_fin_thickness: float = _default("anchor_fin_thickness")
+    anchor_fin_offset: float = _default("anchor_fin_offset")
+    anchor_fin_bearing_factor: float = _default("anchor_fin_bearing_factor")
+    soil_mudline_strength: float = _default("soil_mudline_strength")
+    soil_strength_scale: float = _default("soil_strength_scale")
+    soil_profile_depth: tuple = _default("soil_profile_depth")
+    soil_profile_strength: tuple = _default("soil_profile_strength")
+    soil_profile_density: tuple = _default("soil_profile_density")
+    soil_rate_law: str = _default("soil_rate_law")
+    soil_reference_strain_rate: float = _default("soil_reference_strain_rate")
+    soil_plastic_radius_ratio: float = _default("soil_plastic_radius_ratio")
+    water_density: float = _default("water_density")
+    model_traction_integral: str = _default("model_traction_integral")
+    model_kind: str = _default("model_kind")
+    model_tip_bearing_factor: float = _default("model_tip_bearing_factor")
+    model_soil_drag_coefficient: float = _default("model_soil_drag_coefficient")
+    gravity: float = _default("gravity")
+    uncertainty_parameters: tuple = ()
+    uncertainty_cov: tuple = ()
+    uncertainty_correlation: tuple = ()
+    uncertainty_samples: int = 16384
+    uncertainty_seed: int = 0
+    calibration_model_error: float = 0.0
+
+    def __getitem__(self, name: str) -> float | str:
+        if name not in ALL_SPECS:
+            raise KeyError(name)
+        return getattr(self, field_name(name))
+
+    def as_dict(self) -> dict[str, float | str]:
+        """Flat mapping of dotted names to values, in schema order (uncertainty.* last)."""
+        return {name: self[name] for name in ALL_SPECS}

@@ -1,0 +1,137 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Site soil profiles: piecewise-linear strength and density with depth (docs/model.md C11).
+
+A profile is a list of points at depths D_0 = 0 < D_1 < ... < D_{n-1} (m below the
+mudline) with strengths S_k (Pa) and densities P_k (kg/m^3). On piece k, the depth range
+[D_k, D_{k+1}) (the last piece is [D_{n-1}, inf)),
+
+    s_u(d) = S_k + G_k (d - D_k),     rho(d) = P_k + Q_k (d - D_k),
+
+with G_k, Q_k the gradients to the next point; the last piece keeps the last segment's
+strength gradient if it does not fall (0 for a single point, or when the last segment
+falls: the strength is then held at S_{n-1}, docs/model.md C14) and a constant density
+(Q = 0). The linear
+profile of ``soil.mudline_strength`` and ``soil.strength_gradient`` is the one-point
+profile (S_0 = s_u0, G_0 = k, P_0 = rho_s). ``soil.strength_scale`` multiplies every S_k
+and G_k (K = R_f scale s_u).
+
+The far field is lithostatic, sigma_v(d) = g * integral_0^d rho (Pa); on piece k,
+sigma_v = g (W_k + P_k e + Q_k e^2 / 2) with e = d - D_k and W_k = integral_0^{D_k} rho
+(kg/m^2).
+
+The paper's model integrates (2.15) over such a profile piece by piece
+(``models.sharma2019.layered``); the bearing-friction model in closed form per piece.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from anchor_predictor.physics.schema.parameters import Parameters
+from anchor_predictor.physics.schema.rules import has_profile
+
+
+@dataclass(frozen=True)
+class SoilProfile:
+    """A piecewise-linear strength and density profile (SI units; see the module doc)."""
+
+    depth: np.ndarray           # D_k (m)
+    strength: np.ndarray        # S_k (Pa), strength_scale included
+    strength_slope: np.ndarray  # G_k (Pa/m) on piece k
+    density: np.ndarray         # P_k (kg/m^3)
+    density_slope: np.ndarray   # Q_k (kg/m^4) on piece k
+    overburden: np.ndarray      # W_k = integral_0^{D_k} rho (kg/m^2)
+    gravity: float              # m/s^2
+    tabulated: bool             # from soil.profile_* (True) or the linear parameters
+
+    @classmethod
+    def from_parameters(cls, params: Parameters) -> "SoilProfile":
+        """Return the profile a parameter set describes (its site profile, else the linear one)."""
+        scale = params.soil_strength_scale
+        if not has_profile(params):
+            one = np.zeros(1)
+            return cls(one, np.array([scale * params.soil_mudline_strength]),
+                       np.array([scale * params.soil_strength_gradient]),
+                       np.array([params.soil_density]), np.zeros(1), one.copy(),
+                       params.gravity, False)
+        depth = np.asarray(params.soil_profile_depth, float)
+        strength = scale * np.asarray(params.soil_profile_strength, float)
+        density = (np.asarray(params.soil_profile_density, float)
+                   if params.soil_profile_density else np.full(depth.size, params.soil_density))
+        gaps = np.diff(depth)
+        g_s = np.diff(strength) / gaps
+        # Below the last point the strength never decreases (docs/model.md C14).
+        g_s = np.append(g_s, max(g_s[-1], 0.0) if g_s.size else 0.0)
+        q = np.append(np.diff(density) / gaps, 0.0)
+        overburden = np.concatenate(([0.0], np.cumsum(0.5 * (density[:-1] + density[1:])
+                                                      * gaps)))
+        return cls(depth, strength, g_s, density, q, overburden, params.gravity, True)
+
+    @property
+    def last_depth(self) -> float:
+        """Depth of the last point (m): below it the profile is extrapolated."""
+        return float(self.depth[-1])
+
+    @property
+    def tail_held(self) -> bool:
+        """
+        Return True when the data's last segment falls, so the tail is held (C14).
+
+        Below the last point the strength is then the constant S_{n-1}, not the falling
+        line's continuation (docs/model.md C14).
+        """
+        return self.tabulated and self.depth.size > 1 and bool(
+            self.strength[-1] < self.strength[-2])
+
+    @property
+    def kinks(self) -> np.ndarray:
+        """Depths (m) where a gradient may jump: every point but the mudline."""
+        return self.depth[1:]
+
+    def piece(self, depth_m):
+        """Index k of the piece holding each depth d >= 0 (m)."""
+        return np.clip(np.searchsorted(self.depth, depth_m, side="right") - 1, 0, None)
+
+    def strength_at(self, depth_m):
+        """s_u(d) (Pa, scaled), d >= 0 in m."""
+        d = np.asarray(depth_m, float)
+        k = self.piece(d)
+        return self.strength[k] + self.strength_slope[k] * (d - self.depth[k])
+
+    def strength_slope_at(self, depth_m):
+        """ds_u/dd (Pa/m, scaled) at d (the gradient of the piece holding d)."""
+        return self.strength_slope[self.piece(np.asarray(depth_m, float))]
+
+    def density_at(self, depth_m):
+        """rho(d) (kg/m^3)."""
+        d = np.asarray(depth_m, float)
+        k = self.piece(d)
+        return self.density[k] + self.density_slope[k] * (d - self.depth[k])
+
+    def lithostatic_at(self, depth_m):
+        """sigma_v(d) = g * integral_0^d rho (Pa)."""
+        d = np.asarray(depth_m, float)
+        k = self.piece(d)
+        e = d - self.depth[k]
+        return self.gravity * (self.overburden[k] + self.density[k] * e
+                               + 0.5 * self.density_slope[k] * e * e)
+
+
+def held_tail_note(params: Parameters) -> str:
+    """
+    Return, in words, that the strength is held below the profile (empty if it is not).
+
+    For the tools' warnings on a result beyond the profile: non-empty only when a site
+    profile's last segment falls, so that below its last point the strength is held at
+    the last value (docs/model.md C14). Pa (strength_scale included), m.
+    """
+    prof = SoilProfile.from_parameters(params)
+    if not prof.tail_held:
+        return ""
+    return (f"below {prof.last_depth:g} m it is held at its last value, "
+            f"{prof.strength[-1]:.6g} Pa, as the profile's last segment falls "
+            "(docs/model.md C14)")
