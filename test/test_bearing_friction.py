@@ -17,12 +17,13 @@ import numpy as np
 import pytest
 
 from anchor_predictor.model import load_parameters, predict
-from anchor_predictor.physics.models import MODELS, soil_model
+from anchor_predictor.physics.models import MODELS, declared_model, soil_model
 from anchor_predictor.physics.models import solve_reference
 from anchor_predictor.physics.models.bearing_friction.reference import DirectBearingFriction
 from anchor_predictor.physics.models.bearing_friction.resistance import BearingFrictionResistance
 from anchor_predictor.physics.prediction.predictor import predictor
 from anchor_predictor.physics.prediction.start import PredictionError
+from anchor_predictor.physics.schema.entries import MODEL_KINDS
 
 from .helpers import PARAMS_FILE, REPO
 
@@ -46,6 +47,14 @@ def test_the_registry_has_both_models_as_peers():
     assert soil_model(p) is MODELS["bearing_friction"]
     assert isinstance(predictor(p).resistance, BearingFrictionResistance)
     assert isinstance(soil_model(p).reference(p), DirectBearingFriction)
+
+
+def test_the_registry_loads_one_folder_per_kind_and_refuses_one_without_a_model():
+    # The kinds are model.kind's choices; each names the folder that declares its MODEL.
+    assert tuple(MODELS) == MODEL_KINDS
+    assert all(MODELS[kind].kind == kind for kind in MODEL_KINDS)
+    with pytest.raises(ImportError, match=r"models\.base must declare MODEL = SoilModel"):
+        declared_model("base")  # a module of the models' shared pieces, no MODEL
 
 
 @pytest.mark.parametrize("law", ["ln", "log10"])

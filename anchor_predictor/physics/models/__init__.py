@@ -4,8 +4,11 @@
 The soil models as peers behind one contract, looked up by ``model.kind`` (C15).
 
 Each model is a folder here holding its whole physics (the fast path, the band's tables,
-the plain reference) and declaring one ``integrate.contract.SoilModel`` as ``MODEL``;
-this registry is the one list of them. ``sharma2019``: the paper's hydrodynamic model
+the plain reference) and declaring one ``integrate.contract.SoilModel`` as ``MODEL``.
+The one list of them is ``model.kind``'s choices, ``schema.entries.MODEL_KINDS`` (the
+schema, below the models, must know them); this registry loads the folder of each
+kind there, so adding a model is its folder and its name in that list.
+``sharma2019``: the paper's hydrodynamic model
 (docs/model.md, C1-C14); ``bearing_friction``: the classical tip-bearing and
 shaft-friction model (C15, C16). Everything that integrates a soil phase asks
 :func:`soil_model` for the parameter set's model; no integrator looks at the kind itself,
@@ -14,14 +17,26 @@ and no model imports another (shared pieces: ``models.base``, ``soil``, ``anchor
 
 from __future__ import annotations
 
+import importlib
+
 from anchor_predictor.physics.integrate import reference
 from anchor_predictor.physics.integrate.contract import SoilModel
-from anchor_predictor.physics.models import bearing_friction, sharma2019
+from anchor_predictor.physics.schema.entries import MODEL_KINDS
 from anchor_predictor.physics.schema.parameters import Parameters
 
-MODELS: dict[str, SoilModel] = {m.kind: m for m in (sharma2019.MODEL, bearing_friction.MODEL)}
 
-__all__ = ["MODELS", "soil_model", "solve_reference"]
+def declared_model(kind: str) -> SoilModel:
+    """Return the ``MODEL`` that the folder ``models/<kind>/`` declares, checked."""
+    model = getattr(importlib.import_module(f"{__name__}.{kind}"), "MODEL", None)
+    if not isinstance(model, SoilModel) or model.kind != kind:
+        raise ImportError(f"{__name__}.{kind} must declare MODEL = SoilModel({kind!r}, ...), "
+                          f"found {model!r}")
+    return model
+
+
+MODELS: dict[str, SoilModel] = {kind: declared_model(kind) for kind in MODEL_KINDS}
+
+__all__ = ["MODELS", "declared_model", "soil_model", "solve_reference"]
 
 
 def soil_model(params: Parameters) -> SoilModel:

@@ -18,7 +18,8 @@ def _spec(name, unit, description, default=None, **limits) -> ParameterSpec:
     return ParameterSpec(name, unit, description, default, **limits)
 
 
-# The soil models (docs/model.md C15), the default first.
+# The soil models (docs/model.md C15), the default first: the registry of physics/models/
+# loads the folder of each name (a new model is its folder and its name here).
 MODEL_KINDS = ("sharma2019", "bearing_friction")
 
 # Fins (docs/model.md C12): at most this many.
