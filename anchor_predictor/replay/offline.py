@@ -24,7 +24,8 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Iterable
 
 from anchor_predictor import bags
-from anchor_predictor.bags import BagError, BagReader, BagWriteError, RawMessage
+from anchor_predictor.bags import (BagError, BagReader, BagWriteError, RawMessage,
+                                   absolute_topic)
 from anchor_predictor.bags.recording import INPUT_TYPES
 from anchor_predictor.physics.parameters import Parameters
 from anchor_predictor.physics.prediction import Prediction
@@ -35,10 +36,6 @@ from anchor_predictor.tracking.band import BandDone, compute_band
 
 if TYPE_CHECKING:
     from .output_bag import OutputBag
-
-
-def absolute_topic(name: str) -> str:
-    return name if name.startswith("/") else "/" + name
 
 
 # Bag time between two bands of a replay (s); the final state always gets one.

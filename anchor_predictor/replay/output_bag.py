@@ -15,12 +15,11 @@ from pathlib import Path
 import numpy as np
 
 from anchor_predictor import bags
+from anchor_predictor.bags import absolute_topic
 from anchor_predictor.parameter_files import NODE_NAME
 from anchor_predictor.physics.prediction import Prediction
 from anchor_predictor.tracking import Request, Status, outputs
 from anchor_predictor.tracking import band as band_outputs
-
-from .offline import absolute_topic
 
 
 # The node's outputs under the root namespace and their QoS (outputs.OUTPUTS), recorded
