@@ -15,6 +15,7 @@ from anchor_predictor.tracking.outputs import QosSpec
 from .messages import header_message
 from .qos import rosbags_qos
 from .reader import typestore
+from .topic_names import absolute_topic
 from .writer import BagWriter
 
 
@@ -65,7 +66,7 @@ def write_simulated_drop(drop, path: str | Path, *, storage: str = "sqlite3",
         else:
             msg = String(data=event.value)
         received = event.stamp_ns + int(rng.integers(*latency_ns, endpoint=True))
-        rows.append((received, "/" + event.topic, msg))
+        rows.append((received, absolute_topic(event.topic), msg))
     rows.sort(key=lambda row: row[0])
     with BagWriter(path, storage=storage, force=force, custom_data=custom_data) as writer:
         for topic, msgtype in INPUT_TYPES.items():
