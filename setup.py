@@ -34,7 +34,7 @@ setup(
             "anchor-predict = anchor_predictor.cli.predict:main",
             "anchor-plan = anchor_predictor.cli.plan:main",
             "anchor-profile = anchor_predictor.cli.profile:main",
-            "anchor-replay = anchor_predictor.replay.cli:main",
+            "anchor-replay = anchor_predictor.cli.replay:main",
             "anchor-calibrate = anchor_predictor.cli.calibrate:main",
             "anchor_predictor_node = anchor_predictor.ros.node:main",
             "drop_simulator = anchor_predictor.ros.drop_simulator:main",

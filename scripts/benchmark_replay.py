@@ -14,7 +14,7 @@ which also builds the model's tables) of:
 * the real-time factor: the recording's duration over the replay's wall time (the
   target is at least 50);
 * the same without an output bag (the analysis alone, as with only ``--csv``);
-* the whole command line in this process (``replay.main``: the parameter file read,
+* the whole command line in this process (``replay_cli.main``: the parameter file read,
   BAG opened for its storage and replayed, OUT written, the summary printed).
 
 The figure depends on the recording: almost all the time is the model, about 1 ms per
@@ -45,6 +45,7 @@ from anchor_predictor import bags  # noqa: E402
 from bench_common import machine  # noqa: E402
 
 from anchor_predictor import replay  # noqa: E402
+from anchor_predictor.cli import replay as replay_cli  # noqa: E402
 from anchor_predictor.model import predict  # noqa: E402
 
 SAMPLE = ROOT / "data" / "sample_installation"
@@ -95,7 +96,7 @@ def main(argv=None) -> int:
                 out = Path(tmp) / f"{storage}_{next(counter)}"
                 with contextlib.redirect_stdout(io.StringIO()), \
                         contextlib.redirect_stderr(io.StringIO()):
-                    assert replay.main([str(bag), "--out", str(out)]) == 0
+                    assert replay_cli.main([str(bag), "--out", str(out)]) == 0
 
             full = statistics.median(timed(with_output, args.repeat))
             bare = statistics.median(timed(analysis_only, args.repeat))

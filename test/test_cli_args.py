@@ -16,8 +16,8 @@ from anchor_predictor.cli import calibrate as calibrate_cli
 from anchor_predictor.cli import plan as plan_cli
 from anchor_predictor.cli import predict as predict_cli
 from anchor_predictor.cli import profile as profile_cli
+from anchor_predictor.cli import replay as replay_cli
 from anchor_predictor.model import load_parameters, predict
-from anchor_predictor.replay import cli as replay_cli
 
 from .helpers import PARAMS_FILE, REPO
 

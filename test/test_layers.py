@@ -32,19 +32,19 @@ ALLOWED = {
     "site": {"physics"},
     "tracking": {"physics", "stamps", "parameter_files"},
     "bags": {"physics", "sim", "tracking", "stamps", "cdr"},
-    "replay": {"physics", "sim", "tracking", "bags", "stamps", "cdr", "console", "plots",
-               "ros", "parameter_files"},
+    "replay": {"physics", "sim", "tracking", "bags", "stamps", "cdr", "parameter_files"},
     "plots": {"physics", "tracking", "replay", "stamps", "model", "calibration"},
     "calibration": {"physics", "sim", "tracking", "bags", "replay", "stamps", "model",
                     "parameter_files"},
     "cli": {"physics", "model", "plots", "site", "calibration", "tracking", "replay",
-            "bags", "sim", "console", "parameter_files"},
+            "bags", "sim", "console", "parameter_files", "ros"},
     "ros": {"physics", "sim", "tracking", "bags", "replay", "stamps", "cdr", "model",
             "parameter_files"},
 }
-# Lazy imports across a layer boundary that are there on purpose: the replay's live
-# player is a ROS node (``--play``), its figure a plot.
-LAZY = {("replay", "ros"), ("replay", "plots")}
+# Imports that must stay inside the function that needs them, so that a command loads
+# rclpy only for anchor-replay's live player (a ROS node, ``--play``) and matplotlib only
+# for a figure (``--plot``).
+LAZY = {("cli", "ros"), ("cli", "plots")}
 ROS_PACKAGES = {"rclpy", "std_msgs", "sensor_msgs", "geometry_msgs", "trajectory_msgs",
                 "diagnostic_msgs", "nav_msgs", "std_srvs", "rcl_interfaces",
                 "builtin_interfaces", "rosgraph_msgs"}

@@ -18,8 +18,8 @@ from pathlib import Path
 import pytest
 
 from anchor_predictor.cli import calibrate, plan, predict, profile
+from anchor_predictor.cli import replay as replay_cli
 from anchor_predictor.physics.parameters import ALL_SPECS
-from anchor_predictor.replay import cli as replay_cli
 from anchor_predictor.tracking.settings import FRAME_ID_NAME, SETTING_SPECS
 
 HERE = Path(__file__).resolve()

@@ -25,6 +25,7 @@ from anchor_predictor.calibration.synthetic import table_records
 from anchor_predictor.cli import calibrate as calibrate_cli
 from anchor_predictor.cli import plan as plan_cli
 from anchor_predictor.cli import profile as profile_cli
+from anchor_predictor.cli import replay as replay_cli
 from anchor_predictor.model import plan_drop, predict
 from anchor_predictor.physics import shape
 from anchor_predictor.physics.parameters import ParameterError
@@ -144,8 +145,8 @@ def test_frame_id_from_a_file_reaches_the_replays_outputs(tmp_path):
     _, settings, _ = load_config(good)
     assert settings.frame_id == "seabed" and Settings().frame_id == "mudline"
     out = tmp_path / "out"
-    assert replay.main([str(SAMPLE / "mcap"), "--out", str(out),
-                        "--params-file", str(good)]) == 0
+    assert replay_cli.main([str(SAMPLE / "mcap"), "--out", str(out),
+                            "--params-file", str(good)]) == 0
     with bags.BagReader(out) as reader:
         raw = next(reader.messages(["/profile"]))
     assert bags.deserialize(raw).header.frame_id == "seabed"
@@ -276,8 +277,8 @@ def test_profile_tolerance_and_output_file(tmp_path):
 
 def test_replay_storage_option_converts_the_output(tmp_path):
     out = tmp_path / "out"
-    proc = run_main(replay.main, "anchor-replay", [SAMPLE / "sqlite3", "--out", out,
-                                                   "--storage", "mcap"])
+    proc = run_main(replay_cli.main, "anchor-replay", [SAMPLE / "sqlite3", "--out", out,
+                                                       "--storage", "mcap"])
     assert proc.returncode == 0, proc.stderr
     with bags.BagReader(out) as reader:
         assert reader.storage == "mcap"
@@ -292,6 +293,6 @@ def test_replay_storage_option_converts_the_output(tmp_path):
 
 @pytest.mark.parametrize("rate", ["0", "-5"])
 def test_replay_clock_rate_must_be_positive(rate):
-    proc = run_main(replay.main, "anchor-replay", [SAMPLE / "mcap", "--play",
-                                                   "--clock-rate", rate])
+    proc = run_main(replay_cli.main, "anchor-replay", [SAMPLE / "mcap", "--play",
+                                                       "--clock-rate", rate])
     assert proc.returncode == 2 and "--clock-rate must be > 0" in proc.stderr

@@ -125,10 +125,10 @@ def test_the_replay_writes_exactly_the_outputs_with_their_qos(tmp_path):
     """
     import yaml
 
-    from anchor_predictor import replay
+    from anchor_predictor.cli import replay as replay_cli
 
     sample = Path(__file__).resolve().parent.parent / "data" / "sample_installation" / "mcap"
-    assert replay.main([str(sample), "--out", str(tmp_path / "out")]) == 0
+    assert replay_cli.main([str(sample), "--out", str(tmp_path / "out")]) == 0
     info = yaml.safe_load((tmp_path / "out" / "metadata.yaml").read_text())
     topics = {t["topic_metadata"]["name"]: t["topic_metadata"]
               for t in info["rosbag2_bagfile_information"]["topics_with_message_count"]}

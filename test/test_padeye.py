@@ -21,9 +21,9 @@ from pathlib import Path
 import pytest
 import yaml
 
-from anchor_predictor import replay
 from anchor_predictor.cli import plan as plan_cli
 from anchor_predictor.cli import predict as predict_cli
+from anchor_predictor.cli import replay as replay_cli
 from anchor_predictor.model import load_parameters, predict
 from anchor_predictor.physics.embedment import padeye_depth_m, top_depth_m
 from anchor_predictor.physics.parameters import ParameterError
@@ -230,7 +230,7 @@ def test_plan_without_offset_has_no_padeye(tmp_path):
 def test_replay_csv_rows(tmp_path, capsys):
     path = params_file(tmp_path, OFFSET)
     out = tmp_path / "r.csv"
-    assert replay.main([str(SAMPLE), "--params-file", str(path), "--csv", str(out)]) == 0
+    assert replay_cli.main([str(SAMPLE), "--params-file", str(path), "--csv", str(out)]) == 0
     capsys.readouterr()
     with open(out, newline="") as handle:
         rows = list(csv.DictReader(handle))

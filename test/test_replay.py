@@ -8,7 +8,7 @@ bag readers, the node's message filling, CSV/plot (the robustness cases are in
 test_replay_robustness.py).
 
 No ROS graph here (the live --play tests are in test_replay_live.py). The CLI runs
-in-process through ``replay.main`` so that a traceback would fail the test; one test
+in-process through ``replay_cli.main`` so that a traceback would fail the test; one test
 runs the console script itself.
 """
 
@@ -28,6 +28,7 @@ import yaml
 from anchor_predictor import bags
 
 from anchor_predictor import replay
+from anchor_predictor.cli import replay as replay_cli
 from anchor_predictor.model import predict
 
 from .cli_run import run_main
@@ -40,7 +41,7 @@ OUTPUT_TOPICS = ("/profile", "/final_depth", "/impact_speed", "/diagnostics")
 
 
 def run_cli(capsys, *args) -> tuple[int, str, str]:
-    status = replay.main([str(a) for a in args])
+    status = replay_cli.main([str(a) for a in args])
     captured = capsys.readouterr()
     assert "Traceback" not in captured.err + captured.out
     return status, captured.out, captured.err
@@ -83,7 +84,7 @@ def cli_runs(tmp_path_factory):
         folder = root / storage
         files = ["--csv", folder / "p.csv", "--plot", folder / "p.png"] \
             if storage == "mcap" else []
-        proc = run_main(replay.main, "anchor-replay",
+        proc = run_main(replay_cli.main, "anchor-replay",
                         [SAMPLE / storage, "--out", folder / "out", *files])
         assert "Traceback" not in proc.stderr + proc.stdout
         runs[storage] = proc, folder
@@ -353,7 +354,7 @@ def test_output_bag_is_read_by_rosbags_and_rclpy(storage, replayed, replayed_out
 def test_no_band_topics_without_varied_parameters(replayed):
     """The bundled parameters vary none (uncertainty.parameters empty): no band topics."""
     assert replay.load_config(None)[0].uncertainty_parameters == ()
-    with bags.BagReader(replayed["mcap"]) as reader:   # replay.main(SAMPLE/mcap --out)
+    with bags.BagReader(replayed["mcap"]) as reader:   # replay_cli.main(SAMPLE/mcap --out)
         assert "/profile_band" not in reader.topics
 
 

@@ -10,6 +10,7 @@ at the bag times of their states, and the plot shows the band.
 import pytest
 
 from anchor_predictor import bags, replay
+from anchor_predictor.cli import replay as replay_cli
 from anchor_predictor.model import predict_band
 from anchor_predictor.replay.offline import BAND_PERIOD_S
 from anchor_predictor.stamps import NS_PER_S
@@ -32,7 +33,7 @@ def band_params(tmp_path_factory):
 def replayed(tmp_path_factory, band_params):
     """Replay the sample once by the CLI with the band; its output bag (replay.png beside)."""
     folder = tmp_path_factory.mktemp("replay_band_out")
-    proc = run_main(replay.main, "anchor-replay",
+    proc = run_main(replay_cli.main, "anchor-replay",
                     [SAMPLE / "mcap", "--out", folder / "out", "--params-file", band_params,
                      "--plot", folder / "replay.png"])
     assert proc.returncode == 0, proc.stderr

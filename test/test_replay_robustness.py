@@ -6,7 +6,7 @@ Tests of anchor-replay offline on bags that are not as they should be.
 Topics missing, renamed, extra or of the wrong type, corrupt, invalid or rewound
 readings, truncated or garbage bags, an existing OUT, bad parameter files and usage,
 outputs that cannot be written: each variant of a short simulated installation (the
-``small_bag``) replayed in this process through ``replay.main``. The sample recording's
+``small_bag``) replayed in this process through ``replay_cli.main``. The sample recording's
 replay and its outputs are in test_replay.py.
 """
 
@@ -23,6 +23,7 @@ from anchor_predictor import bags
 from anchor_predictor.sim import drop as drop_simulation
 
 from anchor_predictor import replay
+from anchor_predictor.cli import replay as replay_cli
 from anchor_predictor.model import predict
 
 from .test_replay import SAMPLE, STORAGES, read_all, run_cli
@@ -308,10 +309,10 @@ def test_remap_renames_recorded_topics(small_bag, small_direct, tmp_path, capsys
     assert "--remap: /sensors/altimeter and /soil would both be /soil" in err \
         or "--remap: /soil and /sensors/altimeter would both be /soil" in err
     with pytest.raises(SystemExit):
-        replay.main([str(bag), "--out", str(tmp_path / "c"), "--remap", "nothing"])
+        replay_cli.main([str(bag), "--out", str(tmp_path / "c"), "--remap", "nothing"])
     with pytest.raises(SystemExit):
-        replay.main([str(bag), "--out", str(tmp_path / "c"), "--remap", "/a:=/x",
-                     "--remap", "/b:=/x"])
+        replay_cli.main([str(bag), "--out", str(tmp_path / "c"), "--remap", "/a:=/x",
+                         "--remap", "/b:=/x"])
     capsys.readouterr()
 
 
@@ -358,7 +359,7 @@ def test_play_of_an_unreadable_bag_is_a_clear_error(tmp_path, capsys):
 def test_usage_errors(capsys):
     for args in (["x"], ["x", "--play", "--out", "y"], ["x", "--play", "--rate", "0"]):
         with pytest.raises(SystemExit) as exc:
-            replay.main(args)
+            replay_cli.main(args)
         assert exc.value.code == 2
     err = capsys.readouterr().err
     assert "give --out OUT" in err and "go with offline replay, not --play" in err

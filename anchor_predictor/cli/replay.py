@@ -46,11 +46,9 @@ from anchor_predictor import bags
 from anchor_predictor.bags import BagError, BagReader, BagWriteError
 from anchor_predictor.parameter_files import OneParamsFile
 from anchor_predictor.physics.parameters import ParameterError
+from anchor_predictor.replay import (OutputBag, ReplayError, parse_remaps, print_summary,
+                                     replay, write_csv)
 from anchor_predictor.tracking import load_config
-
-from .offline import ReplayError, parse_remaps, replay
-from .output_bag import OutputBag
-from .report import print_summary, write_csv
 
 PROG = "anchor-replay"
 
