@@ -53,11 +53,6 @@ from anchor_predictor.tracking import load_config
 PROG = "anchor-replay"
 
 
-INPUT_TYPES = bags.INPUT_TYPES
-# How many individual problems the summary lists before it only counts.
-LIST_LIMIT = 12
-
-
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog=PROG, description="Run the anchor predictor over a rosbag2 recording: "
