@@ -2,7 +2,7 @@
 <?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
 <package format="3">
   <name>anchor_predictor</name>
-  <version>0.1.0</version>
+  <version>0.4.0</version>
   <description>Predicts the penetration of dynamically installed (torpedo) anchors into clay
     seabeds with the hydrodynamic model of Sharma (2019): free fall through the water,
     speed profile in the soil and final tip depth, re-predicted from measured state.</description>

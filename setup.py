@@ -1,14 +1,21 @@
 # Copyright 2026 anchor_predictor developers
 # SPDX-License-Identifier: Apache-2.0
+import os
 from glob import glob
+from xml.etree import ElementTree
 
 from setuptools import find_packages, setup
 
 package_name = "anchor_predictor"
+# package.xml is the one place the version is written (the ROS convention: bloom and
+# catkin_generate_changelog read and bump it there); the installed metadata, and with it
+# anchor_predictor.__version__, take it from here.
+version = ElementTree.parse(os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                                         "package.xml")).findtext("version").strip()
 
 setup(
     name=package_name,
-    version="0.1.0",
+    version=version,
     packages=find_packages(exclude=["test"]),
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + package_name]),

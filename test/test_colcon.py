@@ -13,6 +13,7 @@ from pathlib import Path
 from anchor_predictor.model import load_parameters, predict
 
 from .ros_harness import REPO, NodeProcess, Side
+from .test_release_version import package_xml_version
 
 VENV_BIN = Path(sys.executable).parent
 
@@ -42,15 +43,20 @@ def test_colcon_build_installs_a_node_that_answers(tmp_path):
                                                       os.environ.get("PYTHONPATH")]))
     env["AMENT_PREFIX_PATH"] = os.pathsep.join(
         filter(None, [str(prefix), os.environ.get("AMENT_PREFIX_PATH")]))
-    # The module the import system finds (not imported: the node started below runs it).
+    # The module the import system finds (not imported: the node started below runs it),
+    # and the version the install's own metadata gives the package.
     where = subprocess.run([sys.executable, "-c", "from importlib.util import find_spec; "
+                            "from importlib.metadata import distribution; "
+                            "import anchor_predictor; "
                             "from anchor_predictor.parameter_files import default_params_path "
                             "as d; print(find_spec('anchor_predictor.ros.node').origin); "
-                            "print(d())"],
+                            "print(d()); print(anchor_predictor.__version__); "
+                            "print(distribution('anchor_predictor').locate_file(''))"],
                            env=env, cwd=tmp_path, capture_output=True, text=True,
                            timeout=60)
-    module, params_path = where.stdout.split()
+    module, params_path, version, metadata_in = where.stdout.split()
     assert Path(module).is_relative_to(site) and Path(params_path).is_relative_to(prefix)
+    assert version == package_xml_version() and Path(metadata_in).is_relative_to(site)
 
     # Started without --params-file: it runs on the installed bundled config.
     node = NodeProcess(tmp_path / "installed_node.log", "-r", "__ns:=/installed",
