@@ -46,18 +46,11 @@ from anchor_predictor.bags import BagError, BagReader, BagWriteError
 from anchor_predictor.console import report_error, report_write_error
 from anchor_predictor.parameter_files import OneParamsFile
 from anchor_predictor.physics.schema.specs import ParameterError
+from anchor_predictor.replay import (OutputBag, ReplayError, parse_remaps, print_summary,
+                                     replay, write_csv)
 from anchor_predictor.tracking import load_config
 
-from .offline import ReplayError, parse_remaps, replay
-from .output_bag import OutputBag
-from .report import print_summary, write_csv
-
 PROG = "anchor-replay"
-
-
-INPUT_TYPES = bags.INPUT_TYPES
-# How many individual problems the summary lists before it only counts.
-LIST_LIMIT = 12
 
 
 def build_parser() -> argparse.ArgumentParser:
