@@ -9,8 +9,8 @@ Times, on the bundled config/params.yaml anchor (Sharma 2019 Figure 3):
 * the table build (``Predictor(params)``: geometry integrals and splines), once, cold;
 * a full prediction from the mudline, ``predict(params, impact_speed=20.0)``, with the
   tables already built (median of many repetitions after a warm-up);
-* the same prediction by ``anchor_predictor.physics.reference_solver`` (per-point quadrature at
-  every right-hand-side call, scipy's solve_ivp), median of a few repetitions;
+* the same prediction by ``anchor_predictor.physics.models.solve_reference`` (per-point
+  quadrature at every right-hand-side call, scipy's solve_ivp), median of a few repetitions;
 * a prediction from release, ``predict(params, drop_height=30.0)`` (fall plus
   penetration), and its ratio to the mudline start;
 * the same anchor with four 10 m x 0.9 m x 5 cm fins at the tail (docs/model.md C12)

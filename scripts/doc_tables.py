@@ -11,7 +11,7 @@ Each table sits in a markdown file between the marker lines
     <!-- END generated: NAME -->
 
 and is rendered here from the source of truth: the parameter schema
-(``anchor_predictor.physics.parameters.SCHEMA``), the band's settings
+(``anchor_predictor.physics.schema.entries.SCHEMA``), the band's settings
 (``UNCERTAINTY_SCHEMA``), the node settings
 (``anchor_predictor.tracking`` ``SETTING_SPECS``, ``node.frame_id``), the output contract
 (``anchor_predictor.tracking.outputs.OUTPUTS``, and the on-demand topics of

@@ -9,7 +9,7 @@ From config/scenarios/finned_dpa.yaml (default) released at rest H m above the m
 (default 75 m, the Gjoa drop height): (a) downward speed against tip depth for the
 anchor with its fins and the same anchor without them (anchor.fin_count = 0), (b) the
 fins' share of the soil resistance along the path. The fins' force is computed here
-from docs/model.md C12 with physics.fins and the body's rate factor (2.11) at each
+from docs/model.md C12 with physics.anchor.fins and the body's rate factor (2.11) at each
 sample's speed; the resistance is the profile's normal plus shear force, which holds
 the fins' too. matplotlib as in plots/: the Agg canvas, no pyplot.
 """

@@ -12,7 +12,8 @@ While e > 0 the soil resists the n fins of length L_f, span w and thickness t wi
 s_u the site's strength (``soil.strength_scale`` included; linear or a site profile,
 piecewise linear, docs/model.md C11) and R_f the body's rate factor (2.11) at the body's
 strain rate u / (2R). Both depend on the depth only, times R_f, so they add to the
-body's strength terms C_n (bearing) and C_s (shear) of ``resistance``.
+body's strength terms C_n (bearing) and C_s (shear) of each model's resistance
+(``models.sharma2019.resistance``, ``models.bearing_friction.resistance``).
 
 On piece k of the profile (depths [D_k, D_k+1), the last one open) s_u = S_k + G_k x and
 the integral of s_u from 0 to D_k + x is I_k + S_k x + G_k x^2 / 2, exactly. Units: m, Pa,

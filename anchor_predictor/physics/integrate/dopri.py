@@ -5,8 +5,8 @@ The Dormand-Prince 5(4) pair of both integrators: tableau, step control, first s
 
 The tableau and its 4th-order dense output are scipy's ``RK45`` (coefficients read from
 scipy, not copied); the step control is scipy's (safety 0.9, factors 0.2 to 10, error
-exponent -1/5). The scalar integrator (``motion``) takes the plain-float copies, the
-ensemble integrator (``ensemble``) the arrays; both take the first step from
+exponent -1/5). The scalar integrator (``scalar``) takes the plain-float copies, the
+ensemble integrator (``vector``) the arrays; both take the first step from
 :func:`initial_step`. Units as the state: m, m/s, s.
 """
 

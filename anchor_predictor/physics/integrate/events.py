@@ -3,7 +3,7 @@
 """
 Event location on a Dormand-Prince step's dense output, for many samples at once.
 
-The ensemble integrator (physics/ensemble.py) ends a step where a component crosses an
+The ensemble integrator (``vector``) ends a step where a component crosses an
 event value (rest, full embedment, the rate law's threshold): the crossing is the root
 of the step's quartic dense output (scipy's RK45 interpolant, coefficients RK45.P),
 found by a safeguarded Newton iteration per sample. Units as the state: m, m/s, s.

@@ -3,14 +3,14 @@
 """
 Globally adaptive Gauss-Kronrod (21-point) quadrature of vector-valued integrands.
 
-The plain reference solver's quadrature (``reference_solver``): QUADPACK's dqk21 rule
-(Piessens et al. 1983, *QUADPACK*, Springer) on panels that are bisected, the worst
-first, until every component meets its own relative tolerance, as ``scipy.integrate.quad``
-(dqagse) does for one integrand. Written out because it evaluates the integrand on all
-of a step's nodes in one vectorised call: ``quad`` point by point was 20 times slower
-there, and ``scipy.integrate.cubature`` (the same error test) two to three times slower,
-as it calls the integrand twice per panel and rebuilds its rule per call. The units are
-the integrand's.
+The quadrature of the paper model's plain reference (``models.sharma2019.reference``):
+QUADPACK's dqk21 rule (Piessens et al. 1983, *QUADPACK*, Springer) on panels that are
+bisected, the worst first, until every component meets its own relative tolerance, as
+``scipy.integrate.quad`` (dqagse) does for one integrand. Written out because it evaluates
+the integrand on all of a step's nodes in one vectorised call: ``quad`` point by point was
+20 times slower there, and ``scipy.integrate.cubature`` (the same error test) two to three
+times slower, as it calls the integrand twice per panel and rebuilds its rule per call.
+The units are the integrand's.
 """
 
 from __future__ import annotations

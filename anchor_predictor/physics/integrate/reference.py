@@ -41,7 +41,7 @@ class DirectResult:
     speed: np.ndarray     # m/s
     rhs_evaluations: int  # right-hand-side calls, each costing one adaptive quadrature
     # Largest relative error estimate of an integral that stopped short of QUAD_EPSREL
-    # (rounding at tip depths of ~1e-8 m, see gauss_kronrod); 0 when all met it.
+    # (rounding at tip depths of ~1e-8 m, see quadrature.gauss_kronrod); 0 when all met it.
     quadrature_shortfall: float = 0.0
 
 

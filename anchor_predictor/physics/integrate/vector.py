@@ -4,9 +4,11 @@
 The ensemble's soil phase: every sample from its start state to rest, at once.
 
 The scalar solver's Dormand-Prince 5(4) step, step control and events (``dopri``; stop
-at u = 0, restarts at the kinks of ``PenetrationResistance.soil_events``), applied to all
-samples in numpy, each with its own step size, on the right-hand side
-``ensemble.acceleration`` (Sharma 2019 (2.1), (2.11), (2.15) as docs/model.md).
+at u = 0, restarts at the kinks of ``contract.EnsembleTables.events``, the model's
+``Resistance.soil_events``), applied to all samples in numpy, each with its own step
+size, on the right-hand side ``contract.EnsembleTables.acceleration`` of the parameter
+set's model (the paper's: ``models.sharma2019.tables``, Sharma 2019 (2.1), (2.11),
+(2.15) as docs/model.md).
 
 Units: m, s, m/s.
 """
@@ -98,7 +100,7 @@ class _Active:
 
     def rhs(self, dd, uu, sel=slice(None)):
         """du/dt of the samples ``sel`` at (dd, uu)."""
-        # The soil model's own right-hand side (models.base.EnsembleSoil.tables).
+        # The soil model's own right-hand side (contract.EnsembleSoil.tables).
         return self.tables.acceleration(self.wr[sel], self.ws[:, sel], self.lam[sel], dd, uu,
                                         None if self.wf is None else self.wf[:, sel])
 
@@ -249,7 +251,7 @@ def _crossings(act: _Active, k, yn, ok):
     for e, ev in enumerate(events):
         comp, value = ev.component, ev.value
         y_old, y_new = y[comp], yn[comp]
-        # sign (y_old - value) < 0 <= sign (y_new - value), as motion.integrate.
+        # sign (y_old - value) < 0 <= sign (y_new - value), as scalar.integrate.
         hit = ((y_old < value) & (y_new >= value) if ev.direction > 0
                else (y_old > value) & (y_new <= value))
         hit &= ok

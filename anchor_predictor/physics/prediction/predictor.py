@@ -4,9 +4,11 @@
 Predictions: from a start state (at the mudline, in the water, or in the soil) to rest.
 
 The soil phase integrates Sharma (2019) equation (2.1) in the form of docs/model.md,
-(m + M_a) du/dt = m g - N_0 (resistance.PenetrationResistance), from the instant the tip
-touches the mudline (docs/model.md C3) until the speed reaches zero (docs/model.md C8). The water
-phase (water.WaterColumn) brings a measured state above the mudline to that instant.
+(m + M_a) du/dt = m g - N_0 (the ``Resistance`` of the parameter set's model,
+``models.soil_model``: models.sharma2019.resistance.PenetrationResistance for the paper's),
+from the instant the tip touches the mudline (docs/model.md C3) until the speed reaches zero
+(docs/model.md C8). The water phase (anchor.water.WaterColumn) brings a measured state
+above the mudline to that instant.
 
 Depth is the tip's depth below the mudline (m, positive down, negative above); speed is
 downward (m/s); time runs from the start state (s).

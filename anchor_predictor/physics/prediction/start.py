@@ -3,7 +3,7 @@
 """
 The start state of a prediction, checked: one of impact speed, drop height, tip depth.
 
-Shared by the scalar prediction (``prediction``) and the band (``band``), so that both
+Shared by the scalar prediction (``predictor``) and the band (``studies.band``), so that both
 refuse the same starts with the same words. Units: m (tip depth, positive below the
 mudline; drop height above it), m/s (downward speed).
 """

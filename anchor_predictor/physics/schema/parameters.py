@@ -1,7 +1,7 @@
 # Copyright 2026 anchor_predictor developers
 # SPDX-License-Identifier: Apache-2.0
 """
-The one parameter schema of anchor_predictor and its validation.
+The validated parameter set of the one schema (its entries are :mod:`.entries`).
 
 Every model input has a dotted name (``anchor.mass``), an SI unit, a physical range and,
 where the paper or docs/model.md fixes one, a default. The same schema serves the command line

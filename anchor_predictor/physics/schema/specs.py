@@ -6,7 +6,7 @@ The kinds of entry of the parameter schema: numbers, text choices, arrays, integ
 Each entry has a dotted name (``anchor.mass``), an SI unit, a description and the rule
 for its values; :meth:`ParameterSpec.validate` returns a value in its canonical type or
 raises :class:`ParameterError` with one line naming the value and the rule. The schema
-itself (which entries exist) is :mod:`.parameters`. No rclpy import here.
+itself (which entries exist) is :mod:`.entries`. No rclpy import here.
 """
 
 from __future__ import annotations

@@ -9,10 +9,10 @@ sigma^2 = ln(1 + cov^2), z standard normal. The z come from ``uncertainty.sample
 scrambled Sobol points (scipy.stats.qmc, scrambled with ``uncertainty.seed``, so a seed
 fixes the points and every update of the band reuses them). A sample outside a
 parameter's schema range is clipped to it and counted. All samples are integrated at
-once by ``ensemble`` (docs/uncertainty.md). A sample that does not come to rest within the
-scalar path's limits is counted as failed and ranked deeper (and later) than every other
-in the percentiles (right-censored, not dropped); a percentile that falls among them is
-beyond the limit: NaN, named in ``beyond_limit``.
+once by ``integrate.vector`` on the model's tables (docs/uncertainty.md). A sample that
+does not come to rest within the scalar path's limits is counted as failed and ranked
+deeper (and later) than every other in the percentiles (right-censored, not dropped); a
+percentile that falls among them is beyond the limit: NaN, named in ``beyond_limit``.
 
 Sensitivity (tornado): for each varied parameter, the final depth with it at its own P10
 and P90 and the others nominal. Units: m, s, m/s.

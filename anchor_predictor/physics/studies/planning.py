@@ -10,10 +10,10 @@ D_q(H) be the q-quantile of the final tip depth over the parameters' uncertainty
 (``uncertainty.*``, :mod:`.band`), q = 1 - confidence: the tip ends at least D_q(H)
 deep with probability ``confidence``. The plan is the smallest H with D_q(H) = target.
 Without an ``uncertainty.*`` block D_q is the deterministic final depth of
-:func:`.prediction.predict`, whatever the confidence.
+:func:`.prediction.predictor.predict`, whatever the confidence.
 
 D_q grows with H (a higher release hits faster) but levels off: the free fall tends to
-the terminal speed (:meth:`.water.WaterColumn.terminal_speed`), so the deepest depth any
+the terminal speed (:meth:`.anchor.water.WaterColumn.terminal_speed`), so the deepest depth any
 release reaches, D_q at the schema's height limit, is finite. A target beyond it cannot
 be planned; near it each extra metre of height buys little, and the plan says how
 little (``depth_per_height``).

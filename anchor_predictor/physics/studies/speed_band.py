@@ -3,7 +3,7 @@
 """
 The speed band's raw material: each sample's speed at the depths of a grid.
 
-From the step ends the ensemble integrator recorded (physics/ensemble.py). Units: m, m/s.
+From the step ends the ensemble integrator recorded (``integrate.vector``). Units: m, m/s.
 """
 
 from __future__ import annotations

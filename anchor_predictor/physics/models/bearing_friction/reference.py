@@ -4,14 +4,14 @@
 The plain reference of the bearing-friction model (docs/model.md C15, C16).
 
 A deliberately straightforward second implementation, for the tests and the benchmark
-to hold the fast path (``bearing_friction``) to: at every right-hand side the integrals of
+to hold the fast path (``resistance``) to: at every right-hand side the integrals of
 s_u and rho_s over the embedded length [d - l, d] are computed by adaptive quadrature
 (``scipy.integrate.quad``, split at the profile points) of the pointwise soil
 (``soil.point_soil.PointSoil``, shared with the paper's reference), and the fins' force
 is the references' own quadrature (``anchor.fin_quadrature``, C12); none of the fast
-path's closed forms (``fins.FinStrength``, the integrals of ``profile.SoilProfile``) is
-used. ``integrate.reference.solve`` integrates it with ``solve_ivp``, as for the paper's
-model. Units: m, s, kg, N.
+path's closed forms (``anchor.fins.FinStrength``, the integrals of
+``soil.profile.SoilProfile``) is used. ``integrate.reference.solve`` integrates it with
+``solve_ivp``, as for the paper's model. Units: m, s, kg, N.
 """
 
 from __future__ import annotations

@@ -12,9 +12,10 @@ downward speed,
 W(d) and I(d) the integrals of rho_s and s_u from d - l to d, R_f of (2.11) (C7, C13) and
 F_b + F_s the fins' force (C12). The soil is piecewise linear (the linear profile is its
 one-piece case, C11, C14), so s_u, rho_s and both integrals are closed forms on each
-piece (``fins.FinStrength``, ``profile.SoilProfile``), evaluated exactly. In the split of
-``resistance.ResistanceCoefficients``: A = g A W (buoyancy), B = 1/2 C_d A rho_s(d),
-C_n = N_c A s_u(d) (+ F_b), C_s = alpha 2 pi R I(d) (+ F_s), M_a = 0. Units: m, s, kg, N.
+piece (``anchor.fins.FinStrength``, ``soil.profile.SoilProfile``), evaluated exactly. In
+the split of ``integrate.contract.ResistanceCoefficients``: A = g A W (buoyancy),
+B = 1/2 C_d A rho_s(d), C_n = N_c A s_u(d) (+ F_b), C_s = alpha 2 pi R I(d) (+ F_s),
+M_a = 0. Units: m, s, kg, N.
 """
 
 from __future__ import annotations

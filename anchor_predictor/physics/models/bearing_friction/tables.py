@@ -10,7 +10,7 @@ profile at scale 1) the terms s_Pj(d) and the integral of s_Pj over the embedded
 weighted per row by c_ij N_c A (tip) and c_ij alpha 2 pi R (shaft), c_ij the row's scaled
 coefficients; the buoyancy g A W(d) times the density ratio; the drag rho_s(d) u^2 of the
 nominal density times 1/2 C_d A and the density ratio (the last weight). The fins add
-their own unit terms (``fins.FinBasis``, C12). Units: m, s, kg, N.
+their own unit terms (``anchor.fins.FinBasis``, C12). Units: m, s, kg, N.
 """
 
 from __future__ import annotations

@@ -1,22 +1,23 @@
 # Copyright 2026 anchor_predictor developers
 # SPDX-License-Identifier: Apache-2.0
 """
-A deliberately straightforward reference solver for the soil phase of the model.
+A deliberately straightforward reference solver for the soil phase of the paper's model.
 
-Same model as :mod:`anchor_predictor.physics.prediction` (Sharma 2019 read as docs/model.md),
-computed the slow, obvious way so that the fast path (tabulated integrals in ``resistance.py``,
-a hand-written DOPRI5 in ``motion.py``) can be checked against it:
+Same model as :mod:`anchor_predictor.physics.prediction.predictor` with ``model.kind``
+``sharma2019`` (Sharma 2019 read as docs/model.md), computed the slow, obvious way so that
+the fast path (tabulated integrals in ``resistance.py``, a hand-written DOPRI5 in
+``integrate/scalar.py``) can be checked against it:
 
 * the right-hand side recomputes, at every evaluation, the surface integral (2.15) of the
   vertical traction (normal and shear parts) and the added mass by adaptive quadrature
-  (``gauss_kronrod.py``: QUADPACK's 21-point Gauss-Kronrod rule, global bisection until
-  the error estimate |K21 - G10| of EACH integral is below 1e-10 of its value), from the
+  (``integrate/quadrature.py``: QUADPACK's 21-point Gauss-Kronrod rule, global bisection
+  until the error estimate |K21 - G10| of EACH integral is below 1e-10 of its value), from the
   per-point physics functions ``clay.profile_vertical_traction``,
   ``clay.pressure_bracket_terms`` and ``shape.ovoid_radius`` / ``shape.ovoid_slope``
   evaluated on all the rule's nodes at once; none of ``resistance.py`` is used;
 * the motion (m + M_a) du/dt = m g - N_0 (docs/model.md, "Force and motion") is integrated by
-  ``scipy.integrate.solve_ivp`` (RK45, rtol = atol = 1e-8) with a terminal event at u = 0
-  (docs/model.md C8).
+  ``integrate.reference.solve``: ``scipy.integrate.solve_ivp`` (RK45, rtol = atol = 1e-8)
+  with a terminal event at u = 0 (docs/model.md C8).
 
 Choices, all as docs/model.md fixes them: the prediction starts with the tip at the mudline
 (d = 0, h = -R/2; item 3); soil acts on the embedded part z_s..min(L, h) with
@@ -25,7 +26,8 @@ T F sqrt(1 + F'^2) dz (item 5, ``model.traction_integral``); K = R_f (s_u0 + k d
 or for a site profile K = R_f s_u(d) with the local density and a lithostatic far field
 (item 11), the quadrature split where the body crosses a profile point; K includes
 ``soil.strength_scale``; the rate law of ``soil.rate_law`` (C13); fins (C12) by their own
-quadrature of s_u over their embedded length (none of ``fins.py`` is used).
+quadrature of s_u over their embedded length (``anchor/fin_quadrature.py``; none of
+``anchor/fins.py`` is used).
 
 It takes about a tenth of a second per prediction where ``predict`` takes about a
 millisecond; use it for tests and the benchmark, not in the node. Units: m, s, kg, N

@@ -1,10 +1,10 @@
 # Copyright 2026 anchor_predictor developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Vectorised ensemble integrator: many parameter samples of one anchor at once, in numpy.
+The band's tables of the paper's model: many parameter samples of one anchor at once.
 
-A second implementation of the physics of ``prediction`` (docs/model.md; Sharma 2019
-(2.1), (2.11), (2.15)) for samples that differ only in soil and water coefficients. The
+A second implementation of the physics of the scalar path (``resistance``; docs/model.md;
+Sharma 2019 (2.1), (2.11), (2.15)) for samples that differ only in soil and water coefficients. The
 resistance coefficients of docs/model.md "Evaluating it fast" are linear in the soil
 coefficients: the lithostatic, inertia and added-mass parts are proportional to the
 density rho_s, and the strength parts C_n + C_s to the strength profile, per coefficient
@@ -15,13 +15,14 @@ density rho_s, and the strength parts C_n + C_s to the strength profile, per coe
 
 the T_b being the tables of the nominal anchor with unit soil coefficients (built by
 ``resistance.PenetrationResistance``, the very splines the scalar path evaluates) and the
-w_ib per-sample weights (``band`` computes them). Every right-hand side is then one
-gather of the shared tables at each sample's depth and a few multiply-adds.
+w_ib per-sample weights (``ensemble_soil`` computes them from the rows' values that
+``studies.band`` samples). Every right-hand side is then one gather of the shared tables
+at each sample's depth and a few multiply-adds.
 
-The soil phase is integrated by ``ensemble_integrator`` (the scalar solver's
+The soil phase is integrated by ``integrate.vector`` (the scalar solver's
 Dormand-Prince 5(4) step, step control and events, for all samples at once). The water
-phase of the ensemble is the closed form (``water.fall_per_drag``); the speed band comes
-from ``speed_band``.
+phase of the ensemble is the closed form (``anchor.water.fall_per_drag``); the speed band
+comes from ``studies.speed_band``.
 
 Units: m, s, m/s, N, kg.
 """
