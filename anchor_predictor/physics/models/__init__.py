@@ -9,7 +9,7 @@ this registry is the one list of them. ``sharma2019``: the paper's hydrodynamic 
 (docs/model.md, C1-C14); ``bearing_friction``: the classical tip-bearing and
 shaft-friction model (C15, C16). Everything that integrates a soil phase asks
 :func:`soil_model` for the parameter set's model; no integrator looks at the kind itself,
-and no model imports another (shared pieces: ``models.base``, ``soil``, ``anchor``, ``integrate``).
+and no model imports another (shared pieces: ``models.base``, ``soil``, ``anchor``).
 """
 
 from __future__ import annotations
