@@ -120,8 +120,8 @@ def test_importing_any_module_outside_ros_loads_no_rclpy():
     assert isinstance(loaded, list) and "rclpy" not in loaded, loaded
 
 
-@pytest.mark.parametrize("path", sorted((PACKAGE / "physics").glob("*.py")),
-                         ids=lambda p: p.name)
+@pytest.mark.parametrize("path", sorted((PACKAGE / "physics").rglob("*.py")),
+                         ids=lambda p: str(p.relative_to(PACKAGE / "physics")))
 def test_a_physics_module_loads_no_ros_bags_or_plots(path):
     assert _loaded_after_import(_dotted(path)) == []
 
