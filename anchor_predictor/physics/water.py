@@ -59,7 +59,7 @@ class WaterColumn:
                    params.anchor_mass + params.anchor_added_mass_coefficient * rho_w * volume,
                    0.5 * rho_w * params.anchor_drag_coefficient * area)
 
-    def acceleration(self, speed_m_s):
+    def acceleration(self, speed_m_s: float | np.ndarray) -> np.ndarray | np.float64:
         """du/dt (m/s^2) at downward speed u (m/s); arrays allowed."""
         u = np.asarray(speed_m_s, float)
         return (self.submerged_weight_n - self.drag_factor_kg_m * u * np.abs(u)) \
