@@ -18,7 +18,7 @@ from anchor_predictor.physics.parameters import (ALL_SPECS, ParameterError, Para
 
 from .inputs import PARAMETER, SOIL, InputRejected
 from .settings import SETTING_PREFIXES, Settings
-from .soil_messages import parse_soil
+from .soil_messages import SoilValue, parse_soil
 
 
 def updated(params: Parameters, settings: Settings,
@@ -45,7 +45,7 @@ def updated(params: Parameters, settings: Settings,
 
 
 def soil_updated(params: Parameters, settings: Settings,
-                 text: Any) -> tuple[dict[str, float], Parameters]:
+                 text: Any) -> tuple[dict[str, SoilValue], Parameters]:
     """
     Return the changes of a soil message and the parameter set they give.
 

@@ -26,6 +26,9 @@ SOIL_MAX_DEPTH = 4
 _SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 # How libyaml refuses nesting beyond its limit (the pure-Python parser recurses instead).
 LIBYAML_TOO_DEEP = "exceeded maximum nesting depth"
+# A soil.* value as its spec returns it: a number, a choice (soil.rate_law) or the
+# numbers of a profile (soil.profile_*).
+SoilValue = float | str | tuple[float, ...]
 
 
 def load_yaml(text: str) -> Any:
@@ -62,7 +65,7 @@ def _load_document(text: str) -> Any:
                             f"{getattr(exc, 'problem', None) or exc}{where}") from None
 
 
-def parse_soil(text: Any) -> dict[str, float]:
+def parse_soil(text: Any) -> dict[str, SoilValue]:
     """
     Parse the ``soil.*`` changes in a soil message.
 
@@ -97,7 +100,7 @@ def parse_soil(text: Any) -> dict[str, float]:
         raise InputRejected(SOIL, str(exc)) from None
     if not flat:
         raise InputRejected(SOIL, "no parameters in the message")
-    changes: dict[str, float] = {}
+    changes: dict[str, SoilValue] = {}
     for name, value in flat.items():
         if not name.startswith("soil."):
             raise InputRejected(SOIL, f"{name}: only soil.* parameters can be set by "

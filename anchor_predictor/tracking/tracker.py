@@ -58,6 +58,7 @@ from .latest_slot import LatestSlot
 from .measured import Measured
 from .requests import Request, Result, timed_prediction
 from .settings import Settings
+from .soil_messages import SoilValue
 from .status import Status
 from .timing import check_stamp, clock_jumped_back, stamp_jumped_back
 
@@ -189,7 +190,7 @@ class Tracker:
             params, settings = self.params, self.settings
         return parameter_updates.updated(params, settings, changes)
 
-    def check_soil(self, text: Any) -> dict[str, float]:
+    def check_soil(self, text: Any) -> dict[str, SoilValue]:
         """Return the changes of a soil message, checked as a parameter change (InputRejected)."""
         with self._lock:
             params, settings = self.params, self.settings
