@@ -111,10 +111,12 @@ def compute_band(request: Request) -> BandDone:
     return BandDone(request.seq, band, error, time.perf_counter() - started)
 
 
-class BandSlot(LatestSlot):
+class BandSlot(LatestSlot[Request, BandDone]):
     """The band worker's slot: a state is offered only when a band is asked for."""
 
-    def offer(self, request: Request) -> bool:
+    # It answers whether it took the state; where it is held as a plain LatestSlot (the
+    # slow worker) the answer is not looked at.
+    def offer(self, request: Request) -> bool:  # type: ignore[override]
         """
         Offer the state of a published point prediction.
 

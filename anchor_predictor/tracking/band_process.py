@@ -21,21 +21,23 @@ import signal
 import struct
 import subprocess
 import sys
+from typing import IO, cast
 
 from .band import BandDone, compute_band
 from .plan import PlanDone, PlanRequest, compute_plan
+from .requests import Request
 
 _LENGTH = struct.Struct("<Q")
 NICENESS = 19
 
 
-def _send(stream, obj) -> None:
+def _send(stream: IO[bytes], obj: Request | PlanRequest | BandDone | PlanDone) -> None:
     data = pickle.dumps(obj, protocol=pickle.HIGHEST_PROTOCOL)
     stream.write(_LENGTH.pack(len(data)) + data)
     stream.flush()
 
 
-def _receive(stream):
+def _receive(stream: IO[bytes]) -> object:
     head = stream.read(_LENGTH.size)
     if len(head) < _LENGTH.size:
         raise EOFError("band process closed")
@@ -49,19 +51,21 @@ def _receive(stream):
 class BandProcess:
     """Client of the child process, started at the first request."""
 
-    def __init__(self):
-        self._proc: subprocess.Popen | None = None
+    def __init__(self) -> None:
+        self._proc: subprocess.Popen[bytes] | None = None
 
-    def compute(self, request) -> BandDone:
+    def compute(self, request: Request | PlanRequest) -> BandDone | PlanDone:
         """predict_band for ``request`` in the child (started if need be)."""
         proc = self._proc
         if proc is None or proc.poll() is not None:
             proc = self._proc = subprocess.Popen(
                 [sys.executable, "-m", "anchor_predictor.tracking.band_process"],
                 stdin=subprocess.PIPE, stdout=subprocess.PIPE)
+        stdin, stdout = _pipes(proc)
         try:
-            _send(proc.stdin, request)
-            return _receive(proc.stdout)
+            _send(stdin, request)
+            # The child answers what compute() returns for the request.
+            return cast("BandDone | PlanDone", _receive(stdout))
         except (EOFError, OSError, ValueError) as exc:  # ValueError: closed under us
             self.close()
             if isinstance(request, PlanRequest):
@@ -78,21 +82,26 @@ class BandProcess:
         except subprocess.TimeoutExpired:
             proc.kill()
             proc.wait()
-        for stream in (proc.stdin, proc.stdout):
+        for stream in _pipes(proc):
             try:
                 stream.close()
             except OSError:
                 pass
 
 
-def compute(request) -> BandDone | PlanDone:
+def _pipes(proc: subprocess.Popen[bytes]) -> tuple[IO[bytes], IO[bytes]]:
+    """Return the child's stdin and stdout: pipes (PIPE at the start), never None."""
+    return cast("IO[bytes]", proc.stdin), cast("IO[bytes]", proc.stdout)
+
+
+def compute(request: Request | PlanRequest) -> BandDone | PlanDone:
     """Compute what ``request`` asks for: a drop plan or the band of a state."""
     if isinstance(request, PlanRequest):
         return compute_plan(request)
     return compute_band(request)
 
 
-def serve(stdin=None, stdout=None) -> int:
+def serve(stdin: IO[bytes] | None = None, stdout: IO[bytes] | None = None) -> int:
     """Run the child's loop: a request in, its BandDone out, until stdin closes."""
     # Ctrl-C in a terminal reaches the whole process group: the node ends the child.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
@@ -105,7 +114,8 @@ def serve(stdin=None, stdout=None) -> int:
     stdout = stdout or sys.stdout.buffer
     while True:
         try:
-            request = _receive(stdin)
+            # The node sends what compute() takes (BandProcess.compute).
+            request = cast("Request | PlanRequest", _receive(stdin))
         except EOFError:
             return 0
         _send(stdout, compute(request))

@@ -12,22 +12,26 @@ may be entered with another lock held (the tracker's: see its lock rules). No rc
 from __future__ import annotations
 
 import threading
-from typing import Any
+from typing import Generic, TypeVar
+
+# What is offered (never None: None is the empty slot) and what the worker records.
+ItemT = TypeVar("ItemT")
+ResultT = TypeVar("ResultT")
 
 
-class LatestSlot:
+class LatestSlot(Generic[ItemT, ResultT]):
     """The newest item offered, for one worker thread (see the module doc)."""
 
-    def __init__(self):
+    def __init__(self) -> None:
         self._cv = threading.Condition()
-        self._pending: Any = None
+        self._pending: ItemT | None = None
         self._stopped = False
         self._computing = False
-        self.last: Any = None   # the last result recorded
+        self.last: ResultT | None = None  # the last result recorded
         self.coalesced = 0      # items replaced before the worker took them
         self.computed = 0
 
-    def offer(self, item: Any) -> None:
+    def offer(self, item: ItemT) -> None:
         """Put ``item`` in the slot, replacing one still waiting."""
         with self._cv:
             if self._pending is not None:
@@ -35,7 +39,7 @@ class LatestSlot:
             self._pending = item
             self._cv.notify()
 
-    def take(self, timeout: float | None = None) -> Any:
+    def take(self, timeout: float | None = None) -> ItemT | None:
         """Take the newest item offered (waits); None once stopped (or on timeout)."""
         with self._cv:
             self._cv.wait_for(lambda: self._pending is not None or self._stopped, timeout)
@@ -51,7 +55,7 @@ class LatestSlot:
             waiting, self._pending = self._pending is not None, None
             return waiting
 
-    def record(self, result: Any) -> None:
+    def record(self, result: ResultT) -> None:
         """Make a finished result ``last``."""
         with self._cv:
             self.last = result
@@ -68,7 +72,7 @@ class LatestSlot:
     def stopped(self) -> bool:
         return self._stopped
 
-    def snapshot(self) -> tuple[Any, bool]:
+    def snapshot(self) -> tuple[ResultT | None, bool]:
         """Return (last result, a computation in progress), consistently."""
         with self._cv:
             return self.last, self._computing

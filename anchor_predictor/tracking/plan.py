@@ -24,6 +24,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
+from typing import cast
 
 from anchor_predictor.physics.parameters import Parameters
 from anchor_predictor.physics.planning import DropPlan, plan_drop
@@ -47,7 +48,7 @@ class PlanRequest:
     confidence: float
 
     @property
-    def key(self) -> tuple:
+    def key(self) -> tuple[Parameters, float, float]:
         """Return the key: requests with the same key have the same plan."""
         return (self.params, self.target_depth, self.confidence)
 
@@ -76,7 +77,8 @@ def compute_plan(request: PlanRequest) -> PlanDone:
 def recommended_height(done: PlanDone) -> float:
     """Return the value of ``recommended_drop_height``: the plan's height (m), or NaN."""
     plan = done.plan
-    return plan.drop_height if plan is not None and plan.reachable else math.nan
+    # A reachable plan has its height (plan_drop; None only when unreachable).
+    return cast(float, plan.drop_height) if plan is not None and plan.reachable else math.nan
 
 
 def plan_values(done: PlanDone | None, target_depth: float, confidence: float,
@@ -108,7 +110,7 @@ def plan_values(done: PlanDone | None, target_depth: float, confidence: float,
     items += [("plan drop_height (m)", fmt(plan.drop_height)),
               ("plan impact_speed (m/s)", fmt(plan.impact_speed))]
     if hang_height_m is not None:
-        gap = hang_height_m - plan.drop_height
+        gap = hang_height_m - cast(float, plan.drop_height)   # reachable (above)
         side = "above" if gap >= 0.0 else "below"
         items += [("hang_height (m)", fmt(hang_height_m)),
                   ("hang_height vs plan (m)", f"{gap:+.3f} ({side} the plan)")]

@@ -98,14 +98,14 @@ class Tracker:
     resets = _health("resets")
     range_meanings = _health("range_meanings")
 
-    def __init__(self, params: Parameters, settings: Settings | None = None):
+    def __init__(self, params: Parameters, settings: Settings | None = None) -> None:
         self._lock = threading.Lock()
         self.params = params
         self.settings = settings or Settings()
         self.measured = Measured()
         self.health = Health()
-        self._slot = LatestSlot()
-        self._last_key: tuple | None = None
+        self._slot: LatestSlot[Request, Result | None] = LatestSlot()
+        self._last_key: tuple[object, ...] | None = None
         self._seq = 0
 
     # -- measurements --------------------------------------------------------------
