@@ -70,7 +70,8 @@ def dead_reckon(height: Sample, speeds: Sequence[Sample],
     downward speeds after the heave rule. Returns ([(stamp ns, tip depth m, speed m/s)
     at each sample newer than the height], stopped by a gap longer than ``gap_limit_s``).
     """
-    depth, last, before, points = -height.value, None, None, []
+    points: list[tuple[int, float, float]] = []
+    depth, last, before = -height.value, None, None
     for sample in speeds:
         if sample.stamp_ns <= height.stamp_ns:
             before = sample
@@ -92,7 +93,7 @@ class DeadReckoning:
     yet); ``stopped`` says why it stopped (a gap), until the next height.
     """
 
-    def __init__(self):
+    def __init__(self) -> None:
         self.height: Sample | None = None
         self.depth = 0.0
         self.sample: Sample | None = None

@@ -46,6 +46,7 @@ from __future__ import annotations
 
 from collections import deque
 from dataclasses import dataclass
+from typing import Callable
 
 from anchor_predictor.physics.parameters import Parameters
 from anchor_predictor.physics.prediction import MAX_HEIGHT_M, MAX_SPEED_M_S
@@ -102,7 +103,7 @@ def gap_limits(params: Parameters, reference_vz: float, may_be_in_soil: bool,
 class Gates:
     """The references of both gates and the count of refused samples (module doc)."""
 
-    def __init__(self):
+    def __init__(self) -> None:
         self.refused = {HEIGHT: 0, SPEED: 0}
         self.reseeds = 0
         self.last_reseed = ""
@@ -143,7 +144,7 @@ class Gates:
                                         "declare the sensor's span (max_range)")
         ref = self._height()
         dt = _since(ref, stamp_ns, settings)
-        if dt is None:
+        if ref is None or dt is None:   # (dt is None without a reference)
             return
         v = self._speed_bound(ref, stamp_ns, settings)
         allowed = v * dt + 0.5 * settings.max_acceleration * dt * dt + settings.height_noise
@@ -184,7 +185,7 @@ class Gates:
     # -- speeds --------------------------------------------------------------------
 
     def check_speed(self, stamp_ns: int, vz: float, settings: Settings,
-                    after_gap=None) -> None:
+                    after_gap: Callable[[float], GapLimits] | None = None) -> None:
         """
         Refuse an implausible speed (module doc), or re-seed the gate from it.
 

@@ -70,7 +70,7 @@ class Snapshot:
 class Health:
     """Counters and shown problems, fed by events; the status (see the module doc)."""
 
-    def __init__(self):
+    def __init__(self) -> None:
         self.last_impact_speed: float | None = None  # the last one predicted (latched)
         self.prediction_error = ""   # the last prediction failed (cleared by a success)
         # Shown rejections, the newest last: kind -> (reason, node time ns or None).
@@ -159,31 +159,31 @@ class Health:
 Summary = Callable[[Health, Snapshot], "tuple[int, str] | None"]
 
 
-def _failed(h: Health, s: Snapshot):
+def _failed(h: Health, s: Snapshot) -> tuple[int, str] | None:
     return (ERROR, f"prediction failed: {h.prediction_error}") if h.prediction_error else None
 
 
-def _rejection(h: Health, s: Snapshot):
+def _rejection(h: Health, s: Snapshot) -> tuple[int, str] | None:
     if not h.rejections:
         return None
     kind, (reason, _) = next(reversed(h.rejections.items()))
     return WARN, f"{kind} rejected: {reason}"
 
 
-def _no_height(h: Health, s: Snapshot):
+def _no_height(h: Health, s: Snapshot) -> tuple[int, str] | None:
     return None if s.has_height else (WARN, "waiting for drop_height")
 
 
-def _stale(h: Health, s: Snapshot):
+def _stale(h: Health, s: Snapshot) -> tuple[int, str] | None:
     age = s.input_age
     return (WARN, INPUTS_STALE) if age is not None and age > s.input_timeout else None
 
 
-def _problem(h: Health, s: Snapshot):
+def _problem(h: Health, s: Snapshot) -> tuple[int, str] | None:
     return (WARN, s.problem) if s.problem else None
 
 
-def _beyond_profile(h: Health, s: Snapshot):
+def _beyond_profile(h: Health, s: Snapshot) -> tuple[int, str] | None:
     r = h.last_result
     if r is None or not r.beyond_profile:
         return None
@@ -191,7 +191,7 @@ def _beyond_profile(h: Health, s: Snapshot):
     return WARN, BEYOND_PROFILE + (f": {held}" if held else "")
 
 
-def _predicting(h: Health, s: Snapshot):
+def _predicting(h: Health, s: Snapshot) -> tuple[int, str]:
     if h.last_result is None:
         return OK, "waiting for the first prediction"
     if s.at_rest:
@@ -213,7 +213,7 @@ SUMMARY_TASKS: tuple[Summary, ...] = (_failed, _rejection, _no_height, _stale, _
 Values = Callable[[Health, Snapshot], Iterable[tuple[str, str]]]
 
 
-def _result_values(h: Health, s: Snapshot):
+def _result_values(h: Health, s: Snapshot) -> tuple[tuple[str, str], ...]:
     """Return the last result and the state it came from."""
     r = h.last_result
     return (
@@ -239,14 +239,14 @@ def _result_values(h: Health, s: Snapshot):
     )
 
 
-def _rest_values(h: Health, s: Snapshot):
+def _rest_values(h: Health, s: Snapshot) -> tuple[tuple[str, str], ...]:
     """Return the rest after the penetration (tracking/rest.py): the state held."""
     return (("at_rest", "true" if s.at_rest else "false"),
             ("rest depth (m)", fmt(s.rest_depth if s.at_rest else None)),
             ("rest stamp (ns)", str(s.rest_stamp_ns) if s.at_rest else ""))
 
 
-def _counter_values(h: Health, s: Snapshot):
+def _counter_values(h: Health, s: Snapshot) -> tuple[tuple[str, str], ...]:
     return (
         ("predictions_made", str(h.predictions_made)),
         ("requests_coalesced", str(s.requests_coalesced)),

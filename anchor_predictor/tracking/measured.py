@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from collections import deque
 from dataclasses import dataclass
+from typing import cast
 
 from anchor_predictor.physics.parameters import Parameters
 from anchor_predictor.stamps import NS_PER_S
@@ -41,7 +42,7 @@ class State:
     ``key`` identifies it: the same key again is the same state (no new request).
     """
 
-    key: tuple
+    key: tuple[object, ...]
     drop_height: float | None   # m; None for a state in the soil
     speed: float                # m/s, downward
     stamp_ns: int               # newest measurement used
@@ -58,13 +59,13 @@ class State:
 
 
 def _older_than(sample: Sample, now_ns: int | None, timeout_s: float) -> bool:
-    return bool(now_ns) and (now_ns - sample.stamp_ns) / NS_PER_S > timeout_s
+    return bool(now_ns and (now_ns - sample.stamp_ns) / NS_PER_S > timeout_s)
 
 
 class Measured:
     """The measured state of the drop (see the module doc)."""
 
-    def __init__(self):
+    def __init__(self) -> None:
         self.height: Sample | None = None
         self.speeds: deque[Sample] = deque(maxlen=SPEED_HISTORY)
         self.newest_stamp_ns: int | None = None    # newest accepted stamp of any kind
@@ -130,10 +131,14 @@ class Measured:
         newest = self.speeds[-1] if self.speeds else None
         timeout = settings.input_timeout
         if self.rest.at_rest:
-            return self._soil_state(height, newest, self.rest.sample, self.rest.depth,
+            # At rest the sample that completed the wait is held, and the speed history
+            # is not empty: only clear() leaves it empty, and that ends the rest too.
+            return self._soil_state(height, cast(Sample, newest),
+                                    cast(Sample, self.rest.sample), self.rest.depth,
                                     params, now_ns, timeout)
         if self.dr.in_soil and newest is self.dr.sample:
-            return self._soil_state(height, self.dr.sample, self.dr.sample, self.dr.depth,
+            sample = cast(Sample, self.dr.sample)   # in the soil: a sample integrated
+            return self._soil_state(height, sample, sample, self.dr.depth,
                                     params, now_ns, timeout)
         if self.dr.stopped and newest is not None and newest.stamp_ns > height.stamp_ns \
                 and _older_than(height, now_ns, timeout):
@@ -225,6 +230,6 @@ class Measured:
         return Snapshot(
             now_ns, self.newest_stamp_ns, self.height is not None, self.problem,
             rest.at_rest, rest.depth if rest.at_rest else None,
-            rest.sample.stamp_ns if rest.at_rest else None,
+            rest.sample.stamp_ns if rest.sample is not None else None,
             tuple(self.gates.refused.items()), requests_coalesced, settings.input_timeout,
             self.gates.reseeds, self.gates.last_reseed, self.speed_source)

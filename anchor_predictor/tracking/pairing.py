@@ -82,7 +82,7 @@ def pair_speed(height: Sample, speeds: Sequence[Sample], max_skew: float,
 class PairingWait:
     """The height waiting for its speed sample, and since when (node time)."""
 
-    def __init__(self):
+    def __init__(self) -> None:
         self.height: Sample | None = None
         self.since_ns: int | None = None
 
@@ -105,5 +105,5 @@ class PairingWait:
 
     def expired(self, now_ns: int | None, max_skew: float) -> bool:
         """Return True if a wait is pending and more than ``max_skew`` of node time has passed."""
-        return (self.height is not None and self.since_ns is not None and bool(now_ns)
-                and now_ns - self.since_ns > max_skew * NS_PER_S)
+        return (self.height is not None and self.since_ns is not None
+                and bool(now_ns and now_ns - self.since_ns > max_skew * NS_PER_S))

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from typing import final
 
 from anchor_predictor.physics.parameters import Parameters
 from anchor_predictor.physics.prediction import Prediction, predict
@@ -31,6 +32,9 @@ class Request:
         return self.tip_depth is not None
 
 
+# Final (never subclassed, no __bool__): mypy then knows a Result is true, so that
+# ``result and result.final_depth`` is the depth or None (tracking.health).
+@final
 @dataclass(frozen=True)
 class Result:
     """The last finished prediction (SI units) and what it was made from."""

@@ -31,7 +31,7 @@ from .settings import Settings
 class RestDetector:
     """The wait for rest and, at rest, the held state (module doc)."""
 
-    def __init__(self):
+    def __init__(self) -> None:
         self.quiet_since_ns: int | None = None  # first sample of the current quiet run
         self.sample: Sample | None = None       # held: the speed sample at rest
         self.depth = 0.0                        # held: the dead-reckoned tip depth (m)

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, fields, replace
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any, Mapping, cast
 
 from anchor_predictor.parameter_files import (default_params_path, model_values,
                                               read_parameter_file)
@@ -84,6 +84,11 @@ def _setting_field(name: str) -> str:
     return name[len("node."):] if name.startswith("node.") else name.replace(".", "_")
 
 
+def _number_default(name: str) -> float:
+    # Every node.* and plan.* setting is a number with a float default (above).
+    return cast(float, SETTING_SPECS_BY_NAME[name].default)
+
+
 FRAME_ID_NAME = "node.frame_id"
 
 
@@ -98,18 +103,18 @@ FRAME_ID_DESCRIPTION = ("header.frame_id of the profile: the frame in which the 
 class Settings:
     """The node's own settings (``node.*`` parameters; SI units, see SETTING_SPECS)."""
 
-    input_timeout: float = SETTING_SPECS_BY_NAME["node.input_timeout"].default
-    max_skew: float = SETTING_SPECS_BY_NAME["node.max_skew"].default
-    upward_speed_tolerance: float = SETTING_SPECS_BY_NAME["node.upward_speed_tolerance"].default
-    time_jump_threshold: float = SETTING_SPECS_BY_NAME["node.time_jump_threshold"].default
-    diagnostic_period: float = SETTING_SPECS_BY_NAME["node.diagnostic_period"].default
-    max_acceleration: float = SETTING_SPECS_BY_NAME["node.max_acceleration"].default
-    speed_noise: float = SETTING_SPECS_BY_NAME["node.speed_noise"].default
-    height_noise: float = SETTING_SPECS_BY_NAME["node.height_noise"].default
-    future_tolerance: float = SETTING_SPECS_BY_NAME["node.future_tolerance"].default
-    rest_time: float = SETTING_SPECS_BY_NAME["node.rest_time"].default
-    plan_target_depth: float = SETTING_SPECS_BY_NAME["plan.target_depth"].default
-    plan_confidence: float = SETTING_SPECS_BY_NAME["plan.confidence"].default
+    input_timeout: float = _number_default("node.input_timeout")
+    max_skew: float = _number_default("node.max_skew")
+    upward_speed_tolerance: float = _number_default("node.upward_speed_tolerance")
+    time_jump_threshold: float = _number_default("node.time_jump_threshold")
+    diagnostic_period: float = _number_default("node.diagnostic_period")
+    max_acceleration: float = _number_default("node.max_acceleration")
+    speed_noise: float = _number_default("node.speed_noise")
+    height_noise: float = _number_default("node.height_noise")
+    future_tolerance: float = _number_default("node.future_tolerance")
+    rest_time: float = _number_default("node.rest_time")
+    plan_target_depth: float = _number_default("plan.target_depth")
+    plan_confidence: float = _number_default("plan.confidence")
     frame_id: str = FRAME_ID_DEFAULT
 
     def as_dict(self) -> dict[str, Any]:
@@ -124,7 +129,8 @@ class Settings:
         ``changes`` are ``node.*``, ``plan.*`` names. Raises ParameterError naming the
         value and the rule.
         """
-        values = {}
+        # Field name to its new value, of the field's type (checked here or by its spec).
+        values: dict[str, Any] = {}
         for name, value in changes.items():
             if name == FRAME_ID_NAME:
                 if not isinstance(value, str):
@@ -184,8 +190,8 @@ def load_config(path: str | Path | None) -> tuple[Parameters, Settings, Path]:
     ``config/params.yaml`` is overlaid with the file at ``path`` (if given). Also returns
     the last file read. Raises ParameterError (one line).
     """
-    flat: dict = {}
-    sources = []
+    flat: dict[str, Any] = {}
+    sources: list[Path] = []
     try:
         sources.append(default_params_path())
     except ParameterError:

@@ -41,7 +41,7 @@ class StatusGate:
     when its level or message differs from the last one that went out.
     """
 
-    def __init__(self):
+    def __init__(self) -> None:
         self._last: tuple[int, str] | None = None
 
     def changed(self, status: Status) -> bool:
