@@ -12,6 +12,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -27,7 +28,7 @@ class Group:
     """One AGS4 group: its DATA rows as text and the UNIT row's entry for each heading."""
 
     name: str
-    rows: object  # a pandas DataFrame of text, one row per DATA line
+    rows: Any  # a pandas DataFrame of text, one row per DATA line (pandas ships no types)
     units: dict
     path: Path
 

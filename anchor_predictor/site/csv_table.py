@@ -94,7 +94,7 @@ def read_csv(path: str | Path) -> SiteSeries:
         raise SiteDataError(f"{path}: needs a header row and at least one data row")
     columns = _columns(path, rows[0])
     decimal_comma = delimiter != ","
-    values = {kind: [] for kind in columns}
+    values: dict[str, list[float]] = {kind: [] for kind in columns}
     for line, row in enumerate(rows[1:], 2):
         for kind, (i, factor) in columns.items():
             cell = row[i].strip() if i < len(row) else ""

@@ -78,7 +78,7 @@ def _conditions(group: Group, source: Source, groups: dict) -> np.ndarray:
     keys = [k for k in SAMPLE_KEYS if k in group.rows and k in general.rows]
     if not keys:
         return np.full(len(group), "", dtype=object)
-    table = {}
+    table: dict[tuple[str, ...], str] = {}
     for key, cond in zip(zip(*(general.text(k) for k in keys)),
                          general.text(source.condition[1])):
         table.setdefault(key, cond.upper())
@@ -92,7 +92,7 @@ def _value(group: Group, source: Source, remoulded: bool, how: list) -> np.ndarr
                                           and group.has(source.half_deviator)):
         how.append(f"no {heading} heading")
         return np.full(len(group), np.nan)
-    bounds = []
+    bounds: list[int] = []
     value = (group.values(heading, units.STRESS, bounds) if heading in group.rows
              else np.full(len(group), np.nan))
     how.append(f"{heading} {int(np.isfinite(value).sum())} "
@@ -112,7 +112,7 @@ def _value(group: Group, source: Source, remoulded: bool, how: list) -> np.ndarr
 
 def group_records(group: Group, source: Source, groups: dict, remoulded: bool) -> Records:
     """Pick the records of one group with a depth, a value and the wanted condition."""
-    how = []
+    how: list[str] = []
     depth = _first_of(group, source.depth, units.LENGTH)
     value = _value(group, source, remoulded, how)
     cond = _conditions(group, source, groups)
