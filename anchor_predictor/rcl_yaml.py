@@ -67,8 +67,8 @@ def plain_value(text: str) -> bool | int | float | str:
         value = int(text, base)
         if -2 ** 63 <= value < 2 ** 63:
             return value
-    value = _float_of(text)
-    return text if value is None else value
+    number = _float_of(text)
+    return text if number is None else number
 
 
 class _RclTyping:
@@ -117,8 +117,10 @@ if getattr(yaml, "__with_libyaml__", False):
 
     _FAST = (yaml.CSafeLoader, _FastRclLoader)
 for _typed in (_RclLoader,) + (() if _FAST is None else (_FAST[1],)):
+    # types-PyYAML leaves a constructor's node type open; the map tag's is a MappingNode.
     _typed.add_constructor("tag:yaml.org,2002:map",
-                           lambda loader, node: loader.construct_mapping(node, deep=True))
+                           lambda loader, node: loader.construct_mapping(
+                               node, deep=True))  # type: ignore[arg-type]
 
 
 def load_yaml(text: str):
@@ -136,7 +138,8 @@ def _load_with(text: str, plain, typed):
     for event in yaml.parse(text, Loader=plain):
         if isinstance(event, yaml.AliasEvent):
             mark = event.start_mark
-            raise yaml.YAMLError(f"line {mark.line + 1}: rcl does not take YAML aliases")
+            line = "?" if mark is None else mark.line + 1   # (the parsers mark every event)
+            raise yaml.YAMLError(f"line {line}: rcl does not take YAML aliases")
     return yaml.load(text, Loader=typed)
 
 

@@ -22,14 +22,14 @@ from __future__ import annotations
 import functools
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Iterable, Iterator, Mapping
+from typing import Final, Iterable, Iterator, Mapping
 
 from rosbags.interfaces import Qos
 from rosbags.rosbag2 import Reader, StoragePlugin
 from rosbags.typesys import Stores, get_typestore
 
 STORAGES = {"sqlite3": StoragePlugin.SQLITE3, "mcap": StoragePlugin.MCAP}
-BAG_VERSION = 9  # what rosbag2 on Jazzy writes
+BAG_VERSION: Final = 9  # what rosbag2 on Jazzy writes
 _STORAGE_SUFFIXES = (".db3", ".mcap")
 
 

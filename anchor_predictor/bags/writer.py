@@ -7,9 +7,9 @@ from __future__ import annotations
 import shutil
 import tempfile
 from pathlib import Path
-from typing import Iterable, Mapping
+from typing import Iterable, Mapping, cast
 
-from rosbags.interfaces import Qos
+from rosbags.interfaces import Connection, Qos
 from rosbags.rosbag2 import Writer
 
 from .reader import (BAG_VERSION, STORAGES, BagError, BagWriteError, _describe,
@@ -38,7 +38,7 @@ class BagWriter:
         self._check_target()
         self._writer: Writer | None = None
         self._tmp: Path | None = None
-        self._connections: dict[str, object] = {}
+        self._connections: dict[str, Connection] = {}
         self.counts: dict[str, int] = {}
 
     def _check_target(self) -> None:
@@ -85,7 +85,8 @@ class BagWriter:
         Raises BagWriteError when the storage refuses (disk full, ...).
         """
         try:
-            self._writer.write(self._connections[topic], int(timestamp), data)
+            # Open inside the with block; outside it None, whose AttributeError is reported.
+            cast(Writer, self._writer).write(self._connections[topic], int(timestamp), data)
         except Exception as exc:
             raise BagWriteError(f"{self.path}: cannot write {topic} "
                                 f"({_describe(exc)})") from None
@@ -96,12 +97,12 @@ class BagWriter:
             self._discard()
             return
         try:
-            self._writer.close()
+            cast(Writer, self._writer).close()   # opened by __enter__
             self._writer = None
             if self.path.exists():
                 self._check_target()  # it may have appeared while we were writing
                 shutil.rmtree(self.path)
-            (self._tmp / self.path.name).replace(self.path)
+            (cast(Path, self._tmp) / self.path.name).replace(self.path)
         except BagError as error:   # OUT appeared meanwhile: the output is not written
             self._discard()
             raise BagWriteError(str(error)) from None
