@@ -42,7 +42,8 @@ def prior_report(result: FitResult) -> dict:
         return out
     for i, name in enumerate(prior.names):
         sd = float(prior.sd[i])
-        entry = {"median": float(prior.median[i]), "cov": math.sqrt(math.expm1(sd * sd))}
+        entry: dict[str, float | None] = {"median": float(prior.median[i]),
+                                          "cov": math.sqrt(math.expm1(sd * sd))}
         value, se = result.estimate[name], result.standard_error[name]
         if result.identifiable[name] and se is not None and value > 0:
             entry["shift_prior_sd"] = math.log(value / prior.median[i]) / sd

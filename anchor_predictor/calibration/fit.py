@@ -236,7 +236,8 @@ def fit(base: Parameters, records: Sequence[DropRecord], names: Sequence[str],
     except PredictionError as exc:
         raise CalibrationError(f"the site parameters cannot predict a drop: {exc}") from None
     counter = [0]
-    free, reasons, raw = list(names), {}, {}
+    raw: dict[str, float] = {}
+    free, reasons = list(names), {}
     while True:
         sol, scales, low, high, whiteners = _solve(free, base, base, records, noise,
                                                    counter, prior)

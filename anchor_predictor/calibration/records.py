@@ -26,6 +26,7 @@ import csv
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 
@@ -86,7 +87,7 @@ class DropRecord:
         """Return the keyword arguments of ``predict`` for this drop's start state."""
         if self.drop_height is not None:
             return {"drop_height": self.drop_height}
-        return {"impact_speed": self.impact_speed}
+        return {"impact_speed": cast(float, self.impact_speed)}   # one of the two is given
 
     @property
     def count(self) -> int:
@@ -139,8 +140,9 @@ def read_table(path: str | Path) -> list[DropRecord]:
         name = row.get("name") or f"{path.stem}:{number}"
         value = _number(row.get(start, ""), where, start, positive=start == "impact_speed_m_s")
         depth = _number(row.get("final_depth_m", ""), where, "final_depth_m", positive=True)
-        kwargs = {"impact_speed" if start == "impact_speed_m_s" else "drop_height": value}
-        records.append(DropRecord(name, final_depth=depth, **kwargs))
+        impact = start == "impact_speed_m_s"
+        records.append(DropRecord(name, drop_height=None if impact else value,
+                                  impact_speed=value if impact else None, final_depth=depth))
     if not records:
         raise RecordError(f"{path}: no drops in the table")
     return records

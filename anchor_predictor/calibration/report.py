@@ -19,7 +19,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Sequence
+from typing import Sequence, cast
 
 import numpy as np
 import yaml
@@ -59,7 +59,9 @@ def posterior_cov(result: FitResult) -> dict[str, float]:
     The log-space SD is SE / value (the Laplace covariance in log space), the CoV
     sqrt(exp(sd^2) - 1): the band's sigma^2 = ln(1 + cov^2) is then that SD again.
     """
-    return {n: math.sqrt(math.expm1((result.standard_error[n] / result.estimate[n]) ** 2))
+    # Identified (posterior_names), so each has its standard error.
+    return {n: math.sqrt(math.expm1((cast(float, result.standard_error[n])
+                                     / result.estimate[n]) ** 2))
             for n in posterior_names(result)}
 
 
@@ -269,7 +271,7 @@ def summary_lines(result: FitResult) -> list[str]:
     for n in result.names:
         site = float(result.base[n])
         if result.identifiable[n]:
-            value, se = result.estimate[n], result.standard_error[n]
+            value, se = result.estimate[n], cast(float, result.standard_error[n])
             rel = f"{100 * se / abs(value):6.1f}%" if value else "   -"
             lines.append(f"{n:<30} {site:>11.5g} {value:>11.5g} {se:>10.3g} {rel:>7}")
         else:

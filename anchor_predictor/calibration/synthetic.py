@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import tempfile
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -99,10 +100,10 @@ def table_records(truth: Parameters, starts, *, seed: int = 0, depth_noise: floa
     records, truths = [], []
     for i, value in enumerate(starts):
         # The final state alone: predict's final depth, without its profile.
-        depth = predictor(truth).motion(**{kind: float(value)}).final_depth
+        start: dict[str, Any] = {kind: float(value)}    # kind names predict's keyword
+        depth = predictor(truth).motion(**start).final_depth
         noisy = depth + (rng.normal(0.0, depth_noise) if depth_noise else 0.0)
-        records.append(DropRecord(f"{kind}={value:g}#{i}", final_depth=noisy,
-                                  **{kind: float(value)}))
+        records.append(DropRecord(f"{kind}={value:g}#{i}", final_depth=noisy, **start))
         truths.append(depth)
     return records, truths
 
@@ -111,7 +112,7 @@ def table_records(truth: Parameters, starts, *, seed: int = 0, depth_noise: floa
 # where the model is wrong"): (changes to the site file, changes to the truth beyond the
 # fitted parameters). "gradient" needs a mudline strength in both, or the strength
 # scale would absorb a gradient error exactly (they multiply the same profile).
-MISSPECIFIED = {
+MISSPECIFIED: dict[str, tuple[dict[str, Any], dict[str, Any]]] = {
     "well-specified": ({}, {}),
     "surface form swapped": ({}, {"model.traction_integral": "area_weighted"}),
     "mudline strength the file lacks": ({}, {"soil.mudline_strength": 5000.0}),
