@@ -20,13 +20,14 @@ import argparse
 import json
 import sys
 from pathlib import Path
-from typing import Sequence
+from typing import Sequence, cast
 
 from anchor_predictor.console import report_error, report_write_error
 from anchor_predictor.model import load_parameters, plan_drop
 from anchor_predictor.parameter_files import OneParamsFile, default_params_path
 from anchor_predictor.physics.embedment import embedment_record
 from anchor_predictor.physics.parameters import ParameterError, Parameters
+from anchor_predictor.physics.band import BandPrediction
 from anchor_predictor.physics.planning import DropPlan
 from anchor_predictor.physics.prediction import PredictionError
 from anchor_predictor.physics.profile import held_tail_note
@@ -120,7 +121,8 @@ def format_plan(plan: DropPlan, params_path: Path, params: Parameters) -> str:
     """Return the text summary of a plan."""
     how = ("deterministic (no uncertainty.* block)" if plan.deterministic
            else f"{plan.confidence:.0%} confidence over "
-                + ", ".join(t.parameter for t in plan.band.tornado))
+                # Not deterministic: the plan carries its band.
+                + ", ".join(t.parameter for t in cast(BandPrediction, plan.band).tornado))
     lines = [f"parameters {params_path}; target tip depth {plan.target_depth:.2f} m, {how}"]
     if plan.mudline_release_suffices:
         lines.append("a release with the tip at the mudline (0 m) already reaches it")

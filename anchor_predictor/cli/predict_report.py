@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import csv
 from pathlib import Path
-from typing import Sequence
+from typing import Sequence, cast
 
 import numpy as np
 
@@ -36,9 +36,10 @@ def case_record(kind: str, value: float, result: Prediction, params: Parameters)
     record: dict = {}
     if kind == "drop_height":
         record["drop_height_m"] = float(value)
-        record["time_to_impact_s"] = float(result.time_to_impact)
+        record["time_to_impact_s"] = float(cast(float, result.time_to_impact))
+    # Every case starts in the water (a drop height or an impact speed): it has both.
     record.update({
-        "impact_speed_m_s": float(result.impact_speed),
+        "impact_speed_m_s": float(cast(float, result.impact_speed)),
         "final_depth_m": float(result.final_depth),
         "time_to_rest_s": float(result.time_to_rest),
         "max_speed_m_s": float(result.max_speed),
@@ -105,8 +106,9 @@ def _table_rows(result: Prediction) -> list[int]:
         water_rows = 3
         soil_rows = TABLE_ROWS + 1 - water_rows
         t_w = pr.time[:first]
-        rows |= _nearest(t_w, np.linspace(t_w[0], result.time_to_impact, water_rows,
-                                          endpoint=False), 0)
+        # A water phase (first > 0): the prediction has its time to impact.
+        rows |= _nearest(t_w, np.linspace(t_w[0], cast(float, result.time_to_impact),
+                                          water_rows, endpoint=False), 0)
     t_s = pr.time[first:]
     rows |= _nearest(t_s, np.linspace(t_s[0], t_s[-1], soil_rows), first)
     return sorted(rows)

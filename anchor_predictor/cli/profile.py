@@ -179,9 +179,12 @@ def fragment(series: SiteSeries, depth, strength, density, notes, warnings=()) -
                (("soil.profile_depth", np.round(depth, 3)),
                 ("soil.profile_strength", np.round(strength, 1)),
                 ("soil.profile_density", [] if density is None else np.round(density, 1)))}
-    check_profile(SimpleNamespace(soil_profile_depth=checked["soil.profile_depth"],
-                                  soil_profile_strength=checked["soil.profile_strength"],
-                                  soil_profile_density=checked["soil.profile_density"]))
+    # check_profile reads only the three arrays: a namespace of them stands in for the
+    # Parameters its annotation names.
+    check_profile(SimpleNamespace(  # type: ignore[arg-type]
+        soil_profile_depth=checked["soil.profile_depth"],
+        soil_profile_strength=checked["soil.profile_strength"],
+        soil_profile_density=checked["soil.profile_density"]))
     lines = [f"# {PROG}: site profile from {series.source}"]
     for first, items in (("#   ", notes), ("# WARNING: ", warnings)):
         for item in items:
@@ -214,8 +217,8 @@ def _check_options(parser, args) -> None:
     if args.direct and cpt_only:
         parser.error(f"{', '.join(cpt_only)}: for the CPT's s_u = (q_t - sigma_v0) / N_kt; "
                      "--direct reads strengths measured directly, which take none")
-    given = (("--remoulded", args.remoulded), ("--group", args.group))
-    direct_only = [name for name, value in given if value]
+    given_direct = (("--remoulded", args.remoulded), ("--group", args.group))
+    direct_only = [name for name, value in given_direct if value]
     if direct_only and not args.direct:
         parser.error(f"{', '.join(direct_only)} go with --direct")
     if args.group is not None:

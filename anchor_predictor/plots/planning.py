@@ -12,6 +12,7 @@ one, the deterministic curve. Depth is on a downward axis. Agg canvas, no displa
 from __future__ import annotations
 
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -27,7 +28,8 @@ GRID_POINTS = 31
 
 
 def _heights(plan: DropPlan) -> np.ndarray:
-    top = 2.0 * plan.drop_height if plan.reachable and plan.drop_height > 0 else 100.0
+    height = cast(float, plan.drop_height)   # read only when reachable: then it is given
+    top = 2.0 * height if plan.reachable and height > 0 else 100.0
     low, top = 0.0, max(top, 10.0)
     if plan.no_rest_heights is not None:    # only the heights that come to rest
         first, last = plan.no_rest_heights
@@ -69,8 +71,10 @@ def write_plan_plot(path: str | Path, params: Parameters, plan: DropPlan) -> Pat
     ax.axhline(plan.max_reachable_depth, color="0.5", lw=0.8, ls=":",
                label=f"deepest from any height {plan.max_reachable_depth:.1f} m")
     if plan.reachable:
-        ax.axvline(plan.drop_height, color="tab:green", lw=1.0)
-        ax.plot([plan.drop_height], [plan.quantile_depth], "o", color="tab:green",
+        # A reachable plan has its height and the depth reached there (plan_drop).
+        height, reached = cast(float, plan.drop_height), cast(float, plan.quantile_depth)
+        ax.axvline(height, color="tab:green", lw=1.0)
+        ax.plot([height], [reached], "o", color="tab:green",
                 label=f"plan: H = {plan.drop_height:.1f} m")
         title = (f"Release {plan.drop_height:.1f} m above the mudline for a tip depth of "
                  f"at least {plan.target_depth:g} m")

@@ -45,11 +45,15 @@ class _Traces:
         good = run.predictions
         # Predictions from a state in the soil have no impact speed: the one published
         # before them stays (the node's latched topic), so the step holds.
-        with_impact = [r for r in good if r.prediction.impact_speed is not None]
+        # run.predictions holds only the records with a prediction.
+        with_impact = [r for r in good
+                       if r.prediction.impact_speed is not None]  # type: ignore[union-attr]
         return cls(run.start_ns, good, seconds([r.bag_time_ns for r in good]),
-                   np.array([r.prediction.final_depth for r in good]), with_impact,
+                   np.array([r.prediction.final_depth  # type: ignore[union-attr]
+                             for r in good]), with_impact,
                    seconds([r.bag_time_ns for r in with_impact]),
-                   np.array([r.prediction.impact_speed for r in with_impact]),
+                   np.array([r.prediction.impact_speed  # type: ignore[union-attr]
+                             for r in with_impact]),
                    seconds([s for s, _ in run.heights]),
                    np.array([h for _, h in run.heights]),
                    seconds([s for s, _ in run.speeds]),
@@ -170,7 +174,7 @@ def _draw_speed_depth(ax_c, traces: _Traces, series) -> None:
 
 
 def _title(run: ReplayRun, traces: _Traces) -> str:
-    p = run.tracker.params
+    p = run.tracker.params  # type: ignore[union-attr]  # a replay has run: it has its tracker
     return (f"Replay of {'/'.join(run.bag.parts[-2:])}: {len(traces.good)} predictions "
             f"from {sum(run.inputs_read.values())} inputs;  anchor "
             f"{p.anchor_mass / 1e3:g} t, R = {p.anchor_radius:g} m, length "

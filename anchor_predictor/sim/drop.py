@@ -59,7 +59,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
-from typing import Iterator
+from typing import Iterator, cast
 
 import numpy as np
 import yaml
@@ -142,7 +142,8 @@ class SimulatedDrop:
 
         Ties: soil, height, speed.
         """
-        rows = [(self.soil_stamp_ns, 0, TOPIC_SOIL, self.soil_text)]
+        rows: list[tuple[int, int, str, float | str]] = [
+            (self.soil_stamp_ns, 0, TOPIC_SOIL, self.soil_text)]
         rows += [(int(s), 1, TOPIC_HEIGHT, float(v))
                  for s, v in zip(self.height_stamps_ns, self.heights)]
         rows += [(int(s), 2, TOPIC_SPEED, float(v))
@@ -337,5 +338,6 @@ def simulate_drop(params: Parameters, drop_height: float = 30.0,
         true_depths_at_speed=depth_v, start_ns=int(settings.start_ns),
         release_ns=int(ns(line.t_release)), impact_ns=int(ns(line.t_impact)),
         rest_ns=int(ns(line.t_rest)), end_ns=int(ns(line.t_end)),
-        drop_height=float(drop_height), impact_speed=float(result.impact_speed),
+        # A drop from a height reaches the mudline: its impact speed is given.
+        drop_height=float(drop_height), impact_speed=float(cast(float, result.impact_speed)),
         final_depth=float(result.final_depth), params=params)
