@@ -21,7 +21,7 @@ from __future__ import annotations
 import contextlib
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Iterable
+from typing import TYPE_CHECKING, Iterable, cast
 
 from anchor_predictor import bags
 from anchor_predictor.bags import BagError, BagReader, BagWriteError, RawMessage
@@ -265,12 +265,14 @@ def _band(run: ReplayRun, sink, now_ns: int, request: Request) -> None:
     done = compute_band(request)
     run.bands.append((now_ns, request, done))
     if done.band is not None and sink is not None:
-        sink.band(now_ns, request, done.band, run.tracker.settings.frame_id)
+        # Called while replaying, after the run got its tracker.
+        sink.band(now_ns, request, done.band, cast(Tracker, run.tracker).settings.frame_id)
 
 
 def _renamed_topics(reader: BagReader, remaps: dict[str, str]):
     """{name after --remap: TopicInfo} and {name after --remap: recorded name}."""
-    renamed, source = {}, {}
+    renamed = {}
+    source: dict[str, str] = {}
     for topic, info in reader.topics.items():
         name = remaps.get(topic, topic)
         if name in source:

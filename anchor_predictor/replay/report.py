@@ -6,9 +6,10 @@ from __future__ import annotations
 
 import csv
 from pathlib import Path
-from typing import Sequence, TextIO
+from typing import Sequence, TextIO, cast
 
 from anchor_predictor.physics.embedment import embedment_record
+from anchor_predictor.physics.prediction import Prediction
 from anchor_predictor.physics.profile import held_tail_note
 from anchor_predictor.stamps import NS_PER_S
 
@@ -49,7 +50,8 @@ def write_csv(path: str | Path, run: ReplayRun) -> list[Path]:
         for r in run.records:
             p, q = r.prediction, r.request
             # The final state's, with the parameters of the prediction (issue 17).
-            top, padeye = embedment_record(q.params, p and p.final_depth).values()
+            top, padeye = embedment_record(q.params,
+                                           None if p is None else p.final_depth).values()
             out.writerow([f"{(r.bag_time_ns - run.start_ns) / NS_PER_S:.6f}", r.bag_time_ns,
                           q.stamp_ns, q.trigger, q.source, _cell(q.drop_height),
                           _cell(q.tip_depth), repr(q.speed),
@@ -83,7 +85,8 @@ def _list(title: str, problems: Sequence[Problem], stream: TextIO) -> None:
 
 
 def _write_prediction(title: str, record: Record, run: ReplayRun, out: TextIO) -> None:
-    p, q = record.prediction, record.request
+    # Called with run.final and the like: records with a prediction.
+    p, q = cast(Prediction, record.prediction), record.request
     if q.in_soil:
         state = f"tip {q.tip_depth:.3f} m below the mudline by dead reckoning"
         result = f"rest in {p.time_to_rest:.3f} s"

@@ -10,9 +10,11 @@ state above the mudline (the paper's Figure 4a view).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 
+from anchor_predictor.physics.prediction import Prediction
 from anchor_predictor.stamps import NS_PER_S
 from anchor_predictor.tracking import Sample, Settings, dead_reckon
 
@@ -98,7 +100,7 @@ def soil_series(run: ReplayRun) -> SoilSeries | None:
     if not made_above:
         return None
     pred = made_above[-1]
-    prof = pred.prediction.profile
+    prof = cast(Prediction, pred.prediction).profile   # one of run.predictions
     soil = prof.depth >= 0.0
     # Past the predicted rest the prediction's speed is 0.
     predicted = np.interp(measured.depth_m, prof.depth[soil], prof.speed[soil], right=0.0)

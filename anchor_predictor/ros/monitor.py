@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import json
 import sys
+from typing import cast
 
 from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.node import Node
@@ -105,7 +106,7 @@ class Monitor(Node):
             self._print_line(phase)
 
     def _print_line(self, phase: str) -> None:
-        stamp, tip, speed, depth, impact = self.last
+        stamp, tip, speed, depth, impact = cast(tuple, self.last)   # after a profile came
         origin = self.truth["release_ns"] if self.truth else self.started_ns
         impact_text = "" if impact is None else f"{impact:.2f}"
         self._print(f"{(stamp - origin) / NS:+9.2f} {tip:14.2f} {speed:12.2f} "

@@ -30,6 +30,7 @@ import sys
 import threading
 import time
 import traceback
+from typing import cast
 
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
@@ -157,7 +158,8 @@ class PredictorNode(LifecycleNode):
 
     def settings_applied(self, params, settings: Settings) -> None:
         """After a parameter change: the plan, and the status period if it changed."""
-        self._pipeline.settings_applied(params, settings)
+        # Configured: the parameter callbacks apply nothing without a tracker.
+        cast(Pipeline, self._pipeline).settings_applied(params, settings)
 
     # -- inputs (executor thread: validate, store, wake the worker; never compute) ----
 
@@ -184,7 +186,8 @@ class PredictorNode(LifecycleNode):
         if not self.active:
             return
         # Matched speed publishers: with one, a first height waits for its speed sample.
-        self.tracker.speed_source(self._pipeline.speed_publishers() > 0)
+        # Configured: the pipeline made the subscription this callback is on.
+        self.tracker.speed_source(cast(Pipeline, self._pipeline).speed_publishers() > 0)
         self._after_input(self.tracker.height(to_ns(msg.header.stamp), msg.range,
                                               self.now_ns(), msg.min_range, msg.max_range))
 
@@ -307,7 +310,7 @@ class PredictorNode(LifecycleNode):
         with self._outputs_lock:
             result = super().on_activate(state)
             self._state = "active"
-        self._pipeline.plan.republish()
+        cast(Pipeline, self._pipeline).plan.republish()   # activated: configured before
         self.tracker.rerun(self.now_ns())
         params = self.tracker.params
         self.get_logger().info(

@@ -46,7 +46,7 @@ class Pipeline:
     def __init__(self, node, params: Parameters, settings: Settings):
         self._node = node
         # The tables of this parameter set, built now rather than at the first input.
-        self.predictor = model.predictor(params)
+        self.predictor: model.Predictor | None = model.predictor(params)
         self.tracker = Tracker(params, settings)
         # Topics and QoS of the outputs: outputs.OUTPUTS (the replay records the same).
         pub = node.output_publisher

@@ -108,7 +108,7 @@ def run(name: str, make: Callable, args: list[str] | None = None, *,
     try:
         check(argv)
         stop = init_with_stop_signals(argv)
-    except (RuntimeError, *refusals) as exc:
+    except (RuntimeError,) + refusals as exc:
         _fatal(name, exc)
         return 2
     node, code = None, None
