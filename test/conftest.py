@@ -82,10 +82,12 @@ def pytest_ignore_collect(collection_path, config):
 # --durations on a quiet fresh clone, 2026-12-17): with --dist loadfile a worker takes a
 # whole file, so a long file handed out last keeps one worker busy while the other idles.
 # ROS files (33-5 s) and pure ones (9-3 s) in one order, so that both `make test` and
-# `pytest -m "not ros"` start with their longest. The rest keep their order.
+# `pytest -m "not ros"` start with their longest. The rest keep their order. test_lint.py
+# went up by its mypy run (a cold cache each time: 3-4 s of CPU, 2026-12-24), ahead of
+# the misspecified fields.
 LONG_MODULES = ("test_node.py", "test_node_integration.py", "test_replay_live.py",
                 "test_lifecycle.py", "test_replay.py", "test_node_band.py",
-                "test_node_demo.py", "test_calibration_misspecified.py", "test_lint.py",
+                "test_node_demo.py", "test_lint.py", "test_calibration_misspecified.py",
                 "test_node_plan.py", "test_node_inputs_defects.py",
                 "test_calibration_cli.py", "test_node_plan_profile.py", "test_calibration.py",
                 "test_parallel_domains.py", "test_band.py", "test_outputs.py",

@@ -3,12 +3,15 @@
 """
 Check the sources with the ament linters, as ros2/examples runs them.
 
-ament_flake8 and ament_pep257 with their default configurations, and the copyright
+ament_flake8 and ament_pep257 with their default configurations, the copyright
 notice every source file carries (the license of LICENSE, package.xml and setup.py;
-ament_copyright has no wheel on PyPI, so its rule is checked here).
+ament_copyright has no wheel on PyPI, so its rule is checked here), and mypy with
+setup.cfg's [mypy] sections.
 """
 
 import re
+import subprocess
+import sys
 
 import pytest
 from ament_flake8.main import main_with_errors
@@ -39,6 +42,20 @@ def test_pep257():
     """Check the docstrings with ament_pep257 (the ament convention)."""
     rc = pep257_main(argv=[str(p) for p in SOURCES])
     assert rc == 0, "docstring style errors (printed above)"
+
+
+@pytest.mark.linter
+def test_mypy(tmp_path):
+    """Type-check the package with setup.cfg's [mypy] (tracking/ strict, the rest default)."""
+    # Its cache in a fresh folder: never written into the repository, and never a stale
+    # one (a cold run, about 3 s).
+    run = subprocess.run([sys.executable, "-m", "mypy", "--config-file", str(REPO / "setup.cfg"),
+                          "--cache-dir", str(tmp_path / "mypy_cache")],
+                         cwd=REPO, capture_output=True, text=True)
+    output = run.stdout + run.stderr
+    assert run.returncode == 0, f"mypy found errors:\n{output}"
+    # A section for a module that is not checked (a misspelt name) is only a note.
+    assert "unused section" not in output, output
 
 
 def test_license_is_the_one_package_xml_and_setup_py_declare():
