@@ -20,7 +20,7 @@ import argparse
 import json
 import sys
 from pathlib import Path
-from typing import Sequence
+from typing import Sequence, cast
 
 from anchor_predictor.console import report_error, report_write_error
 from anchor_predictor.model import load_parameters, plan_drop
@@ -30,6 +30,7 @@ from anchor_predictor.physics.prediction.start import PredictionError
 from anchor_predictor.physics.schema.parameters import Parameters
 from anchor_predictor.physics.schema.specs import ParameterError
 from anchor_predictor.physics.soil.profile import held_tail_note
+from anchor_predictor.physics.studies.band import BandPrediction
 from anchor_predictor.physics.studies.planning import DropPlan
 
 PROG = "anchor-plan"
@@ -121,7 +122,8 @@ def format_plan(plan: DropPlan, params_path: Path, params: Parameters) -> str:
     """Return the text summary of a plan."""
     how = ("deterministic (no uncertainty.* block)" if plan.deterministic
            else f"{plan.confidence:.0%} confidence over "
-                + ", ".join(t.parameter for t in plan.band.tornado))
+                # Not deterministic: the plan carries its band.
+                + ", ".join(t.parameter for t in cast(BandPrediction, plan.band).tornado))
     lines = [f"parameters {params_path}; target tip depth {plan.target_depth:.2f} m, {how}"]
     if plan.mudline_release_suffices:
         lines.append("a release with the tip at the mudline (0 m) already reaches it")

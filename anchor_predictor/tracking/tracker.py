@@ -59,6 +59,7 @@ from .latest_slot import LatestSlot
 from .measured import Measured
 from .requests import Request, Result, timed_prediction
 from .settings import Settings
+from .soil_messages import SoilValue
 from .status import Status
 from .timing import check_stamp, clock_jumped_back, stamp_jumped_back
 
@@ -98,14 +99,14 @@ class Tracker:
     resets = _health("resets")
     range_meanings = _health("range_meanings")
 
-    def __init__(self, params: Parameters, settings: Settings | None = None):
+    def __init__(self, params: Parameters, settings: Settings | None = None) -> None:
         self._lock = threading.Lock()
         self.params = params
         self.settings = settings or Settings()
         self.measured = Measured()
         self.health = Health()
-        self._slot = LatestSlot()
-        self._last_key: tuple | None = None
+        self._slot: LatestSlot[Request, Result | None] = LatestSlot()
+        self._last_key: tuple[object, ...] | None = None
         self._seq = 0
 
     # -- measurements --------------------------------------------------------------
@@ -190,7 +191,7 @@ class Tracker:
             params, settings = self.params, self.settings
         return parameter_updates.updated(params, settings, changes)
 
-    def check_soil(self, text: Any) -> dict[str, float]:
+    def check_soil(self, text: Any) -> dict[str, SoilValue]:
         """Return the changes of a soil message, checked as a parameter change (InputRejected)."""
         with self._lock:
             params, settings = self.params, self.settings
