@@ -85,8 +85,8 @@ def gap_limits(params: Parameters, reference_vz: float, may_be_in_soil: bool,
     """
     Return the physical limits of the speed's change over a gap (module doc).
 
-    In water du/dt = (W' - c u|u|) / m' (:class:`~anchor_predictor.physics.water.
-    WaterColumn`, W' the submerged weight, m' the effective mass): the gain is at most
+    In water du/dt = (W' - c u|u|) / m' (:class:`~anchor_predictor.physics.anchor.
+    water.WaterColumn`, W' the submerged weight, m' the effective mass): the gain is at most
     W'/m' (from rest, no drag), the loss at most the larger of W'/m' (a winch holding a
     lowered anchor) and the drag's excess c u^2 / m' - W'/m' at the reference speed u
     (above the terminal speed); ``may_be_in_soil`` adds node.max_acceleration to the loss.
