@@ -11,6 +11,9 @@ All lengths in metres.
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
+
+from anchor_predictor.physics.arrays import FloatArray
 
 
 def tip_position(radius_m: float) -> float:
@@ -23,26 +26,27 @@ def tail_position(radius_m: float, length_m: float) -> float:
     return length_m - 0.5 * radius_m
 
 
-def ovoid_radius(z_m, radius_m: float):
+def ovoid_radius(z_m: ArrayLike, radius_m: float) -> FloatArray:
     """
     Body radius F(z) (m) of the Rankine ovoid, equation (2.8).
 
     F(z) = sqrt((R^2 - z^2 + z sqrt(z^2 + 2 R^2)) / 2); F(-R/2) = 0 and F -> R as
     z -> infinity. Values of z below the tip return 0.
     """
-    z = np.asarray(z_m, dtype=float)
+    z: FloatArray = np.asarray(z_m, dtype=float)
     radicand = 0.5 * (radius_m ** 2 - z * z + z * np.sqrt(z * z + 2.0 * radius_m ** 2))
-    return np.sqrt(np.maximum(radicand, 0.0))
+    body_radius: FloatArray = np.sqrt(np.maximum(radicand, 0.0))
+    return body_radius
 
 
-def ovoid_slope(z_m, radius_m: float):
+def ovoid_slope(z_m: ArrayLike, radius_m: float) -> FloatArray:
     """
     dF/dz (dimensionless) of (2.8); singular like (z - z_s)^(-1/2) at the tip.
 
     From 2 F F' = (-2 z + sqrt(z^2 + 2R^2) + z^2 / sqrt(z^2 + 2R^2)) / 2.
     """
-    z = np.asarray(z_m, dtype=float)
-    root = np.sqrt(z * z + 2.0 * radius_m ** 2)
+    z: FloatArray = np.asarray(z_m, dtype=float)
+    root: FloatArray = np.sqrt(z * z + 2.0 * radius_m ** 2)
     with np.errstate(divide="ignore", invalid="ignore"):
         return (-2.0 * z + root + z * z / root) / (4.0 * ovoid_radius(z, radius_m))
 
@@ -56,9 +60,11 @@ def ovoid_volume(radius_m: float, length_m: float) -> float:
     """
     z_s, z_l = tip_position(radius_m), tail_position(radius_m, length_m)
 
-    def antiderivative(z):
-        return 0.5 * (radius_m ** 2 * z - z ** 3 / 3.0
-                      + (z * z + 2.0 * radius_m ** 2) ** 1.5 / 3.0)
+    def antiderivative(z: float) -> float:
+        # float ** float is typed Any (a negative base gives a complex): this one is real.
+        value: float = 0.5 * (radius_m ** 2 * z - z ** 3 / 3.0
+                              + (z * z + 2.0 * radius_m ** 2) ** 1.5 / 3.0)
+        return value
 
     return float(np.pi * (antiderivative(z_l) - antiderivative(z_s)))
 

@@ -29,7 +29,8 @@ def padeye_depth_m(params: Parameters, tip_depth_m: float) -> float | None:
     return None if offset == 0.0 else tip_depth_m - offset
 
 
-def embedment_record(params: Parameters, tip_depth_m: float | None) -> dict:
+def embedment_record(params: Parameters, tip_depth_m: float | None
+                     ) -> dict[str, float | None]:
     """Return ``{top_depth_m, padeye_depth_m}`` for a tip depth (m); None values for None."""
     if tip_depth_m is None:
         return {"top_depth_m": None, "padeye_depth_m": None}

@@ -23,22 +23,29 @@ from __future__ import annotations
 
 import bisect
 from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
+from numpy.typing import ArrayLike
+
+from anchor_predictor.physics.arrays import FloatArray
 
 from anchor_predictor.physics.schema.parameters import Parameters
 from anchor_predictor.physics.schema.rules import has_fins
 from anchor_predictor.physics.soil.profile import SoilProfile
+
+# F_b + F_s at R_f = 1 (N) at a tip depth d (m), on plain floats.
+ScalarForce = Callable[[float], float]
 
 
 @dataclass(frozen=True)
 class FinStrength:
     """s_u and its integral from the mudline of one piecewise-linear profile (SI)."""
 
-    depth: np.ndarray      # D_k (m)
-    strength: np.ndarray   # S_k (Pa)
-    slope: np.ndarray      # G_k (Pa/m)
-    integral: np.ndarray   # I_k = integral_0^{D_k} s_u (Pa m)
+    depth: FloatArray      # D_k (m)
+    strength: FloatArray   # S_k (Pa)
+    slope: FloatArray      # G_k (Pa/m)
+    integral: FloatArray   # I_k = integral_0^{D_k} s_u (Pa m)
 
     @classmethod
     def of(cls, profile: SoilProfile) -> "FinStrength":
@@ -48,7 +55,7 @@ class FinStrength:
         return cls(profile.depth, profile.strength, profile.strength_slope,
                    np.concatenate(([0.0], np.cumsum(pieces))))
 
-    def at(self, depth_m):
+    def at(self, depth_m: ArrayLike) -> tuple[FloatArray, FloatArray]:
         """(s_u in Pa, integral of s_u from 0 in Pa m) at depths x >= 0 (m), arrays."""
         x = np.asarray(depth_m, float)
         k = np.clip(np.searchsorted(self.depth, x, side="right") - 1, 0, None)
@@ -86,18 +93,18 @@ class Fins:
         return float(self.strength.strength[0]), float(self.strength.slope[0])
 
     @property
-    def kinks(self) -> tuple:
+    def kinks(self) -> tuple[float, ...]:
         """
         Return the tip depths (m) where the fins' force has a kink or a jump, increasing.
 
         The leading edge reaching the mudline (a jump of F_b where s_u(0) > 0), the upper
         end reaching it, and either end passing a point of a site profile.
         """
-        points = self.strength.depth.tolist()
+        points: list[float] = self.strength.depth.tolist()
         ends = (self.offset, self.offset + self.length)
         return tuple(sorted({end + point for end in ends for point in points}))
 
-    def forces(self, tip_depth_m):
+    def forces(self, tip_depth_m: ArrayLike) -> tuple[FloatArray, FloatArray]:
         """(bearing, shear) in N at R_f = 1 at tip depths d (m), arrays; 0 above the mudline."""
         e = np.asarray(tip_depth_m, float) - self.offset
         inside = e > 0.0
@@ -107,7 +114,7 @@ class Fins:
         return (np.where(inside, self.edge_area * s_edge, 0.0),
                 np.where(inside, self.shear_width * (i_edge - i_top), 0.0))
 
-    def scalar_force(self):
+    def scalar_force(self) -> ScalarForce:
         """
         Return F_b + F_s at R_f = 1 (N) as a function of the tip depth d (m), on floats.
 
@@ -124,7 +131,7 @@ class Fins:
             c0 = b0 + width * length * (su0 - 0.5 * k * length)
             c1 = b1 + width * length * k
 
-            def linear_force(d):
+            def linear_force(d: float) -> float:
                 e = float(d) - offset
                 if e <= 0.0:
                     return 0.0
@@ -133,13 +140,14 @@ class Fins:
                 return b0 + e * (b1 + s0 + s1 * e)
 
             return linear_force
-        depth = self.strength.depth.tolist()
-        pieces = list(zip(depth, self.strength.strength.tolist(),
-                          self.strength.slope.tolist(), self.strength.integral.tolist()))
+        depth: list[float] = self.strength.depth.tolist()
+        pieces: list[tuple[float, float, float, float]] = list(zip(
+            depth, self.strength.strength.tolist(), self.strength.slope.tolist(),
+            self.strength.integral.tolist()))
         last = len(pieces) - 1
         search = bisect.bisect_right
 
-        def force(d):
+        def force(d: float) -> float:
             e = float(d) - offset
             if e <= 0.0:
                 return 0.0
@@ -170,9 +178,9 @@ class FinBasis:
 
     offset: float
     length: float
-    strengths: tuple       # FinStrength per unit profile
+    strengths: tuple[FinStrength, ...]  # FinStrength per unit profile
 
-    def terms(self, tip_depth_m):
+    def terms(self, tip_depth_m: ArrayLike) -> FloatArray:
         """Return the unit terms, rows bearing and shear per P_j, at the samples' tip depths."""
         e = np.asarray(tip_depth_m, float) - self.offset
         inside = e > 0.0

@@ -23,17 +23,18 @@ registry (``models``) maps kinds to them. Units: m, s, kg, N.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable, Protocol
+from typing import Callable, Protocol, TypeAlias
 
-import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
+from anchor_predictor.physics.arrays import FloatArray
 from anchor_predictor.physics.integrate.scalar import Crossing
 from anchor_predictor.physics.schema.parameters import Parameters
 
-FloatArray = NDArray[np.float64]
+# A coefficient at tip depths (arrays) or at one depth (a float or numpy float).
+FloatOrArray: TypeAlias = "FloatArray | float"
 # du/dt (m/s^2) at tip depth d (m) and downward speed u (m/s), on plain floats.
-ScalarAcceleration = Callable[[float, float], float]
+ScalarAcceleration: TypeAlias = Callable[[float, float], float]
 
 
 @dataclass(frozen=True)
@@ -45,11 +46,11 @@ class ResistanceCoefficients:
     fast"); a model without added mass gives M_a = 0.
     """
 
-    lithostatic: FloatArray      # A (N)
-    inertia: FloatArray          # B (N s^2/m^2)
-    strength_normal: FloatArray  # C_n (N), multiplied by R_f
-    friction: FloatArray         # C_s (N), multiplied by R_f
-    added_mass: FloatArray       # M_a (kg)
+    lithostatic: FloatOrArray      # A (N)
+    inertia: FloatOrArray          # B (N s^2/m^2)
+    strength_normal: FloatOrArray  # C_n (N), multiplied by R_f
+    friction: FloatOrArray         # C_s (N), multiplied by R_f
+    added_mass: FloatOrArray       # M_a (kg)
 
 
 class Resistance(Protocol):
@@ -108,7 +109,7 @@ class EnsembleSoil:
 
 
 # A parameter's row values by its dotted name (the band's samples).
-RowValues = Callable[[str], FloatArray]
+RowValues: TypeAlias = Callable[[str], FloatArray]
 
 
 @dataclass(frozen=True)

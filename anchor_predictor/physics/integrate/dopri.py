@@ -13,20 +13,23 @@ ensemble integrator (``ensemble``) the arrays; both take the first step from
 from __future__ import annotations
 
 import math
+from typing import Any, Callable, overload
 
 import numpy as np
 from scipy.integrate import RK45
 
+from anchor_predictor.physics.arrays import FloatArray, BoolArray
+
 # Arrays for the ensemble, plain floats for the scalar path (float arithmetic on numpy
 # scalars costs more than the right-hand side).
-A = np.asarray(RK45.A, float)
-B = np.asarray(RK45.B, float)
-E = np.asarray(RK45.E, float)
-P = np.asarray(RK45.P, float)
-A_ROWS = [[float(a) for a in row] for row in RK45.A]
+A: FloatArray = np.asarray(RK45.A, float)
+B: FloatArray = np.asarray(RK45.B, float)
+E: FloatArray = np.asarray(RK45.E, float)
+P: FloatArray = np.asarray(RK45.P, float)
+A_ROWS: list[list[float]] = [[float(a) for a in row] for row in RK45.A]
 B_ROW = [float(b) for b in RK45.B]
 E_ROW = [float(e) for e in RK45.E]
-P_ROWS = P.tolist()
+P_ROWS: list[list[float]] = P.tolist()
 SAFETY, MIN_FACTOR, MAX_FACTOR = 0.9, 0.2, 10.0
 ERR_EXP = -1.0 / 5.0
 # A prediction takes tens of steps; this many means the solution is not one the model
@@ -34,7 +37,22 @@ ERR_EXP = -1.0 / 5.0
 MAX_STEPS = 100_000
 
 
-def initial_step(rhs, d, u, a, rtol, atol_d, atol_u):
+@overload
+def initial_step(rhs: Callable[[float, float], float], d: float, u: float, a: float,
+                 rtol: float, atol_d: float, atol_u: float) -> float:
+    ...
+
+
+@overload
+def initial_step(rhs: Callable[[FloatArray, FloatArray], FloatArray], d: FloatArray,
+                 u: FloatArray, a: FloatArray, rtol: float, atol_d: float,
+                 atol_u: FloatArray) -> FloatArray:
+    ...
+
+
+# Any: one body for both overloads, floats or arrays (see the docstring).
+def initial_step(rhs: Callable[[Any, Any], Any], d: Any, u: Any, a: Any, rtol: float,
+                 atol_d: float, atol_u: Any) -> Any:
     """
     Return the first step size (s): Hairer, Norsett & Wanner, as scipy's select_initial_step.
 
@@ -61,7 +79,8 @@ def initial_step(rhs, d, u, a, rtol, atol_d, atol_u):
     return (np.minimum if vector else min)(100 * h0, h1)
 
 
-def _choose(vector: bool, condition, if_true, if_false):
+def _choose(vector: bool, condition: bool | BoolArray, if_true: Callable[[], Any],
+            if_false: Callable[[], Any]) -> Any:
     """if_true() where condition holds, else if_false(): per sample for arrays."""
     if vector:
         return np.where(condition, if_true(), if_false())

@@ -14,10 +14,12 @@ from __future__ import annotations
 import numpy as np
 from scipy.integrate import RK45
 
-_P = np.asarray(RK45.P, float)
+from anchor_predictor.physics.arrays import FloatArray
+
+_P: FloatArray = np.asarray(RK45.P, float)
 
 
-def dense_q(k):
+def dense_q(k: FloatArray) -> FloatArray:
     """
     Return the dense-output coefficients Q (n, 4) of one component of a step.
 
@@ -26,12 +28,13 @@ def dense_q(k):
     return k.T @ _P
 
 
-def poly(q, x):
+def poly(q: FloatArray, x: FloatArray) -> FloatArray:
     """Return sum_j q_j x^(j+1) (n,): the dense output's increment over h."""
     return x * (q[:, 0] + x * (q[:, 1] + x * (q[:, 2] + x * q[:, 3])))
 
 
-def locate(q, y_old, value, h, y_new=None):
+def locate(q: FloatArray, y_old: FloatArray, value: float, h: FloatArray,
+           y_new: FloatArray | None = None) -> FloatArray:
     """
     Return the fraction x in (0, 1] where y_old + h * poly(q, x) = value.
 

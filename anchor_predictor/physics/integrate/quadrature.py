@@ -16,9 +16,12 @@ the integrand's.
 from __future__ import annotations
 
 import warnings
+from typing import Callable, Sequence
 
 import numpy as np
 from scipy.integrate import IntegrationWarning
+
+from anchor_predictor.physics.arrays import FloatArray
 
 # Bisections that leave a panel's integral and error unchanged before the quadrature gives
 # up on rounding: QUADPACK dqagse's count (iroff1 >= 6).
@@ -29,6 +32,9 @@ ROUNDOFF_STALLS = 6
 QUAD_EPSREL = 1e-10
 QUAD_EPSABS = 0.0
 QUAD_LIMIT = 200
+
+# integrand(x): the nodes (n,) to the m integrands there, (n, m).
+Integrand = Callable[[FloatArray], FloatArray]
 
 # QUADPACK's dqk21 (Piessens et al. 1983), as doubles: the 21 Kronrod nodes on [-1, 1], their
 # weights; the 10 Gauss nodes are the odd-indexed ones, with the Gauss weights.
@@ -47,15 +53,17 @@ GAUSS_WEIGHTS = np.zeros(21)
 GAUSS_WEIGHTS[1:10:2], GAUSS_WEIGHTS[11:20:2] = _WG, _WG[::-1]
 
 
-class QuadratureShortfall(IntegrationWarning):
+# misc: without scipy's stubs IntegrationWarning is Any (a UserWarning subclass).
+class QuadratureShortfall(IntegrationWarning):  # type: ignore[misc]
     """An integral stopped above its tolerance; ``relative_error`` is the worst estimate."""
 
-    def __init__(self, message: str, relative_error: float):
+    def __init__(self, message: str, relative_error: float) -> None:
         super().__init__(message)
         self.relative_error = relative_error
 
 
-def _kronrod_panels(integrand, low: np.ndarray, high: np.ndarray):
+def _kronrod_panels(integrand: Integrand, low: FloatArray, high: FloatArray
+                    ) -> tuple[FloatArray, FloatArray]:
     """(K21 estimates, |K21 - G10| errors) per panel [low_i, high_i], each (panels, m)."""
     half = 0.5 * (high - low)
     nodes = 0.5 * (high + low)[:, None] + half[:, None] * KRONROD_NODES
@@ -65,8 +73,8 @@ def _kronrod_panels(integrand, low: np.ndarray, high: np.ndarray):
     return kronrod, np.abs(kronrod - gauss)
 
 
-def gauss_kronrod(integrand, edges, rtol: float = 1e-10, limit: int = 200,
-                  panels: int = 1) -> np.ndarray:
+def gauss_kronrod(integrand: Integrand, edges: Sequence[float] | FloatArray,
+                  rtol: float = 1e-10, limit: int = 200, panels: int = 1) -> FloatArray:
     """
     Integrals of a vector-valued integrand over [edges[0], edges[-1]], globally adaptive.
 
@@ -89,7 +97,7 @@ def gauss_kronrod(integrand, edges, rtol: float = 1e-10, limit: int = 200,
     estimate, error = _kronrod_panels(integrand, low, high)
     stalls = 0
     while True:
-        total = estimate.sum(axis=0)
+        total: FloatArray = estimate.sum(axis=0)
         allowed = rtol * np.abs(total)
         excess = error.sum(axis=0) > allowed
         if not excess.any():

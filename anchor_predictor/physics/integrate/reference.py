@@ -16,11 +16,13 @@ from __future__ import annotations
 
 import math
 import warnings
+from typing import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from anchor_predictor.physics.arrays import FloatArray
 from anchor_predictor.physics.integrate.contract import ReferenceModel
 from anchor_predictor.physics.integrate.quadrature import QuadratureShortfall
 
@@ -36,9 +38,9 @@ class DirectResult:
     final_depth: float    # m, tip depth at rest
     time_to_rest: float   # s
     max_speed: float      # m/s, largest speed on the dense output (2001 instants)
-    time: np.ndarray      # s, solver steps and the rest instant
-    depth: np.ndarray     # m, tip depth at those instants
-    speed: np.ndarray     # m/s
+    time: FloatArray      # s, solver steps and the rest instant
+    depth: FloatArray     # m, tip depth at those instants
+    speed: FloatArray     # m/s
     rhs_evaluations: int  # right-hand-side calls, each costing one adaptive quadrature
     # Largest relative error estimate of an integral that stopped short of QUAD_EPSREL
     # (rounding at tip depths of ~1e-8 m, see gauss_kronrod); 0 when all met it.
@@ -58,17 +60,19 @@ def solve(model: ReferenceModel, impact_speed: float, max_time_s: float = 3600.0
         raise ValueError(f"impact_speed = {impact_speed!r} m/s: must be a finite number >= 0")
     calls = 0
 
-    def rhs(_t, y):
+    def rhs(_t: float, y: FloatArray) -> list[float]:
         nonlocal calls
         calls += 1
         return [y[1], model.acceleration(y[0], y[1])]
 
-    def at_rest(_t, y):
-        return y[1]
+    def at_rest(_t: float, y: FloatArray) -> float:
+        speed: float = y[1]
+        return speed
 
-    at_rest.terminal = True
+    # attr-defined: solve_ivp reads these attributes of an event function.
+    at_rest.terminal = True  # type: ignore[attr-defined]
     # Falling through zero only: at U0 = 0 the start itself is not the rest.
-    at_rest.direction = -1
+    at_rest.direction = -1  # type: ignore[attr-defined]
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
@@ -90,7 +94,7 @@ def solve(model: ReferenceModel, impact_speed: float, max_time_s: float = 3600.0
                         calls, shortfall)
 
 
-def _collect_shortfalls(caught) -> float:
+def _collect_shortfalls(caught: Sequence[warnings.WarningMessage]) -> float:
     """
     Return the worst QuadratureShortfall of a solve's warnings; re-issue the others.
 

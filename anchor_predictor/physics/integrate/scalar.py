@@ -16,10 +16,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Callable
+from typing import Any, Callable, Sequence, TypeAlias
 
 import numpy as np
+from numpy.typing import ArrayLike
 
+from anchor_predictor.physics.arrays import FloatArray
 from anchor_predictor.physics.integrate import dopri
 from anchor_predictor.physics.integrate.dopri import MAX_STEPS
 
@@ -31,6 +33,12 @@ assert not any(_PL[1]), "_dense_coefficients relies on stage 2 having no dense w
 _TABLEAU = (*dopri.A_ROWS[1][:1], *dopri.A_ROWS[2][:2], *dopri.A_ROWS[3][:3],
             *dopri.A_ROWS[4][:4], *dopri.A_ROWS[5][:5], *dopri.B_ROW[:1],
             *dopri.B_ROW[2:6], *dopri.E_ROW[:1], *dopri.E_ROW[2:7])
+# du/dt (m/s^2) at (d, u) on plain floats.
+Acceleration: TypeAlias = Callable[[float, float], float]
+# A step's 7 stage derivatives of (d, u), flat: (k1d, k1u, ..., k7d, k7u), 14 floats.
+Stages: TypeAlias = tuple[float, ...]
+# An event as the step loop reads it: (component, value, direction).
+_Event: TypeAlias = tuple[int, float, int]
 
 
 class NoStopError(RuntimeError):
@@ -49,12 +57,12 @@ class Trajectory:
     short at the event.
     """
 
-    t: list
-    d: list
-    u: list
-    a: list
-    stages: list
-    h: list
+    t: list[float]
+    d: list[float]
+    u: list[float]
+    a: list[float]
+    stages: list[Stages]
+    h: list[float]
 
     @property
     def t_end(self) -> float:
@@ -79,7 +87,7 @@ class Trajectory:
         """Fraction of step j's full length that the trajectory uses (1 but at an event)."""
         return (self.t[j + 1] - self.t[j]) / self.h[j]
 
-    def sample(self, times_s):
+    def sample(self, times_s: ArrayLike) -> tuple[FloatArray, FloatArray]:
         """Dense output (d, u) at times within [t[0], t[-1]] (arrays, m and m/s)."""
         times = np.asarray(times_s, float)
         if len(self.t) == 1:
@@ -95,7 +103,7 @@ class Trajectory:
         return np.array(self.d)[idx] + inc[:, 0], np.array(self.u)[idx] + inc[:, 1]
 
 
-def _dense_coefficients(stages, comp):
+def _dense_coefficients(stages: Stages, comp: int) -> list[float]:
     """
     Q_j = sum_i k_i P_ij, j = 0..3: the dense output is y0 + h sum_j Q_j x^(j+1).
 
@@ -107,7 +115,7 @@ def _dense_coefficients(stages, comp):
             for j in range(4)]
 
 
-def _dense_component(stages, comp, x):
+def _dense_component(stages: Stages, comp: int, x: float) -> float:
     """Dense-output increment / h of one component at fraction x of a step."""
     q0, q1, q2, q3 = _dense_coefficients(stages, comp)
     return x * (q0 + x * (q1 + x * (q2 + x * q3)))
@@ -127,9 +135,9 @@ class Crossing:
     direction: int
 
 
-def integrate(acceleration: Callable[[float, float], float], d0: float, u0: float,
-              events: list, t_max: float, rtol: float = 1e-8,
-              atol: tuple = (1e-6, 1e-6), d_max: float = math.inf,
+def integrate(acceleration: Acceleration, d0: float, u0: float,
+              events: Sequence[Crossing], t_max: float, rtol: float = 1e-8,
+              atol: tuple[float, float] = (1e-6, 1e-6), d_max: float = math.inf,
               t0: float = 0.0, first_step: float | None = None) -> tuple[Trajectory, int]:
     """
     Integrate from (d0, u0) at time t0 until the first of ``events`` (Crossings) occurs.
@@ -174,7 +182,8 @@ def _append_state(traj: Trajectory, t: float, d: float, u: float, a: float) -> N
     traj.a.append(a)
 
 
-def _check_progress(t, d, u, h, steps, t_max, d_max) -> None:
+def _check_progress(t: float, d: float, u: float, h: float, steps: int, t_max: float,
+                    d_max: float) -> None:
     """Raise NoStopError past the limits, after too many steps or a collapsed step."""
     if t > t_max or d > d_max:
         raise NoStopError(f"no stop within t = {t_max:g} s, d = {d_max:g} m "
@@ -192,7 +201,9 @@ def _growth(err: float, rejected: bool) -> float:
     return min(factor, 1.0) if rejected else factor
 
 
-def _accepted_step(a_fun, d, u, a, h, rtol, atol_d, atol_u, t):
+def _accepted_step(a_fun: Acceleration, d: float, u: float, a: float, h: float, rtol: float,
+                   atol_d: float, atol_u: float, t: float
+                   ) -> tuple[float, float, bool, float, float, float, Stages]:
     """
     Try steps from (d, u) until one passes the error test, shrinking h after each.
 
@@ -211,7 +222,8 @@ def _accepted_step(a_fun, d, u, a, h, rtol, atol_d, atol_u, t):
         rejected = True
 
 
-def _try_step(a_fun, d, u, a, h, rtol, atol_d, atol_u):
+def _try_step(a_fun: Acceleration, d: float, u: float, a: float, h: float, rtol: float,
+              atol_d: float, atol_u: float) -> tuple[float, float, float, float, Stages]:
     """One Dormand-Prince step of length h: (d_new, u_new, a_new, error norm, stages)."""
     (a21, a31, a32, a41, a42, a43, a51, a52, a53, a54, a61, a62, a63, a64, a65,
      b1, b3, b4, b5, b6, e1, e3, e4, e5, e6, e7) = _TABLEAU
@@ -242,7 +254,8 @@ def _try_step(a_fun, d, u, a, h, rtol, atol_d, atol_u):
     return dn, un, an, err, stages
 
 
-def _earliest_crossing(crossings, stages, d, u, dn, un, h) -> tuple[int, float]:
+def _earliest_crossing(crossings: list[_Event], stages: Stages, d: float, u: float,
+                       dn: float, un: float, h: float) -> tuple[int, float]:
     """
     (index, step fraction) of the earliest event crossed within the step; (-1, 2).
 
@@ -259,7 +272,7 @@ def _earliest_crossing(crossings, stages, d, u, dn, un, h) -> tuple[int, float]:
     return index, x
 
 
-def _locate(stages, comp, value, y_old, h):
+def _locate(stages: Stages, comp: int, value: float, y_old: float, h: float) -> float:
     """Fraction x in (0, 1] of the step where the dense output of comp equals value."""
     lo, hi = 0.0, 1.0
     f_lo = y_old - value
@@ -280,8 +293,9 @@ def _locate(stages, comp, value, y_old, h):
     return x
 
 
-def integrate_piecewise(acceleration, d0: float, u0: float, stop: Crossing,
-                        breakpoints: list, t0: float = 0.0, **options) -> Trajectory:
+def integrate_piecewise(acceleration: Acceleration, d0: float, u0: float, stop: Crossing,
+                        breakpoints: Sequence[Crossing], t0: float = 0.0,
+                        **options: Any) -> Trajectory:
     """
     Integrate until ``stop``, restarting at each of ``breakpoints`` on the way.
 
@@ -301,7 +315,7 @@ def integrate_piecewise(acceleration, d0: float, u0: float, stop: Crossing,
     return traj
 
 
-def _ahead(events: list, depth_m: float) -> list:
+def _ahead(events: list[Crossing], depth_m: float) -> list[Crossing]:
     """Return the events but the rising depth crossings already passed (at or above depth_m, m)."""
     return [ev for ev in events
             if not (ev.component == 0 and ev.direction > 0 and ev.value <= depth_m)]

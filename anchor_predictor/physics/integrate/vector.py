@@ -14,13 +14,19 @@ Units: m, s, m/s.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TypeAlias
 
 import numpy as np
 
+from anchor_predictor.physics.arrays import BoolArray, FloatArray, IntArray
 from anchor_predictor.physics.integrate import dopri
 from anchor_predictor.physics.integrate.contract import EnsembleTables
 from anchor_predictor.physics.integrate.events import (dense_q as _dense_q, locate as _locate,
                                                        poly as _poly)
+
+# The crossings of a step: (samples, time, d, u, du/dt, step, event index), see _crossings.
+_Crossings: TypeAlias = tuple[IntArray, FloatArray, FloatArray, FloatArray, FloatArray,
+                              FloatArray, IntArray]
 
 
 @dataclass
@@ -32,29 +38,29 @@ class SoilRun:
     (sample id, d, u, du/dt) in time order.
     """
 
-    final_depth: np.ndarray
-    time_to_rest: np.ndarray
-    failed: np.ndarray
-    points: tuple
+    final_depth: FloatArray
+    time_to_rest: FloatArray
+    failed: BoolArray
+    points: tuple[IntArray | FloatArray, ...]  # (sample ids, d, u, du/dt)
 
 
 @dataclass(frozen=True)
 class SampleSoil:
     """The per-sample coefficients of the right-hand side (one row per sample)."""
 
-    density_ratio: np.ndarray     # rho_i / rho_0 (the density tables' weight)
-    strength_weights: np.ndarray  # (n, strength tables): weights w_ib
-    rate_parameter: np.ndarray    # lambda of (2.11)
-    fin_weights: np.ndarray | None = None  # (n, 2 J): of the fins' unit terms (C12)
+    density_ratio: FloatArray     # rho_i / rho_0 (the density tables' weight)
+    strength_weights: FloatArray  # (n, strength tables): weights w_ib
+    rate_parameter: FloatArray    # lambda of (2.11)
+    fin_weights: FloatArray | None = None  # (n, 2 J): of the fins' unit terms (C12)
 
 
 @dataclass(frozen=True)
 class SoilStart:
     """Start states of the samples: tip depth d (m), downward speed u (m/s), time t (s)."""
 
-    depth: np.ndarray
-    speed: np.ndarray
-    time: np.ndarray
+    depth: FloatArray
+    speed: FloatArray
+    time: FloatArray
 
 
 @dataclass(frozen=True)
@@ -69,9 +75,9 @@ class Limits:
 
     rtol: float
     atol_depth: float
-    atol_speed: object
-    t_max: object
-    d_max: object
+    atol_speed: float | FloatArray
+    t_max: float | FloatArray
+    d_max: float | FloatArray
     record: int | None = None
 
 
@@ -79,30 +85,33 @@ class _Active:
     """The samples still moving: their states, step sizes and coefficients, in id order."""
 
     def __init__(self, tables: EnsembleTables, soil: SampleSoil, start: SoilStart,
-                 limits: Limits):
+                 limits: Limits) -> None:
         n = len(start.depth)
         self.tables = tables
         self.ids = np.arange(n)
-        self.t = np.array(start.time, float)
-        self.d = np.array(start.depth, float)
-        self.u = np.array(start.speed, float)
-        self.wr = np.array(soil.density_ratio, float)
-        self.ws = np.ascontiguousarray(np.asarray(soil.strength_weights, float).T)
-        self.lam = np.array(soil.rate_parameter, float)
-        self.wf = (None if soil.fin_weights is None
-                   else np.ascontiguousarray(np.asarray(soil.fin_weights, float).T))
-        self.t_max = np.array(limits.t_max, float)
-        self.d_max = np.array(limits.d_max, float)
-        self.atol_u = np.array(np.broadcast_to(np.asarray(limits.atol_speed, float), (n,)))
+        self.t: FloatArray = np.array(start.time, float)
+        self.d: FloatArray = np.array(start.depth, float)
+        self.u: FloatArray = np.array(start.speed, float)
+        self.wr: FloatArray = np.array(soil.density_ratio, float)
+        self.ws: FloatArray = np.ascontiguousarray(np.asarray(soil.strength_weights, float).T)
+        self.lam: FloatArray = np.array(soil.rate_parameter, float)
+        self.wf: FloatArray | None = (
+            None if soil.fin_weights is None
+            else np.ascontiguousarray(np.asarray(soil.fin_weights, float).T))
+        self.t_max: FloatArray = np.array(limits.t_max, float)
+        self.d_max: FloatArray = np.array(limits.d_max, float)
+        self.atol_u: FloatArray = np.array(
+            np.broadcast_to(np.asarray(limits.atol_speed, float), (n,)))
         self.a = self.rhs(self.d, self.u)
 
-    def rhs(self, dd, uu, sel=slice(None)):
+    def rhs(self, dd: FloatArray, uu: FloatArray, sel: slice | IntArray = slice(None)
+            ) -> FloatArray:
         """du/dt of the samples ``sel`` at (dd, uu)."""
         # The soil model's own right-hand side (models.base.EnsembleSoil.tables).
         return self.tables.acceleration(self.wr[sel], self.ws[:, sel], self.lam[sel], dd, uu,
                                         None if self.wf is None else self.wf[:, sel])
 
-    def drop_resting(self, final_d, final_t):
+    def drop_resting(self, final_d: FloatArray, final_t: FloatArray) -> None:
         """Remove the samples at rest where the static resistance carries the weight."""
         rest = (self.u == 0.0) & (self.a <= 0.0)
         final_d[self.ids[rest]], final_t[self.ids[rest]] = self.d[rest], self.t[rest]
@@ -115,19 +124,19 @@ class _Active:
         """First step sizes, the state as (2, n) (depth, speed) and the absolute scales."""
         self.h = dopri.initial_step(self.rhs, self.d, self.u, self.a, limits.rtol,
                                     limits.atol_depth, self.atol_u)
-        self.rejected = np.zeros(len(self.ids), bool)
+        self.rejected: BoolArray = np.zeros(len(self.ids), bool)
         self.y = np.stack([self.d, self.u])
         self.scale0 = np.stack([np.full(len(self.ids), float(limits.atol_depth)),
                                 self.atol_u])
 
-    def keep(self, keep) -> None:
+    def keep(self, keep: BoolArray) -> None:
         """Keep only the samples where ``keep`` holds."""
         for name in ("ids", "t", "a", "h", "rejected", "wr", "lam", "t_max", "d_max"):
             setattr(self, name, getattr(self, name)[keep])
         self.y, self.scale0 = self.y[:, keep], self.scale0[:, keep]
         self._keep_columns(keep)
 
-    def _keep_columns(self, keep) -> None:
+    def _keep_columns(self, keep: BoolArray) -> None:
         """Keep the per-sample columns of the weights where ``keep`` holds."""
         self.ws = self.ws[:, keep]
         if self.wf is not None:
@@ -176,9 +185,9 @@ def integrate_soil(tables: EnsembleTables, soil: SampleSoil, start: SoilStart,
     return SoilRun(final_d, final_t, failed, points)
 
 
-def _out_of_bounds(act: _Active, steps: int):
+def _out_of_bounds(act: _Active, steps: int) -> BoolArray:
     """Return the samples past their limits, or (checked now and then) with a collapsed step."""
-    bad = (act.t > act.t_max) | (act.y[0] > act.d_max)
+    bad: BoolArray = (act.t > act.t_max) | (act.y[0] > act.d_max)
     if steps % 16 == 0:
         # It takes many steps for a step to collapse.
         bad |= act.h < 10.0 * np.spacing(np.abs(act.t))
@@ -187,7 +196,7 @@ def _out_of_bounds(act: _Active, steps: int):
     return bad
 
 
-def _stages(act: _Active):
+def _stages(act: _Active) -> tuple[FloatArray, FloatArray, FloatArray]:
     """Stages k (7, 2, n) of (dd/dt, du/dt) = (u, a), the new state (2, n) and its du/dt."""
     y, h = act.y, act.h
     n_act = len(act.ids)
@@ -208,7 +217,7 @@ def _stages(act: _Active):
     return k, yn, an
 
 
-def _error_norm(act: _Active, k, yn, rtol: float):
+def _error_norm(act: _Active, k: FloatArray, yn: FloatArray, rtol: float) -> FloatArray:
     """Return the error estimate of each sample's step, in units of its tolerance."""
     n_act = len(act.ids)
     sc = np.maximum(np.abs(act.y), np.abs(yn))
@@ -218,10 +227,12 @@ def _error_norm(act: _Active, k, yn, rtol: float):
     ratio *= act.h
     ratio /= sc
     ratio *= ratio
-    return np.sqrt(0.5 * (ratio[0] + ratio[1]))
+    norm: FloatArray = np.sqrt(0.5 * (ratio[0] + ratio[1]))
+    return norm
 
 
-def _next_steps(err, ok, rejected, h):
+def _next_steps(err: FloatArray, ok: BoolArray, rejected: BoolArray, h: FloatArray
+                ) -> FloatArray:
     """Rejected: shrink; accepted: grow, but not right after a rejection."""
     with np.errstate(divide="ignore"):
         factor = dopri.SAFETY * err ** dopri.ERR_EXP
@@ -235,7 +246,8 @@ def _next_steps(err, ok, rejected, h):
     return h_next
 
 
-def _crossings(act: _Active, k, yn, ok):
+def _crossings(act: _Active, k: FloatArray, yn: FloatArray, ok: BoolArray
+               ) -> _Crossings | None:
     """
     Return the earliest event crossed within each accepted step, or None if there is none.
 
@@ -245,24 +257,25 @@ def _crossings(act: _Active, k, yn, ok):
     y, h = act.y, act.h
     n_act = len(act.ids)
     events = act.tables.events
-    xev, which = None, None
-    for e, ev in enumerate(events):
-        comp, value = ev.component, ev.value
+    xev: FloatArray | None = None
+    which: IntArray | None = None
+    for e, event in enumerate(events):
+        comp, value = event.component, event.value
         y_old, y_new = y[comp], yn[comp]
         # sign (y_old - value) < 0 <= sign (y_new - value), as motion.integrate.
-        hit = ((y_old < value) & (y_new >= value) if ev.direction > 0
+        hit = ((y_old < value) & (y_new >= value) if event.direction > 0
                else (y_old > value) & (y_new <= value))
         hit &= ok
         if not hit.any():
             continue
-        if xev is None:
+        if xev is None or which is None:  # (both are set at once)
             xev, which = np.full(n_act, 2.0), np.full(n_act, -1)
         sel = np.flatnonzero(hit)
         x = _locate(_dense_q(k[:, comp, sel]), y_old[sel], value, h[sel], y_new[sel])
         better = x < xev[sel]
         xev[sel[better]] = x[better]
         which[sel[better]] = e
-    if which is None:
+    if which is None or xev is None:
         return None
     sel = np.flatnonzero(which >= 0)
     x, he, ev = xev[sel], h[sel], which[sel]
@@ -277,7 +290,8 @@ def _crossings(act: _Active, k, yn, ok):
     return sel, act.t[sel] + x * he, de, ue, act.rhs(de, ue, sel), he, ev
 
 
-def _advance(act: _Active, yn, an, ok, crossing, h_next):
+def _advance(act: _Active, yn: FloatArray, an: FloatArray, ok: BoolArray,
+             crossing: _Crossings | None, h_next: FloatArray) -> BoolArray | None:
     """Move accepted steps on (to the crossing where there is one); the samples at rest."""
     # The few rejected ones keep their state.
     kept = np.flatnonzero(~ok)

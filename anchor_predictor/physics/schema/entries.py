@@ -11,10 +11,14 @@ rules across entries :mod:`.rules` and :mod:`.uncertainty_rules`. No rclpy impor
 
 from __future__ import annotations
 
-from anchor_predictor.physics.schema.specs import ArraySpec, IntegerSpec, ParameterSpec
+from typing import Any
+
+from anchor_predictor.physics.schema.specs import (ArraySpec, IntegerSpec, ParameterSpec,
+                                                   ParameterValue)
 
 
-def _spec(name, unit, description, default=None, **limits) -> ParameterSpec:
+def _spec(name: str, unit: str, description: str, default: ParameterValue | None = None,
+          **limits: Any) -> ParameterSpec:
     return ParameterSpec(name, unit, description, default, **limits)
 
 

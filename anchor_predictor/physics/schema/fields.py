@@ -10,8 +10,10 @@ No rclpy import here.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 from anchor_predictor.physics.schema.entries import ALL_SPECS, SCHEMA
+from anchor_predictor.physics.schema.specs import ParameterValue
 
 
 def field_name(name: str) -> str:
@@ -19,7 +21,7 @@ def field_name(name: str) -> str:
     return name.replace(".", "_")
 
 
-def _default(field: str) -> float | str:
+def _default(field: str) -> Any:  # Any: its type is the field's, by the entry
     """Return the schema's default of a Parameters field (stated once, in SCHEMA)."""
     (spec,) = [s for s in SCHEMA if field_name(s.name) == field]
     return spec.default
@@ -53,9 +55,9 @@ class ParameterFields:
     anchor_fin_bearing_factor: float = _default("anchor_fin_bearing_factor")
     soil_mudline_strength: float = _default("soil_mudline_strength")
     soil_strength_scale: float = _default("soil_strength_scale")
-    soil_profile_depth: tuple = _default("soil_profile_depth")
-    soil_profile_strength: tuple = _default("soil_profile_strength")
-    soil_profile_density: tuple = _default("soil_profile_density")
+    soil_profile_depth: tuple[float, ...] = _default("soil_profile_depth")
+    soil_profile_strength: tuple[float, ...] = _default("soil_profile_strength")
+    soil_profile_density: tuple[float, ...] = _default("soil_profile_density")
     soil_rate_law: str = _default("soil_rate_law")
     soil_reference_strain_rate: float = _default("soil_reference_strain_rate")
     soil_plastic_radius_ratio: float = _default("soil_plastic_radius_ratio")
@@ -65,18 +67,19 @@ class ParameterFields:
     model_tip_bearing_factor: float = _default("model_tip_bearing_factor")
     model_soil_drag_coefficient: float = _default("model_soil_drag_coefficient")
     gravity: float = _default("gravity")
-    uncertainty_parameters: tuple = ()
-    uncertainty_cov: tuple = ()
-    uncertainty_correlation: tuple = ()
+    uncertainty_parameters: tuple[str, ...] = ()
+    uncertainty_cov: tuple[float, ...] = ()
+    uncertainty_correlation: tuple[float, ...] = ()
     uncertainty_samples: int = 16384
     uncertainty_seed: int = 0
     calibration_model_error: float = 0.0
 
-    def __getitem__(self, name: str) -> float | str:
+    # Any: the value's type is the entry's, known from its name at run time only.
+    def __getitem__(self, name: str) -> Any:
         if name not in ALL_SPECS:
             raise KeyError(name)
         return getattr(self, field_name(name))
 
-    def as_dict(self) -> dict[str, float | str]:
+    def as_dict(self) -> dict[str, ParameterValue]:
         """Flat mapping of dotted names to values, in schema order (uncertainty.* last)."""
         return {name: self[name] for name in ALL_SPECS}

@@ -30,7 +30,7 @@ from anchor_predictor.physics.schema.uncertainty_rules import check_uncertainty
 class Parameters(ParameterFields):
     """A complete, validated parameter set (SI units; see SCHEMA for each meaning)."""
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         # Validated however it is built (make_parameters, updated, or directly), so a
         # Parameters object is always one the schema accepts; values in canonical type.
         for spec in ALL_SPECS.values():
@@ -101,7 +101,7 @@ def flatten(tree: Mapping[str, Any], prefix: str = "", *, max_depth: int | None 
     """
     flat: dict[str, Any] = {}
 
-    def walk(node: Mapping, prefix: str, depth: int) -> None:
+    def walk(node: Mapping[Any, Any], prefix: str, depth: int) -> None:
         if max_depth is not None and depth > max_depth:
             raise ParameterError(f"{prefix or 'message'}: nested too deeply")
         for key, value in node.items():

@@ -13,9 +13,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, Mapping, Sequence
+from typing import Any, Mapping, Sequence, TypeAlias
 
 from anchor_predictor.physics.schema.numbers import finite_number
+
+# A parameter's value in its canonical type: a number, a text choice, or an array
+# (of numbers, or of names for uncertainty.parameters).
+ParameterValue: TypeAlias = "float | str | tuple[float, ...] | tuple[str, ...]"
 
 
 class ParameterError(ValueError):
@@ -29,7 +33,7 @@ class ParameterSpec:
     name: str
     unit: str
     description: str
-    default: float | str | None = None
+    default: ParameterValue | None = None
     minimum: float | None = None
     minimum_inclusive: bool = True
     maximum: float | None = None
@@ -64,7 +68,7 @@ class ParameterSpec:
             text = "a finite number" + (" " + bounds if bounds else "")
         return text + (f" ({self.unit})" if self.unit else "")
 
-    def validate(self, value: Any) -> float | str | tuple:
+    def validate(self, value: Any) -> ParameterValue:
         """Return the value in its canonical type or raise ParameterError."""
         if self.choices is not None:
             if isinstance(value, str) and value in self.choices:
@@ -74,7 +78,7 @@ class ParameterSpec:
             return self._validate_array(value)
         return self._validate_number(value)
 
-    def _validate_array(self, value: Any) -> tuple:
+    def _validate_array(self, value: Any) -> tuple[float, ...]:
         if isinstance(value, (str, bytes, Mapping)) or not hasattr(value, "__len__"):
             raise ParameterError(f"{self.name} = {short_repr(value)}: must be "
                                  f"{self.allowed()}, not {type(value).__name__}")
@@ -132,6 +136,8 @@ class IntegerSpec(ParameterSpec):
                 + (f" ({self.unit})" if self.unit else ""))
 
     def validate(self, value: Any) -> int:
+        # Every integer setting of the schema is bounded.
+        assert self.minimum is not None and self.maximum is not None
         if (isinstance(value, bool) or not isinstance(value, (int, float))
                 or not math.isfinite(value) or value != int(value)
                 or not self.minimum <= value <= self.maximum):
@@ -148,7 +154,7 @@ class ArraySpec(ParameterSpec):
             return "a list of distinct names from " + ", ".join(self.choices)
         return f"a list of finite numbers > {self.minimum:g} and <= {self.maximum:g}"
 
-    def validate(self, value: Any) -> tuple:
+    def validate(self, value: Any) -> tuple[float, ...] | tuple[str, ...]:
         # Any sequence but text: rclpy returns double arrays as array.array.
         if isinstance(value, (str, bytes)) or not isinstance(value, Sequence):
             raise ParameterError(f"{self.name} = {value!r}: must be {self.allowed()}")
@@ -157,6 +163,8 @@ class ArraySpec(ParameterSpec):
             if self.choices is not None:
                 ok = isinstance(item, str) and item in self.choices
             else:
+                # A numeric array setting is bounded (every one of the schema is).
+                assert self.minimum is not None and self.maximum is not None
                 ok = (not isinstance(item, bool) and isinstance(item, (int, float))
                       and math.isfinite(item) and self.minimum < item <= self.maximum)
             if not ok:

@@ -23,7 +23,7 @@ def check_uncertainty(params: ParameterFields) -> None:
         raise ParameterError(f"uncertainty.cov has {len(cov)} values for {len(names)} "
                              "uncertainty.parameters: give one coefficient of variation "
                              "per varied parameter")
-    unused = set()
+    unused: set[str] = set()
     if has_profile(params):
         unused |= {"soil.mudline_strength", "soil.strength_gradient"}
     if params.soil_profile_density:
@@ -51,7 +51,7 @@ def check_uncertainty(params: ParameterFields) -> None:
 CORRELATION_ATOL = 1e-9
 
 
-def check_correlation(flat: tuple, n: int) -> None:
+def check_correlation(flat: tuple[float, ...], n: int) -> None:
     """Refuse an uncertainty.correlation that is not an n x n correlation matrix."""
     if not flat or n == 0:
         # Without varied parameters there is no band: a correlation left set is unused.

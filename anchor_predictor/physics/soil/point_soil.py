@@ -15,8 +15,10 @@ from __future__ import annotations
 import bisect
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.integrate import quad
 
+from anchor_predictor.physics.arrays import FloatArray
 from anchor_predictor.physics.integrate.quadrature import QUAD_EPSABS, QUAD_EPSREL, QUAD_LIMIT
 from anchor_predictor.physics.schema.parameters import Parameters
 from anchor_predictor.physics.soil.profile import SoilProfile
@@ -35,15 +37,17 @@ class PointSoil:
         self._depth = np.array(prof.depth, float)
         self._pieces = np.stack((prof.strength, prof.strength_slope, prof.density,
                                  prof.density_slope, prof.overburden)).astype(float)
-        self._depth_list, self._piece_list = self._depth.tolist(), self._pieces.T.tolist()
-        self._kinks = prof.kinks.tolist()
+        self._depth_list: list[float] = self._depth.tolist()
+        self._piece_list: list[list[float]] = self._pieces.T.tolist()
+        self._kinks: list[float] = prof.kinks.tolist()
 
     @property
-    def kinks(self) -> list:
+    def kinks(self) -> list[float]:
         """Depths (m) of the profile points below the mudline, where s_u' and rho' jump."""
         return list(self._kinks)
 
-    def soil_at(self, depth_m: np.ndarray) -> tuple[np.ndarray, ...]:
+    def soil_at(self, depth_m: ArrayLike
+                ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
         """
         (s_u in Pa, ds_u/dd in Pa/m, rho in kg/m^3, sigma_v in Pa) at depths d >= 0 (m).
 
@@ -77,6 +81,7 @@ class PointSoil:
         profile points (the integrand is linear on each piece).
         """
         edges = [low_m] + [k for k in self._kinks if low_m < k < high_m] + [high_m]
-        return sum(quad(lambda x: self.soil(x)[column], lo, hi, epsabs=QUAD_EPSABS,
-                        epsrel=QUAD_EPSREL, limit=QUAD_LIMIT)[0]
-                   for lo, hi in zip(edges[:-1], edges[1:]) if hi > lo)
+        total: float = sum(quad(lambda x: self.soil(x)[column], lo, hi, epsabs=QUAD_EPSABS,
+                                epsrel=QUAD_EPSREL, limit=QUAD_LIMIT)[0]
+                           for lo, hi in zip(edges[:-1], edges[1:]) if hi > lo)
+        return total

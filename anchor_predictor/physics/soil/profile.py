@@ -30,6 +30,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
+
+from anchor_predictor.physics.arrays import FloatArray, IntArray
 
 from anchor_predictor.physics.schema.parameters import Parameters
 from anchor_predictor.physics.schema.rules import has_profile
@@ -39,12 +42,12 @@ from anchor_predictor.physics.schema.rules import has_profile
 class SoilProfile:
     """A piecewise-linear strength and density profile (SI units; see the module doc)."""
 
-    depth: np.ndarray           # D_k (m)
-    strength: np.ndarray        # S_k (Pa), strength_scale included
-    strength_slope: np.ndarray  # G_k (Pa/m) on piece k
-    density: np.ndarray         # P_k (kg/m^3)
-    density_slope: np.ndarray   # Q_k (kg/m^4) on piece k
-    overburden: np.ndarray      # W_k = integral_0^{D_k} rho (kg/m^2)
+    depth: FloatArray           # D_k (m)
+    strength: FloatArray        # S_k (Pa), strength_scale included
+    strength_slope: FloatArray  # G_k (Pa/m) on piece k
+    density: FloatArray         # P_k (kg/m^3)
+    density_slope: FloatArray   # Q_k (kg/m^4) on piece k
+    overburden: FloatArray      # W_k = integral_0^{D_k} rho (kg/m^2)
     gravity: float              # m/s^2
     tabulated: bool             # from soil.profile_* (True) or the linear parameters
 
@@ -88,31 +91,31 @@ class SoilProfile:
             self.strength[-1] < self.strength[-2])
 
     @property
-    def kinks(self) -> np.ndarray:
+    def kinks(self) -> FloatArray:
         """Depths (m) where a gradient may jump: every point but the mudline."""
         return self.depth[1:]
 
-    def piece(self, depth_m):
+    def piece(self, depth_m: ArrayLike) -> IntArray:
         """Index k of the piece holding each depth d >= 0 (m)."""
         return np.clip(np.searchsorted(self.depth, depth_m, side="right") - 1, 0, None)
 
-    def strength_at(self, depth_m):
+    def strength_at(self, depth_m: ArrayLike) -> FloatArray:
         """s_u(d) (Pa, scaled), d >= 0 in m."""
         d = np.asarray(depth_m, float)
         k = self.piece(d)
         return self.strength[k] + self.strength_slope[k] * (d - self.depth[k])
 
-    def strength_slope_at(self, depth_m):
+    def strength_slope_at(self, depth_m: ArrayLike) -> FloatArray:
         """ds_u/dd (Pa/m, scaled) at d (the gradient of the piece holding d)."""
         return self.strength_slope[self.piece(np.asarray(depth_m, float))]
 
-    def density_at(self, depth_m):
+    def density_at(self, depth_m: ArrayLike) -> FloatArray:
         """rho(d) (kg/m^3)."""
         d = np.asarray(depth_m, float)
         k = self.piece(d)
         return self.density[k] + self.density_slope[k] * (d - self.depth[k])
 
-    def lithostatic_at(self, depth_m):
+    def lithostatic_at(self, depth_m: ArrayLike) -> FloatArray:
         """sigma_v(d) = g * integral_0^d rho (Pa)."""
         d = np.asarray(depth_m, float)
         k = self.piece(d)

@@ -11,15 +11,18 @@ paths evaluate the same law on plain floats). Units: m, s, 1/s.
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
+
+from anchor_predictor.physics.arrays import FloatArray
 
 
-def strain_rate(speed_m_s, radius_m: float):
+def strain_rate(speed_m_s: ArrayLike, radius_m: float) -> FloatArray:
     """Nominal strain rate u / (2R) (1/s) used in the rate law (section 2.2)."""
     return np.asarray(speed_m_s, float) / (2.0 * radius_m)
 
 
-def rate_factor(speed_m_s, radius_m: float, rate_parameter: float,
-                reference_strain_rate_1_s: float, law: str = "ln"):
+def rate_factor(speed_m_s: ArrayLike, radius_m: float, rate_parameter: float,
+                reference_strain_rate_1_s: float, law: str = "ln") -> FloatArray:
     """
     R_f = 1 + lambda max(ln(gamma_dot / gamma_dot_ref), 0), equation (2.11).
 
