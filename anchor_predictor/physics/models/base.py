@@ -10,17 +10,25 @@ Units: m, s, kg, N.
 
 from __future__ import annotations
 
+from typing import Sequence
+
 import numpy as np
 
 from anchor_predictor.physics.anchor import fins
+from anchor_predictor.physics.arrays import FloatArray
+from anchor_predictor.physics.integrate.contract import RowValues
+from anchor_predictor.physics.schema.parameters import Parameters
 from anchor_predictor.physics.schema.rules import has_fins, has_profile
 
 # Reset in the unit parameter sets of the band's tables: their soil coefficients are 0 or 1.
-UNIT = {"soil.strength_scale": 1.0, "uncertainty.parameters": [], "uncertainty.cov": [],
-        "uncertainty.correlation": []}
+UNIT: dict[str, float | list[float]] = {
+    "soil.strength_scale": 1.0, "uncertainty.parameters": [], "uncertainty.cov": [],
+    "uncertainty.correlation": []}
 
 
-def fin_terms(p, units, value, scale, su0, k, alpha):
+def fin_terms(p: Parameters, units: Sequence[fins.FinStrength], value: RowValues,
+              scale: FloatArray, su0: FloatArray, k: FloatArray, alpha: FloatArray
+              ) -> tuple[fins.FinBasis, FloatArray] | tuple[None, None]:
     """
     Return the fins' unit terms (fins.FinBasis) and their weights per row (rows, 2 J).
 

@@ -21,17 +21,22 @@ from __future__ import annotations
 
 import bisect
 import math
+from typing import Callable, Iterable
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from anchor_predictor.physics.anchor.fins import Fins, FinStrength
-from anchor_predictor.physics.integrate.contract import ResistanceCoefficients
+from anchor_predictor.physics.arrays import FloatArray
+from anchor_predictor.physics.integrate.contract import ResistanceCoefficients, ScalarAcceleration
 from anchor_predictor.physics.integrate.scalar import Crossing
+from anchor_predictor.physics.schema.parameters import Parameters
 from anchor_predictor.physics.soil import rate_law
 from anchor_predictor.physics.soil.profile import SoilProfile
 
 
-def piecewise(depth, value, slope, integral):
+def piecewise(depth: Iterable[float], value: ArrayLike, slope: ArrayLike, integral: ArrayLike
+              ) -> Callable[[float], tuple[float, float]]:
     """
     Return x -> (f(x), integral of f from 0 to x) on floats, f piecewise linear.
 
@@ -44,7 +49,7 @@ def piecewise(depth, value, slope, integral):
                       np.asarray(slope, float).tolist(), np.asarray(integral, float).tolist()))
     last, search = len(pieces) - 1, bisect.bisect_right
 
-    def at(x):
+    def at(x: float) -> tuple[float, float]:
         d_k, v, g, i_k = pieces[min(search(depth, x) - 1, last)]
         e = x - d_k
         return v + g * e, i_k + e * (v + 0.5 * g * e)
@@ -55,7 +60,7 @@ def piecewise(depth, value, slope, integral):
 class BearingFrictionResistance:
     """The soil force of the bearing-friction model for one parameter set (C15)."""
 
-    def __init__(self, params):
+    def __init__(self, params: Parameters) -> None:
         self.params = params
         radius = params.anchor_radius
         self.length = params.anchor_length
@@ -68,7 +73,7 @@ class BearingFrictionResistance:
         self.fins = Fins.from_parameters(params)
         self.reference_speed = 2.0 * radius * params.soil_reference_strain_rate
 
-    def coefficients(self, tip_depth_m) -> ResistanceCoefficients:
+    def coefficients(self, tip_depth_m: ArrayLike) -> ResistanceCoefficients:
         """Return A, B, C_n, C_s, M_a of the split at tip depths d >= 0 (m), with the fins."""
         d = np.maximum(np.asarray(tip_depth_m, float), 0.0)
         top = d - np.minimum(d, self.length)
@@ -85,13 +90,14 @@ class BearingFrictionResistance:
                                       self.drag_area * prof.density_at(d), bearing, shear,
                                       np.zeros_like(d))
 
-    def rate_factor(self, speed_m_s):
+    def rate_factor(self, speed_m_s: ArrayLike) -> FloatArray:
         """R_f (2.11) at downward speeds u (m/s)."""
         p = self.params
         return rate_law.rate_factor(speed_m_s, p.anchor_radius, p.soil_rate_parameter,
                                     p.soil_reference_strain_rate, p.soil_rate_law)
 
-    def forces(self, tip_depth_m, speed_m_s):
+    def forces(self, tip_depth_m: ArrayLike, speed_m_s: ArrayLike
+               ) -> tuple[FloatArray, FloatArray, FloatArray]:
         """Return du/dt (m/s^2) and the normal and shear resistance (N) at (d, u); M_a = 0."""
         c = self.coefficients(tip_depth_m)
         u = np.asarray(speed_m_s, float)
@@ -101,7 +107,7 @@ class BearingFrictionResistance:
         p = self.params
         return (p.anchor_mass * p.gravity - normal - shear) / p.anchor_mass, normal, shear
 
-    def kinks(self) -> list:
+    def kinks(self) -> list[float]:
         """
         Return the tip depths (m) where the right-hand side has a kink or a jump (C16).
 
@@ -114,7 +120,7 @@ class BearingFrictionResistance:
             depths |= set(self.fins.kinks)
         return sorted(x for x in depths if x > 0.0)
 
-    def soil_events(self) -> list:
+    def soil_events(self) -> list[Crossing]:
         """Return the rest (u falling through 0, C8), then the kinks where the solver restarts."""
         u_ref = self.reference_speed
         return ([Crossing(1, 0.0, -1), Crossing(1, u_ref, +1), Crossing(1, u_ref, -1)]
@@ -124,7 +130,7 @@ class BearingFrictionResistance:
         """Return True when the tip lies below a site profile's last point (C11, C14)."""
         return self.profile.tabulated and tip_depth_m > self.profile.last_depth
 
-    def scalar_acceleration(self):
+    def scalar_acceleration(self) -> ScalarAcceleration:
         """Return du/dt(d, u) on plain floats for the ODE solver; same model as ``forces``."""
         p, prof = self.params, self.profile
         strength = piecewise(prof.depth, prof.strength, prof.strength_slope,
@@ -138,7 +144,7 @@ class BearingFrictionResistance:
         inv_u_ref = 1.0 / u_ref
         log = math.log if p.soil_rate_law == "ln" else math.log10
 
-        def acceleration(d, u):
+        def acceleration(d: float, u: float) -> float:
             x = d if d > 0.0 else 0.0
             s_tip, i_tip = strength(x)
             rho_tip, w_tip = density(x)

@@ -16,13 +16,16 @@ their own unit terms (``fins.FinBasis``, C12). Units: m, s, kg, N.
 from __future__ import annotations
 
 import math
+from typing import Sequence
 
 import numpy as np
 
 from anchor_predictor.physics.anchor import fins
-from anchor_predictor.physics.integrate.contract import EnsembleSoil
+from anchor_predictor.physics.arrays import FloatArray
+from anchor_predictor.physics.integrate.contract import EnsembleSoil, RowValues
 from anchor_predictor.physics.models.base import UNIT, fin_terms
 from anchor_predictor.physics.models.bearing_friction.resistance import BearingFrictionResistance
+from anchor_predictor.physics.schema.parameters import Parameters
 from anchor_predictor.physics.schema.rules import has_profile
 from anchor_predictor.physics.soil import rate_law
 from anchor_predictor.physics.soil.profile import SoilProfile
@@ -31,7 +34,8 @@ from anchor_predictor.physics.soil.profile import SoilProfile
 class BearingFrictionTables:
     """Shared unit terms of the rows and the events of the scalar path (C15, C16)."""
 
-    def __init__(self, resistance, units, fin_basis=None):
+    def __init__(self, resistance: BearingFrictionResistance, units: Sequence[fins.FinStrength],
+                 fin_basis: fins.FinBasis | None = None) -> None:
         p = resistance.params
         self.events = tuple(resistance.soil_events())
         self.reference_speed = resistance.reference_speed
@@ -43,7 +47,7 @@ class BearingFrictionTables:
         self.log = rate_law.LOGARITHMS[p.soil_rate_law]  # of (2.11), C13
         self.fin_basis = fin_basis
 
-    def terms(self, tip_depth_m):
+    def terms(self, tip_depth_m: FloatArray) -> FloatArray:
         """Rows s_Pj(d) and the integral of s_Pj over [d - l, d] per unit profile (2 J, n)."""
         d = np.maximum(tip_depth_m, 0.0)
         top = d - np.minimum(d, self.length)
@@ -53,12 +57,15 @@ class BearingFrictionTables:
             rows += [s_tip, i_tip - strength.at(top)[1]]
         return np.stack(rows)
 
-    def acceleration(self, density_ratio, strength_weights, rate_parameter, d, u,
-                     fin_weights=None):
+    def acceleration(self, density_ratio: FloatArray, strength_weights: FloatArray,
+                     rate_parameter: FloatArray, d: FloatArray, u: FloatArray,
+                     fin_weights: FloatArray | None = None) -> FloatArray:
         """Return du/dt (m/s^2) of rows at (d, u); weights (terms, n) as ``ensemble_soil``."""
         strength = (self.terms(d) * strength_weights[:-1]).sum(axis=0)
         if fin_weights is not None:
-            strength += (self.fin_basis.terms(d) * fin_weights).sum(axis=0)
+            # union-attr: fin_weights are given only with the fins' basis (ensemble_soil).
+            strength += (self.fin_basis.terms(d)  # type: ignore[union-attr]
+                         * fin_weights).sum(axis=0)
         rf = np.maximum(u * (1.0 / self.reference_speed), 1.0)
         rf = 1.0 + rate_parameter * self.log(rf)
         x = np.maximum(d, 0.0)
@@ -66,10 +73,12 @@ class BearingFrictionTables:
         prof = self.nominal
         buoyancy = self.buoyancy_area * (prof.lithostatic_at(x) - prof.lithostatic_at(top))
         drag = strength_weights[-1] * prof.density_at(x) * (u * u)
-        return (self.weight - density_ratio * buoyancy - drag - rf * strength) / self.mass
+        accel: FloatArray = (self.weight - density_ratio * buoyancy - drag
+                             - rf * strength) / self.mass
+        return accel
 
 
-def ensemble_soil(p, value, count: int) -> EnsembleSoil:
+def ensemble_soil(p: Parameters, value: RowValues, count: int) -> EnsembleSoil:
     """
     Return the tables and per-row weights of ``count`` rows; ``value(name)`` the row values.
 

@@ -16,17 +16,22 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numpy.typing import ArrayLike
+
+from anchor_predictor.physics.arrays import FloatArray
 
 SQRT3 = math.sqrt(3.0)
 
 
-def shear_strength(depth_m, factor: float, strength_gradient_pa_m: float,
-                   mudline_strength_pa: float = 0.0):
+def shear_strength(depth_m: ArrayLike, factor: float, strength_gradient_pa_m: float,
+                   mudline_strength_pa: float = 0.0) -> FloatArray:
     """Maximum shear strength K = R_f (s_u0 + k d) (Pa): (2.10) with docs/model.md C9."""
     return factor * (mudline_strength_pa + strength_gradient_pa_m * np.asarray(depth_m, float))
 
 
-def stress_components(r_m, z_m, pressure_pa, strength_pa):
+def stress_components(r_m: ArrayLike, z_m: ArrayLike, pressure_pa: ArrayLike,
+                      strength_pa: ArrayLike
+                      ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
     """
     (sigma_rr, sigma_zz, sigma_rz, sigma_thth) in Pa of the post-yield stress (2.12).
 
@@ -44,9 +49,11 @@ def stress_components(r_m, z_m, pressure_pa, strength_pa):
             -p + kk)
 
 
-def radial_pressure_gradient(r_m, z_m, h_m: float, speed_m_s: float, dudt_m_s2: float,
+def radial_pressure_gradient(r_m: ArrayLike, z_m: ArrayLike, h_m: float, speed_m_s: float,
+                             dudt_m_s2: float,
                              radius_m: float, soil_density_kg_m3: float, factor: float,
-                             strength_gradient_pa_m: float, mudline_strength_pa: float = 0.0):
+                             strength_gradient_pa_m: float, mudline_strength_pa: float = 0.0
+                             ) -> FloatArray:
     """
     dp/dr (Pa/m) of equation (2.17), with K = R_f (s_u0 + k (h - z)), dK/dz = -R_f k.
 
@@ -60,11 +67,13 @@ def radial_pressure_gradient(r_m, z_m, h_m: float, speed_m_s: float, dudt_m_s2: 
         dudt_m_s2 - 3.0 * z * u2 / rt ** 2 - radius_m ** 2 * u2 / (2.0 * rt ** 3))
     strength = factor * (mudline_strength_pa + strength_gradient_pa_m * (h_m - z))
     two_k_plus_z_dk = 2.0 * strength - z * factor * strength_gradient_pa_m
-    return inertia - SQRT3 * r / rt ** 2 * two_k_plus_z_dk
+    gradient: FloatArray = inertia - SQRT3 * r / rt ** 2 * two_k_plus_z_dk
+    return gradient
 
 
-def pressure_bracket_terms(z_m, radius_m: float, plastic_radius_m: float,
-                           body_radius_m):
+def pressure_bracket_terms(z_m: ArrayLike, radius_m: float, plastic_radius_m: float,
+                           body_radius_m: ArrayLike
+                           ) -> tuple[FloatArray, FloatArray, FloatArray]:
     """
     Return the z-functions of (2.18) for the surface r = F(z), each [f]_{r=F}^{r=r_p}.
 
@@ -86,10 +95,13 @@ def pressure_bracket_terms(z_m, radius_m: float, plastic_radius_m: float,
     return added, inertia, log
 
 
-def surface_pressure(z_m, h_m: float, speed_m_s: float, dudt_m_s2: float, radius_m: float,
-                     body_radius_m, plastic_radius_m: float, soil_density_kg_m3: float,
+def surface_pressure(z_m: ArrayLike, h_m: float, speed_m_s: float, dudt_m_s2: float,
+                     radius_m: float,
+                     body_radius_m: ArrayLike, plastic_radius_m: float,
+                     soil_density_kg_m3: float,
                      factor: float, strength_gradient_pa_m: float,
-                     mudline_strength_pa: float = 0.0, gravity_m_s2: float = 9.81):
+                     mudline_strength_pa: float = 0.0, gravity_m_s2: float = 9.81
+                     ) -> FloatArray:
     """
     Pressure p_a (Pa) on the anchor's surface r = F(z), equation (2.18) with docs/model.md C9.
 
@@ -104,9 +116,11 @@ def surface_pressure(z_m, h_m: float, speed_m_s: float, dudt_m_s2: float, radius
         mudline_strength_pa + strength_gradient_pa_m * (h_m - z), strength_gradient_pa_m)
 
 
-def profile_surface_pressure(z_m, far_field_pa, speed_m_s: float, dudt_m_s2: float,
-                             radius_m: float, body_radius_m, plastic_radius_m: float,
-                             density_kg_m3, factor: float, strength_pa, strength_slope_pa_m):
+def profile_surface_pressure(z_m: ArrayLike, far_field_pa: ArrayLike, speed_m_s: float,
+                             dudt_m_s2: float, radius_m: float, body_radius_m: ArrayLike,
+                             plastic_radius_m: float, density_kg_m3: ArrayLike, factor: float,
+                             strength_pa: ArrayLike, strength_slope_pa_m: ArrayLike
+                             ) -> FloatArray:
     """
     Pressure p_a (Pa) on r = F(z) for a strength profile, (2.18) with docs/model.md C11.
 
@@ -119,14 +133,17 @@ def profile_surface_pressure(z_m, far_field_pa, speed_m_s: float, dudt_m_s2: flo
     z = np.asarray(z_m, float)
     rho = np.asarray(density_kg_m3, float)
     added, inertia, log = pressure_bracket_terms(z, radius_m, plastic_radius_m, body_radius_m)
-    return (np.asarray(far_field_pa, float)
-            + rho * dudt_m_s2 * added
-            + rho * speed_m_s ** 2 * inertia
-            + SQRT3 * factor * (2.0 * np.asarray(strength_pa, float)
-                                - z * np.asarray(strength_slope_pa_m, float)) * log)
+    pressure: FloatArray = (
+        np.asarray(far_field_pa, float)
+        + rho * dudt_m_s2 * added
+        + rho * speed_m_s ** 2 * inertia
+        + SQRT3 * factor * (2.0 * np.asarray(strength_pa, float)
+                            - z * np.asarray(strength_slope_pa_m, float)) * log)
+    return pressure
 
 
-def traction_weights(z_m, body_radius_m, slope):
+def traction_weights(z_m: ArrayLike, body_radius_m: ArrayLike, slope: ArrayLike
+                     ) -> tuple[FloatArray, FloatArray, FloatArray]:
     """
     z-functions of the vertical traction (2.14) per unit pressure and per unit strength.
 
@@ -149,11 +166,12 @@ def traction_weights(z_m, body_radius_m, slope):
     return g_p, g_n, g_s
 
 
-def vertical_traction(z_m, h_m: float, speed_m_s: float, dudt_m_s2: float, radius_m: float,
-                      body_radius_m, slope, plastic_radius_m: float,
+def vertical_traction(z_m: ArrayLike, h_m: float, speed_m_s: float, dudt_m_s2: float,
+                      radius_m: float,
+                      body_radius_m: ArrayLike, slope: ArrayLike, plastic_radius_m: float,
                       soil_density_kg_m3: float, factor: float, strength_gradient_pa_m: float,
                       adhesion_factor: float, mudline_strength_pa: float = 0.0,
-                      gravity_m_s2: float = 9.81):
+                      gravity_m_s2: float = 9.81) -> tuple[FloatArray, FloatArray]:
     """
     Compute the vertical traction T (Pa) on the surface, equation (2.14).
 
@@ -168,10 +186,12 @@ def vertical_traction(z_m, h_m: float, speed_m_s: float, dudt_m_s2: float, radiu
         adhesion_factor)
 
 
-def profile_vertical_traction(z_m, far_field_pa, speed_m_s: float, dudt_m_s2: float,
-                              radius_m: float, body_radius_m, slope, plastic_radius_m: float,
-                              density_kg_m3, factor: float, strength_pa, strength_slope_pa_m,
-                              adhesion_factor: float):
+def profile_vertical_traction(z_m: ArrayLike, far_field_pa: ArrayLike, speed_m_s: float,
+                              dudt_m_s2: float, radius_m: float, body_radius_m: ArrayLike,
+                              slope: ArrayLike, plastic_radius_m: float,
+                              density_kg_m3: ArrayLike, factor: float, strength_pa: ArrayLike,
+                              strength_slope_pa_m: ArrayLike, adhesion_factor: float
+                              ) -> tuple[FloatArray, FloatArray]:
     """
     Compute the vertical traction (2.14) for a strength profile.
 

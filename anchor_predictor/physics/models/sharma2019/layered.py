@@ -12,14 +12,20 @@ that piece (exact; no quadrature across a kink). Units: m, Pa, kg/m^3, N.
 
 from __future__ import annotations
 
+from typing import Callable, Sequence
+
 import numpy as np
+
+from anchor_predictor.physics.arrays import FloatArray, IntArray
 
 from anchor_predictor.physics.models.sharma2019.clay import SQRT3
 from anchor_predictor.physics.soil.profile import SoilProfile
 
 
-def convolution(profile: SoilProfile, cumulative, basis, z_tip: float, z_tail: float, h,
-                adhesion_factor: float, top_integrals=None):
+def convolution(profile: SoilProfile, cumulative: Callable[[FloatArray], FloatArray],
+                basis: Sequence[str], z_tip: float, z_tail: float, h: FloatArray,
+                adhesion_factor: float, top_integrals: FloatArray | None = None
+                ) -> tuple[FloatArray, ...]:
     """
     Return (A, B, C_n, C_s, M_a) of resistance.py at mudline positions h (m, 1-d array).
 
@@ -61,14 +67,15 @@ def convolution(profile: SoilProfile, cumulative, basis, z_tip: float, z_tail: f
     return tuple(out)
 
 
-def _piece_terms(profile: SoilProfile, col, k, h, integrals, adhesion_factor):
+def _piece_terms(profile: SoilProfile, col: dict[str, int], k: IntArray, h: FloatArray,
+                 integrals: FloatArray, adhesion_factor: float) -> list[FloatArray]:
     """
     Return the five sums' terms of one piece of the profile.
 
     The piece is k, at h, for basis integrals ``integrals`` (see ``convolution``); k, h
     and the integrals' leading axis are of equal length.
     """
-    def part(name):
+    def part(name: str) -> FloatArray:
         return integrals[..., col[name]]
 
     c = h - profile.depth[k]

@@ -40,6 +40,7 @@ import numpy as np
 
 from anchor_predictor.physics import shape
 from anchor_predictor.physics.anchor.fin_quadrature import fin_forces
+from anchor_predictor.physics.arrays import FloatArray
 from anchor_predictor.physics.integrate.quadrature import QUAD_EPSREL, QUAD_LIMIT, gauss_kronrod
 from anchor_predictor.physics.models.sharma2019 import clay
 from anchor_predictor.physics.schema.parameters import Parameters
@@ -76,7 +77,8 @@ class DirectModel(PointSoil):
         """
         return math.sqrt(max(min(self.z_tail, tip_depth_m + self.z_tip) - self.z_tip, 0.0))
 
-    def _body_integrand(self, s: np.ndarray, h: float, u: float, rate_factor: float):
+    def _body_integrand(self, s: FloatArray, h: float, u: float, rate_factor: float
+                        ) -> FloatArray:
         """
         Return the (normal, shear, added-mass) integrands per unit s at nodes s, (n, 3).
 
@@ -106,7 +108,7 @@ class DirectModel(PointSoil):
         # stays bounded.
         return np.where((f > 0.0)[:, None], values, 0.0)
 
-    def _body(self, tip_depth_m: float, speed_m_s: float, rate_factor: float) -> np.ndarray:
+    def _body(self, tip_depth_m: float, speed_m_s: float, rate_factor: float) -> FloatArray:
         """
         Return (N_0n, shear, M_a) of the embedded body at (d, u) by one quadrature.
 

@@ -26,13 +26,17 @@ import dataclasses
 import functools
 import math
 from dataclasses import dataclass
+from typing import Mapping, Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.interpolate import CubicSpline
 
 from anchor_predictor.physics import shape
 from anchor_predictor.physics.anchor.fins import Fins
-from anchor_predictor.physics.integrate.contract import ResistanceCoefficients
+from anchor_predictor.physics.arrays import FloatArray
+from anchor_predictor.physics.integrate.contract import (FloatOrArray, ResistanceCoefficients,
+                                                         ScalarAcceleration)
 from anchor_predictor.physics.integrate.scalar import Crossing
 from anchor_predictor.physics.models.sharma2019 import clay, scalar_rhs
 from anchor_predictor.physics.models.sharma2019.layered import convolution
@@ -47,7 +51,8 @@ _BASIS = ("p", "pz", "p_inertia", "p_log", "p_log_z", "n", "nz", "s", "sz", "add
           "pz2", "p_inertia_z", "added_z")
 
 
-def surface_integrands(z_m, radius_m: float, plastic_radius_m: float, area_weighted: bool):
+def surface_integrands(z_m: ArrayLike, radius_m: float, plastic_radius_m: float,
+                       area_weighted: bool) -> dict[str, FloatArray]:
     """
     Return the geometry-only integrands of (2.15) at positions z (m), as a dict by basis name.
 
@@ -82,11 +87,11 @@ class GeometryTable:
     """
 
     panels: int
-    s_grid: np.ndarray
-    values: dict
+    s_grid: FloatArray
+    values: dict[str, FloatArray]
 
     @property
-    def full(self) -> dict:
+    def full(self) -> dict[str, float]:
         """Integrals over the whole body (tip to tail)."""
         return {name: float(v[-1]) for name, v in self.values.items()}
 
@@ -106,7 +111,7 @@ def geometry_table(radius_m: float, length_m: float, plastic_radius_ratio: float
     integrands = surface_integrands(z_nodes, radius_m, plastic_radius_ratio * radius_m,
                                     area_weighted)
     jac = 2.0 * s_nodes * half * wts[None, :]
-    values = {}
+    values: dict[str, FloatArray] = {}
     for name in _BASIS:
         per_panel = np.sum(integrands[name] * jac, axis=1)
         values[name] = np.concatenate(([0.0], np.cumsum(per_panel)))
@@ -132,28 +137,29 @@ class RangePolys:
     affine ``value + slope (d - switch)``.
     """
 
-    entering: np.ndarray
-    deep: np.ndarray
+    entering: FloatArray
+    deep: FloatArray
     deep_start: float
     deep_step: float
     switch: float
-    value: np.ndarray
-    slope: np.ndarray
+    value: FloatArray
+    slope: FloatArray
 
     def strength(self) -> "RangePolys":
         """Return the same ranges for C_n + C_s alone (a field axis of length 1)."""
-        def tot(a):
+        def tot(a: FloatArray) -> FloatArray:
             return a[..., 3:4] + a[..., 4:5]
         return RangePolys(tot(self.entering), tot(self.deep), self.deep_start,
                           self.deep_step, self.switch, tot(self.value), tot(self.slope))
 
 
-def combine(polys: list, weights) -> "RangePolys":
+def combine(polys: Sequence[RangePolys], weights: FloatArray) -> "RangePolys":
     """sum_b weights[b] polys[b]: the tables of a linear combination (same ranges)."""
     first = polys[0]
 
-    def total(name):
-        return sum(w * getattr(p, name) for w, p in zip(weights, polys))
+    def total(name: str) -> FloatArray:
+        weighted: FloatArray = sum(w * getattr(p, name) for w, p in zip(weights, polys))
+        return weighted
     return RangePolys(total("entering"), total("deep"), first.deep_start, first.deep_step,
                       first.switch, total("value"), total("slope"))
 
@@ -172,7 +178,7 @@ class PenetrationResistance:
     """
 
     def __init__(self, params: Parameters, panels: int | None = None,
-                 depth_step: float | None = None):
+                 depth_step: float | None = None) -> None:
         self.params = params
         radius, length = params.anchor_radius, params.anchor_length
         if panels is None:
@@ -190,7 +196,7 @@ class PenetrationResistance:
         self.reference_speed = 2.0 * radius * params.soil_reference_strain_rate
         s = self.table.s_grid
         h = s * s - self.half_radius
-        self._deep = None
+        self._deep: CubicSpline | None = None
         if not self.profile.tabulated:
             coeffs = np.stack([getattr(self._combine(self.table.values, h), f)
                                for f in _FIELDS], -1)
@@ -210,7 +216,8 @@ class PenetrationResistance:
         self._value0 = np.array([float(getattr(at_0, f)) for f in _FIELDS])
         self._slope = np.array([float(getattr(at_1, f)) for f in _FIELDS]) - self._value0
 
-    def _profile_tables(self, h, depth_step):
+    def _profile_tables(self, h: FloatArray, depth_step: float | None
+                        ) -> tuple[FloatArray, ResistanceCoefficients, ResistanceCoefficients]:
         """
         Build the coefficient tables for a site profile (docs/model.md C11).
 
@@ -224,10 +231,11 @@ class PenetrationResistance:
         z_tail = self.length + z_tip
         length = self.length
 
-        def cumulative(z):
-            return basis(np.sqrt(np.clip(z - z_tip, 0.0, length)))
+        def cumulative(z: FloatArray) -> FloatArray:
+            integrals: FloatArray = basis(np.sqrt(np.clip(z - z_tip, 0.0, length)))
+            return integrals
 
-        def at(hh, top_integrals=None):
+        def at(hh: FloatArray, top_integrals: FloatArray | None = None) -> FloatArray:
             return np.stack(convolution(prof, cumulative, _BASIS, z_tip, z_tail, hh,
                                         p.soil_adhesion_factor, top_integrals), -1)
 
@@ -248,7 +256,8 @@ class PenetrationResistance:
         return (at(h, nodes), ResistanceCoefficients(*ends[0]),
                 ResistanceCoefficients(*ends[1]))
 
-    def _combine(self, integrals, h):
+    def _combine(self, integrals: Mapping[str, FloatOrArray], h: FloatOrArray
+                 ) -> ResistanceCoefficients:
         p = self.params
         rho, g = p.soil_density, p.gravity
         # soil.strength_scale multiplies K and nothing else (docs/model.md C11).
@@ -263,7 +272,7 @@ class PenetrationResistance:
         added = rho * integrals["added"]
         return ResistanceCoefficients(lith, inertia, strength, friction, added)
 
-    def soil_events(self) -> list:
+    def soil_events(self) -> list[Crossing]:
         """
         Return the events of the soil phase: the rest, then the kinks of the right-hand side.
 
@@ -294,7 +303,7 @@ class PenetrationResistance:
         """
         return self.profile.tabulated and tip_depth_m > self.profile.last_depth
 
-    def coefficients(self, tip_depth_m) -> ResistanceCoefficients:
+    def coefficients(self, tip_depth_m: ArrayLike) -> ResistanceCoefficients:
         """Coefficients at tip depths d >= 0 (m), vectorised; with the fins' (C12)."""
         body = self._body_coefficients(tip_depth_m)
         if self.fins is None:
@@ -303,7 +312,7 @@ class PenetrationResistance:
         return dataclasses.replace(body, strength_normal=body.strength_normal + bearing,
                                    friction=body.friction + shear)
 
-    def _body_coefficients(self, tip_depth_m) -> ResistanceCoefficients:
+    def _body_coefficients(self, tip_depth_m: ArrayLike) -> ResistanceCoefficients:
         """Coefficients of the body of revolution alone at tip depths d >= 0 (m)."""
         d = np.maximum(np.asarray(tip_depth_m, float), 0.0)
         entering = d < self.length
@@ -322,13 +331,14 @@ class PenetrationResistance:
         return ResistanceCoefficients(*np.moveaxis(
             np.where(entering[..., None], inside, beyond), -1, 0))
 
-    def rate_factor(self, speed_m_s):
+    def rate_factor(self, speed_m_s: ArrayLike) -> FloatArray:
         """R_f (2.11) at downward speeds u (m/s)."""
         p = self.params
         return rate_law.rate_factor(speed_m_s, p.anchor_radius, p.soil_rate_parameter,
                                     p.soil_reference_strain_rate, p.soil_rate_law)
 
-    def forces(self, tip_depth_m, speed_m_s):
+    def forces(self, tip_depth_m: ArrayLike, speed_m_s: ArrayLike
+               ) -> tuple[FloatArray, FloatArray, FloatArray]:
         """
         Return the acceleration and the resistance forces at (d, u), from (2.1).
 
@@ -360,7 +370,7 @@ class PenetrationResistance:
         value = value0 + slope * (switch - self.half_radius - self._h0)
         return RangePolys(entering, deep, start, step, switch, value, slope)
 
-    def scalar_acceleration(self):
+    def scalar_acceleration(self) -> ScalarAcceleration:
         """
         Return a fast pure-Python du/dt(d, u) for the ODE solver; same model as ``forces``.
 
@@ -369,7 +379,8 @@ class PenetrationResistance:
         """
         column = {f: i for i, f in enumerate(_FIELDS)}
         length = self.length
-        deep, d_step = [], 1.0
+        deep: list[scalar_rhs.Row] = []
+        d_step = 1.0
         if self._deep is not None:
             deep = scalar_rhs.per_interval(self._deep.c, column)
             d_step = (self.switch_depth - length) / len(deep)

@@ -14,11 +14,21 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Mapping, TypeAlias
 
 import numpy as np
 
+from anchor_predictor.physics.anchor.fins import Fins, ScalarForce
+from anchor_predictor.physics.arrays import FloatArray
+from anchor_predictor.physics.integrate.contract import ScalarAcceleration
 
-def per_interval(c, column):
+# One interval's 16 spline coefficients (see per_interval).
+Row: TypeAlias = tuple[float, ...]
+# A(h0), dA/dh, C(h0), dC/dh, B, M_a, h0 (see ScalarTables.beyond).
+Beyond: TypeAlias = tuple[float, float, float, float, float, float, float]
+
+
+def per_interval(c: FloatArray, column: Mapping[str, int]) -> list[Row]:
     """
     Return the spline coefficients per interval, as one tuple of plain floats each.
 
@@ -36,12 +46,12 @@ def per_interval(c, column):
 class ScalarTables:
     """What the scalar right-hand side evaluates, in plain floats (SI units)."""
 
-    entering: list      # per_interval of the splines in s = sqrt(d), d < length
+    entering: list[Row]  # per_interval of the splines in s = sqrt(d), d < length
     panels: int         # intervals of ``entering``
     ds: float           # their width in s (m^0.5)
-    deep: list          # per_interval of the profile-range splines in d (or empty)
+    deep: list[Row]      # per_interval of the profile-range splines in d (or empty)
     d_step: float       # their width in d (m)
-    beyond: tuple       # A(h0), dA/dh, C(h0), dC/dh, B, M_a, h0 (C = C_n + C_s)
+    beyond: Beyond       # A(h0), dA/dh, C(h0), dC/dh, B, M_a, h0 (C = C_n + C_s)
     length: float       # overall length (m): full embedment
     half_radius: float  # R/2 (m): h = d - R/2
     switch: float       # start of the affine range (m)
@@ -50,10 +60,10 @@ class ScalarTables:
     rate_parameter: float   # lambda of (2.11)
     reference_speed: float  # 2 R gamma_dot_ref (m/s)
     rate_law: str           # soil.rate_law: 'ln' or 'log10' (docs/model.md C13)
-    fins: object            # fins.Fins, or None (docs/model.md C12)
+    fins: Fins | None       # fins.Fins, or None (docs/model.md C12)
 
 
-def acceleration(tab: ScalarTables):
+def acceleration(tab: ScalarTables) -> ScalarAcceleration:
     """
     Return du/dt(d, u) of (2.1) as (m + M_a) du/dt = m g - N_0 on plain floats.
 
@@ -74,7 +84,8 @@ def acceleration(tab: ScalarTables):
     if fins is not None:
         tot0, tot1 = _with_fins(fins, tab, tot0, tot1)
 
-    def acceleration(d, u):
+    def acceleration(d: float, u: float) -> float:
+        row: Row | None  # (an annotation only: no code)
         # The spline row and the local coordinate: in s = sqrt(d) while the anchor
         # enters, in d on a site profile's range; none at or above the mudline, beyond.
         if d < length:
@@ -120,7 +131,8 @@ def acceleration(tab: ScalarTables):
     return acceleration
 
 
-def _with_fins(fins, tab: ScalarTables, tot0: float, tot1: float) -> tuple[float, float]:
+def _with_fins(fins: ScalarForce, tab: ScalarTables, tot0: float, tot1: float
+               ) -> tuple[float, float]:
     """
     Return C(h0) and dC/dh beyond the switch with the fins' force folded in (C12).
 

@@ -29,14 +29,16 @@ Units: m, s, m/s, N, kg.
 from __future__ import annotations
 
 import functools
+from typing import Sequence
 
 import numpy as np
 
-from anchor_predictor.physics.anchor.fins import FinStrength
+from anchor_predictor.physics.anchor.fins import FinBasis, FinStrength
+from anchor_predictor.physics.arrays import FloatArray, IntArray
 from anchor_predictor.physics.integrate.contract import EnsembleSoil, RowValues
 from anchor_predictor.physics.models.base import UNIT, fin_terms
 from anchor_predictor.physics.models.sharma2019.resistance import (PenetrationResistance,
-                                                                   combine)
+                                                                   RangePolys, combine)
 from anchor_predictor.physics.schema.parameters import Parameters
 from anchor_predictor.physics.schema.rules import has_profile
 from anchor_predictor.physics.soil.rate_law import LOGARITHMS
@@ -54,11 +56,12 @@ class SoilTables:
     Every sample then costs one index, one gather and one Horner scheme whatever its depth.
     """
 
-    def __init__(self, nominal: PenetrationResistance, strength: list, fin_basis=None):
+    def __init__(self, nominal: PenetrationResistance, strength: Sequence[RangePolys],
+                 fin_basis: FinBasis | None = None) -> None:
         base = nominal.range_polys()
         parts = [base] + list(strength)
 
-        def cat(name, axis):
+        def cat(name: str, axis: int) -> FloatArray:
             return np.concatenate([getattr(base, name)[..., :3]]
                                   + [getattr(p, name) for p in strength], axis=axis)
 
@@ -90,15 +93,17 @@ class SoilTables:
         # The fins' unit terms (fins.FinBasis), weighted per sample; None without fins.
         self.fin_basis = fin_basis
 
-    def acceleration(self, density_ratio, strength_weights, rate_parameter, d, u,
-                     fin_weights=None):
+    def acceleration(self, density_ratio: FloatArray, strength_weights: FloatArray,
+                     rate_parameter: FloatArray, d: FloatArray, u: FloatArray,
+                     fin_weights: FloatArray | None = None) -> FloatArray:
         """du/dt (m/s^2) of samples at (d, u): :func:`acceleration` on these tables."""
         return acceleration(self, density_ratio, strength_weights, rate_parameter, d, u,
                             fin_weights)
 
 
-def acceleration(tables: SoilTables, density_ratio, strength_weights, rate_parameter,
-                 d, u, fin_weights=None):
+def acceleration(tables: SoilTables, density_ratio: FloatArray, strength_weights: FloatArray,
+                 rate_parameter: FloatArray, d: FloatArray, u: FloatArray,
+                 fin_weights: FloatArray | None = None) -> FloatArray:
     """
     Return du/dt (m/s^2) of samples at (d, u), Sharma (2019) (2.1) and (2.11).
 
@@ -107,9 +112,10 @@ def acceleration(tables: SoilTables, density_ratio, strength_weights, rate_param
     of (2.11).
     """
     t = tables
-    fins = None
+    fins: FloatArray | None = None
     if fin_weights is not None:
-        fins = t.fin_basis.terms(d)
+        # union-attr: fin_weights are given only with the fins' basis (ensemble_soil).
+        fins = t.fin_basis.terms(d)  # type: ignore[union-attr]
         fins *= fin_weights
         fins = fins.sum(axis=0)
     s = np.maximum(d, 0.0)
@@ -134,8 +140,9 @@ def acceleration(tables: SoilTables, density_ratio, strength_weights, rate_param
     return _evaluate(t, i, x, density_ratio, strength_weights, rate_parameter, u, fins)
 
 
-def _evaluate(t: SoilTables, i, x, density_ratio, strength_weights, rate_parameter, u,
-              fins=None):
+def _evaluate(t: SoilTables, i: IntArray, x: FloatArray, density_ratio: FloatArray,
+              strength_weights: FloatArray, rate_parameter: FloatArray, u: FloatArray,
+              fins: FloatArray | None = None) -> FloatArray:
     """du/dt from the table rows i at the local coordinates x (see acceleration)."""
     c0, c1, c2, c3 = t.coef
     # Horner in place: temporaries of (fields, n) cost more than the arithmetic. The rows
@@ -158,7 +165,7 @@ def _evaluate(t: SoilTables, i, x, density_ratio, strength_weights, rate_paramet
     rf *= rate_parameter
     rf += 1.0
     rf *= strength
-    num = v[1] * (u * u)
+    num: FloatArray = v[1] * (u * u)
     num += v[0]
     num *= density_ratio
     num += rf
@@ -198,7 +205,8 @@ def ensemble_soil(p: Parameters, value: RowValues, count: int) -> EnsembleSoil:
 
 
 @functools.lru_cache(maxsize=8)
-def _unit_tables(p):
+def _unit_tables(p: Parameters
+                 ) -> tuple[PenetrationResistance, list[RangePolys], list[FinStrength]]:
     """
     Return the nominal resistance, the unit strength tables and the fins' unit strengths.
 
