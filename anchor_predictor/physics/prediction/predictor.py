@@ -28,7 +28,7 @@ from scipy.optimize import brentq
 
 from anchor_predictor.physics.anchor.water import WaterColumn
 from anchor_predictor.physics.integrate import scalar as motion
-from anchor_predictor.physics.integrate.scalar import Crossing
+from anchor_predictor.physics.integrate.scalar import Crossing, Trajectory
 from anchor_predictor.physics.models import soil_model
 from anchor_predictor.physics.prediction.start import PredictionError, checked_start
 from anchor_predictor.physics.schema.parameters import Parameters
@@ -187,7 +187,7 @@ class Predictor:
             start_depth=d0, start_speed=u0, profile=profile,
             beyond_profile=self.resistance.beyond_profile(soil.d[-1]))
 
-    def _water_phase(self, d0: float, u0: float) -> motion.Trajectory:
+    def _water_phase(self, d0: float, u0: float) -> Trajectory:
         # Parameters guarantee a sinking anchor, so the mudline is always reached.
         try:
             traj, _ = motion.integrate(self._water_acceleration, d0, u0,
@@ -197,7 +197,7 @@ class Predictor:
             raise PredictionError(f"the anchor does not reach the mudline: {exc}") from None
         return traj
 
-    def _soil_phase(self, d0: float, u0: float, t0: float) -> motion.Trajectory:
+    def _soil_phase(self, d0: float, u0: float, t0: float) -> Trajectory:
         acc = self._soil_acceleration
         if u0 == 0.0 and acc(d0, 0.0) <= 0.0:
             # At rest where the static resistance carries the weight: it stays there.

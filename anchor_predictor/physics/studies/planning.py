@@ -28,6 +28,7 @@ Units: m, m/s.
 from __future__ import annotations
 
 import math
+from typing import Any
 from dataclasses import dataclass
 
 import numpy as np
@@ -223,7 +224,8 @@ def plan_drop(params: Parameters, target_depth: float, confidence: float = 0.5,
     coarse_lo, coarse_hi = quantile(lo, True), quantile(hi, True)
     deep_at_lo = coarse_lo > coarse_hi
     deepest = quantile(lo if deep_at_lo else hi)
-    extra = {"no_rest_heights": no_rest, "varied": params.uncertainty_parameters}
+    extra: dict[str, Any] = {"no_rest_heights": no_rest,
+                             "varied": params.uncertainty_parameters}
     if deepest < target:
         return DropPlan(target, c, False, None, u0, None, None, None, None, None, deepest,
                         terminal, None, False, None, None, quantile.evaluations,
@@ -311,7 +313,7 @@ def _banded_root(quantile: _Quantile, target: float, lo: float, hi: float,
 
 def _plan_at(quantile: _Quantile, params: Parameters, target: float, c: float, u0: float,
              height: float, deepest: float, terminal: float,
-             mudline: bool, hi: float, extra: dict) -> DropPlan:
+             mudline: bool, hi: float, extra: dict[str, Any]) -> DropPlan:
     try:
         nominal = predict(params, drop_height=height, speed=u0)
     except PredictionError:
@@ -321,6 +323,8 @@ def _plan_at(quantile: _Quantile, params: Parameters, target: float, c: float, u
     # heights that come to rest.
     dh = max(1.0, 0.01 * height)
     if band is None:
+        # Deterministic: the height was found by nominal predictions that rest.
+        assert nominal is not None
         d_here, (p10, p50, p90) = nominal.final_depth, (nominal.final_depth,) * 3
         impact = nominal.impact_speed
         slope = (quantile(min(height + dh, hi)) - d_here) / dh
