@@ -16,7 +16,7 @@ import yaml
 
 from anchor_predictor.physics.schema.entries import SPECS
 from anchor_predictor.physics.schema.parameters import flatten
-from anchor_predictor.physics.schema.specs import ParameterError
+from anchor_predictor.physics.schema.specs import ParameterError, ParameterValue
 
 from .inputs import SOIL, InputRejected
 
@@ -29,8 +29,8 @@ _SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 # How libyaml refuses nesting beyond its limit (the pure-Python parser recurses instead).
 LIBYAML_TOO_DEEP = "exceeded maximum nesting depth"
 # A soil.* value as its spec returns it: a number, a choice (soil.rate_law) or the
-# numbers of a profile (soil.profile_*).
-SoilValue = float | str | tuple[float, ...]
+# numbers of a profile (soil.profile_*): the schema's own value type.
+SoilValue = ParameterValue
 
 
 def load_yaml(text: str) -> Any:

@@ -31,10 +31,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import overload
 
 import numpy as np
 
 from anchor_predictor.physics import shape
+from anchor_predictor.physics.arrays import FloatArray
 from anchor_predictor.physics.anchor.fins import frontal_area
 from anchor_predictor.physics.schema.parameters import Parameters
 from anchor_predictor.physics.schema.rules import fin_volume
@@ -60,7 +62,13 @@ class WaterColumn:
                    params.anchor_mass + params.anchor_added_mass_coefficient * rho_w * volume,
                    0.5 * rho_w * params.anchor_drag_coefficient * area)
 
-    def acceleration(self, speed_m_s: float | np.ndarray) -> np.ndarray | np.float64:
+    @overload
+    def acceleration(self, speed_m_s: float) -> np.float64: ...
+
+    @overload
+    def acceleration(self, speed_m_s: FloatArray) -> FloatArray: ...
+
+    def acceleration(self, speed_m_s: float | FloatArray) -> np.float64 | FloatArray:
         """du/dt (m/s^2) at downward speed u (m/s); arrays allowed."""
         u = np.asarray(speed_m_s, float)
         return (self.submerged_weight_n - self.drag_factor_kg_m * u * np.abs(u)) \
