@@ -27,28 +27,24 @@ os.environ["ROS_DOMAIN_ID"] = str(_domain)
 
 # -- the `ros` marker ------------------------------------------------------------------
 # Tests that start ROS (rclpy in-process, or node/simulator/monitor/colcon subprocesses)
-# or import rclpy carry the marker `ros`, applied here by module or test name so that test
-# files need no decorator. `pytest -m "not ros"` runs the pure tests; `make test` runs all.
+# or import rclpy live under test/ros/, whose conftest.py marks every test there `ros`, so
+# that test files need no decorator. `pytest -m "not ros"` runs the pure tests (and does
+# not even import the modules under test/ros/); `make test` runs all.
 import sys  # noqa: E402
+from pathlib import Path  # noqa: E402
 
 import pytest  # noqa: E402
 
-# Whole modules: every test in them starts ROS (the first two import rclpy at the top).
-ROS_MODULES = frozenset({"test_node.py", "test_replay_live.py", "test_node_demo.py",
-                         "test_lifecycle.py",
-                         "test_colcon.py", "test_node_integration.py", "test_cdr.py",
-                         "test_node_profiles.py", "test_node_band.py", "test_node_plan.py",
-                         "test_parameter_files_rcl.py", "test_node_plan_profile.py",
-                         "test_node_inputs_defects.py", "test_node_padeye.py",
-                         "test_parallel_domains.py", "test_node_bearing_friction.py"})
-# Single tests in otherwise pure modules that import rclpy (module::test name).
+TEST_DIR = Path(__file__).resolve().parent
+ROS_DIR = TEST_DIR / "ros"
+# Single tests outside test/ros/ that import rclpy (path below test/::test name).
 ROS_TESTS = frozenset({
-    "test_outputs.py::test_the_node_publishes_exactly_the_outputs_with_their_qos",
-    "test_replay.py::test_output_bag_is_read_by_rosbags_and_rclpy",
-    "test_replay.py::test_outputs_are_filled_exactly_as_the_node_fills_them",
-    "test_replay_robustness.py::test_play_of_an_unreadable_bag_is_a_clear_error",  # rclpy
-    "test_replay_band.py::test_band_messages_are_filled_exactly_as_the_node_fills_them",
-    "test_fins.py::test_the_node_declares_the_fin_count_as_an_integer",
+    "tracking/test_outputs.py::test_the_node_publishes_exactly_the_outputs_with_their_qos",
+    "replay/test_offline.py::test_output_bag_is_read_by_rosbags_and_rclpy",
+    "replay/test_offline.py::test_outputs_are_filled_exactly_as_the_node_fills_them",
+    "replay/test_robustness.py::test_play_of_an_unreadable_bag_is_a_clear_error",  # rclpy
+    "replay/test_band.py::test_band_messages_are_filled_exactly_as_the_node_fills_them",
+    "physics/anchor/test_fins.py::test_the_node_declares_the_fin_count_as_an_integer",
 })
 
 
@@ -71,40 +67,57 @@ def _ros_deselected(config) -> bool:
         return False
 
 
+def in_ros_dir(path) -> bool:
+    """Return whether ``path`` is test/ros/ or lies below it."""
+    path = Path(path).resolve()
+    return path == ROS_DIR or ROS_DIR in path.parents
+
+
 def pytest_ignore_collect(collection_path, config):
-    # Not even imported when deselected: test_node.py imports rclpy at the top.
-    if collection_path.name in ROS_MODULES and _ros_deselected(config):
+    # Not even imported when deselected: the modules under test/ros/ import rclpy at the
+    # top (and test/ros/conftest.py marks them), so the whole folder is left out.
+    if in_ros_dir(collection_path) and _ros_deselected(config):
         return True
     return None
+
+
+def path_below_test(item) -> str:
+    """Return the path of the item's module below test/, as LONG_MODULES names it."""
+    return Path(item.path).resolve().relative_to(TEST_DIR).as_posix()
 
 
 # The longest modules, longest first (seconds of test time per file, summed from
 # --durations on a quiet fresh clone, 2026-12-17): with --dist loadfile a worker takes a
 # whole file, so a long file handed out last keeps one worker busy while the other idles.
 # ROS files (33-5 s) and pure ones (9-3 s) in one order, so that both `make test` and
-# `pytest -m "not ros"` start with their longest. The rest keep their order.
-LONG_MODULES = ("test_node.py", "test_node_integration.py", "test_replay_live.py",
-                "test_lifecycle.py", "test_replay.py", "test_node_band.py",
-                "test_node_demo.py", "test_calibration_misspecified.py", "test_lint.py",
-                "test_node_plan.py", "test_node_inputs_defects.py",
-                "test_calibration_cli.py", "test_node_plan_profile.py", "test_calibration.py",
-                "test_parallel_domains.py", "test_band.py", "test_outputs.py",
-                "test_node_profiles.py", "test_replay_robustness.py", "test_cli.py",
-                "test_node_padeye.py", "test_parameter_files_rcl.py", "test_planning.py",
-                "test_replay_band.py", "test_calibration_bayes.py", "test_colcon.py",
-                "test_layers.py", "test_compare_models.py", "test_tracking_rest.py",
-                "test_tracking_gates.py", "test_cli_band.py", "test_prediction.py",
-                "test_options.py")
+# `pytest -m "not ros"` start with their longest. The rest keep their order. Paths below
+# test/ (basenames repeat: test_band.py is in physics/studies/ and replay/).
+LONG_MODULES = ("ros/test_node.py", "ros/test_node_integration.py",
+                "ros/test_replay_live.py", "ros/test_lifecycle.py", "replay/test_offline.py",
+                "ros/test_node_band.py", "ros/test_node_demo.py",
+                "calibration/test_misspecified.py", "meta/test_lint.py",
+                "ros/test_node_plan.py", "ros/test_node_inputs_defects.py",
+                "cli/test_calibrate.py", "ros/test_node_plan_profile.py",
+                "calibration/test_library.py", "ros/test_parallel_domains.py",
+                "physics/studies/test_band.py", "tracking/test_outputs.py",
+                "ros/test_node_profiles.py", "replay/test_robustness.py",
+                "cli/test_predict.py", "ros/test_node_padeye.py",
+                "ros/test_parameter_files_rcl.py", "physics/studies/test_planning.py",
+                "replay/test_band.py", "calibration/test_bayes.py", "ros/test_colcon.py",
+                "meta/test_layers.py", "calibration/test_compare_models.py",
+                "tracking/test_rest.py", "tracking/test_gates.py",
+                "cli/test_predict_band.py", "physics/test_prediction.py",
+                "cli/test_options.py")
 
 
 def pytest_collection_modifyitems(config, items):
     for item in items:
-        module = item.path.name
         name = item.originalname if hasattr(item, "originalname") else item.name
-        if module in ROS_MODULES or f"{module}::{name}" in ROS_TESTS:
+        if f"{path_below_test(item)}::{name}" in ROS_TESTS:
             item.add_marker(pytest.mark.ros)
     rank = {module: k for k, module in enumerate(LONG_MODULES)}
-    items.sort(key=lambda item: rank.get(item.path.name, len(rank)))  # stable: in-file order
+    # Stable: in-file order is kept within a module and among the rest.
+    items.sort(key=lambda item: rank.get(path_below_test(item), len(rank)))
 
 
 # What this process's own collection did, for test_markers.py: a `-m "not ros"` run over
@@ -116,8 +129,8 @@ def pytest_collection_finish(session):
     COLLECTION.update(
         markexpr=session.config.getoption("markexpr", "") or "",
         errors=session.testsfailed, rclpy_loaded="rclpy" in sys.modules,
-        modules=frozenset(name.split(".")[-1] for name in sys.modules
-                          if name.startswith("test.test_")),
+        modules=frozenset(name for name in sys.modules if name.startswith("test.")
+                          and name.split(".")[-1].startswith("test_")),
         nodeids=[item.nodeid for item in session.items])
 
 
@@ -129,8 +142,8 @@ def pytest_runtest_call(item):
     before = "rclpy" in sys.modules
     result = yield  # re-raises the test's own failure
     if not before and "rclpy" in sys.modules and item.get_closest_marker("ros") is None:
-        pytest.fail(f"{item.nodeid} imports rclpy but is not marked `ros`: add it to "
-                    "ROS_MODULES or ROS_TESTS in test/conftest.py", pytrace=False)
+        pytest.fail(f"{item.nodeid} imports rclpy but is not marked `ros`: move it to "
+                    "a module under test/ros/ (its conftest.py marks them)", pytrace=False)
     return result
 
 
