@@ -37,15 +37,6 @@ import pytest  # noqa: E402
 
 TEST_DIR = Path(__file__).resolve().parent
 ROS_DIR = TEST_DIR / "ros"
-# Single tests outside test/ros/ that import rclpy (path below test/::test name).
-ROS_TESTS = frozenset({
-    "tracking/test_outputs.py::test_the_node_publishes_exactly_the_outputs_with_their_qos",
-    "replay/test_offline.py::test_output_bag_is_read_by_rosbags_and_rclpy",
-    "replay/test_offline.py::test_outputs_are_filled_exactly_as_the_node_fills_them",
-    "replay/test_robustness.py::test_play_of_an_unreadable_bag_is_a_clear_error",  # rclpy
-    "replay/test_band.py::test_band_messages_are_filled_exactly_as_the_node_fills_them",
-    "physics/anchor/test_fins.py::test_the_node_declares_the_fin_count_as_an_integer",
-})
 
 
 def pytest_configure(config):
@@ -94,13 +85,13 @@ def path_below_test(item) -> str:
 # test/ (basenames repeat: test_band.py is in physics/studies/ and replay/).
 LONG_MODULES = ("ros/test_node.py", "ros/test_node_integration.py",
                 "ros/test_replay_live.py", "ros/test_lifecycle.py", "replay/test_offline.py",
-                "ros/test_node_band.py", "ros/test_node_demo.py",
+                "ros/test_replay_messages.py", "ros/test_node_band.py", "ros/test_node_demo.py",
                 "calibration/test_misspecified.py", "meta/test_lint.py",
                 "ros/test_node_plan.py", "ros/test_node_inputs_defects.py",
                 "cli/test_calibrate.py", "ros/test_node_plan_profile.py",
                 "calibration/test_library.py", "ros/test_parallel_domains.py",
                 "physics/studies/test_band.py", "tracking/test_outputs.py",
-                "ros/test_node_profiles.py", "replay/test_robustness.py",
+                "ros/test_outputs.py", "ros/test_node_profiles.py", "replay/test_robustness.py",
                 "cli/test_predict.py", "ros/test_node_padeye.py",
                 "ros/test_parameter_files_rcl.py", "physics/studies/test_planning.py",
                 "replay/test_band.py", "calibration/test_bayes.py", "ros/test_colcon.py",
@@ -111,10 +102,6 @@ LONG_MODULES = ("ros/test_node.py", "ros/test_node_integration.py",
 
 
 def pytest_collection_modifyitems(config, items):
-    for item in items:
-        name = item.originalname if hasattr(item, "originalname") else item.name
-        if f"{path_below_test(item)}::{name}" in ROS_TESTS:
-            item.add_marker(pytest.mark.ros)
     rank = {module: k for k, module in enumerate(LONG_MODULES)}
     # Stable: in-file order is kept within a module and among the rest.
     items.sort(key=lambda item: rank.get(path_below_test(item), len(rank)))

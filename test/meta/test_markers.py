@@ -50,9 +50,6 @@ def test_marked_names_exist():
     assert (ROS_DIR / "__init__.py").is_file()
     ros_modules = [p for p in _test_modules() if conftest.in_ros_dir(p)]
     assert ros_modules and any(_imports_rclpy_at_top(p) for p in ros_modules)
-    for entry in conftest.ROS_TESTS:
-        module, test = entry.split("::")
-        assert f"def {test}(" in (TEST_DIR / module).read_text(encoding="utf-8"), entry
 
 
 def test_long_modules_named_first_exist():
@@ -96,6 +93,4 @@ def test_not_ros_collection_loads_no_rclpy():
     for module in (p for p in _test_modules() if conftest.in_ros_dir(p)):
         name = module.relative_to(REPO).as_posix()
         assert not any(line.startswith(f"{name}::") for line in collected), name
-    for entry in conftest.ROS_TESTS:
-        assert not any(line.startswith(f"test/{entry}") for line in collected), entry
     assert any(line.startswith("test/meta/test_markers.py::") for line in collected)

@@ -133,20 +133,3 @@ def test_plot_shows_the_band(replayed):
     """The plot of the replay with the band (made with the output bag, by the fixture)."""
     png = replayed.parent / "replay.png"
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-
-
-def test_band_messages_are_filled_exactly_as_the_node_fills_them(band_run):
-    """Check that the node's band message code on the replay's bands gives the bag's messages."""
-    from rclpy.serialization import deserialize_message
-    from trajectory_msgs.msg import JointTrajectory
-
-    from anchor_predictor.replay.output_bag import band_profile_cdr
-    from anchor_predictor.ros.messages import band_trajectory
-    from anchor_predictor.tracking import band as band_outputs
-
-    run, settings = band_run
-    for _, request, done in (run.bands[0], run.bands[-1]):
-        live = band_trajectory(band_outputs.profile_band_contents(
-            request, done.band, settings.frame_id))
-        assert live == deserialize_message(
-            band_profile_cdr(request, done.band, settings.frame_id), JointTrajectory)

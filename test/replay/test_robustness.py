@@ -350,11 +350,6 @@ def test_rewound_stamps_reset_the_inputs(small_bag, tmp_path, capsys):
     assert "input resets" not in out and "stale: stamp" in out
 
 
-def test_play_of_an_unreadable_bag_is_a_clear_error(tmp_path, capsys):
-    status, _, err = run_cli(capsys, tmp_path / "missing", "--play")
-    assert status == 2 and "no such bag" in err
-
-
 def test_usage_errors(capsys):
     for args in (["x"], ["x", "--play", "--out", "y"], ["x", "--play", "--rate", "0"]):
         with pytest.raises(SystemExit) as exc:
