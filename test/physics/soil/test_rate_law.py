@@ -17,6 +17,7 @@ from anchor_predictor.physics.studies.band import ensemble_for, predict_band
 from ...helpers import PARAMS_FILE
 
 NO_BAND = {"uncertainty.parameters": [], "uncertainty.cov": []}
+R = 0.6  # the anchor radius of test_rate_factor_law
 
 
 @pytest.fixture(scope="module")
@@ -78,3 +79,12 @@ def test_the_reference_solver_uses_the_rate_law(params):
     direct = solve_reference(log10, 20.0)
     assert direct.final_depth == pytest.approx(predict(log10, impact_speed=20.0).final_depth,
                                                rel=1e-4)
+
+
+def test_rate_factor_law():
+    gref = 0.17
+    u_ref = 2 * R * gref
+    assert rate_law.rate_factor(0.0, R, 0.2, gref) == 1.0
+    assert rate_law.rate_factor(0.5 * u_ref, R, 0.2, gref) == 1.0  # no weakening below reference
+    assert rate_law.rate_factor(math.e * u_ref, R, 0.2, gref) == pytest.approx(1.2)
+    assert rate_law.rate_factor(math.e ** 3 * u_ref, R, 0.5, gref) == pytest.approx(2.5)

@@ -1,10 +1,11 @@
 # Copyright 2026 anchor_predictor developers
 # SPDX-License-Identifier: Apache-2.0
 """
-The per-point physics against independent truth.
+The clay's per-point physics (models/sharma2019/clay.py) against independent truth.
 
-The shape (2.8), the flow (2.4)-(2.7), the stresses (2.12), the traction (2.14) and the
-pressure (2.17)-(2.18).
+The stresses (2.12), the traction (2.14) and the pressure (2.17)-(2.18); the shape (2.8)
+is held in test/physics/test_shape.py, the flow (2.4)-(2.7) in test_flow.py, the rate
+factor in test/physics/soil/test_rate_law.py.
 """
 
 import math
@@ -18,76 +19,8 @@ from anchor_predictor.physics.models.sharma2019 import clay
 from anchor_predictor.physics.models.sharma2019 import flow
 
 from anchor_predictor.physics import shape
-from anchor_predictor.physics.soil import rate_law
 
 R = 0.6
-
-
-def test_shape_tip_is_stagnation_point_and_radius_tends_to_shank():
-    assert shape.ovoid_radius(-R / 2, R) == pytest.approx(0.0, abs=1e-12)
-    assert shape.ovoid_radius(1e4, R) == pytest.approx(R, rel=1e-9)
-    # F grows monotonically from the tip to the shank radius.
-    z = np.linspace(-R / 2 + 1e-9, 50 * R, 2000)
-    f = shape.ovoid_radius(z, R)
-    assert np.all(np.diff(f) > 0) and np.all(f < R)
-
-
-def test_shape_is_the_zero_streamline_of_the_flow():
-    # On r = F(z) the stream function (2.4) takes its tip value -R^2 u / 4.
-    z = np.linspace(-R / 2 + 1e-6, 20 * R, 200)
-    psi = flow.stream_function(shape.ovoid_radius(z, R), z, 3.0, R)
-    assert np.allclose(psi, -R ** 2 * 3.0 / 4, rtol=0, atol=1e-10)
-
-
-def test_shape_slope_matches_finite_difference_and_tip_singularity():
-    z = np.linspace(-R / 2 + 0.01, 10 * R, 50)
-    eps = 1e-6
-    fd = (shape.ovoid_radius(z + eps, R) - shape.ovoid_radius(z - eps, R)) / (2 * eps)
-    assert np.allclose(shape.ovoid_slope(z, R), fd, rtol=1e-6)
-    # F' ~ c (z - z_s)^(-1/2) near the tip.
-    s = np.array([1e-6, 1e-8])
-    ratio = shape.ovoid_slope(-R / 2 + s, R) * np.sqrt(s)
-    assert ratio[0] == pytest.approx(ratio[1], rel=1e-2)
-
-
-def test_ovoid_volume_closed_form_equals_quadrature():
-    length = 15.3
-    v, _ = quad(lambda z: math.pi * shape.ovoid_radius(z, R) ** 2, -R / 2, length - R / 2,
-                epsabs=0, epsrel=1e-12, limit=200)
-    assert shape.ovoid_volume(R, length) == pytest.approx(v, rel=1e-10)
-
-
-def test_strain_rate_magnitude_from_finite_differences_of_the_velocity_field():
-    """|D| = sqrt(6) u R^2 / (4 r~^3): build D from (2.5) numerically, independently of (2.6)."""
-    u, eps = 7.0, 1e-6
-    for r, z in [(0.9, 0.3), (1.5, -0.8), (0.7, 4.0), (3.0, 0.0)]:
-        def vel(rr, zz):
-            return np.array(flow.relative_velocity(rr, zz, u, R))
-        dr = (vel(r + eps, z) - vel(r - eps, z)) / (2 * eps)
-        dz = (vel(r, z + eps) - vel(r, z - eps)) / (2 * eps)
-        ur = vel(r, z)[0]
-        # Axisymmetric strain rate in (r, theta, z): D_thth = u_r / r.
-        d = np.array([[dr[0], 0.0, 0.5 * (dz[0] + dr[1])],
-                      [0.0, ur / r, 0.0],
-                      [0.5 * (dz[0] + dr[1]), 0.0, dz[1]]])
-        assert np.allclose(d, flow.strain_rate_tensor(r, z, u, R), rtol=1e-6, atol=1e-9)
-        assert np.sqrt(np.sum(d * d)) == pytest.approx(
-            flow.strain_rate_magnitude(r, z, u, R), rel=1e-6)
-        assert np.trace(d) == pytest.approx(0.0, abs=1e-7)  # incompressible
-
-
-def test_radial_acceleration_is_the_material_derivative_of_the_flow():
-    """(2.7): a_r = du_r/dt + u . grad u_r, with du_r/dt from du/dt at fixed position."""
-    u, dudt, eps = 5.0, -3.0, 1e-6
-    for r, z in [(0.9, 0.3), (1.2, -0.5), (2.0, 3.0)]:
-        ur, uz = flow.relative_velocity(r, z, u, R)
-        dur_dr = (flow.relative_velocity(r + eps, z, u, R)[0]
-                  - flow.relative_velocity(r - eps, z, u, R)[0]) / (2 * eps)
-        dur_dz = (flow.relative_velocity(r, z + eps, u, R)[0]
-                  - flow.relative_velocity(r, z - eps, u, R)[0]) / (2 * eps)
-        dur_dt = flow.relative_velocity(r, z, dudt, R)[0]  # linear in u
-        expected = dur_dt + ur * dur_dr + uz * dur_dz
-        assert flow.radial_acceleration(r, z, u, dudt, R) == pytest.approx(expected, rel=1e-6)
 
 
 def test_stress_is_the_postyield_law_with_the_flow_strain_rate():
@@ -165,12 +98,3 @@ def test_traction_split_equals_equation_2_14_from_the_stresses():
                                            1500.0, alpha, 800.0)
     assert np.allclose(normal + shear, direct, rtol=1e-12)
     assert np.allclose(shear, alpha * k / np.sqrt(1 + fp ** 2), rtol=1e-12)
-
-
-def test_rate_factor_law():
-    gref = 0.17
-    u_ref = 2 * R * gref
-    assert rate_law.rate_factor(0.0, R, 0.2, gref) == 1.0
-    assert rate_law.rate_factor(0.5 * u_ref, R, 0.2, gref) == 1.0  # no weakening below reference
-    assert rate_law.rate_factor(math.e * u_ref, R, 0.2, gref) == pytest.approx(1.2)
-    assert rate_law.rate_factor(math.e ** 3 * u_ref, R, 0.5, gref) == pytest.approx(2.5)

@@ -6,8 +6,9 @@ The straightforward solver (per-point quadrature + solve_ivp) against the fast p
 Agreement here checks the tabulation of resistance.py and the hand-written DOPRI5 of
 motion.py against an implementation that shares only the per-point physics (clay, shape).
 Each solve takes a few tenths of a second. The reference's own vectorised quadrature
-(``gauss_kronrod``) is held here to the rule's exactness, per-integral error control and
-to scalar ``scipy.integrate.quad`` of the same physics point by point.
+(``gauss_kronrod``) is held here to scalar ``scipy.integrate.quad`` of the same physics
+point by point (to the rule's exactness and per-integral error control in
+test/physics/integrate/test_quadrature.py).
 """
 
 import math
@@ -19,8 +20,6 @@ from scipy.integrate import quad
 from anchor_predictor.model import load_parameters, predict
 from anchor_predictor.parameter_files import default_params_path
 from anchor_predictor.physics import shape
-from anchor_predictor.physics.integrate import quadrature as rule
-from anchor_predictor.physics.integrate.quadrature import QuadratureShortfall, gauss_kronrod
 from anchor_predictor.physics.models import solve_reference
 from anchor_predictor.physics.models.sharma2019 import clay
 from anchor_predictor.physics.models.sharma2019 import reference as direct_solver
@@ -103,36 +102,6 @@ def test_refuses_a_negative_impact_speed(base):
         solve_reference(base, -1.0)
     with pytest.raises(ValueError, match="impact_speed"):
         solve_reference(base, math.nan)
-
-
-def test_the_kronrod_rule_is_exact_to_degree_31_around_gauss_legendre_10():
-    nodes, weights = rule.KRONROD_NODES, rule.KRONROD_WEIGHTS
-    x10, w10 = np.polynomial.legendre.leggauss(10)
-    assert nodes[1::2] == pytest.approx(x10, abs=1e-15)
-    assert rule.GAUSS_WEIGHTS[1::2] == pytest.approx(w10, rel=1e-14)
-    assert not rule.GAUSS_WEIGHTS[::2].any()
-    n = np.arange(32)
-    exact = np.where(n % 2 == 0, 2.0 / (n + 1), 0.0)
-    assert weights @ nodes[:, None] ** n == pytest.approx(exact, abs=1e-15)
-    assert rule.GAUSS_WEIGHTS @ nodes[:, None] ** n[:20] == pytest.approx(
-        exact[:20], abs=1e-15)
-
-
-def test_the_quadrature_holds_each_integral_to_its_own_relative_tolerance():
-    """A norm-wise test would stop on the large smooth integral, long before the small one."""
-    got = gauss_kronrod(lambda x: np.stack((1e8 * np.cos(x), 1e-8 * np.sqrt(x)), axis=-1),
-                        [0.0, 1.0])
-    assert got[0] == pytest.approx(1e8 * math.sin(1.0), rel=1e-12)
-    assert got[1] == pytest.approx(1e-8 * 2.0 / 3.0, rel=1e-10, abs=0.0)
-
-
-def test_rounding_noise_stops_the_quadrature_with_a_shortfall_warning():
-    rng = np.random.default_rng(1)
-    with pytest.warns(QuadratureShortfall, match="roundoff") as caught:
-        got = gauss_kronrod(lambda x: (1.0 + 1e-7 * rng.standard_normal(x.size))[:, None],
-                            [0.0, 1.0])
-    assert got[0] == pytest.approx(1.0, rel=1e-6)
-    assert caught[0].message.relative_error > 1e-10
 
 
 def test_the_soil_of_many_depths_is_the_soil_of_each():
