@@ -21,7 +21,7 @@ import sys
 from pathlib import Path
 from typing import Callable, Sequence
 
-REPO = Path(__file__).resolve().parent.parent
+from .helpers import REPO
 
 
 def run_main(main: Callable[[Sequence[str]], int | None], prog: str, args: Sequence,

@@ -35,8 +35,7 @@ from trajectory_msgs.msg import JointTrajectory
 
 from anchor_predictor.ros.domain import claim_domain, domain_rotation
 
-REPO = Path(__file__).resolve().parent.parent
-PARAMS_FILE = REPO / "config" / "params.yaml"
+from .helpers import PARAMS_FILE, REPO  # noqa: F401 (REPO: for the node tests)
 NODE_SCRIPT = Path(sys.executable).parent / "anchor_predictor_node"
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
