@@ -7,7 +7,7 @@ Stop latency of the anchor_predictor node and of ``anchor-replay --play --loop``
 Seconds from SIGINT/SIGTERM to exit, for a node that is up ("ready" logged) and for one
 still loading rclpy, numpy and scipy; for the player, on SIGINT while it plays. Exit
 status 1 if a stop of a node that is up takes 1 s or more, or one of the player 2 s or
-more (the figures that test_node.py and test_replay_live.py only bound loosely, at 10 s,
+more (the figures that ros/test_node.py and ros/test_replay_live.py only bound loosely, at 10 s,
 so that they cannot flap on a loaded machine).
 
     .venv/bin/python scripts/benchmark_node_stop.py [--runs 5]

@@ -4,7 +4,7 @@
 """
 What benchmark_node_latency.py computes without ROS: its fall, the stage breakdown, the profile.
 
-Pure (numpy only), so that test/test_latency_analysis.py checks it against hand-made
+Pure (numpy only), so that test/scripts/test_latency_analysis.py checks it against hand-made
 traces.
 """
 

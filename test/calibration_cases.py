@@ -1,6 +1,6 @@
 # Copyright 2026 anchor_predictor developers
 # SPDX-License-Identifier: Apache-2.0
-"""The truth and tables of the calibration tests (test_calibration.py, its CLI file)."""
+"""The truth and tables of the calibration tests (calibration/test_library.py, its CLI file)."""
 
 from .helpers import REPO
 

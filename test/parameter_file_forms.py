@@ -6,7 +6,7 @@ Section forms of ROS 2 parameter files and what a node receives from each (no rc
 Each form: the files (YAML texts, given in this order), the node's full name and the
 flat parameters it receives, or REFUSED where rcl refuses the file. The values were
 written from rcl's and rclpy's rules (parameter_files' docstring); the ROS test
-(test_parameter_files_rcl.py) checks each one against a real rclpy node.
+(ros/test_parameter_files_rcl.py) checks each one against a real rclpy node.
 """
 
 import math

@@ -4,7 +4,7 @@
 The one parameter-file reader: rcl's section rule, and every tool reading a file alike.
 
 The forms and what the node receives from each are the table of parameter_file_forms
-(checked against a real rclpy node by test_parameter_files_rcl.py); here the reader
+(checked against a real rclpy node by ros/test_parameter_files_rcl.py); here the reader
 against that table without ROS, and the tools (the API, anchor-predict, anchor-plan,
 the replay's and the calibration's configuration, the node's start-up check) on files
 whose sections take those forms.

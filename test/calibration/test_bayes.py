@@ -6,7 +6,7 @@ The calibration as Bayesian inference, and its honesty (issue 18).
 The site file's uncertainty.* as the prior against the same posterior integrated on a
 grid, the calibrated file's band against the posterior it was written from, and the
 model-adequacy warning on drops the model cannot represent (misspecified fields and
-their leave-one-out bands: test_calibration_misspecified.py).
+their leave-one-out bands: calibration/test_misspecified.py).
 """
 
 import math

@@ -1,7 +1,7 @@
 # Copyright 2026 anchor_predictor developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Tests of the calibration library against known truth (the command: test_calibration_cli.py).
+Tests of the calibration library against known truth (the command: cli/test_calibrate.py).
 
 The truth: synthetic installations made by the drop simulation on parameters that differ from
 the site file by tens of percent.

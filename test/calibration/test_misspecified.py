@@ -1,7 +1,7 @@
 # Copyright 2026 anchor_predictor developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Calibration on fields the model does not share (issue 18; test_calibration_bayes.py).
+Calibration on fields the model does not share (issue 18; calibration/test_bayes.py).
 
 Three recorded drops of a truth the fitted model cannot represent: the model-adequacy
 warning says so, and each held-out drop's true depth lies in its leave-one-out band.

@@ -1,7 +1,7 @@
 # Copyright 2026 anchor_predictor developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Tests of the anchor-calibrate command against known truth (test_calibration.py: the library).
+Tests of anchor-calibrate against known truth (the library: calibration/test_library.py).
 
 In this process through main(), but one test that runs the console script itself.
 """

@@ -8,7 +8,7 @@ recomputed here from the fit's residuals in metres) and its noise options,
 ``node.frame_id`` validation, ``anchor.added_mass_coefficient`` (the water phase's
 closed form with the effective mass written out here), anchor-plan ``--start-speed``,
 anchor-profile ``--location``, ``--water-depth``, ``--tolerance``, ``--output``,
-anchor-replay ``--storage`` and ``--clock-rate``. test_option_coverage.py checks that
+anchor-replay ``--storage`` and ``--clock-rate``. meta/test_option_coverage.py checks that
 every option and setting is named by some test.
 """
 

@@ -9,7 +9,7 @@ tracking/settings.py SETTING_SPECS and node.frame_id) and the CLIs' argparse par
 one. A name no test mentions is an option no test exercises; a new option fails this
 until a test uses it. (Being named is necessary, not sufficient: docs/test_audit.md
 lists what each one's test checks.) The demo's few options are exercised by
-test_node_demo.py, which runs it.
+ros/test_node_demo.py, which runs it.
 """
 
 import re

@@ -1,6 +1,6 @@
 # Copyright 2026 anchor_predictor developers
 # SPDX-License-Identifier: Apache-2.0
-"""ROS_DOMAIN_ID claiming (ros_domain.py), as conftest.py, test_node.py and the demo use it."""
+"""ROS_DOMAIN_ID claiming (ros_domain.py), as conftest.py, ros/test_node.py and the demo use it."""
 
 import os
 import subprocess

@@ -5,9 +5,9 @@ Tests of anchor-replay offline on the sample recording.
 
 anchor-replay offline: the sample recording, library equality for every state, output
 bag readers, the node's message filling, CSV/plot (the robustness cases are in
-test_replay_robustness.py).
+replay/test_robustness.py).
 
-No ROS graph here (the live --play tests are in test_replay_live.py). The CLI runs
+No ROS graph here (the live --play tests are in ros/test_replay_live.py). The CLI runs
 in-process through ``replay.main`` so that a traceback would fail the test; one test
 runs the console script itself.
 """

@@ -7,7 +7,7 @@ Topics missing, renamed, extra or of the wrong type, corrupt, invalid or rewound
 readings, truncated or garbage bags, an existing OUT, bad parameter files and usage,
 outputs that cannot be written: each variant of a short simulated installation (the
 ``small_bag``) replayed in this process through ``replay.main``. The sample recording's
-replay and its outputs are in test_replay.py.
+replay and its outputs are in replay/test_offline.py.
 """
 
 from __future__ import annotations

@@ -9,7 +9,7 @@ good -5 m/s samples. The spike is refused by the physical bound over the gap, th
 samples are taken, final_depth never reads 109.39 m. Item 2: on a fresh node the first
 drop_height handled before the speed sample of its instant waits for it (the first
 final_depth is 41.73 m, not the 41.35 m of speed 0); a node with no speed publisher
-predicts at speed 0 and says so. The pure tracker: test_input_defects.py.
+predicts at speed 0 and says so. The pure tracker: tracking/test_input_defects.py.
 """
 
 from __future__ import annotations

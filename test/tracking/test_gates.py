@@ -134,7 +134,7 @@ def test_old_references_do_not_gate(params):
 
     A height reference older than node.input_timeout is not compared with: after a
     silent second the anchor may be anywhere. A speed after such a gap is bounded by
-    what the anchor can do in it (issue 19 item 1; test_node_inputs_defects.py): from
+    what the anchor can do in it (issue 19 item 1; ros/test_node_inputs_defects.py): from
     rest 30 m up it gains at most W'/m' = 8.1 m/s^2 in 1.1 s, so 8.5 m/s passes and
     30 m/s does not.
     """

@@ -8,7 +8,7 @@ outlier is dropped once the samples after it agree with each other (item 1); the
 height waits for its speed sample when a speed publisher exists, and is predicted at
 speed 0, said so, when none does (item 2). The truth is ``predict`` of the state the
 anchor is really in: 30 m above the mudline at 5 m/s (41.73 m), not 100 m/s (109.39 m)
-nor at rest (41.35 m). Over DDS: test_node_inputs_defects.py.
+nor at rest (41.35 m). Over DDS: ros/test_node_inputs_defects.py.
 """
 
 from anchor_predictor.model import predict

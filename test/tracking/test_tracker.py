@@ -48,7 +48,7 @@ def test_speed_too_far_from_height_gives_no_prediction_and_warns(tracker):
     tracker.height(T0 + 200_000_000, 25.0, now_ns=T0 + 200_000_000)
     assert tracker.take(timeout=0) is None
     # The height waits node.max_skew for a speed sample at or after its stamp (no
-    # warning meanwhile, see test_tracking_time.py); then it is not paired.
+    # warning meanwhile, see tracking/test_timing.py); then it is not paired.
     assert tracker.status(T0 + 200_000_000).level == OK
     status = tracker.status(T0 + 260_000_000)
     assert status.level == WARN and "not paired" in status.message
@@ -64,7 +64,7 @@ def test_heave_within_tolerance_is_rest_beyond_is_rejected(tracker):
 
 
 @pytest.mark.parametrize("kind,value,words", [
-    ("height", float("nan"), "finite"),      # +-Inf: REP 117 (test_tracking_ranges.py)
+    ("height", float("nan"), "finite"),      # +-Inf: REP 117 (tracking/test_altimeter.py)
     ("height", -0.5, ">= 0"), ("height", "ten", "number"),
     ("speed", float("nan"), "finite"), ("speed", float("-inf"), "finite"),
 ])

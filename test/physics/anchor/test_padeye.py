@@ -235,7 +235,7 @@ def test_replay_csv_rows(tmp_path, capsys):
     with open(out, newline="") as handle:
         rows = list(csv.DictReader(handle))
     predicted = [row for row in rows if row["final_depth_m"]]
-    assert len(predicted) > 100   # the final depths themselves: test_replay.py
+    assert len(predicted) > 100   # the final depths themselves: replay/test_offline.py
     for row in predicted:
         final = float(row["final_depth_m"])
         assert float(row["top_depth_m"]) == pytest.approx(final - LENGTH, abs=1e-9)

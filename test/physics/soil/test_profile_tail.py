@@ -53,7 +53,7 @@ ONLY_PROFILE = textwrap.dedent("""\
 
 
 def run(*args):
-    """Run anchor-predict's main() in this process (test_cli.py runs the script)."""
+    """Run anchor-predict's main() in this process (cli/test_predict.py runs the script)."""
     return run_main(predict_cli.main, "anchor-predict", args)
 
 

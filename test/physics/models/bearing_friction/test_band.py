@@ -6,7 +6,8 @@ The band of the bearing-friction model (docs/model.md C15): the ensemble, sample
 The ensemble integrates the model's own right-hand side
 (``models/bearing_friction_ensemble.py``: unit terms weighted per sample); every checked
 sample is held to the scalar fast path's ``predict`` of the same parameter set, as
-test_band.py does for the paper's model, and the tornado rows to scalar predictions.
+physics/studies/test_band.py does for the paper's model, and the tornado rows to scalar
+predictions.
 """
 
 import numpy as np

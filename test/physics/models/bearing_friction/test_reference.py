@@ -29,7 +29,8 @@ from ....helpers import PARAMS_FILE, REPO
 LAYERED = REPO / "config" / "scenarios" / "layered_site.yaml"
 BF = {"model.kind": "bearing_friction"}
 NO_BAND = {"uncertainty.parameters": [], "uncertainty.cov": []}
-# The T-98-like fins of test_fins.py, and a mudline strength so that they bear at entry.
+# The T-98-like fins of physics/anchor/test_fins.py, and a mudline strength so that they
+# bear at entry.
 FINS = {"anchor.fin_count": 4, "anchor.fin_length": 10.0, "anchor.fin_span": 0.9,
         "anchor.fin_thickness": 0.05, "anchor.fin_offset": 5.3}
 SITES = {"linear": (PARAMS_FILE, {"soil.mudline_strength": 2000.0}), "layered": (LAYERED, {})}
