@@ -74,7 +74,10 @@ def pytest_ignore_collect(collection_path, config):
 
 def path_below_test(item) -> str:
     """Return the path of the item's module below test/, as LONG_MODULES names it."""
-    return Path(item.path).resolve().relative_to(TEST_DIR).as_posix()
+    path = Path(item.path).resolve()
+    # Outside test/: a probe of test_parallel_domains.py with this file as its plugin.
+    return path.relative_to(TEST_DIR).as_posix() if path.is_relative_to(TEST_DIR) \
+        else str(path)
 
 
 # The longest modules, longest first (seconds of test time per file, summed from
