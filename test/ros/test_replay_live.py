@@ -37,6 +37,7 @@ from anchor_predictor import bags
 from anchor_predictor import replay
 
 from ..helpers import REPO
+from ..ros_harness import NodeProcess
 
 SAMPLE = REPO / "data" / "sample_installation" / "mcap"
 BIN = Path(sys.executable).parent
@@ -137,25 +138,21 @@ def listener():
 
 
 @pytest.fixture(scope="module")
-def node(listener):
-    process = subprocess.Popen([str(BIN / "anchor_predictor_node"), "--ros-args", "-p",
-                                "use_sim_time:=true"], stdout=subprocess.PIPE,
-                               stderr=subprocess.STDOUT, text=True)
+def node(listener, tmp_path_factory):
+    # The bundled config as the node finds it (no --params-file), its own input timeout.
+    proc = NodeProcess(tmp_path_factory.mktemp("replay_live") / "node.log",
+                       "-p", "use_sim_time:=true", params_file=None, input_timeout=None)
     try:
         deadline = time.monotonic() + 30
         while (listener.node.count_publishers("/profile") == 0
-               and time.monotonic() < deadline and process.poll() is None):
+               and time.monotonic() < deadline and proc.process.poll() is None):
             time.sleep(0.05)
         assert listener.node.count_publishers("/profile") > 0, "node did not come up"
-        yield process
+        yield proc.process
     finally:
-        process.send_signal(signal.SIGINT)
-        try:
-            output, _ = process.communicate(timeout=10)
-        except subprocess.TimeoutExpired:
-            process.kill()
-            output, _ = process.communicate()
-        assert process.returncode == 0, output
+        code, _ = proc.stop(timeout=10)   # SIGINT, then killed after 10 s
+        output = proc.output()
+        assert code == 0, output
         assert "Traceback" not in output
 
 
