@@ -17,9 +17,11 @@ from ..helpers import REPO
 # Within ``models``: the registry (models/__init__.py) imports anything of models/, the
 # base (models/base.py) only itself, a model folder (models/<kind>/) only itself and the
 # base; above models only the registry and the base are seen (no model folder). The
-# package's own __init__.py ranks with shape (it holds nothing).
-PHYSICS_ORDER = ("shape", "schema", "integrate", "soil", "anchor", "models", "prediction",
-                 "studies")
+# package's own __init__.py ranks with the lowest (it holds nothing). ``arrays`` (the
+# array type aliases, physics/arrays.py, from the type-annotation work on main) imports
+# nothing of physics and is imported from every sub-layer, so it comes first.
+PHYSICS_ORDER = ("arrays", "shape", "schema", "integrate", "soil", "anchor", "models",
+                 "prediction", "studies")
 
 
 def dotted(path):
