@@ -16,7 +16,7 @@ version = ElementTree.parse(os.path.join(os.path.dirname(os.path.abspath(__file_
 setup(
     name=package_name,
     version=version,
-    packages=find_packages(exclude=["test"]),
+    packages=find_packages(exclude=["test", "test.*"]),
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
         ("share/" + package_name, ["package.xml"]),
