@@ -19,7 +19,9 @@ files"):
 - the matching sections apply in the order their names first appear (over several files
   too), a later one replacing what an earlier one set;
 - plain values are typed as rcl types them: ``y``/``yes``/``on``/``true`` are booleans,
-  ``1e5`` and ``inf`` floats, ``08`` the float 8.0, ``1_000`` text; a list holds one type.
+  ``1e5`` and ``inf`` floats, ``08`` the float 8.0, ``1_000`` text; a list holds one type;
+- a key, a section or a parameter written twice in one file is refused with both lines
+  (rcl would merge the two, YAML keeps one: the readers would differ).
 
 The physics takes the result as a plain mapping (:func:`make_parameters`).
 """
@@ -108,9 +110,34 @@ def _check_list(source: str, name: str, value) -> None:
                         "every number with a decimal point)")
 
 
+def _line(mapping, key) -> int | None:
+    """Return the line of ``key`` in a mapping read by rcl_yaml (None if not known)."""
+    return getattr(mapping, "lines", {}).get(key)
+
+
+def _refuse_repeats(source: str, section: str, params: Mapping) -> None:
+    """Refuse one parameter given twice in a section (``soil.x`` and ``soil: {x}``)."""
+    seen: dict[str, int | None] = {}
+
+    def walk(mapping: Mapping, prefix: str) -> None:
+        for key, value in mapping.items():
+            name = prefix + str(key)
+            if isinstance(value, Mapping):
+                walk(value, name + ".")
+                continue
+            if name in seen:
+                _refuse(source, f"section '{section}': parameter '{name}' written twice "
+                                f"(lines {seen[name]} and {_line(mapping, key)}); write "
+                                "it once")
+            seen[name] = _line(mapping, key)
+
+    walk(params, "")
+
+
 def _section_parameters(source: str, section: str, params) -> dict[str, Any]:
     if not isinstance(params, Mapping):
         _refuse(source, f"section '{section}' must contain a mapping 'ros__parameters'")
+    _refuse_repeats(source, section, params)
     try:
         flat = flatten(params)
     except ParameterError as exc:
@@ -127,21 +154,24 @@ def sections(document, source: str = "<text>") -> dict[str, dict[str, Any]]:
 
     In the order rcl keeps them (first appearance). ParameterError (one line) for a
     document rcl refuses (not a mapping, a value above ``ros__parameters``, a key after
-    it, an invalid name, a list of mixed types) and for a name with no
-    ``ros__parameters`` below it, which rcl would take as nothing.
+    it, an invalid name, a list of mixed types), for a name with no
+    ``ros__parameters`` below it, which rcl would take as nothing, and for a key, a
+    section or a parameter written twice, which rcl would merge (both lines named).
     """
     if not isinstance(document, Mapping):
         _refuse(source, "expected a mapping of node names to 'ros__parameters'")
     found: dict[str, dict[str, Any]] = {}
+    lines: dict[str, int | None] = {}
 
-    def walk(mapping: Mapping, namespace: str) -> int:
+    def walk(mapping: Mapping, namespace: str, where: int | None) -> int:
         keys, count = list(mapping), 0
         for i, key in enumerate(keys):
             name = _join(namespace, str(key))
             if not str(key).startswith(PARAMS_KEY):
                 # rcl takes a name with nothing below it as no section at all; refused
                 # here as the typo it always is (``parameters:``).
-                if not isinstance(mapping[key], Mapping) or not walk(mapping[key], name):
+                if not isinstance(mapping[key], Mapping) or not walk(
+                        mapping[key], name, _line(mapping, key)):
                     _refuse(source, f"section '{name}' must contain a mapping "
                                     "'ros__parameters'")
                 count += 1
@@ -154,12 +184,17 @@ def sections(document, source: str = "<text>") -> dict[str, dict[str, Any]]:
             problem = name_problem(namespace)
             if problem:
                 _refuse(source, f"section '{namespace}': {problem}")
-            found.setdefault(namespace, {}).update(
-                _section_parameters(source, namespace, mapping[key]))
+            if namespace in lines:
+                # Nested and joined (``ns: {node: ...}`` and ``ns/node:``): rcl merges
+                # them; one file gives a section once (a later file may overlay it).
+                _refuse(source, f"section '{namespace}' written twice (lines "
+                                f"{lines[namespace]} and {where}); write it once")
+            lines[namespace] = where
+            found[namespace] = _section_parameters(source, namespace, mapping[key])
             count += 1
         return count
 
-    walk(document, "")
+    walk(document, "", None)
     return found
 
 

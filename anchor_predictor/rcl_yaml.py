@@ -94,13 +94,36 @@ class _RclTyping:
     def construct_mapping(self, node, deep=False):
         if not isinstance(node, yaml.MappingNode):
             return super().construct_mapping(node, deep)
-        mapping = {}
+        mapping = KeyLines()
         for key_node, value_node in node.value:
             if not isinstance(key_node, yaml.ScalarNode):
                 raise yaml.constructor.ConstructorError(
                     None, None, "a key must be a name", key_node.start_mark)
-            mapping[key_node.value] = self.construct_object(value_node, deep=deep)
+            key, line = key_node.value, key_node.start_mark.line + 1
+            if key in mapping.lines:
+                # rcl would merge the two (its parser adds values as it meets them), a
+                # YAML mapping keeps one of them: refused, so no reader differs.
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"'{key}' written twice (lines {mapping.lines[key]} and "
+                    f"{line}); write it once", key_node.start_mark)
+            mapping.lines[key] = line
+            mapping[key] = self.construct_object(value_node, deep=deep)
         return mapping
+
+
+class KeyLines(dict):
+    """A mapping read from YAML, with the 1-based line of each key (``lines``)."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.lines: dict[str, int] = {}
+
+
+# A document read here may be written back (anchor-calibrate's --out): dumped as a mapping.
+for _name in ("SafeDumper", "Dumper", "CSafeDumper", "CDumper"):
+    _dumper = getattr(yaml, _name, None)
+    if _dumper is not None:
+        _dumper.add_representer(KeyLines, yaml.representer.SafeRepresenter.represent_dict)
 
 
 class _RclLoader(_RclTyping, yaml.SafeLoader):
