@@ -259,19 +259,49 @@ def read_parameter_file(path: str | Path, full_name: str = NODE_FULL_NAME) -> di
     return parameters_from_yaml_text(read_text(path), str(path), full_name)
 
 
+def as_paths(paths: str | Path | Iterable[str | Path]) -> list[Path]:
+    """Return one path or several as a list of paths (``--params-file`` given N times)."""
+    if isinstance(paths, (str, Path)):
+        return [Path(paths)]
+    return [Path(p) for p in paths]
+
+
+def read_parameter_files(paths: str | Path | Iterable[str | Path],
+                         full_name: str = NODE_FULL_NAME) -> dict[str, Any]:
+    """
+    Return the flat parameters several params files give the node, merged as rcl does.
+
+    The overlay rule of the node's ``--params-file`` given N times: the sections of all
+    files in the order their names first appear, a later file's values replacing an
+    earlier one's (``merge_sections``). Each file must have a section for the node (a
+    file that gives it nothing is a mistake, not an overlay). Not yet validated.
+    """
+    files = []
+    for path in as_paths(paths):
+        found = document_sections(read_text(path), str(path))
+        if not any(section_matches(name, full_name) for name in found):
+            listed = ", ".join(f"'{n}'" for n in found) or "none"
+            _refuse(str(path), f"no section for node '{full_name}' (sections: {listed}; "
+                               "'/**' applies to every node)")
+        files.append(found)
+    return node_parameters(merge_sections(files), full_name)
+
+
 def model_values(flat: Mapping[str, Any]) -> dict[str, Any]:
     """Drop the node's own settings from a flat params mapping, keep model inputs."""
     return {k: v for k, v in flat.items() if not k.startswith(ROS_ONLY_PREFIXES)}
 
 
-def load_parameters(path: str | Path) -> Parameters:
+def load_parameters(path: str | Path | Iterable[str | Path]) -> Parameters:
     """
     Read a ROS 2 parameter YAML file into a validated :class:`Parameters`.
 
     Parameters
     ----------
-    path : str or Path
-        A ROS 2 parameter file: sections (``/**``, ``anchor_predictor``,
+    path : str or Path, or several of them
+        A ROS 2 parameter file (several: overlaid in order, a later file winning, as
+        the node merges its ``--params-file`` arguments; :func:`read_parameter_files`):
+        sections (``/**``, ``anchor_predictor``,
         ``/**/anchor_predictor``, ...) with ``ros__parameters:`` holding the dotted
         names of :data:`SCHEMA` (SI units, e.g. ``anchor.mass`` in kg), read as the
         node ``/anchor_predictor`` receives them. The node's own ``node.*``, ``plan.*``,
@@ -290,7 +320,7 @@ def load_parameters(path: str | Path) -> Parameters:
         and bad values.
 
     """
-    return make_parameters(model_values(read_parameter_file(path)))
+    return make_parameters(model_values(read_parameter_files(path)))
 
 
 def default_params_path() -> Path:
@@ -311,12 +341,24 @@ def default_params_path() -> Path:
 
 # -- the --params-file option of the tools ----------------------------------------------
 
-class OneParamsFile(argparse.Action):
-    """``--params-file`` given once: a second one is a usage error, not a silent swap."""
+class ParamsFiles(argparse.Action):
+    """
+    ``--params-file`` given once or more: the files overlay each other in order.
+
+    The node's rule (rcl merges its ``--params-file`` arguments so): a site profile
+    fragment from anchor-profile goes after the site's file, no merging by hand.
+    """
 
     def __call__(self, parser, namespace, values, option_string=None):
-        earlier = getattr(namespace, self.dest, None)
-        if earlier is not None:
-            parser.error(f"{option_string} given twice ({earlier} and {values}): a tool "
-                         "reads one parameter file; merge them into one")
-        setattr(namespace, self.dest, values)
+        earlier = getattr(namespace, self.dest, None) or []
+        setattr(namespace, self.dest, [*earlier, values])
+
+
+PARAMS_FILES_HELP = ("; give it again to overlay more files in order, a later one "
+                     "winning, as the node merges its --params-file arguments (e.g. "
+                     "a site file, then anchor-profile's fragment)")
+
+
+def shown(paths: Iterable[str | Path]) -> str:
+    """Return the files of a ``--params-file`` overlay as one text, in order."""
+    return " + ".join(str(p) for p in paths)

@@ -1,7 +1,7 @@
 # Copyright 2026 anchor_predictor developers
 # SPDX-License-Identifier: Apache-2.0
 """
-The tools' arguments: one ``--params-file`` only, and --help's exit statuses as returned.
+The tools' arguments: ``--params-file`` overlays, and --help's exit statuses as returned.
 
 Each tool's --help names, for each exit status, the outcomes that give it; every outcome
 below is brought about (in-process) and must return the status under which its help
@@ -142,14 +142,15 @@ def test_help_lists_each_exit_status_the_tool_returns(tool, files, capsys):
 
 
 @pytest.mark.parametrize("tool", sorted(PARAMS_FILE_TOOLS))
-def test_a_second_params_file_is_refused(tool, files, capsys):
+def test_a_second_params_file_overlays_the_first(tool, files, capsys):
+    # Was refused ("given twice"); now the node's overlay: the weak file holds the
+    # bundled one and more, so the bundled one under it changes nothing
+    # (test_params_overlay.py checks what each tool makes of a real overlay).
     args = filled(PARAMS_FILE_TOOLS[tool], files)
-    status, _, err = run(tool, ["--params-file", str(PARAMS_FILE), "--params-file",
-                                str(files["weak"])] + args, capsys)
-    assert status == 2
-    line = err.strip().splitlines()[-1]
-    assert line.endswith(f"error: --params-file given twice ({PARAMS_FILE} and "
-                         f"{files['weak']}): a tool reads one parameter file; merge them "
-                         "into one"), err
+    both = run(tool, ["--params-file", str(PARAMS_FILE), "--params-file",
+                      str(files["weak"])] + args, capsys)
+    weak = run(tool, ["--params-file", str(files["weak"])] + args, capsys)
+    assert both[0] == weak[0]
+    assert [out.replace(f"{PARAMS_FILE} + ", "") for out in both[1:]] == list(weak[1:])
     status, _, err = run(tool, ["--params-file", str(PARAMS_FILE)] + args, capsys)
     assert status == 0, err

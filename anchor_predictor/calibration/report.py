@@ -24,8 +24,9 @@ from typing import Sequence
 import numpy as np
 import yaml
 
-from anchor_predictor.parameter_files import (NODE_FULL_NAME, PARAMS_KEY, load_yaml, read_text,
-                                              section_matches, sections)
+from anchor_predictor.parameter_files import (NODE_FULL_NAME, PARAMS_KEY, as_paths,
+                                              document_sections, load_yaml, merge_sections,
+                                              read_text, section_matches, sections, shown)
 from anchor_predictor.physics.prediction.predictor import predictor
 from anchor_predictor.physics.schema import entries as schema
 from anchor_predictor.physics.schema.parameters import Parameters
@@ -91,10 +92,38 @@ def _merged_correlation(result: FitResult, site_names: list, site_corr: tuple,
     return [float(v) for v in corr.ravel()]
 
 
-def calibrated_document(site_file: str | Path, result: FitResult) -> dict:
-    """Return the site file's YAML document with the posterior and its uncertainty."""
-    document = load_yaml(read_text(site_file))
-    sections(document, str(site_file))   # refused as every tool refuses it
+def _nested(flat: dict) -> dict:
+    """Return dotted names as nested mappings ({'soil.density': 1} -> {soil: {density}})."""
+    tree: dict = {}
+    for name, value in flat.items():
+        *groups, leaf = name.split(".")
+        node = tree
+        for group in groups:
+            node = node.setdefault(group, {})
+        node[leaf] = value
+    return tree
+
+
+def merged_document(site_files: Sequence[str | Path]) -> dict:
+    """Return several params files merged into one document, sections in rcl's order."""
+    found = merge_sections(document_sections(read_text(p), str(p)) for p in site_files)
+    return {name: {PARAMS_KEY: _nested(flat)} for name, flat in found.items()}
+
+
+def calibrated_document(site_file: str | Path | Sequence[str | Path],
+                        result: FitResult) -> dict:
+    """
+    Return the site file's YAML document with the posterior and its uncertainty.
+
+    Several site files (a ``--params-file`` overlay) are first merged into one document
+    as rcl merges them, so that the calibrated file alone gives what they gave.
+    """
+    files = as_paths(site_file)
+    if len(files) == 1:
+        document = load_yaml(read_text(files[0]))
+        sections(document, str(files[0]))   # refused as every tool refuses it
+    else:
+        document = merged_document(files)
     # The last section that applies to the node: what is written there wins (a new one
     # when only nested sections apply).
     keys = [k for k in document if section_matches(k, NODE_FULL_NAME)
@@ -124,9 +153,10 @@ def calibrated_document(site_file: str | Path, result: FitResult) -> dict:
     return document
 
 
-def write_calibrated(site_file: str | Path, result: FitResult, out: str | Path) -> None:
+def write_calibrated(site_file: str | Path | Sequence[str | Path], result: FitResult,
+                     out: str | Path) -> None:
     """Write the calibrated site file (a ROS 2 parameter file the node reads)."""
-    header = ["# Calibrated by anchor-calibrate from " + str(site_file),
+    header = ["# Calibrated by anchor-calibrate from " + shown(as_paths(site_file)),
               "# fitted (posterior median +/- SD): " + ", ".join(
                   f"{n} = {result.estimate[n]:.6g} +/- {result.standard_error[n]:.2g}"
                   if result.identifiable[n] else f"{n} not identifiable (site value kept)"

@@ -39,7 +39,7 @@ from anchor_predictor.calibration.compare import (ModelFit, check_kinds, compare
                                                   model_kinds)
 from anchor_predictor.calibration.fit import MAX_RELATIVE_SE
 from anchor_predictor.calibration.noise import DEFAULT_MODEL_ERROR, DEFAULTS, UNITS
-from anchor_predictor.parameter_files import OneParamsFile, default_params_path
+from anchor_predictor.parameter_files import PARAMS_FILES_HELP, ParamsFiles, default_params_path
 from anchor_predictor.physics.schema.specs import ParameterError
 from anchor_predictor.tracking import load_config
 
@@ -65,8 +65,9 @@ def build_parser() -> argparse.ArgumentParser:
         "otherwise it is kept at the site value (warning) and the rest is refitted. "
         "Exit status 0 calibrated, 1 an output not written, 2 usage error or unusable "
         "input (parameter file, drops, table, fit).")
-    p.add_argument("--params-file", type=Path, default=None, action=OneParamsFile,
-                   help="site parameter file (ROS 2 YAML; default the bundled one)")
+    p.add_argument("--params-file", type=Path, default=None, action=ParamsFiles,
+                   help="site parameter file (ROS 2 YAML; default the bundled one)"
+                   + PARAMS_FILES_HELP + "; --out then writes them merged into one file")
     p.add_argument("--fit", nargs="+", required=True, metavar="NAME",
                    help="parameters to estimate")
     src = p.add_mutually_exclusive_group(required=True)
@@ -121,7 +122,7 @@ def _run(args) -> int:
         raise CalibrationError("--compare-plot: needs --compare-models")
     if args.compare_models:
         check_kinds(args.compare_models)
-    site_file = args.params_file or default_params_path()
+    site_file = args.params_file or [default_params_path()]
     params, settings, _ = load_config(args.params_file)
     model_error = args.model_error
     if model_error is None:

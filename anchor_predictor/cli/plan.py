@@ -24,7 +24,8 @@ from typing import Sequence
 
 from anchor_predictor.console import report_error, report_write_error
 from anchor_predictor.model import load_parameters, plan_drop
-from anchor_predictor.parameter_files import OneParamsFile, default_params_path
+from anchor_predictor.parameter_files import (PARAMS_FILES_HELP, ParamsFiles,
+                                              default_params_path, shown)
 from anchor_predictor.physics.anchor.embedment import embedment_record
 from anchor_predictor.physics.prediction.start import PredictionError
 from anchor_predictor.physics.schema.parameters import Parameters
@@ -43,8 +44,9 @@ def build_parser() -> argparse.ArgumentParser:
         epilog="Exit status 0 planned, 1 target not reachable from any height (or an "
                "output not written), 2 usage error or bad input (parameter file, target, "
                "confidence, a prediction that fails).")
-    parser.add_argument("--params-file", type=Path, metavar="FILE", action=OneParamsFile,
-                        help="ROS 2 parameter file (default: the bundled config/params.yaml)")
+    parser.add_argument("--params-file", type=Path, metavar="FILE", action=ParamsFiles,
+                        help="ROS 2 parameter file (default: the bundled config/params.yaml)"
+                        + PARAMS_FILES_HELP)
     parser.add_argument("--target-depth", type=float, required=True, metavar="D",
                         help="required final tip depth below the mudline, m (> 0)")
     parser.add_argument("--confidence", type=float, default=0.5, metavar="C",
@@ -179,8 +181,9 @@ def unreachable_line(plan: DropPlan) -> str:
 def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
-        params_path = args.params_file or default_params_path()
-        params = load_parameters(params_path)
+        params_files = args.params_file or [default_params_path()]
+        params_path = shown(params_files)
+        params = load_parameters(params_files)
         plan = plan_drop(params, args.target_depth, args.confidence, args.start_speed)
     except (ParameterError, PredictionError) as exc:
         report_error(PROG, exc)

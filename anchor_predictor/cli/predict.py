@@ -29,7 +29,8 @@ from anchor_predictor.cli.predict_report import (case_record, format_case, summa
                                                  write_csv)
 from anchor_predictor.console import report_error, report_write_error
 from anchor_predictor.model import load_parameters, predict
-from anchor_predictor.parameter_files import OneParamsFile, default_params_path
+from anchor_predictor.parameter_files import (PARAMS_FILES_HELP, ParamsFiles,
+                                              default_params_path, shown)
 from anchor_predictor.physics.prediction.predictor import Prediction
 from anchor_predictor.physics.prediction.start import PredictionError
 from anchor_predictor.physics.schema.entries import SCHEMA
@@ -104,6 +105,7 @@ examples:
   anchor-predict --drop-height 30 --json > drop30.json
   anchor-predict --params-file config/scenarios/figure4_tyro86.yaml \\
                  --drop-height 10 20 --speed 5 --csv tyro.csv
+  anchor-predict --params-file site.yaml --params-file profile.yaml --impact-speed 15
 
 exit status:
   0 success; 2 usage error, bad parameter file, refused start state or prediction failed
@@ -122,9 +124,10 @@ def build_parser() -> argparse.ArgumentParser:
             "2019, J. Fluid Mech. Rapids, plus a free fall through the water).", 86),
         epilog=EPILOG + "\n" + band_cli.EPILOG)
     parser.add_argument(
-        "--params-file", metavar="FILE", type=Path, default=None, action=OneParamsFile,
+        "--params-file", metavar="FILE", type=Path, default=None, action=ParamsFiles,
         help="ROS 2 parameter YAML file (format below); default: the bundled "
-             "config/params.yaml (the paper's Figure 3 anchor in Kaolin clay)")
+             "config/params.yaml (the paper's Figure 3 anchor in Kaolin clay)"
+             + PARAMS_FILES_HELP)
     start = parser.add_mutually_exclusive_group(required=True)
     start.add_argument(
         "--impact-speed", metavar="U0", type=float, nargs="+",
@@ -177,8 +180,9 @@ def main(argv: Sequence[str] | None = None) -> int:
                      "with --impact-speed the speed is the impact speed itself")
     kind, values = _case_value(args)
     try:
-        params_path = args.params_file or default_params_path()
-        params = load_parameters(params_path)
+        params_files = args.params_file or [default_params_path()]
+        params_path = shown(params_files)
+        params = load_parameters(params_files)
         if args.vary and not args.band:
             parser.error("--vary goes with --band")
         bands = None

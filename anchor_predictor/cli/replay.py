@@ -44,7 +44,7 @@ from typing import Sequence
 from anchor_predictor import bags
 from anchor_predictor.bags import BagError, BagReader, BagWriteError
 from anchor_predictor.console import report_error, report_write_error
-from anchor_predictor.parameter_files import OneParamsFile
+from anchor_predictor.parameter_files import PARAMS_FILES_HELP, ParamsFiles, shown
 from anchor_predictor.physics.schema.specs import ParameterError
 from anchor_predictor.replay import (OutputBag, ReplayError, parse_remaps, print_summary,
                                      replay, write_csv)
@@ -70,9 +70,10 @@ def build_parser() -> argparse.ArgumentParser:
                       help="storage of OUT (default: that of BAG)")
     mode.add_argument("--force", action="store_true",
                       help="replace OUT if it is an existing bag")
-    mode.add_argument("--params-file", type=Path, metavar="FILE", action=OneParamsFile,
+    mode.add_argument("--params-file", type=Path, metavar="FILE", action=ParamsFiles,
                       help="ROS 2 parameter file as the node reads it (default: the "
-                           "bundled config/params.yaml); node.* settings apply too")
+                           "bundled config/params.yaml); node.* settings apply too"
+                           + PARAMS_FILES_HELP)
     mode.add_argument("--csv", type=Path, metavar="PATH",
                       help="predictions against time (and measured "
                       "against predicted speed versus depth) as CSV")
@@ -123,6 +124,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.error("give --out OUT (and/or --csv, --plot), or --play")
     try:
         params, settings, params_path = load_config(args.params_file)
+        if args.params_file:
+            params_path = shown(args.params_file)
         storage = args.storage
         with contextlib.ExitStack() as stack:
             bag = args.bag

@@ -11,10 +11,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass, fields, replace
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any, Mapping, Sequence
 
-from anchor_predictor.parameter_files import (default_params_path, model_values,
-                                              read_parameter_file)
+from anchor_predictor.parameter_files import (as_paths, default_params_path, model_values,
+                                              read_parameter_file, read_parameter_files)
 from anchor_predictor.physics.schema.entries import SCHEMA, UNCERTAINTY_SCHEMA
 from anchor_predictor.physics.schema.parameters import Parameters, make_parameters
 from anchor_predictor.physics.schema.specs import ParameterError, ParameterSpec
@@ -177,26 +177,30 @@ def bundled_defaults() -> dict[str, Any]:
     return values
 
 
-def load_config(path: str | Path | None) -> tuple[Parameters, Settings, Path]:
+def load_config(path: str | Path | Sequence[str | Path] | None
+                ) -> tuple[Parameters, Settings, Path]:
     """
     Load the model parameters and node settings as the node starts with them.
 
-    The settings are ``node.*``; with ``--params-file path`` the bundled
-    ``config/params.yaml`` is overlaid with the file at ``path`` (if given). Also returns
+    The settings are ``node.*``; the bundled ``config/params.yaml`` (the node's declared
+    defaults) is overlaid with the file at ``path``, or the files, merged as rcl merges
+    the node's ``--params-file`` arguments (:func:`read_parameter_files`). Also returns
     the last file read. Raises ParameterError (one line).
     """
     flat: dict = {}
+    given = [] if path is None else as_paths(path)
     sources = []
     try:
         sources.append(default_params_path())
     except ParameterError:
-        if path is None:
+        if not given:
             raise
-    if path is not None:
-        sources.append(Path(path))
     for source in sources:
         flat.update(read_parameter_file(source))
-    return make_parameters(model_values(flat)), Settings.from_values(flat), sources[-1]
+    if given:
+        flat.update(read_parameter_files(given))
+    last = (given or sources)[-1]
+    return make_parameters(model_values(flat)), Settings.from_values(flat), last
 
 
 assert {f.name for f in fields(Settings)} == {
