@@ -57,7 +57,7 @@ def triaxial_site(tmp_path):
 
 def test_intact_triaxial_results_by_default_remoulded_on_request(tmp_path, capsys):
     path = triaxial_site(tmp_path)
-    code, out, err = run(capsys, "--ags4", path, "--direct")
+    code, out, err = run(capsys, "--ags4", path, "--top", "carry", "--direct")
     assert code == 0, err
     flat = arrays(out)
     assert flat["soil.profile_depth"] == [0.0, 2.0, 4.0]
@@ -66,7 +66,7 @@ def test_intact_triaxial_results_by_default_remoulded_on_request(tmp_path, capsy
     assert "direct strength records, intact: TRIT (2)" in text
     assert "TRIT_DEVF / 2 1 (where TRIT_CU is empty)" in text
     assert "TRIG_COND UNDISTURBED 2" in text and "left out REMOULDED 1" in text
-    code, out, err = run(capsys, "--ags4", path, "--direct", "--remoulded")
+    code, out, err = run(capsys, "--ags4", path, "--top", "carry", "--direct", "--remoulded")
     assert code == 0, err
     assert arrays(out)["soil.profile_strength"] == [8000.0, 8000.0]
     assert "TRIG_COND REMOULDED 1" in header(out)
@@ -90,7 +90,7 @@ def test_lab_vane_and_effective_stress_triaxial_are_read_in_their_units(tmp_path
         "LVAN": (lvan, [sample("B1", 3, "5") + ["15", "6"]]),
         "TREG": (treg, [sample("B1", 5, "7") + ["CU", "UNDISTURBED"]]),
         "TRET": (tret, [sample("B1", 5, "7") + ["1", ">40"]])})
-    code, out, err = run(capsys, "--ags4", path, "--direct")
+    code, out, err = run(capsys, "--ags4", path, "--top", "carry", "--direct")
     assert code == 0, err
     flat = arrays(out)
     assert flat["soil.profile_depth"] == [0.0, 1.0, 3.0, 5.0]
@@ -100,7 +100,7 @@ def test_lab_vane_and_effective_stress_triaxial_are_read_in_their_units(tmp_path
                  "LVAN at B1: 1 records; LVAN_VNPK 1 (kN/m2)",
                  "TRET at B1: 1 records; TRET_CU 1 (kPa); 1 given as a bound"):
         assert used in text, text
-    code, out, err = run(capsys, "--ags4", path, "--direct", "--remoulded")
+    code, out, err = run(capsys, "--ags4", path, "--top", "carry", "--direct", "--remoulded")
     assert code == 0, err
     assert arrays(out)["soil.profile_strength"] == [4000.0, 4000.0, 6000.0]
     assert "IVAN_IVAR 1 (MN/m2)" in header(out) and "LVAN_VNRM 1 (kN/m2)" in header(out)
@@ -135,7 +135,8 @@ def split_site(tmp_path):
      [30000.0, 30000.0, 40000.0], "TRIT at B1: 2 records"),
 ])
 def test_groups_tested_at_different_locations(tmp_path, capsys, args, depth, strength, said):
-    code, out, err = run(capsys, "--ags4", split_site(tmp_path), "--direct", *args)
+    code, out, err = run(capsys, "--ags4", split_site(tmp_path), "--top", "carry", "--direct",
+                         *args)
     assert code == 0, err
     flat = arrays(out)
     assert flat["soil.profile_depth"] == depth and flat["soil.profile_strength"] == strength

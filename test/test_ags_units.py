@@ -29,7 +29,7 @@ def simple_cpt(tmp_path, unit, scale, name="s.ags"):
                                         ("kPa", 1e3), ("kN/m^2", 1e3), ("Pa", 1e6)])
 def test_the_unit_row_gives_the_unit_of_the_cone_resistance(tmp_path, capsys, unit, scale):
     path = simple_cpt(tmp_path, unit, scale)
-    code, out, err = run(capsys, "--ags4", path, "--nkt", 10, "--density", 1600)
+    code, out, err = run(capsys, "--ags4", path, "--top", "carry", "--nkt", 10, "--density", 1600)
     assert code == 0, err
     flat = arrays(out)
     assert flat["soil.profile_depth"] == [0.0, 1.0, 2.0, 3.0]
@@ -59,7 +59,7 @@ def test_u2_in_kn_m2_in_the_pore_pressure_correction(tmp_path, capsys):
     path = write(tmp_path / "u2.ags", {"LOCA": (LOC, [["L1"]]),
                                        "SCPG": scpg([["L1", "CPT01", "0.75"]]),
                                        "SCPT": (scpt("MN/m2", "kN/m2"), rows)})
-    code, out, err = run(capsys, "--ags4", path, "--nkt", 10, "--density", 1600)
+    code, out, err = run(capsys, "--ags4", path, "--top", "carry", "--nkt", 10, "--density", 1600)
     assert code == 0, err
     assert arrays(out)["soil.profile_strength"] == [33430.4, 33430.4]
     assert "q_c + (1 - a) u2 1 (SCPT_RES, SCPT_PWP2 in kN/m2, a = SCPG_CAR 0.75)" \
@@ -93,7 +93,7 @@ def two_pushes(tmp_path):
 
 def test_empty_qt_cells_fall_back_per_record_and_say_how_many(tmp_path, capsys):
     path = two_pushes(tmp_path)
-    code, out, err = run(capsys, "--ags4", path, "--nkt", 10, "--density", 1600,
+    code, out, err = run(capsys, "--ags4", path, "--top", "carry", "--nkt", 10, "--density", 1600,
                          "--location", "L1")
     assert code == 0, err
     flat = arrays(out)
@@ -107,7 +107,7 @@ def test_empty_qt_cells_fall_back_per_record_and_say_how_many(tmp_path, capsys):
 
 def test_tests_gaps_and_clipped_depths_are_named(tmp_path, capsys):
     path = two_pushes(tmp_path)
-    code, out, err = run(capsys, "--ags4", path, "--nkt", 10, "--density", 1600,
+    code, out, err = run(capsys, "--ags4", path, "--top", "carry", "--nkt", 10, "--density", 1600,
                          "--location", "L1")
     assert code == 0, err
     text = header(out)
@@ -119,10 +119,10 @@ def test_tests_gaps_and_clipped_depths_are_named(tmp_path, capsys):
 
 def test_several_locations_need_a_choice_and_the_choice_is_named(tmp_path, capsys):
     path = two_pushes(tmp_path)
-    code, out, err = run(capsys, "--ags4", path, "--nkt", 10, "--density", 1600)
+    code, out, err = run(capsys, "--ags4", path, "--top", "carry", "--nkt", 10, "--density", 1600)
     assert code == 2 and "SCPT has several locations (L1, L2); choose one with --location" \
         in err
-    code, out, err = run(capsys, "--ags4", path, "--nkt", 10, "--density", 1600,
+    code, out, err = run(capsys, "--ags4", path, "--top", "carry", "--nkt", 10, "--density", 1600,
                          "--location", "L2")
     assert code == 0, err
     assert "location L2" in header(out) and "tests used (1): CPT01 1.00-2.00 m (2)" \
@@ -136,16 +136,18 @@ def test_a_sand_warns_not_clay(tmp_path, capsys):
             ["L1", "CPT01", "3.00", "", "", "31.0"]]
     path = write(tmp_path / "sand.ags", {"LOCA": (LOC, [["L1"]]),
                                          "SCPT": (scpt("MN/m2"), rows)})
-    code, out, err = run(capsys, "--ags4", path, "--nkt", 10, "--density", 1600)
+    code, out, err = run(capsys, "--ags4", path, "--top", "carry", "--nkt", 10, "--density", 1600)
     assert code == 0, err
-    warning = [line for line in err.splitlines() if "WARNING" in line]
+    # Not counted: --top's own WARNING (the data start at 1 m).
+    warning = [line for line in err.splitlines() if "WARNING" in line
+               and "not measured" not in line]
     assert len(warning) == 1
     assert "2 of 3 records have q_t > 10 MPa (up to 31 MPa at 3.00 m): not clay?" \
         in warning[0]
     assert "WARNING: 2 of 3 records have q_t > 10 MPa" in out
     clay = simple_cpt(tmp_path, "MPa", 1.0, "clay.ags")
-    code, out, err = run(capsys, "--ags4", clay, "--nkt", 10, "--density", 1600)
-    assert code == 0 and "WARNING" not in err + out
+    code, out, err = run(capsys, "--ags4", clay, "--top", "carry", "--nkt", 10, "--density", 1600)
+    assert code == 0 and "WARNING" not in (err + out).replace("WARNING: 0-1 m not measured", "")
 
 
 def test_a_long_trace_is_refused_pointing_to_max_points(tmp_path, capsys):
@@ -153,10 +155,10 @@ def test_a_long_trace_is_refused_pointing_to_max_points(tmp_path, capsys):
             for i in range(1200)]
     path = write(tmp_path / "long.ags", {"LOCA": (LOC, [["L1"]]),
                                          "SCPT": (scpt("MPa"), rows)})
-    code, out, err = run(capsys, "--ags4", path, "--nkt", 10, "--density", 1600)
+    code, out, err = run(capsys, "--ags4", path, "--top", "carry", "--nkt", 10, "--density", 1600)
     assert code == 2 and out == "" and len(err.splitlines()) == 1
     assert "1201 points, a profile holds at most 1000: simplify it with --max-points" in err
-    code, out, err = run(capsys, "--ags4", path, "--nkt", 10, "--density", 1600,
+    code, out, err = run(capsys, "--ags4", path, "--top", "carry", "--nkt", 10, "--density", 1600,
                          "--max-points", 50)
     assert code == 0 and len(arrays(out)["soil.profile_depth"]) <= 50
 

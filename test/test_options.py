@@ -225,21 +225,22 @@ def test_profile_location_picks_one_of_several(tmp_path):
     path = two_locations(tmp_path)
     strengths = {}
     for loc, q in (("CPT01", 0.2e6), ("CPT02", 0.4e6)):
-        proc = run_main(profile_cli.main, "anchor-profile", ["--ags4", path, "--nkt", 10,
-                                                             "--location", loc])
+        proc = run_main(profile_cli.main, "anchor-profile", ["--ags4", path, "--top", "carry",
+                                                             "--nkt", 10, "--location", loc])
         assert proc.returncode == 0, proc.stderr
         flat = soil_of(proc.stdout)
         # s_u = (q_t - rho g d) / N_kt, density 1600 kg/m3, at d = 1 m.
         strengths[loc] = flat["soil.profile_strength"][1]
         assert strengths[loc] == pytest.approx((q - 1600 * 9.81 * 1.0) / 10, abs=0.1)
-    proc = run_main(profile_cli.main, "anchor-profile", ["--ags4", path, "--nkt", 10])
+    proc = run_main(profile_cli.main, "anchor-profile", ["--ags4", path, "--top", "carry",
+                                                         "--nkt", 10])
     assert proc.returncode == 2 and "CPT01" in proc.stderr and "--location" in proc.stderr
 
 
 def test_profile_water_depth_adds_the_water_column_to_sigma_v0(tmp_path):
     """sigma_v0 gains rho_w g W (sea water 1025 kg/m3): s_u falls by that over N_kt."""
     path = two_locations(tmp_path)
-    args = ["--ags4", path, "--nkt", 10, "--location", "CPT02"]
+    args = ["--ags4", path, "--top", "carry", "--nkt", 10, "--location", "CPT02"]
     dry = soil_of(run_main(profile_cli.main, "anchor-profile", args).stdout)
     proc = run_main(profile_cli.main, "anchor-profile", args + ["--water-depth", 10])
     assert proc.returncode == 0, proc.stderr
@@ -253,7 +254,7 @@ def test_profile_tolerance_and_output_file(tmp_path):
     rows = [["CPT01", "1", f"{d:.2f}", f"{0.1 + 0.05 * d + 0.01 * math.sin(3 * d):.4f}"]
             for d in depth]
     path = write_ags4(tmp_path / "wavy.ags", rows, bden=False)
-    base = ["--ags4", path, "--nkt", 15, "--density", 1700]
+    base = ["--ags4", path, "--top", "carry", "--nkt", 15, "--density", 1700]
     out = tmp_path / "site_profile.yaml"
     coarse = run_main(profile_cli.main, "anchor-profile", base + ["--tolerance", 500,
                                                                   "--output", out])

@@ -80,7 +80,7 @@ def test_small_cpt_case_is_hand_checked(tmp_path):
     rows = [["CPT01", "1", f"{d:.2f}", f"{q:.4f}", "1.60"]
             for d, q in ((0.5, 0.112), (1.0, 0.122), (1.5, 0.132), (2.0, 0.142))]
     path = write_ags4(tmp_path / "site.ags", rows)
-    proc = run("--ags4", path, "--nkt", 15)
+    proc = run("--ags4", path, "--top", "carry", "--nkt", 15)
     assert proc.returncode == 0, proc.stderr
     flat = soil_of(proc.stdout)
     assert flat["soil.profile_depth"] == [0.0, 0.5, 1.0, 1.5, 2.0]
@@ -101,7 +101,7 @@ def test_dense_cpt_trace_is_simplified_within_the_stated_error(tmp_path):
     noisy = truth_qt + rng.normal(0, 0.002, depth.size)
     rows = [["CPT01", "1", f"{d:.2f}", f"{q:.4f}"] for d, q in zip(depth, noisy)]
     path = write_ags4(tmp_path / "dense.ags", rows, bden=False)
-    proc = run("--ags4", path, "--nkt", 14, "--density", 1700, "--max-points", 8)
+    proc = run("--ags4", path, "--top", "carry", "--nkt", 14, "--density", 1700, "--max-points", 8)
     assert proc.returncode == 0, proc.stderr
     flat = soil_of(proc.stdout)
     kept_d, kept_s = flat["soil.profile_depth"], flat["soil.profile_strength"]
@@ -189,7 +189,7 @@ def test_direct_strength_records_from_vane_and_triaxial(tmp_path):
                       [["CPT01", "6.00", "6.00", "24"], ["CPT01", "12.00", "12.00", "40"]]),
     }
     path = write_ags4(tmp_path / "lab.ags", [["CPT01", "1", "1.00", "0.1200", "1.60"]], extra)
-    proc = run("--ags4", path, "--direct")
+    proc = run("--ags4", path, "--top", "carry", "--direct")
     assert proc.returncode == 0, proc.stderr
     flat = soil_of(proc.stdout)
     assert flat["soil.profile_depth"] == [0.0, 1.0, 6.0, 12.0]

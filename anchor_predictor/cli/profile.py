@@ -18,6 +18,8 @@ input (one-line message), 1 when the output cannot be written.
 from __future__ import annotations
 
 import argparse
+import math
+import re
 import sys
 import textwrap
 from pathlib import Path
@@ -56,8 +58,9 @@ inputs:
                kN/m2, kPa, Pa; m; Mg/m3, t/m3, kg/m3); another unit is refused.
 
 output:
-  depths strictly increasing from 0 (the first record's values are carried up to the
-  mudline if it starts below it); s_u >= 0. With --max-points N the trace is simplified
+  depths strictly increasing from 0; data starting below the mudline are refused
+  unless --top says how to fill the unmeasured range (a WARNING, and the range in the
+  header); s_u >= 0. With --max-points N the trace is simplified
   to at most N points of a piecewise-linear profile through measured points (greedy
   top-down insertion of the worst-fitting point, Ramer-Douglas-Peucker style), stopping
   early once the deviation is within --tolerance; the header comment states the largest
@@ -109,6 +112,13 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--tolerance", metavar="PA", type=float, default=None,
                         help="with or without --max-points: stop simplifying once the "
                              "largest deviation is <= PA (Pa)")
+    parser.add_argument("--top", metavar="RULE", type=str, default=None,
+                        help="how to fill the unmeasured range above the first record when "
+                             "the data start below the mudline (refused without it): "
+                             "'carry' (the first record's s_u up to the mudline), S (s_u at "
+                             "the mudline, Pa, or with kPa: '2kPa'; linear to the first "
+                             "record) or K/m (s_u falling at K Pa/m from the first record "
+                             "up to the mudline, not below 0); always a WARNING")
     parser.add_argument("-o", "--output", metavar="OUT", type=Path, default=None,
                         help="write the fragment to OUT (default: stdout)")
     return parser
@@ -137,8 +147,75 @@ def falling_end(depth, strength) -> str | None:
             "prediction resting there says beyond_profile")
 
 
-def profile_arrays(series: SiteSeries, max_points: int | None, tolerance: float | None):
-    """(depth, strength, density or None, max deviation in Pa, notes) of the profile."""
+_TOP = re.compile(r"\s*([0-9.eE+-]+)\s*(pa|kpa)?\s*\Z", re.IGNORECASE)
+_TOP_GRADIENT = re.compile(r"\s*([0-9.eE+-]+)\s*/\s*m\s*\Z", re.IGNORECASE)
+
+
+def top_rule(text: str) -> tuple[str, float | None]:
+    """
+    Return --top's rule: ('carry', None), ('value', s_u Pa) or ('gradient', Pa/m).
+
+    ValueError (its message) for any other text, a negative or a non-finite number.
+    """
+    if text.strip().lower() == "carry":
+        return "carry", None
+    for kind, pattern in (("value", _TOP), ("gradient", _TOP_GRADIENT)):
+        found = pattern.match(text)
+        if not found:
+            continue
+        try:
+            number = float(found.group(1))
+        except ValueError:
+            break
+        if kind == "value" and (found.group(2) or "").lower() == "kpa":
+            number *= 1e3
+        if math.isfinite(number) and number >= 0.0:
+            return kind, number
+        break
+    raise ValueError(f"--top = {text!r}: must be 'carry', a strength S >= 0 (Pa, or "
+                     "'2kPa') at the mudline or a gradient K/m >= 0 (Pa/m)")
+
+
+def fill_top(series: SiteSeries, depth, strength, density, top: str | None):
+    """
+    Return the profile from the mudline (rule P1), its note and its warning.
+
+    Data starting below the mudline are refused without ``top``; with it, a point at
+    0 m by the rule (density carried up), a WARNING naming the range and the rule.
+    """
+    if depth[0] <= 0.0:
+        if top is not None:
+            raise SiteDataError(f"--top {top}: the data are measured from the mudline (first "
+                                "record at 0 m): nothing to fill")
+        return depth, strength, density, [], []
+    span = f"0-{depth[0]:g} m"
+    if top is None:
+        raise SiteDataError(f"{series.source}: the data start at {depth[0]:g} m: {span} is "
+                            "unmeasured; say how to fill it with --top carry (the first "
+                            f"record's {strength[0]:.6g} Pa up to the mudline), --top S (Pa at "
+                            "the mudline) or --top K/m (Pa/m), or give data from 0 m")
+    kind, number = top_rule(top)
+    first = float(strength[0])
+    if kind == "carry":
+        mudline, how = first, (f"the first record's s_u {first:.6g} Pa carried up to the "
+                               "mudline")
+    elif kind == "value":
+        mudline, how = number, f"s_u {number:.6g} Pa at the mudline, linear to the first record"
+    else:
+        mudline = max(0.0, first - number * depth[0])
+        how = (f"s_u falling at {number:g} Pa/m from the first record ({mudline:.6g} Pa at "
+               "the mudline)")
+    text = (f"{span} not measured (the data start at {depth[0]:g} m): filled by --top {top}, "
+            f"{how}" + ("" if density is None else ", the first density carried up"))
+    depth = np.concatenate(([0.0], depth))
+    strength = np.concatenate(([mudline], strength))
+    density = None if density is None else np.concatenate((density[:1], density))
+    return depth, strength, density, [text], [text]
+
+
+def profile_arrays(series: SiteSeries, max_points: int | None, tolerance: float | None,
+                   top: str | None = None):
+    """(depth, strength, density or None, max deviation in Pa, notes, warnings) of it."""
     order = np.argsort(series.depth, kind="stable")
     depth, strength = series.depth[order], series.strength[order]
     density = None if series.density is None else series.density[order]
@@ -152,11 +229,9 @@ def profile_arrays(series: SiteSeries, max_points: int | None, tolerance: float 
         notes.append(f"{int((~keep).sum())} repeated depths dropped (first value kept)")
     depth, strength = depth[keep], strength[keep]
     density = None if density is None else density[keep]
-    if depth[0] > 0.0:
-        notes.append(f"the first record's values at {depth[0]:g} m carried up to the mudline")
-        depth = np.concatenate(([0.0], depth))
-        strength = np.concatenate((strength[:1], strength))
-        density = None if density is None else np.concatenate((density[:1], density))
+    depth, strength, density, filled, warnings = fill_top(series, depth, strength, density,
+                                                          top)
+    notes += filled
     result = simplify(depth, strength, max_points, tolerance)
     idx = result.indices
     if idx.size > PROFILE_MAX_POINTS:
@@ -167,7 +242,7 @@ def profile_arrays(series: SiteSeries, max_points: int | None, tolerance: float 
         notes.append(f"simplified from {depth.size} to {idx.size} points; largest deviation "
                      f"from the data {result.max_error:.4g} Pa")
     return (depth[idx], strength[idx], None if density is None else density[idx],
-            result.max_error, notes)
+            result.max_error, notes, warnings)
 
 
 def _flow(values, digits: int) -> str:
@@ -200,6 +275,11 @@ def fragment(series: SiteSeries, depth, strength, density, notes, warnings=()) -
 
 def _check_options(parser, args) -> None:
     """Refuse options that do nothing with the chosen input (parser.error exits 2)."""
+    if args.top is not None:
+        try:
+            top_rule(args.top)
+        except ValueError as exc:
+            parser.error(str(exc))
     if args.max_points is not None and args.max_points < 2:
         parser.error(f"--max-points = {args.max_points}: must be >= 2")
     if args.tolerance is not None and not args.tolerance >= 0.0:
@@ -233,9 +313,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     _check_options(parser, args)
     try:
         series = read_series(args)
-        depth, strength, density, _, notes = profile_arrays(
-            series, args.max_points, args.tolerance)
-        warnings = list(series.warnings)
+        depth, strength, density, _, notes, filled = profile_arrays(
+            series, args.max_points, args.tolerance, args.top)
+        warnings = list(series.warnings) + filled
         falling = falling_end(depth, strength)
         if falling:
             warnings.append(falling)
