@@ -31,7 +31,8 @@ import numpy as np
 from anchor_predictor.physics.schema.entries import PROFILE_MAX_POINTS, SPECS
 from anchor_predictor.physics.schema.rules import check_profile
 from anchor_predictor.physics.schema.specs import ParameterError
-from anchor_predictor.site.simplify import simplify
+from anchor_predictor.site.simplify import (INTEGRAL_TOLERANCE, INTEGRAL_WINDOW, simplify,
+                                            worst_by_range)
 from anchor_predictor.site.sources import (GROUPS, SiteDataError, SiteSeries, read_ags4_cpt,
                                            read_ags4_direct, read_csv)
 
@@ -119,6 +120,13 @@ def build_parser() -> argparse.ArgumentParser:
                              "the mudline, Pa, or with kPa: '2kPa'; linear to the first "
                              "record) or K/m (s_u falling at K Pa/m from the first record "
                              "up to the mudline, not below 0); always a WARNING")
+    parser.add_argument("--integral-tolerance", metavar="PCT", type=float,
+                        default=100 * INTEGRAL_TOLERANCE,
+                        help="with --max-points or --tolerance: the simplified profile's "
+                             "strength integral stays within PCT %% of the data's over every "
+                             "metre, points added until it does (default "
+                             f"{100 * INTEGRAL_TOLERANCE:g}; rule P2); too few --max-points "
+                             "for it is an error naming the points needed")
     parser.add_argument("-o", "--output", metavar="OUT", type=Path, default=None,
                         help="write the fragment to OUT (default: stdout)")
     return parser
@@ -214,7 +222,7 @@ def fill_top(series: SiteSeries, depth, strength, density, top: str | None):
 
 
 def profile_arrays(series: SiteSeries, max_points: int | None, tolerance: float | None,
-                   top: str | None = None):
+                   top: str | None = None, integral: float = INTEGRAL_TOLERANCE):
     """(depth, strength, density or None, max deviation in Pa, notes, warnings) of it."""
     order = np.argsort(series.depth, kind="stable")
     depth, strength = series.depth[order], series.strength[order]
@@ -232,15 +240,29 @@ def profile_arrays(series: SiteSeries, max_points: int | None, tolerance: float 
     depth, strength, density, filled, warnings = fill_top(series, depth, strength, density,
                                                           top)
     notes += filled
-    result = simplify(depth, strength, max_points, tolerance)
+    result = simplify(depth, strength, max_points, tolerance, integral)
+    if result.integral_error > integral:
+        needed = simplify(depth, strength, None, math.inf if tolerance is None else tolerance,
+                          integral).indices.size
+        raise SiteDataError(
+            f"{series.source}: --max-points {max_points} changes the strength integral by "
+            f"{100 * result.integral_error:.3g} % over {result.integral_at:g}-"
+            f"{result.integral_at + INTEGRAL_WINDOW:g} m, more than --integral-tolerance "
+            f"{100 * integral:g} % (rule P2): {needed} points hold it; give more points or a "
+            "larger --integral-tolerance")
     idx = result.indices
     if idx.size > PROFILE_MAX_POINTS:
         raise SiteDataError(f"{series.source}: {idx.size} points, a profile holds at most "
                             f"{PROFILE_MAX_POINTS}: simplify it with --max-points N "
                             f"(N <= {PROFILE_MAX_POINTS}) or --tolerance PA")
     if idx.size < depth.size:
+        ranges = ", ".join(f"{lo:g}-{hi:g} m {dev:.4g} Pa" for lo, hi, dev in
+                           worst_by_range(depth, strength, idx))
         notes.append(f"simplified from {depth.size} to {idx.size} points; largest deviation "
-                     f"from the data {result.max_error:.4g} Pa")
+                     f"from the data {result.max_error:.4g} Pa; per 10 m: {ranges}; strength "
+                     f"integral within {100 * result.integral_error:.3g} % over every "
+                     f"{INTEGRAL_WINDOW:g} m (worst at {result.integral_at:g} m; bound "
+                     f"{100 * integral:g} %, rule P2)")
     return (depth[idx], strength[idx], None if density is None else density[idx],
             result.max_error, notes, warnings)
 
@@ -280,6 +302,9 @@ def _check_options(parser, args) -> None:
             top_rule(args.top)
         except ValueError as exc:
             parser.error(str(exc))
+    if not (math.isfinite(args.integral_tolerance) and args.integral_tolerance > 0.0):
+        parser.error(f"--integral-tolerance = {args.integral_tolerance!r}: must be a number "
+                     "> 0 (%)")
     if args.max_points is not None and args.max_points < 2:
         parser.error(f"--max-points = {args.max_points}: must be >= 2")
     if args.tolerance is not None and not args.tolerance >= 0.0:
@@ -314,7 +339,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         series = read_series(args)
         depth, strength, density, _, notes, filled = profile_arrays(
-            series, args.max_points, args.tolerance, args.top)
+            series, args.max_points, args.tolerance, args.top,
+            args.integral_tolerance / 100.0)
         warnings = list(series.warnings) + filled
         falling = falling_end(depth, strength)
         if falling:
