@@ -37,6 +37,9 @@ from anchor_predictor.site.sources import (GROUPS, SiteDataError, SiteSeries, re
                                            read_ags4_direct, read_csv)
 
 PROG = "anchor-profile"
+# Depths are written to the nanometre: full precision for any unit (cm depths 0.2 mm
+# apart were one depth at 3 decimals), without the float noise of the unit conversion.
+DEPTH_DIGITS = 9
 
 EPILOG = """\
 inputs:
@@ -274,7 +277,7 @@ def _flow(values, digits: int) -> str:
 def fragment(series: SiteSeries, depth, strength, density, notes, warnings=()) -> str:
     """Return the YAML text, checked by the schema's own rules for the three arrays."""
     checked = {name: SPECS[name].validate([float(v) for v in values]) for name, values in
-               (("soil.profile_depth", np.round(depth, 3)),
+               (("soil.profile_depth", np.round(depth, DEPTH_DIGITS)),
                 ("soil.profile_strength", np.round(strength, 1)),
                 ("soil.profile_density", [] if density is None else np.round(density, 1)))}
     check_profile(SimpleNamespace(soil_profile_depth=checked["soil.profile_depth"],
@@ -287,7 +290,7 @@ def fragment(series: SiteSeries, depth, strength, density, notes, warnings=()) -
                                    break_long_words=False, break_on_hyphens=False)
     lines += ["# soil.mudline_strength and soil.strength_gradient are not used with a "
               "profile.", "/**:", "  ros__parameters:", "    soil:",
-              f"      profile_depth: {_flow(checked['soil.profile_depth'], 3)}  # m",
+              f"      profile_depth: {_flow(checked['soil.profile_depth'], DEPTH_DIGITS)}  # m",
               f"      profile_strength: {_flow(checked['soil.profile_strength'], 1)}  # Pa"]
     if density is not None:
         lines.append(f"      profile_density: "
