@@ -31,6 +31,7 @@ import numpy as np
 from anchor_predictor.physics.schema.entries import PROFILE_MAX_POINTS, SPECS
 from anchor_predictor.physics.schema.rules import check_profile
 from anchor_predictor.physics.schema.specs import ParameterError
+from anchor_predictor.site import units
 from anchor_predictor.site.simplify import (INTEGRAL_TOLERANCE, INTEGRAL_WINDOW, simplify,
                                             worst_by_range)
 from anchor_predictor.site.sources import (GROUPS, SiteDataError, SiteSeries, read_ags4_cpt,
@@ -104,8 +105,10 @@ def build_parser() -> argparse.ArgumentParser:
                              "REMOULDED triaxial specimens) instead of the intact ones")
     parser.add_argument("--group", metavar="G,...", default=None,
                         help=f"with --direct: only these groups ({', '.join(GROUPS)})")
-    parser.add_argument("--density", metavar="RHO", type=float, default=None,
-                        help="bulk density in kg/m3 for sigma_v0 where the file has none")
+    parser.add_argument("--density", metavar="RHO", type=str, default=None,
+                        help="bulk density for sigma_v0 where the file has none: kg/m3, or "
+                             "with its unit ('1.9Mg/m3', 't/m3', 'g/cm3', 'kN/m3'); "
+                             "1000 to 5000 kg/m3 (rule P3)")
     parser.add_argument("--location", metavar="ID", default=None,
                         help="AGS4 LOCA_ID to use when the file has several")
     parser.add_argument("--water-depth", metavar="W", type=float, default=None,
@@ -144,8 +147,8 @@ def read_series(args) -> SiteSeries:
     if args.nkt is None:
         raise SiteDataError("--nkt is required for CPT data (s_u = (q_t - sigma_v0) / N_kt);"
                             " or use --direct for the direct strength records")
-    return read_ags4_cpt(args.ags4, args.nkt, args.density, args.location,
-                         args.water_depth or 0.0)
+    return read_ags4_cpt(args.ags4, args.nkt, getattr(args, "density_kg_m3", None),
+                         args.location, args.water_depth or 0.0)
 
 
 def falling_end(depth, strength) -> str | None:
@@ -298,6 +301,46 @@ def fragment(series: SiteSeries, depth, strength, density, notes, warnings=()) -
     return "\n".join(lines) + "\n"
 
 
+# Rule P3: a saturated soil is denser than fresh water; the schema's soil.density bound
+# above (5000 kg/m^3).
+MIN_SOIL_DENSITY = 1000.0
+_QUANTITY = re.compile(r"\s*([^\sA-Za-z/]+)\s*([A-Za-z].*)?\Z")
+
+
+def density_option(text: str) -> float:
+    """
+    Return --density in kg/m^3 (a unit may follow the number), checked by rule P3.
+
+    ValueError (its message) for a value the schema's soil.density refuses, one below
+    MIN_SOIL_DENSITY (a bare 1.9 is the AGS unit Mg/m3 typed as kg/m3) or a unit not known.
+    """
+    found = _QUANTITY.match(text)
+    try:
+        number = float(found.group(1)) if found else math.nan
+    except ValueError:
+        number = math.nan
+    unit = (found.group(2) or "").strip() if found else ""
+    if unit:
+        try:
+            scale = (units.factor(unit, units.WEIGHT, "--density")
+                     if units.normal(unit) in units.WEIGHT
+                     else units.factor(unit, units.DENSITY, "--density"))
+        except ValueError as exc:
+            raise ValueError(f"{exc} (or kN/m3)") from None
+        number *= scale
+    try:
+        value = SPECS["soil.density"].validate(number)
+    except ParameterError as exc:
+        raise ValueError(f"--density {text}: {str(exc).split(': ', 1)[-1]}") from None
+    if value < MIN_SOIL_DENSITY:
+        hint = (f"; {number:g} looks like Mg/m3: write --density {number:g}Mg/m3 "
+                f"({number * 1e3:g} kg/m3)" if not unit and number < 10.0 else
+                "; in Mg/m3 write the unit (--density 1.9Mg/m3)" if not unit else "")
+        raise ValueError(f"--density {text}: {value:g} kg/m3 is lighter than water "
+                         f"(>= {MIN_SOIL_DENSITY:g} kg/m3 for a soil, rule P3){hint}")
+    return value
+
+
 def _check_options(parser, args) -> None:
     """Refuse options that do nothing with the chosen input (parser.error exits 2)."""
     if args.top is not None:
@@ -308,6 +351,15 @@ def _check_options(parser, args) -> None:
     if not (math.isfinite(args.integral_tolerance) and args.integral_tolerance > 0.0):
         parser.error(f"--integral-tolerance = {args.integral_tolerance!r}: must be a number "
                      "> 0 (%)")
+    if args.density is not None and args.csv is None:
+        try:
+            args.density_kg_m3 = density_option(args.density)
+        except ValueError as exc:
+            parser.error(str(exc))
+    if args.water_depth is not None and not (math.isfinite(args.water_depth)
+                                             and args.water_depth >= 0.0):
+        parser.error(f"--water-depth = {args.water_depth!r}: must be a finite number >= 0 (m "
+                     "of sea water above the mudline)")
     if args.max_points is not None and args.max_points < 2:
         parser.error(f"--max-points = {args.max_points}: must be >= 2")
     if args.tolerance is not None and not args.tolerance >= 0.0:
