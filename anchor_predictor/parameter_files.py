@@ -341,6 +341,17 @@ def default_params_path() -> Path:
 
 # -- the --params-file option of the tools ----------------------------------------------
 
+class OneParamsFile(argparse.Action):
+    """``--params-file`` given once (the demo: its simulator reads one file)."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        earlier = getattr(namespace, self.dest, None)
+        if earlier is not None:
+            parser.error(f"{option_string} given twice ({earlier} and {values}): the demo "
+                         "reads one parameter file")
+        setattr(namespace, self.dest, values)
+
+
 class ParamsFiles(argparse.Action):
     """
     ``--params-file`` given once or more: the files overlay each other in order.
