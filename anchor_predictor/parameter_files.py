@@ -19,7 +19,9 @@ files"):
 - the matching sections apply in the order their names first appear (over several files
   too), a later one replacing what an earlier one set;
 - plain values are typed as rcl types them: ``y``/``yes``/``on``/``true`` are booleans,
-  ``1e5`` and ``inf`` floats, ``08`` the float 8.0, ``1_000`` text; a list holds one type.
+  ``1e5`` and ``inf`` floats, ``08`` the float 8.0, ``1_000`` text; a list holds one type;
+- a key, a section or a parameter written twice in one file is refused with both lines
+  (rcl would merge the two, YAML keeps one: the readers would differ).
 
 The physics takes the result as a plain mapping (:func:`make_parameters`).
 """
@@ -108,9 +110,34 @@ def _check_list(source: str, name: str, value) -> None:
                         "every number with a decimal point)")
 
 
+def _line(mapping, key) -> int | None:
+    """Return the line of ``key`` in a mapping read by rcl_yaml (None if not known)."""
+    return getattr(mapping, "lines", {}).get(key)
+
+
+def _refuse_repeats(source: str, section: str, params: Mapping) -> None:
+    """Refuse one parameter given twice in a section (``soil.x`` and ``soil: {x}``)."""
+    seen: dict[str, int | None] = {}
+
+    def walk(mapping: Mapping, prefix: str) -> None:
+        for key, value in mapping.items():
+            name = prefix + str(key)
+            if isinstance(value, Mapping):
+                walk(value, name + ".")
+                continue
+            if name in seen:
+                _refuse(source, f"section '{section}': parameter '{name}' written twice "
+                                f"(lines {seen[name]} and {_line(mapping, key)}); write "
+                                "it once")
+            seen[name] = _line(mapping, key)
+
+    walk(params, "")
+
+
 def _section_parameters(source: str, section: str, params) -> dict[str, Any]:
     if not isinstance(params, Mapping):
         _refuse(source, f"section '{section}' must contain a mapping 'ros__parameters'")
+    _refuse_repeats(source, section, params)
     try:
         flat = flatten(params)
     except ParameterError as exc:
@@ -127,21 +154,24 @@ def sections(document, source: str = "<text>") -> dict[str, dict[str, Any]]:
 
     In the order rcl keeps them (first appearance). ParameterError (one line) for a
     document rcl refuses (not a mapping, a value above ``ros__parameters``, a key after
-    it, an invalid name, a list of mixed types) and for a name with no
-    ``ros__parameters`` below it, which rcl would take as nothing.
+    it, an invalid name, a list of mixed types), for a name with no
+    ``ros__parameters`` below it, which rcl would take as nothing, and for a key, a
+    section or a parameter written twice, which rcl would merge (both lines named).
     """
     if not isinstance(document, Mapping):
         _refuse(source, "expected a mapping of node names to 'ros__parameters'")
     found: dict[str, dict[str, Any]] = {}
+    lines: dict[str, int | None] = {}
 
-    def walk(mapping: Mapping, namespace: str) -> int:
+    def walk(mapping: Mapping, namespace: str, where: int | None) -> int:
         keys, count = list(mapping), 0
         for i, key in enumerate(keys):
             name = _join(namespace, str(key))
             if not str(key).startswith(PARAMS_KEY):
                 # rcl takes a name with nothing below it as no section at all; refused
                 # here as the typo it always is (``parameters:``).
-                if not isinstance(mapping[key], Mapping) or not walk(mapping[key], name):
+                if not isinstance(mapping[key], Mapping) or not walk(
+                        mapping[key], name, _line(mapping, key)):
                     _refuse(source, f"section '{name}' must contain a mapping "
                                     "'ros__parameters'")
                 count += 1
@@ -154,12 +184,17 @@ def sections(document, source: str = "<text>") -> dict[str, dict[str, Any]]:
             problem = name_problem(namespace)
             if problem:
                 _refuse(source, f"section '{namespace}': {problem}")
-            found.setdefault(namespace, {}).update(
-                _section_parameters(source, namespace, mapping[key]))
+            if namespace in lines:
+                # Nested and joined (``ns: {node: ...}`` and ``ns/node:``): rcl merges
+                # them; one file gives a section once (a later file may overlay it).
+                _refuse(source, f"section '{namespace}' written twice (lines "
+                                f"{lines[namespace]} and {where}); write it once")
+            lines[namespace] = where
+            found[namespace] = _section_parameters(source, namespace, mapping[key])
             count += 1
         return count
 
-    walk(document, "")
+    walk(document, "", None)
     return found
 
 
@@ -224,19 +259,49 @@ def read_parameter_file(path: str | Path, full_name: str = NODE_FULL_NAME) -> di
     return parameters_from_yaml_text(read_text(path), str(path), full_name)
 
 
+def as_paths(paths: str | Path | Iterable[str | Path]) -> list[Path]:
+    """Return one path or several as a list of paths (``--params-file`` given N times)."""
+    if isinstance(paths, (str, Path)):
+        return [Path(paths)]
+    return [Path(p) for p in paths]
+
+
+def read_parameter_files(paths: str | Path | Iterable[str | Path],
+                         full_name: str = NODE_FULL_NAME) -> dict[str, Any]:
+    """
+    Return the flat parameters several params files give the node, merged as rcl does.
+
+    The overlay rule of the node's ``--params-file`` given N times: the sections of all
+    files in the order their names first appear, a later file's values replacing an
+    earlier one's (``merge_sections``). Each file must have a section for the node (a
+    file that gives it nothing is a mistake, not an overlay). Not yet validated.
+    """
+    files = []
+    for path in as_paths(paths):
+        found = document_sections(read_text(path), str(path))
+        if not any(section_matches(name, full_name) for name in found):
+            listed = ", ".join(f"'{n}'" for n in found) or "none"
+            _refuse(str(path), f"no section for node '{full_name}' (sections: {listed}; "
+                               "'/**' applies to every node)")
+        files.append(found)
+    return node_parameters(merge_sections(files), full_name)
+
+
 def model_values(flat: Mapping[str, Any]) -> dict[str, Any]:
     """Drop the node's own settings from a flat params mapping, keep model inputs."""
     return {k: v for k, v in flat.items() if not k.startswith(ROS_ONLY_PREFIXES)}
 
 
-def load_parameters(path: str | Path) -> Parameters:
+def load_parameters(path: str | Path | Iterable[str | Path]) -> Parameters:
     """
     Read a ROS 2 parameter YAML file into a validated :class:`Parameters`.
 
     Parameters
     ----------
-    path : str or Path
-        A ROS 2 parameter file: sections (``/**``, ``anchor_predictor``,
+    path : str or Path, or several of them
+        A ROS 2 parameter file (several: overlaid in order, a later file winning, as
+        the node merges its ``--params-file`` arguments; :func:`read_parameter_files`):
+        sections (``/**``, ``anchor_predictor``,
         ``/**/anchor_predictor``, ...) with ``ros__parameters:`` holding the dotted
         names of :data:`SCHEMA` (SI units, e.g. ``anchor.mass`` in kg), read as the
         node ``/anchor_predictor`` receives them. The node's own ``node.*``, ``plan.*``,
@@ -255,7 +320,7 @@ def load_parameters(path: str | Path) -> Parameters:
         and bad values.
 
     """
-    return make_parameters(model_values(read_parameter_file(path)))
+    return make_parameters(model_values(read_parameter_files(path)))
 
 
 def default_params_path() -> Path:
@@ -277,11 +342,34 @@ def default_params_path() -> Path:
 # -- the --params-file option of the tools ----------------------------------------------
 
 class OneParamsFile(argparse.Action):
-    """``--params-file`` given once: a second one is a usage error, not a silent swap."""
+    """``--params-file`` given once (the demo: its simulator reads one file)."""
 
     def __call__(self, parser, namespace, values, option_string=None):
         earlier = getattr(namespace, self.dest, None)
         if earlier is not None:
-            parser.error(f"{option_string} given twice ({earlier} and {values}): a tool "
-                         "reads one parameter file; merge them into one")
+            parser.error(f"{option_string} given twice ({earlier} and {values}): the demo "
+                         "reads one parameter file")
         setattr(namespace, self.dest, values)
+
+
+class ParamsFiles(argparse.Action):
+    """
+    ``--params-file`` given once or more: the files overlay each other in order.
+
+    The node's rule (rcl merges its ``--params-file`` arguments so): a site profile
+    fragment from anchor-profile goes after the site's file, no merging by hand.
+    """
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        earlier = getattr(namespace, self.dest, None) or []
+        setattr(namespace, self.dest, [*earlier, values])
+
+
+PARAMS_FILES_HELP = ("; give it again to overlay more files in order, a later one "
+                     "winning, as the node merges its --params-file arguments (e.g. "
+                     "a site file, then anchor-profile's fragment)")
+
+
+def shown(paths: Iterable[str | Path]) -> str:
+    """Return the files of a ``--params-file`` overlay as one text, in order."""
+    return " + ".join(str(p) for p in paths)

@@ -115,7 +115,7 @@ def _table_rows(result: Prediction) -> list[int]:
     return sorted(rows)
 
 
-def summary_header(params: Parameters, params_path: Path) -> str:
+def summary_header(params: Parameters, params_path: str | Path) -> str:
     """Return the summary's head: the parameter file, the anchor, the clay and the model."""
     p = params
     if has_profile(p):

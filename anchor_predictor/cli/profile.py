@@ -18,6 +18,8 @@ input (one-line message), 1 when the output cannot be written.
 from __future__ import annotations
 
 import argparse
+import math
+import re
 import sys
 import textwrap
 from pathlib import Path
@@ -29,11 +31,16 @@ import numpy as np
 from anchor_predictor.physics.schema.entries import PROFILE_MAX_POINTS, SPECS
 from anchor_predictor.physics.schema.rules import check_profile
 from anchor_predictor.physics.schema.specs import ParameterError
-from anchor_predictor.site.simplify import simplify
+from anchor_predictor.site import units
+from anchor_predictor.site.simplify import (INTEGRAL_TOLERANCE, INTEGRAL_WINDOW, simplify,
+                                            worst_by_range)
 from anchor_predictor.site.sources import (GROUPS, SiteDataError, SiteSeries, read_ags4_cpt,
                                            read_ags4_direct, read_csv)
 
 PROG = "anchor-profile"
+# Depths are written to the nanometre: full precision for any unit (cm depths 0.2 mm
+# apart were one depth at 3 decimals), without the float noise of the unit conversion.
+DEPTH_DIGITS = 9
 
 EPILOG = """\
 inputs:
@@ -56,8 +63,9 @@ inputs:
                kN/m2, kPa, Pa; m; Mg/m3, t/m3, kg/m3); another unit is refused.
 
 output:
-  depths strictly increasing from 0 (the first record's values are carried up to the
-  mudline if it starts below it); s_u >= 0. With --max-points N the trace is simplified
+  depths strictly increasing from 0; data starting below the mudline are refused
+  unless --top says how to fill the unmeasured range (a WARNING, and the range in the
+  header); s_u >= 0. With --max-points N the trace is simplified
   to at most N points of a piecewise-linear profile through measured points (greedy
   top-down insertion of the worst-fitting point, Ramer-Douglas-Peucker style), stopping
   early once the deviation is within --tolerance; the header comment states the largest
@@ -97,8 +105,10 @@ def build_parser() -> argparse.ArgumentParser:
                              "REMOULDED triaxial specimens) instead of the intact ones")
     parser.add_argument("--group", metavar="G,...", default=None,
                         help=f"with --direct: only these groups ({', '.join(GROUPS)})")
-    parser.add_argument("--density", metavar="RHO", type=float, default=None,
-                        help="bulk density in kg/m3 for sigma_v0 where the file has none")
+    parser.add_argument("--density", metavar="RHO", type=str, default=None,
+                        help="bulk density for sigma_v0 where the file has none: kg/m3, or "
+                             "with its unit ('1.9Mg/m3', 't/m3', 'g/cm3', 'kN/m3'); "
+                             "1000 to 5000 kg/m3 (rule P3)")
     parser.add_argument("--location", metavar="ID", default=None,
                         help="AGS4 LOCA_ID to use when the file has several")
     parser.add_argument("--water-depth", metavar="W", type=float, default=None,
@@ -109,6 +119,20 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--tolerance", metavar="PA", type=float, default=None,
                         help="with or without --max-points: stop simplifying once the "
                              "largest deviation is <= PA (Pa)")
+    parser.add_argument("--top", metavar="RULE", type=str, default=None,
+                        help="how to fill the unmeasured range above the first record when "
+                             "the data start below the mudline (refused without it): "
+                             "'carry' (the first record's s_u up to the mudline), S (s_u at "
+                             "the mudline, Pa, or with kPa: '2kPa'; linear to the first "
+                             "record) or K/m (s_u falling at K Pa/m from the first record "
+                             "up to the mudline, not below 0); always a WARNING")
+    parser.add_argument("--integral-tolerance", metavar="PCT", type=float,
+                        default=100 * INTEGRAL_TOLERANCE,
+                        help="with --max-points or --tolerance: the simplified profile's "
+                             "strength integral stays within PCT %% of the data's over every "
+                             "metre, points added until it does (default "
+                             f"{100 * INTEGRAL_TOLERANCE:g}; rule P2); too few --max-points "
+                             "for it is an error naming the points needed")
     parser.add_argument("-o", "--output", metavar="OUT", type=Path, default=None,
                         help="write the fragment to OUT (default: stdout)")
     return parser
@@ -123,8 +147,8 @@ def read_series(args) -> SiteSeries:
     if args.nkt is None:
         raise SiteDataError("--nkt is required for CPT data (s_u = (q_t - sigma_v0) / N_kt);"
                             " or use --direct for the direct strength records")
-    return read_ags4_cpt(args.ags4, args.nkt, args.density, args.location,
-                         args.water_depth or 0.0)
+    return read_ags4_cpt(args.ags4, args.nkt, getattr(args, "density_kg_m3", None),
+                         args.location, args.water_depth or 0.0)
 
 
 def falling_end(depth, strength) -> str | None:
@@ -137,8 +161,76 @@ def falling_end(depth, strength) -> str | None:
             "prediction resting there says beyond_profile")
 
 
-def profile_arrays(series: SiteSeries, max_points: int | None, tolerance: float | None):
-    """(depth, strength, density or None, max deviation in Pa, notes) of the profile."""
+_TOP = re.compile(r"\s*([0-9.eE+-]+)\s*(pa|kpa)?\s*\Z", re.IGNORECASE)
+_TOP_GRADIENT = re.compile(r"\s*([0-9.eE+-]+)\s*/\s*m\s*\Z", re.IGNORECASE)
+
+
+def top_rule(text: str) -> tuple[str, float | None]:
+    """
+    Return --top's rule: ('carry', None), ('value', s_u Pa) or ('gradient', Pa/m).
+
+    ValueError (its message) for any other text, a negative or a non-finite number.
+    """
+    if text.strip().lower() == "carry":
+        return "carry", None
+    for kind, pattern in (("value", _TOP), ("gradient", _TOP_GRADIENT)):
+        found = pattern.match(text)
+        if not found:
+            continue
+        try:
+            number = float(found.group(1))
+        except ValueError:
+            break
+        if kind == "value" and (found.group(2) or "").lower() == "kpa":
+            number *= 1e3
+        if math.isfinite(number) and number >= 0.0:
+            return kind, number
+        break
+    raise ValueError(f"--top = {text!r}: must be 'carry', a strength S >= 0 (Pa, or "
+                     "'2kPa') at the mudline or a gradient K/m >= 0 (Pa/m)")
+
+
+def fill_top(series: SiteSeries, depth, strength, density, top: str | None):
+    """
+    Return the profile from the mudline (rule P1), its note and its warning.
+
+    Data starting below the mudline are refused without ``top``; with it, a point at
+    0 m by the rule (density carried up), a WARNING naming the range and the rule.
+    """
+    if depth[0] <= 0.0:
+        if top is not None:
+            raise SiteDataError(f"--top {top}: the data are measured from the mudline (first "
+                                "record at 0 m): nothing to fill")
+        return depth, strength, density, [], []
+    span = f"0-{depth[0]:g} m"
+    if top is None:
+        raise SiteDataError(f"{series.source}: the data start at {depth[0]:g} m: {span} is "
+                            "unmeasured; say how to fill it with --top carry (the first "
+                            f"record's {strength[0]:.6g} Pa up to the mudline), --top S (Pa at "
+                            "the mudline) or --top K/m (Pa/m), or give data from 0 m")
+    kind, number = top_rule(top)
+    first = float(strength[0])
+    if kind == "carry":
+        mudline, how = first, (f"the first record's s_u {first:.6g} Pa carried up to the "
+                               "mudline")
+    elif kind == "value":
+        assert number is not None  # top_rule gives a number with every rule but carry
+        mudline, how = number, f"s_u {number:.6g} Pa at the mudline, linear to the first record"
+    else:
+        mudline = max(0.0, first - number * depth[0])
+        how = (f"s_u falling at {number:g} Pa/m from the first record ({mudline:.6g} Pa at "
+               "the mudline)")
+    text = (f"{span} not measured (the data start at {depth[0]:g} m): filled by --top {top}, "
+            f"{how}" + ("" if density is None else ", the first density carried up"))
+    depth = np.concatenate(([0.0], depth))
+    strength = np.concatenate(([mudline], strength))
+    density = None if density is None else np.concatenate((density[:1], density))
+    return depth, strength, density, [text], [text]
+
+
+def profile_arrays(series: SiteSeries, max_points: int | None, tolerance: float | None,
+                   top: str | None = None, integral: float = INTEGRAL_TOLERANCE):
+    """(depth, strength, density or None, max deviation in Pa, notes, warnings) of it."""
     order = np.argsort(series.depth, kind="stable")
     depth, strength = series.depth[order], series.strength[order]
     density = None if series.density is None else series.density[order]
@@ -152,22 +244,34 @@ def profile_arrays(series: SiteSeries, max_points: int | None, tolerance: float 
         notes.append(f"{int((~keep).sum())} repeated depths dropped (first value kept)")
     depth, strength = depth[keep], strength[keep]
     density = None if density is None else density[keep]
-    if depth[0] > 0.0:
-        notes.append(f"the first record's values at {depth[0]:g} m carried up to the mudline")
-        depth = np.concatenate(([0.0], depth))
-        strength = np.concatenate((strength[:1], strength))
-        density = None if density is None else np.concatenate((density[:1], density))
-    result = simplify(depth, strength, max_points, tolerance)
+    depth, strength, density, filled, warnings = fill_top(series, depth, strength, density,
+                                                          top)
+    notes += filled
+    result = simplify(depth, strength, max_points, tolerance, integral)
+    if result.integral_error > integral:
+        needed = simplify(depth, strength, None, math.inf if tolerance is None else tolerance,
+                          integral).indices.size
+        raise SiteDataError(
+            f"{series.source}: --max-points {max_points} changes the strength integral by "
+            f"{100 * result.integral_error:.3g} % over {result.integral_at:g}-"
+            f"{result.integral_at + INTEGRAL_WINDOW:g} m, more than --integral-tolerance "
+            f"{100 * integral:g} % (rule P2): {needed} points hold it; give more points or a "
+            "larger --integral-tolerance")
     idx = result.indices
     if idx.size > PROFILE_MAX_POINTS:
         raise SiteDataError(f"{series.source}: {idx.size} points, a profile holds at most "
                             f"{PROFILE_MAX_POINTS}: simplify it with --max-points N "
                             f"(N <= {PROFILE_MAX_POINTS}) or --tolerance PA")
     if idx.size < depth.size:
+        ranges = ", ".join(f"{lo:g}-{hi:g} m {dev:.4g} Pa" for lo, hi, dev in
+                           worst_by_range(depth, strength, idx))
         notes.append(f"simplified from {depth.size} to {idx.size} points; largest deviation "
-                     f"from the data {result.max_error:.4g} Pa")
+                     f"from the data {result.max_error:.4g} Pa; per 10 m: {ranges}; strength "
+                     f"integral within {100 * result.integral_error:.3g} % over every "
+                     f"{INTEGRAL_WINDOW:g} m (worst at {result.integral_at:g} m; bound "
+                     f"{100 * integral:g} %, rule P2)")
     return (depth[idx], strength[idx], None if density is None else density[idx],
-            result.max_error, notes)
+            result.max_error, notes, warnings)
 
 
 def _flow(values, digits: int) -> str:
@@ -177,7 +281,7 @@ def _flow(values, digits: int) -> str:
 def fragment(series: SiteSeries, depth, strength, density, notes, warnings=()) -> str:
     """Return the YAML text, checked by the schema's own rules for the three arrays."""
     checked = {name: SPECS[name].validate([float(v) for v in values]) for name, values in
-               (("soil.profile_depth", np.round(depth, 3)),
+               (("soil.profile_depth", np.round(depth, DEPTH_DIGITS)),
                 ("soil.profile_strength", np.round(strength, 1)),
                 ("soil.profile_density", [] if density is None else np.round(density, 1)))}
     # check_profile reads only the three arrays: a namespace of them stands in for the
@@ -193,7 +297,7 @@ def fragment(series: SiteSeries, depth, strength, density, notes, warnings=()) -
                                    break_long_words=False, break_on_hyphens=False)
     lines += ["# soil.mudline_strength and soil.strength_gradient are not used with a "
               "profile.", "/**:", "  ros__parameters:", "    soil:",
-              f"      profile_depth: {_flow(checked['soil.profile_depth'], 3)}  # m",
+              f"      profile_depth: {_flow(checked['soil.profile_depth'], DEPTH_DIGITS)}  # m",
               f"      profile_strength: {_flow(checked['soil.profile_strength'], 1)}  # Pa"]
     if density is not None:
         lines.append(f"      profile_density: "
@@ -201,8 +305,66 @@ def fragment(series: SiteSeries, depth, strength, density, notes, warnings=()) -
     return "\n".join(lines) + "\n"
 
 
+# Rule P3: a saturated soil is denser than fresh water; the schema's soil.density bound
+# above (5000 kg/m^3).
+MIN_SOIL_DENSITY = 1000.0
+_QUANTITY = re.compile(r"\s*([^\sA-Za-z/]+)\s*([A-Za-z].*)?\Z")
+
+
+def density_option(text: str) -> float:
+    """
+    Return --density in kg/m^3 (a unit may follow the number), checked by rule P3.
+
+    ValueError (its message) for a value the schema's soil.density refuses, one below
+    MIN_SOIL_DENSITY (a bare 1.9 is the AGS unit Mg/m3 typed as kg/m3) or a unit not known.
+    """
+    found = _QUANTITY.match(text)
+    try:
+        number = float(found.group(1)) if found else math.nan
+    except ValueError:
+        number = math.nan
+    unit = (found.group(2) or "").strip() if found else ""
+    if unit:
+        try:
+            scale = (units.factor(unit, units.WEIGHT, "--density")
+                     if units.normal(unit) in units.WEIGHT
+                     else units.factor(unit, units.DENSITY, "--density"))
+        except ValueError as exc:
+            raise ValueError(f"{exc} (or kN/m3)") from None
+        number *= scale
+    try:
+        value = SPECS["soil.density"].validate(number)
+    except ParameterError as exc:
+        raise ValueError(f"--density {text}: {str(exc).split(': ', 1)[-1]}") from None
+    assert isinstance(value, float)  # what a number entry's spec returns
+    if value < MIN_SOIL_DENSITY:
+        hint = (f"; {number:g} looks like Mg/m3: write --density {number:g}Mg/m3 "
+                f"({number * 1e3:g} kg/m3)" if not unit and number < 10.0 else
+                "; in Mg/m3 write the unit (--density 1.9Mg/m3)" if not unit else "")
+        raise ValueError(f"--density {text}: {value:g} kg/m3 is lighter than water "
+                         f"(>= {MIN_SOIL_DENSITY:g} kg/m3 for a soil, rule P3){hint}")
+    return value
+
+
 def _check_options(parser, args) -> None:
     """Refuse options that do nothing with the chosen input (parser.error exits 2)."""
+    if args.top is not None:
+        try:
+            top_rule(args.top)
+        except ValueError as exc:
+            parser.error(str(exc))
+    if not (math.isfinite(args.integral_tolerance) and args.integral_tolerance > 0.0):
+        parser.error(f"--integral-tolerance = {args.integral_tolerance!r}: must be a number "
+                     "> 0 (%)")
+    if args.density is not None and args.csv is None:
+        try:
+            args.density_kg_m3 = density_option(args.density)
+        except ValueError as exc:
+            parser.error(str(exc))
+    if args.water_depth is not None and not (math.isfinite(args.water_depth)
+                                             and args.water_depth >= 0.0):
+        parser.error(f"--water-depth = {args.water_depth!r}: must be a finite number >= 0 (m "
+                     "of sea water above the mudline)")
     if args.max_points is not None and args.max_points < 2:
         parser.error(f"--max-points = {args.max_points}: must be >= 2")
     if args.tolerance is not None and not args.tolerance >= 0.0:
@@ -236,9 +398,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     _check_options(parser, args)
     try:
         series = read_series(args)
-        depth, strength, density, _, notes = profile_arrays(
-            series, args.max_points, args.tolerance)
-        warnings = list(series.warnings)
+        depth, strength, density, _, notes, filled = profile_arrays(
+            series, args.max_points, args.tolerance, args.top,
+            args.integral_tolerance / 100.0)
+        warnings = list(series.warnings) + filled
         falling = falling_end(depth, strength)
         if falling:
             warnings.append(falling)

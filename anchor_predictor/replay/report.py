@@ -104,7 +104,7 @@ def _write_prediction(title: str, record: Record, run: ReplayRun, out: TextIO) -
                   "the strength there is extrapolated" + (f": {held}" if held else "") + "\n")
 
 
-def print_summary(run: ReplayRun, out: TextIO, params_path: Path) -> None:
+def print_summary(run: ReplayRun, out: TextIO, params_path: str | Path) -> None:
     read = ", ".join(f"{t} {n}" for t, n in run.inputs_read.items())
     duration = max(run.end_ns - run.start_ns, 0) / NS_PER_S
     out.write(f"{run.bag} ({run.storage}, {duration:.3f} s); parameters {params_path}\n")
