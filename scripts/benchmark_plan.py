@@ -12,24 +12,125 @@ ensemble cache cleared so that every plan builds its tables. Target: a plan with
 default samples under 2 s; reported as met or missed, it does not change the exit
 status (exit 1 only if a plan misses its target depth by more than 1 cm).
 
-    python scripts/benchmark_plan.py [--repeat N]
+Then one row per profile (issue 31, item 11: at most 10 s for a 90 % plan on every
+bundled and shared profile): every bundled parameter file (config/params.yaml and
+config/scenarios/*.yaml; the three usual varied parameters added where a file has no
+uncertainty.* block) and every profile ``anchor-profile`` makes of the shared AGS4 files
+(--ags-dir, default /work/shared/data/ags: the CPT files with N_kt 15, every location
+of the direct records), under the Figure 3 anchor of figure3_uncertain.yaml and under
+the finned DPA (finned_dpa.yaml with strength scale, adhesion and rate parameter varied,
+cov 0.3, 0.2, 0.3); each target (--targets, default 15 and 35 m) at 90 %, once, from
+cold tables. The row gives the plan's height (or "unreachable"), its evaluations, wall
+and CPU time; a D_q at the plan more than 5 mm off the target range is a miss (exit 1).
+
+    python scripts/benchmark_plan.py [--repeat N] [--profiles-only] [--targets D ...]
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
+import io
+import os
 import statistics
 import sys
+import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
 
 from anchor_predictor.model import load_parameters, plan_drop, predict, predict_band
+from anchor_predictor.parameter_files import read_parameter_file
+from anchor_predictor.physics.schema.parameters import Parameters
 from anchor_predictor.physics.studies import band
 
 REPO = Path(__file__).resolve().parent.parent
 TARGET_S = 2.0
+PROFILE_TARGET_S = 10.0
+AGS_DIR = Path("/work/shared/data/ags")
+THREE = {"uncertainty.parameters": ["soil.strength_scale", "soil.rate_parameter",
+                                    "soil.adhesion_factor"],
+         "uncertainty.cov": [0.25, 0.3, 0.2]}
+DPA = {"uncertainty.parameters": ["soil.strength_scale", "soil.adhesion_factor",
+                                  "soil.rate_parameter"],
+       "uncertainty.cov": [0.3, 0.2, 0.3]}
+# anchor-profile's options per shared file: the CPT with N_kt 15 (no density in the
+# files: 1800 kg/m3, simplified to 50 points), the direct records at each location.
+CPT = ["--nkt", "15", "--density", "1800", "--max-points", "50"]
+DIRECT = {"Hindley_Mill_Embankment_FRA01.ags": [f"WS{i:02d}" for i in range(1, 13)],
+          "Docklands_Light_Railway_Woolwich_Extension.ags": [
+              "IT301", "BH101", "BH102", "BH103", "BH107", "BH109", "BH110", "BH111",
+              "BH303"]}
+
+
+def shared_profiles(folder: Path) -> list[tuple[str, dict]]:
+    """Return (name, soil.profile_* entries) of every profile anchor-profile makes there."""
+    from anchor_predictor.cli import profile as profile_cli
+    runs = [(path.stem[:15], ["--ags4", str(path)] + CPT)
+            for path in sorted(folder.glob("N6016_*.ags"))]
+    runs += [(location, ["--ags4", str(folder / name), "--direct", "--location", location])
+             for name, locations in DIRECT.items() if (folder / name).is_file()
+             for location in locations]
+    profiles = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for name, args in runs:
+            out = Path(tmp) / f"{name}.yaml"
+            with contextlib.redirect_stderr(io.StringIO()):
+                status = profile_cli.main(args + ["-o", str(out)])
+            if status == 0:
+                profiles.append((name, read_parameter_file(out)))
+            else:
+                print(f"{name}: anchor-profile exit {status}, left out")
+    return profiles
+
+
+def profile_cases(folder: Path) -> list[tuple[str, Parameters]]:
+    """Return (label, parameters) of every bundled file and shared profile."""
+    cases = []
+    for path in [REPO / "config" / "params.yaml"] + sorted(
+            (REPO / "config" / "scenarios").glob("*.yaml")):
+        params = load_parameters(path)
+        if not params.uncertainty_parameters:
+            params = params.updated(THREE)
+        cases.append((path.name, params))
+    anchors = {"fig3": load_parameters(REPO / "config" / "scenarios" /
+                                       "figure3_uncertain.yaml"),
+               "dpa": load_parameters(REPO / "config" / "scenarios" /
+                                      "finned_dpa.yaml").updated(DPA)}
+    for name, fragment in shared_profiles(folder) if folder.is_dir() else ():
+        for anchor, params in anchors.items():
+            cases.append((f"{name} {anchor}", params.updated(fragment)))
+    return cases
+
+
+def profile_rows(folder: Path, targets) -> int:
+    """Print one row per profile and target; return 1 if a plan misses its target."""
+    print(f"90 % plans per profile (target <= {PROFILE_TARGET_S:g} s; load average "
+          f"{os.getloadavg()[0]:.1f}):")
+    status, worst = 0, 0.0
+    for label, params in profile_cases(folder):
+        for target in targets:
+            band.ensemble_for.cache_clear()
+            w, c = time.perf_counter(), time.process_time()
+            plan = plan_drop(params, target, 0.9)
+            wall, cpu = time.perf_counter() - w, time.process_time() - c
+            worst = max(worst, wall)
+            if plan.reachable:
+                what = f"H = {plan.drop_height:9.3f} m, D_q {plan.quantile_depth:.4f} m"
+                # The promise: at or below the target by no more than 5 mm.
+                miss = not (target <= plan.quantile_depth <= target + 0.005
+                            or plan.mudline_release_suffices)
+                status |= miss
+                what += " MISS" if miss else ""
+            else:
+                what = f"unreachable (deepest {plan.max_reachable_depth:.2f} m)"
+            print(f"  {label:34} {target:5g} m: {what}; {plan.evaluations:3d} evaluations, "
+                  f"wall {wall:6.2f} s, cpu {cpu:6.2f} s"
+                  f"{'' if wall <= PROFILE_TARGET_S else '  (over the target)'}", flush=True)
+    print(f"slowest plan: {worst:.2f} s wall ({'meets' if worst <= PROFILE_TARGET_S else 'misses'}"
+          f" the {PROFILE_TARGET_S:g} s target)")
+    return status
 
 
 def timed(call, repeat: int):
@@ -46,7 +147,13 @@ def timed(call, repeat: int):
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--profiles-only", action="store_true",
+                        help="only the rows per profile")
+    parser.add_argument("--targets", type=float, nargs="+", default=[15.0, 35.0])
+    parser.add_argument("--ags-dir", type=Path, default=AGS_DIR)
     args = parser.parse_args()
+    if args.profiles_only:
+        return profile_rows(args.ags_dir, args.targets)
     site = load_parameters(REPO / "config" / "params.yaml")
     uncertain = load_parameters(REPO / "config" / "scenarios" / "figure3_uncertain.yaml")
     status = 0
@@ -70,6 +177,7 @@ def main() -> int:
           f"{one_cpu:.3f} s; plan / band = {wall / one_wall:.1f}x; P10 there "
           f"{np.quantile(depths, 0.1):.4f} m (miss {miss * 100:.3f} cm)")
     status |= miss > 0.01
+    status |= profile_rows(args.ags_dir, args.targets)
     return int(status)
 
 

@@ -3,10 +3,12 @@
 """
 PNG of ``anchor-plan --plot``: the final tip depth against the release height.
 
-With a band, the P10-P90 range and the P50 of the final depth (curves from the Sobol
-prefix the planner brackets with, the planned point from the full ensemble), the
-(1 - confidence) quantile the plan solves for, the target and the planned height; without
-one, the deterministic curve. Depth is on a downward axis. Agg canvas, no display.
+With a band, the P10-P90 range and the P50 of the final depth, the (1 - confidence)
+quantile the plan solves for, the target and the planned height; without one, the
+deterministic curve. Every curve comes from the plan's own samples (the full ensemble,
+failed samples ranked deepest as in the plan), on a grid of heights that holds the
+planned one: the plan's point lies on its curve. Depth is on a downward axis. Agg
+canvas, no display.
 """
 
 from __future__ import annotations
@@ -20,7 +22,8 @@ from matplotlib.figure import Figure
 from anchor_predictor.physics.prediction.predictor import predict
 from anchor_predictor.physics.schema.parameters import Parameters
 from anchor_predictor.physics.studies.band import predict_band
-from anchor_predictor.physics.studies.planning import COARSE_SAMPLES, HEIGHT_TOLERANCE_M, DropPlan
+from anchor_predictor.physics.studies.planning import (HEIGHT_TOLERANCE_M, DropPlan,
+                                                       final_depth_quantile)
 
 DPI = 130
 GRID_POINTS = 31
@@ -34,7 +37,25 @@ def _heights(plan: DropPlan) -> np.ndarray:
         edge = HEIGHT_TOLERANCE_M     # the bisected boundary is this close
         low, top = ((last + edge, max(top, last + 10.0)) if first == 0.0
                     else (0.0, min(top, first - edge)))
-    return np.linspace(low, top, GRID_POINTS)
+    heights = np.linspace(low, top, GRID_POINTS)
+    if plan.reachable:
+        heights = np.union1d(heights, [plan.drop_height])
+    return heights
+
+
+def band_curves(params: Parameters, plan: DropPlan, heights) -> np.ndarray:
+    """
+    Return (4, len(heights)): P10, P50, P90 of the final depth and D_q (m) per height.
+
+    From ``predict_band`` on the full ensemble the plan searched, D_q by the plan's own
+    rule (``final_depth_quantile``).
+    """
+    rows = []
+    for h in heights:
+        band = predict_band(params, drop_height=float(h), speed=plan.start_speed)
+        rows.append((band.final_depth_p10, band.final_depth_p50, band.final_depth_p90,
+                     final_depth_quantile(band.final_depth, 1.0 - plan.confidence)))
+    return np.array(rows).T
 
 
 def write_plan_plot(path: str | Path, params: Parameters, plan: DropPlan) -> Path:
@@ -46,16 +67,7 @@ def write_plan_plot(path: str | Path, params: Parameters, plan: DropPlan) -> Pat
     FigureCanvasAgg(fig)
     ax = fig.add_subplot(1, 1, 1)
     if params.uncertainty_parameters:
-        coarse = params.updated({"uncertainty.samples": min(COARSE_SAMPLES,
-                                                            params.uncertainty_samples)})
-        q = 1.0 - plan.confidence
-        rows = []
-        for h in heights:
-            band = predict_band(coarse, drop_height=float(h), speed=plan.start_speed)
-            depths = band.final_depth[np.isfinite(band.final_depth)]
-            rows.append((band.final_depth_p10, band.final_depth_p50, band.final_depth_p90,
-                         np.quantile(depths, q)))
-        p10, p50, p90, pq = np.array(rows).T
+        p10, p50, p90, pq = band_curves(params, plan, heights)
         ax.fill_between(heights, p10, p90, color="tab:blue", alpha=0.2,
                         label="final depth P10-P90")
         ax.plot(heights, p50, color="tab:blue", label="final depth P50")

@@ -36,6 +36,9 @@ class SoilRun:
     time_to_rest: np.ndarray
     failed: np.ndarray
     points: tuple
+    # Stopped by ``watch`` (integrate_soil): the samples still moving then (ids) and their
+    # depths (m), lower bounds of their final depths (None: every sample ran to its end).
+    moving: tuple[np.ndarray, np.ndarray] | None = None
 
 
 @dataclass(frozen=True)
@@ -134,13 +137,22 @@ class _Active:
             self.wf = self.wf[:, keep]
 
 
+# How often (steps) ``watch`` looks at the run: often enough to stop soon after it may,
+# rarely enough that its sorting costs little beside the steps.
+WATCH_EVERY = 16
+
+
 def integrate_soil(tables: EnsembleTables, soil: SampleSoil, start: SoilStart,
-                   limits: Limits) -> SoilRun:
+                   limits: Limits, watch=None) -> SoilRun:
     """
     Integrate every sample from its start state to rest; see the module doc.
 
     A sample that exceeds a limit, stalls or turns non-finite is marked failed (its
-    final values are NaN).
+    final values are NaN). ``watch(final_depth, failed, ids, depths)``, called every
+    WATCH_EVERY steps with the samples still moving (ids, depths), may stop the run
+    early by returning True: the samples already done are exactly those of a full run
+    (each sample's steps are its own), the others are left NaN, not failed, and listed
+    in ``moving``.
     """
     n = len(start.depth)
     final_d, final_t = np.full(n, np.nan), np.full(n, np.nan)
@@ -172,6 +184,10 @@ def integrate_soil(tables: EnsembleTables, soil: SampleSoil, start: SoilStart,
         failed[act.ids[bad]] = True
         if done.any():
             act.keep(~done)
+        if watch is not None and steps % WATCH_EVERY == 0 and len(act.ids) \
+                and watch(final_d, failed, act.ids, act.y[0]):
+            points = tuple(np.concatenate(col) for col in zip(*rec))
+            return SoilRun(final_d, final_t, failed, points, (act.ids.copy(), act.y[0].copy()))
     points = tuple(np.concatenate(col) for col in zip(*rec))
     return SoilRun(final_d, final_t, failed, points)
 

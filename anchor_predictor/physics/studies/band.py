@@ -242,13 +242,14 @@ def ensemble_for(params: Parameters) -> Ensemble:
     return Ensemble(params)
 
 
-def run(ens: Ensemble, d0: float, u0: float, record=None):
+def run(ens: Ensemble, d0: float, u0: float, record=None, watch=None):
     """
     Run every row of the ensemble from one start state.
 
     Returns (final depth, time to rest, impact speed or None, soil run); the rows are the
     samples, then the tornado rows. The soil run records the step ends of the first
-    ``record`` samples only (all if None).
+    ``record`` samples only (all if None); ``watch`` may stop it early
+    (``vector.integrate_soil``).
     """
     count = len(ens.rate_parameter)
     impact = None
@@ -269,7 +270,7 @@ def run(ens: Ensemble, d0: float, u0: float, record=None):
         ensemble_integrator.SoilStart(d_soil, u_soil, t_imp),
         ensemble_integrator.Limits(RTOL_FINS if has_fins(ens.params) else RTOL, ATOL_DEPTH,
                                    atol_u, t_imp + MAX_TIME_S,
-                                   d_soil + MAX_DEPTH_M, record))
+                                   d_soil + MAX_DEPTH_M, record), watch)
     return soil.final_depth, soil.time_to_rest, impact, soil
 
 
@@ -331,13 +332,30 @@ def predict_band(params: Parameters, *, impact_speed: float | None = None,
     docs/model.md; the sampling and the ensemble integrator in docs/uncertainty.md.
 
     """
+    return _band(params, *start_state(impact_speed, drop_height, tip_depth, speed))
+
+
+def _band(params: Parameters, d0: float, u0: float, watch=None):
+    """Return predict_band's result from (d0, u0), or a SampleDepths if ``watch`` stops it."""
     start = time.perf_counter()
-    d0, u0 = start_state(impact_speed, drop_height, tip_depth, speed)
     ens = ensemble_for(params)
     n = ens.samples
     m = min(n, BAND_SAMPLES)
+    error = ens.model_error
+
+    def soil_watch(final_d, failed, ids, depths):
+        rows = ids < n
+        return watch(final_d[:n] + error, failed[:n], ids[rows],
+                     depths[rows] + error[ids[rows]])
+
     with np.errstate(over="ignore", invalid="ignore"):
-        final, t_rest, impact, soil = run(ens, d0, u0, record=m)
+        final, t_rest, impact, soil = run(ens, d0, u0, record=m,
+                                          watch=None if watch is None else soil_watch)
+    if soil.moving is not None:
+        moving, depth = soil.moving
+        rows = moving < n
+        return SampleDepths(final[:n] + error, soil.failed[:n].copy(), moving[rows],
+                            depth[rows] + error[moving[rows]])
     ok = ~soil.failed[:n]
     fd, tr = final[:n], t_rest[:n]
     fd_ok = fd[ok]
@@ -362,6 +380,37 @@ def predict_band(params: Parameters, *, impact_speed: float | None = None,
         nominal_final_depth=float(rows[-1]), tornado=tuple(tornado),
         beyond_limit=beyond("final_depth", p_d) + beyond("time_to_rest", p_t),
         compute_time=time.perf_counter() - start)
+
+
+@dataclass(frozen=True)
+class SampleDepths:
+    """
+    The band's final depths per sample (m, with the model error), maybe left unfinished.
+
+    ``final_depth`` is NaN where a sample failed (``failed``) or was still moving when a
+    watch stopped the run; those (``moving``) end at least ``moving_depth`` deep (their
+    depth then, with the model error) or do not come to rest.
+    """
+
+    final_depth: np.ndarray
+    failed: np.ndarray
+    moving: np.ndarray          # sample indices
+    moving_depth: np.ndarray    # m
+
+
+def band_or_depths(params: Parameters, *, drop_height: float, speed: float = 0.0,
+                   watch=None) -> BandPrediction | SampleDepths:
+    """
+    Return :func:`predict_band` from a release, or the samples' depths if ``watch`` stops it.
+
+    ``watch(final_depth, failed, moving, moving_depth)`` (arrays over the samples, as
+    :class:`SampleDepths`: the final depths with the model error, NaN where not done)
+    is called every few steps and may stop the run early by returning True; then the
+    result is a :class:`SampleDepths`, whose finished samples are exactly the band's.
+    A run it does not stop gives the band itself, bit for bit.
+    """
+    d0, u0 = start_state(None, drop_height, None, speed)
+    return _band(params, d0, u0, watch)
 
 
 def final_depths(params: Parameters, values: dict, *, impact_speed: float | None = None,

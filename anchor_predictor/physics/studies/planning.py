@@ -18,10 +18,13 @@ release reaches, D_q at the schema's height limit, is finite. A target beyond it
 be planned; near it each extra metre of height buys little, and the plan says how
 little (``depth_per_height``).
 
-Root finding: ``scipy.optimize.brentq`` on [0, MAX_HEIGHT_M]. With a band, the quantile
-of a Sobol prefix (``COARSE_SAMPLES`` points, the same sequence) brackets the root
-cheaply; the full ensemble then takes secant steps from there to within
-``DEPTH_TOLERANCE_M``, a small fraction of the band's sampling error.
+Root finding: ``scipy.optimize.brentq`` on [0, MAX_HEIGHT_M]. With a band, the plan is
+a height whose full-ensemble D_q lies from the target to ``DEPTH_TOLERANCE_M`` beyond
+it (a small fraction of the band's sampling error), found in sqrt(H) from guesses on a
+Sobol prefix (``COARSE_SAMPLES`` points, the same sequence) shifted by their offset
+from the full ensemble, then Illinois false-position steps on the full ensemble's
+bracket (:func:`_banded_root`). Each run of the samples stops once what the search
+needs of it is certain (:class:`_Watch`; docs/planning.md, "Root finding").
 Units: m, m/s.
 """
 
@@ -39,17 +42,28 @@ from anchor_predictor.physics.prediction.start import MAX_HEIGHT_M, MAX_SPEED_M_
 from anchor_predictor.physics.schema.numbers import finite_number
 from anchor_predictor.physics.schema.parameters import Parameters
 from anchor_predictor.physics.soil.profile import SoilProfile
-from anchor_predictor.physics.studies.band import BandPrediction, predict_band
-from anchor_predictor.physics.studies.percentiles import censored_quantile
+from anchor_predictor.physics.integrate.vector import WATCH_EVERY
+from anchor_predictor.physics.studies.band import BandPrediction, band_or_depths, predict_band
 
 # Stop when the planned height's quantile is this close to the target (m).
 DEPTH_TOLERANCE_M = 0.005
 HEIGHT_TOLERANCE_M = 1e-3
 # Sobol prefix that brackets the root before the full ensemble refines it.
 COARSE_SAMPLES = 512
-MAX_REFINEMENTS = 8
+# Full-ensemble evaluations of the root search at most (it ends at the bracket's upper
+# end); a bracket halves at least every third one (Illinois), so 1 mm is met far sooner.
+MAX_FULL_EVALUATIONS = 60
+# The first root guesses: the prefix's root shifted by its offset from the full ensemble
+# at the last height (cheap and close where the offset varies slowly with H).
+PREFIX_GUESSES = 2
+PREFIX_XTOL = 0.01      # sqrt(m): 2 sqrt(H) x 0.01 of height, 12 cm at 36 m
 # The full ensemble checks a mudline release only when the prefix is this close (m).
 MARGIN_M = 0.5
+# A run decided on the target's side stops once no more than this share of its samples
+# still moves, or after this many steps (_Watch): the bands of the bundled and shared
+# profiles take 16-100 steps, samples creeping at the rate law's threshold all 100,000.
+STRAGGLERS = 0.05
+STALL_STEPS = 512
 
 
 @dataclass(frozen=True)
@@ -110,71 +124,176 @@ def _argument(name: str, value, number_rule: str, within, range_rule: str) -> fl
     return number
 
 
+def _kth_quantile(known: np.ndarray, n: int, q: float) -> float:
+    """
+    Return the linear quantile ``q`` of ``n`` values of which ``known`` rest (m).
+
+    The other n - len(known) rank above them; NaN where the interpolation touches one.
+    percentiles.censored_quantile's formula on the same two order statistics (found by
+    partition, not a sort: the watch asks often).
+    """
+    pos = (n - 1) * q
+    lo, hi = math.floor(pos), math.ceil(pos)
+    if hi >= len(known):
+        return math.nan
+    part = np.partition(known, (lo, hi))
+    return float(part[lo] + (pos - lo) * (part[hi] - part[lo]))
+
+
+def final_depth_quantile(final_depth: np.ndarray, q: float) -> float:
+    """
+    Return D_q of a band's final depths (m, NaN where a sample failed): the plan's rule.
+
+    The failed samples rank deepest (censored); a quantile among them is beyond the
+    model's limit: MAX_DEPTH_M, deeper than any sample that rests (docs/planning.md).
+    PredictionError when no sample rests.
+    """
+    failed = ~np.isfinite(final_depth)
+    if failed.all():
+        raise PredictionError("no sample of the band comes to rest: no plan")
+    depth = _kth_quantile(final_depth[~failed], len(final_depth), q)
+    return float(MAX_DEPTH_M) if math.isnan(depth) else depth
+
+
+class _Watch:
+    """
+    Stops a run of the band's samples once what the search needs of D_q(H) is known.
+
+    Each sample still moving ends at least as deep as it is, or fails (ranked deepest):
+    D_q lies between the quantile with the moving samples where they are (``low``) and
+    with them failed (``high``). The run stops when the two are equal (D_q exact: the
+    samples at or below the quantile have all come to rest; unless not ``known_stops``:
+    a run of the full ensemble goes on to give the band, which the plan reports should
+    the search end at its height, for little more), or, with a ``target``,
+    when both lie on one side of it once no more than STRAGGLERS of the samples move or
+    the run has taken STALL_STEPS (samples creeping at the rate law's threshold speed
+    take the solver's every step: docs/planning.md, "Speed").
+    """
+
+    def __init__(self, n: int, q: float, target: float | None, known_stops: bool = True):
+        self.n, self.q, self.target = n, q, target
+        self.known_stops = known_stops
+        self.low = self.high = math.nan
+        self.calls = 0
+
+    def bounds(self, final_depth, failed, moving, moving_depth) -> tuple[float, float]:
+        """Return (low, high) of D_q (m), the limit standing in for beyond it."""
+        rested = final_depth[np.isfinite(final_depth)]
+        high = _kth_quantile(rested, self.n, self.q)
+        low = _kth_quantile(np.concatenate([rested, moving_depth]), self.n, self.q)
+        return (float(MAX_DEPTH_M) if math.isnan(low) else low,
+                float(MAX_DEPTH_M) if math.isnan(high) else high)
+
+    def __call__(self, final_depth, failed, moving, moving_depth) -> bool:
+        """Return True when the run may stop (see the class doc)."""
+        self.calls += 1
+        if not np.isfinite(final_depth).any():
+            return False        # one sample must rest: all failing is "no rest" (NaN)
+        self.low, self.high = self.bounds(final_depth, failed, moving, moving_depth)
+        stalled = self.calls * WATCH_EVERY >= STALL_STEPS
+        if self.low == self.high:
+            return self.known_stops or stalled
+        settled = len(moving) <= STRAGGLERS * self.n or stalled
+        return (self.target is not None and settled
+                and (self.high < self.target or self.low >= self.target))
+
+
 class _Quantile:
     """
     Quantile D_q(H) of the final depth from a release at H.
 
-    q = 1 - confidence; on the full ensemble or (``coarse``) on its Sobol prefix. Bands
-    are kept by height.
+    q = 1 - confidence; on the full ensemble or (``coarse``) on its Sobol prefix. With a
+    band, each height's samples run only until D_q is known or, with ``target``, its
+    side of the target is (:class:`_Watch`): then ``exact(height)`` is False and the
+    value a bound on that side. Values are kept by height.
     """
 
-    def __init__(self, params: Parameters, q: float, start_speed: float):
+    def __init__(self, params: Parameters, q: float, start_speed: float,
+                 target: float | None = None, progress=None):
         self.params, self.q, self.start_speed = params, q, start_speed
+        self.target, self.progress = target, progress
         self.evaluations = 0
         self.banded = bool(params.uncertainty_parameters)
         self.coarse_params = params.updated({"uncertainty.samples": min(
             COARSE_SAMPLES, params.uncertainty_samples)}) if self.banded else params
-        self._bands: dict[tuple[float, bool], BandPrediction] = {}
-        self._depths: dict[float, float] = {}
+        self._bands: dict[float, BandPrediction] = {}
+        self._depths: dict[tuple[float, bool], tuple[float, bool]] = {}
         self.failure = ""       # the last failed prediction's error
 
-    def band(self, height: float, coarse: bool = False) -> BandPrediction:
-        key = (height, coarse)
-        if key not in self._bands:
+    def band(self, height: float) -> BandPrediction:
+        """Return the full band from ``height`` (kept)."""
+        if height not in self._bands:
             self.evaluations += 1
-            self._bands[key] = predict_band(self.coarse_params if coarse else self.params,
-                                            drop_height=height, speed=self.start_speed)
-        return self._bands[key]
+            self._step("band", height)
+            self._bands[height] = predict_band(self.params, drop_height=height,
+                                               speed=self.start_speed)
+        return self._bands[height]
+
+    def _step(self, what: str, height: float) -> None:
+        if self.progress is not None:
+            self.progress(what, height, self.evaluations)
 
     def of_band(self, band: BandPrediction) -> float:
         """
         Return D_q of one band (m), its failed samples ranked deepest (censored).
 
         A quantile among the failed samples is beyond the model's limit: taken as
-        MAX_DEPTH_M, deeper than any sample that rests (docs/planning.md).
+        MAX_DEPTH_M, deeper than any sample that rests (docs/planning.md). The formula
+        of the search's runs (:func:`_kth_quantile`), so that both agree bit for bit.
         """
-        failed = ~np.isfinite(band.final_depth)
-        if failed.all():
-            raise PredictionError("no sample of the band comes to rest: no plan")
-        if not failed.any():
-            # numpy's interpolation, as before censoring: plans stay bit-identical.
-            return float(np.quantile(band.final_depth, self.q))
-        depth = censored_quantile(band.final_depth, failed, self.q)
-        return float(MAX_DEPTH_M) if math.isnan(depth) else depth
+        return final_depth_quantile(band.final_depth, self.q)
 
-    def __call__(self, height: float, coarse: bool = False) -> float:
-        """Return D_q(height) (m); NaN where the prediction fails (no rest)."""
-        if not self.banded:
-            # Deterministic: the prefix is the whole (coarse changes nothing), and the
-            # bracket's ends are asked for twice; each height is predicted once.
-            if height not in self._depths:
-                self.evaluations += 1
-                try:
-                    depth = predict(self.params, drop_height=height,
-                                    speed=self.start_speed).final_depth
-                except PredictionError as exc:
-                    depth, self.failure = math.nan, str(exc)
-                self._depths[height] = depth
-            return self._depths[height]
+    def exact(self, height: float, coarse: bool = False) -> bool:
+        """Return True if D_q(height) was computed exactly (not left as a bound)."""
+        low, high = self.bounds(height, coarse)
+        return low == high or math.isnan(low)
+
+    def bounds(self, height: float, coarse: bool = False) -> tuple[float, float]:
+        """Return (low, high) of D_q(height) as computed so far (equal: exact)."""
+        return self._depths[(height, coarse)]
+
+    def __call__(self, height: float, coarse: bool = False, exact: bool = False) -> float:
+        """
+        Return D_q(height) (m); NaN where the prediction fails (no rest).
+
+        Where a run stopped with D_q only known to lie on one side of the target, the
+        bound on that side; ``exact`` asks for the value itself.
+        """
+        key = (height, coarse)
+        if key not in self._depths or (exact and not self.exact(height, coarse)):
+            self._depths[key] = self._evaluate(height, coarse, exact)
+        low, high = self._depths[key]
+        return low if low == high or math.isnan(low) or high >= self.target else high
+
+    def _evaluate(self, height: float, coarse: bool, exact: bool) -> tuple[float, float]:
+        if not self.banded and (height, not coarse) in self._depths:
+            return self._depths[(height, not coarse)]   # the prefix is the whole
+        if height in self._bands and not coarse:
+            return (self.of_band(self._bands[height]),) * 2
+        self.evaluations += 1
+        self._step("coarse" if coarse else "full", height)
         try:
-            return self.of_band(self.band(height, coarse))
+            if not self.banded:
+                depth = predict(self.params, drop_height=height,
+                                speed=self.start_speed).final_depth
+                return depth, depth
+            params = self.coarse_params if coarse else self.params
+            watch = _Watch(params.uncertainty_samples, self.q,
+                           None if exact else self.target, known_stops=coarse)
+            run = band_or_depths(params, drop_height=height, speed=self.start_speed,
+                                 watch=watch)
+            if isinstance(run, BandPrediction):
+                if not coarse:      # the plan's band, should the search end here
+                    self._bands[height] = run
+                return (self.of_band(run),) * 2
+            return watch.low, watch.high    # stopped early (equal: D_q known)
         except PredictionError as exc:
             self.failure = str(exc)
-            return math.nan
+            return math.nan, math.nan
 
 
 def plan_drop(params: Parameters, target_depth: float, confidence: float = 0.5,
-              start_speed: float = 0.0) -> DropPlan:
+              start_speed: float = 0.0, progress=None) -> DropPlan:
     """
     Return the smallest release height that reaches ``target_depth`` with ``confidence``.
 
@@ -191,6 +310,10 @@ def plan_drop(params: Parameters, target_depth: float, confidence: float = 0.5,
         Probability of reaching at least the target, strictly between 0 and 1.
     start_speed : float
         Downward speed at release, m/s (0: released at rest).
+    progress : callable, optional
+        Called as ``progress(what, height, evaluations)`` before each evaluation of the
+        search (``what``: "coarse", "full" or "band"; height in m), e.g. to show that a
+        long plan is under way.
 
     Returns
     -------
@@ -214,30 +337,46 @@ def plan_drop(params: Parameters, target_depth: float, confidence: float = 0.5,
     u0 = _argument("start_speed", start_speed, "must be a finite number (m/s)",
                    lambda u: 0.0 <= u <= MAX_SPEED_M_S,
                    f" m/s: must be within [0, {MAX_SPEED_M_S:g}]")
-    quantile = _Quantile(params, 1.0 - c, u0)
+    quantile = _Quantile(params, 1.0 - c, u0, target, progress)
     terminal = WaterColumn.from_parameters(params).terminal_speed()
     lo, hi, no_rest = _resting_range(quantile)
     # The coarse quantile decides the bracket; the full one only where it matters.
     # D_q is monotone in H, rising below the terminal speed and falling above it
     # (a start faster than v_t slows down in the fall): the deepest is at one end.
-    coarse_lo, coarse_hi = quantile(lo, True), quantile(hi, True)
-    deep_at_lo = coarse_lo > coarse_hi
-    deepest = quantile(lo if deep_at_lo else hi)
+    deep_at_lo = _deeper(quantile, lo, hi)
+    deepest = quantile(lo if deep_at_lo else hi, exact=True)
     extra = {"no_rest_heights": no_rest, "varied": params.uncertainty_parameters}
     if deepest < target:
         return DropPlan(target, c, False, None, u0, None, None, None, None, None, deepest,
                         terminal, None, False, None, None, quantile.evaluations,
                         beyond_profile=_beyond_profile(params, deepest), **extra)
     at_lo = (deepest if deep_at_lo else
-             quantile(lo) if coarse_lo >= target - MARGIN_M else -math.inf)
+             quantile(lo) if quantile(lo, True) >= target - MARGIN_M else -math.inf)
     if at_lo >= target:
         height = lo
     elif not quantile.banded:
         height = brentq(lambda h: quantile(h) - target, lo, hi, xtol=HEIGHT_TOLERANCE_M)
     else:
-        height = _banded_root(quantile, target, lo, hi, coarse_hi, coarse_lo)
+        height = _banded_root(quantile, target, lo, hi, deepest)
+    mudline = height == 0.0 and (at_lo >= target or quantile(0.0) >= target)
     return _plan_at(quantile, params, target, c, u0, height, deepest, terminal,
-                    at_lo >= target and height == 0.0, hi, extra)
+                    mudline, hi, extra)
+
+
+def _deeper(quantile: _Quantile, lo: float, hi: float) -> bool:
+    """
+    Return True if D_q is deeper at ``lo`` than at ``hi`` (on the Sobol prefix).
+
+    From their bounds where the runs stopped early, the exact values only where the
+    bounds overlap.
+    """
+    for exact in (False, True):
+        (lo_low, lo_high), (hi_low, hi_high) = (quantile.bounds(lo, True),
+                                                quantile.bounds(hi, True))
+        if lo_high < hi_low or hi_high < lo_low or lo_low == lo_high == hi_low == hi_high:
+            return lo_low > hi_high
+        quantile(lo, True, exact=True), quantile(hi, True, exact=True)
+    return quantile(lo, True) > quantile(hi, True)
 
 
 def _resting_range(quantile: _Quantile) -> tuple[float, float, tuple | None]:
@@ -275,38 +414,95 @@ def _beyond_profile(params: Parameters, depth_m: float | None) -> bool:
     return bool(profile.tabulated and depth_m is not None and depth_m > profile.last_depth)
 
 
-def _banded_root(quantile: _Quantile, target: float, lo: float, hi: float,
-                 coarse_top: float, coarse_bottom: float) -> float:
-    """
-    Find H in [lo, hi] (m) with D_q(H) = target on the full ensemble.
+class _Found(Exception):
+    """The search met a height whose D_q is within the tolerance above the target."""
 
-    Bracketed on the Sobol prefix, then secant steps on the full ensemble (D_q is
-    smooth and monotone in H).
+    def __init__(self, height: float):
+        super().__init__(height)
+        self.height = height
+
+
+def _banded_root(quantile: _Quantile, target: float, lo: float, hi: float,
+                 deepest: float) -> float:
     """
-    if coarse_bottom >= target:
-        h0 = lo
-    elif coarse_top <= target:
-        h0 = hi
-    else:
-        h0 = brentq(lambda h: quantile(h, True) - target, lo, hi, xtol=0.25, rtol=1e-4)
-    g0 = quantile(h0) - target
-    if abs(g0) <= DEPTH_TOLERANCE_M:
-        return h0
-    # The secant's first slope: the coarse one, which the full one resembles.
-    dh = max(0.5, 0.01 * h0)
-    up = min(h0 + dh, hi)
-    slope = (quantile(up, True) - quantile(max(up - dh, lo), True)) / dh
-    for _ in range(MAX_REFINEMENTS):
-        lo, hi = (max(lo, h0), hi) if g0 < 0.0 else (lo, min(hi, h0))
-        h1 = h0 - g0 / slope if slope > 0.0 else 0.5 * (lo + hi)
-        if not lo < h1 < hi:
-            h1 = 0.5 * (lo + hi)
-        g1 = quantile(h1) - target
-        if abs(g1) <= DEPTH_TOLERANCE_M or hi - lo <= HEIGHT_TOLERANCE_M:
-            return h1
-        slope = (g1 - g0) / (h1 - h0) if h1 != h0 else 0.0
-        h0, g0 = h1, g1
-    return h0
+    Return the smallest H in [lo, hi] (m) whose full-ensemble D_q reaches ``target``.
+
+    D_q rises with H here (D_q(lo) < target <= D_q(hi) = ``deepest``). The plan is a
+    height with target <= D_q(H) <= target + DEPTH_TOLERANCE_M on the full ensemble
+    (D_q is monotone, so no lower height reaches the target by more than that), or the
+    upper end of a bracket narrower than HEIGHT_TOLERANCE_M (D_q may jump where a
+    sample at the quantile stops resting). The search runs in s = sqrt(H), where D_q
+    is nearly linear at small heights (the impact speed goes as sqrt(H)): a first guess
+    from the Sobol prefix, shifted by its offset from the full ensemble, then
+    false-position steps with the Illinois rule on the full ensemble's bracket.
+    """
+    tol = DEPTH_TOLERANCE_M
+    aim = target + 0.5 * tol
+
+    def g(h: float) -> float:
+        depth = quantile(h)
+        if target <= depth <= target + tol:
+            depth = quantile(h, exact=True)
+            if target <= depth <= target + tol:
+                raise _Found(h)
+        return depth - aim
+
+    if deepest <= target + tol:
+        return hi
+    a, b = lo, hi               # heights (m): D_q(a) < target <= D_q(b)
+    ga, gb = None, deepest - aim
+    try:
+        # The prefix's root, shifted by what the full ensemble adds at the last height.
+        offset = deepest - quantile(hi, True, exact=True)
+        kept = 0            # Illinois: the same end kept twice halves its weight
+        for n in range(MAX_FULL_EVALUATIONS):
+            if n < PREFIX_GUESSES:
+                h = _prefix_root(quantile, aim - offset, a, b)
+            else:
+                wa = ga if kept > -2 else 0.5 * ga
+                wb = gb if kept < 2 else 0.5 * gb
+                sa, sb = math.sqrt(a), math.sqrt(b)
+                h = (sa + (sb - sa) * wa / (wa - wb)) ** 2
+            if not a < h < b:
+                h = (0.5 * (math.sqrt(a) + math.sqrt(b))) ** 2
+            if not a < h < b:
+                break       # no float between them
+            gh = g(h)
+            if gh < 0.0:
+                a, ga, kept = h, gh, min(kept, 0) - 1
+            else:
+                b, gb, kept = h, gh, max(kept, 0) + 1
+            offset = quantile(h) - quantile(h, True)
+            if ga is None and n + 1 >= PREFIX_GUESSES:
+                # Not below the target yet: the prefix guesses went on too high.
+                ga = g(a)
+            if b - a <= HEIGHT_TOLERANCE_M:
+                break
+    except _Found as found:
+        return found.height
+    return b
+
+
+def _prefix_root(quantile: _Quantile, depth: float, lo: float, hi: float) -> float:
+    """
+    Return H in [lo, hi] (m) where the prefix's D_q is ``depth`` (an end if none).
+
+    A guess for the full ensemble, found in sqrt(H) (where D_q is nearer linear than in
+    H, levelling off at the top) to a few cm of height.
+    """
+    f_lo, f_hi = quantile(lo, True) - depth, quantile(hi, True) - depth
+    if f_lo >= 0.0:
+        return lo
+    if f_hi <= 0.0:
+        return hi
+    s_lo, s_hi = math.sqrt(lo), math.sqrt(hi)
+
+    def height(s: float) -> float:
+        return lo if s <= s_lo else hi if s >= s_hi else s * s
+
+    s = brentq(lambda s: quantile(height(s), True) - depth, s_lo, s_hi, xtol=PREFIX_XTOL,
+               rtol=1e-3)
+    return height(s)
 
 
 def _plan_at(quantile: _Quantile, params: Parameters, target: float, c: float, u0: float,
@@ -328,8 +524,8 @@ def _plan_at(quantile: _Quantile, params: Parameters, target: float, c: float, u
         d_here = quantile.of_band(band)
         p10, p50, p90 = band.final_depth_p10, band.final_depth_p50, band.final_depth_p90
         impact = band.impact_speed_p50
-        slope = (quantile(min(height + dh, hi), True)
-                 - quantile(height, True)) / dh
+        slope = (quantile(min(height + dh, hi), True, exact=True)
+                 - quantile(height, True, exact=True)) / dh
     return DropPlan(target, c, True, float(height), u0, impact, p10, p50, p90, d_here,
                     deepest, terminal, float(slope) if math.isfinite(slope) else None,
                     mudline, band, nominal, quantile.evaluations,

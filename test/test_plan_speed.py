@@ -1,0 +1,86 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+The plan does not wait for samples that creep (issue 31, item 11), counted in steps.
+
+On the finned DPA over a stiff crust on weaker clay (as anchor-profile makes of the
+Hindley Mill hand vanes at WS01), about a third of the samples released at the mudline
+creep at the rate law's threshold speed and take the ensemble solver's every step, 100,000
+(89 s for one run on the prefix before). The plan only needs to know that D_q there lies
+below the target: its runs stop once that is certain. No wall-clock assertion: the
+steps are counted. The samples a stopped run finished are the band's, bit for bit.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from anchor_predictor.model import load_parameters, plan_drop, predict_band
+from anchor_predictor.physics.integrate import dopri, vector
+from anchor_predictor.physics.studies import band as band_module
+from anchor_predictor.physics.studies import planning
+
+from .helpers import REPO
+
+CRUST = {"soil.profile_depth": [0.0, 1.7, 2.7],
+         "soil.profile_strength": [63000.0, 63000.0, 28000.0],
+         "uncertainty.parameters": ["soil.strength_scale", "soil.adhesion_factor",
+                                    "soil.rate_parameter"],
+         "uncertainty.cov": [0.3, 0.2, 0.3], "uncertainty.samples": 2048}
+
+
+@pytest.fixture(scope="module")
+def crust():
+    return load_parameters(REPO / "config" / "scenarios" / "finned_dpa.yaml").updated(CRUST)
+
+
+def counted(monkeypatch):
+    """Count the ensemble solver's steps (all runs) in ``steps[0]``."""
+    steps = [0]
+    stages = vector._stages
+
+    def counting(act):
+        steps[0] += 1
+        return stages(act)
+
+    monkeypatch.setattr(vector, "_stages", counting)
+    return steps
+
+
+def test_a_plan_over_creeping_samples_takes_few_steps(crust, monkeypatch):
+    steps = counted(monkeypatch)
+    plan = plan_drop(crust, 15.0, 0.9)
+    assert plan.reachable
+    assert steps[0] < dopri.MAX_STEPS / 10, steps[0]
+    at_plan = predict_band(crust, drop_height=plan.drop_height)
+    assert 15.0 <= np.quantile(at_plan.final_depth, 0.1) <= 15.0 + planning.DEPTH_TOLERANCE_M
+
+
+def test_a_stopped_run_keeps_the_bands_samples_and_bounds_its_quantile(crust):
+    """Stopped once a sample rests: the samples done are the band's, bit for bit."""
+    run = band_module.band_or_depths(crust, drop_height=40.0,
+                                     watch=lambda done, *_: np.isfinite(done).any())
+    assert isinstance(run, band_module.SampleDepths)
+    full = predict_band(crust, drop_height=40.0)
+    done = np.isfinite(run.final_depth)
+    assert 0 < done.sum() < len(done) == done.sum() + len(run.moving)
+    assert not done[run.moving].any()
+    np.testing.assert_array_equal(run.final_depth[done], full.final_depth[done])
+    assert (run.moving_depth <= full.final_depth[run.moving]).all()
+    # The watch's bounds hold the band's D_q, for every quantile.
+    for q in (0.1, 0.5, 0.9):
+        low, high = planning._Watch(len(done), q, None).bounds(
+            run.final_depth, run.failed, run.moving, run.moving_depth)
+        assert low <= planning.final_depth_quantile(full.final_depth, q) <= high
+
+
+def test_a_run_over_creeping_samples_stops_on_the_targets_side(crust):
+    """From the mudline a third creep: the run stops after STALL_STEPS, D_q bounded."""
+    prefix = crust.updated({"uncertainty.samples": 512})
+    watch = planning._Watch(512, 0.1, 15.0)
+    run = band_module.band_or_depths(prefix, drop_height=0.0, watch=watch)
+    assert isinstance(run, band_module.SampleDepths)
+    assert len(run.moving) > planning.STRAGGLERS * 512
+    assert watch.calls * vector.WATCH_EVERY == planning.STALL_STEPS
+    assert watch.low < watch.high < 15.0
