@@ -19,6 +19,8 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+import threading
+import time
 from pathlib import Path
 from typing import Sequence
 
@@ -59,6 +61,56 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 QUANTILES = ("p10", "p50", "p90")
+# A plan that takes longer than this (s) says on a terminal that it is under way.
+PROGRESS_AFTER_S = 1.0
+PROGRESS_EVERY_S = 0.5
+
+
+class Progress:
+    """
+    One status line on a terminal (stderr) while a plan takes longer than a second.
+
+    ``plan_drop`` calls it before each evaluation of its search; a thread of its own
+    rewrites the line every PROGRESS_EVERY_S from PROGRESS_AFTER_S on, so that one long
+    evaluation still shows the time running. Nothing when the stream is not a terminal
+    (a pipe or a file gets the plan only); the line is cleared at the end.
+    """
+
+    def __init__(self, stream):
+        self.stream, self.started = stream, time.monotonic()
+        self.latest = "starting"
+        self.shown = False
+        self._done = threading.Event()
+        self._thread = None
+        if getattr(stream, "isatty", lambda: False)():
+            self._thread = threading.Thread(target=self._show, daemon=True,
+                                            name="anchor-plan progress")
+            self._thread.start()
+
+    def __call__(self, what: str, height: float, evaluations: int) -> None:
+        """Record the search's step (``plan_drop``'s progress callback)."""
+        kind = {"coarse": "prefix", "full": "full ensemble", "band": "band"}.get(what, what)
+        self.latest = f"{evaluations + 1} evaluations, {kind} at H = {height:.2f} m"
+
+    def _show(self) -> None:
+        if self._done.wait(PROGRESS_AFTER_S):
+            return
+        while True:
+            elapsed = time.monotonic() - self.started
+            self.stream.write(f"\r{PROG}: planning ({elapsed:.0f} s): {self.latest}\033[K")
+            self.stream.flush()
+            self.shown = True
+            if self._done.wait(PROGRESS_EVERY_S):
+                return
+
+    def close(self) -> None:
+        """Stop the line and clear it."""
+        self._done.set()
+        if self._thread is not None:
+            self._thread.join()
+        if self.shown:
+            self.stream.write("\r\033[K")
+            self.stream.flush()
 
 
 def embedment_quantiles(plan: DropPlan, params: Parameters) -> dict:
@@ -181,7 +233,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         params_path = args.params_file or default_params_path()
         params = load_parameters(params_path)
-        plan = plan_drop(params, args.target_depth, args.confidence, args.start_speed)
+        progress = Progress(sys.stderr)
+        try:
+            plan = plan_drop(params, args.target_depth, args.confidence, args.start_speed,
+                             progress=progress)
+        finally:
+            progress.close()
     except (ParameterError, PredictionError) as exc:
         report_error(PROG, exc)
         return 2
