@@ -165,8 +165,10 @@ OPTIONAL_MEANING = {
     plan_outputs.RECOMMENDED_DROP_HEIGHT_TOPIC: ("created with the first plan "
                                                  "(`plan.target_depth` > 0): release "
                                                  "height of the tip above the mudline (m) "
-                                                 "for the plan; NaN when unreachable or "
-                                                 "the plan is switched off"),
+                                                 "for the plan; NaN when unreachable, "
+                                                 "the plan is switched off, and from a "
+                                                 "change of the inputs until their plan "
+                                                 "exists (docs/planning.md)"),
 }
 
 

@@ -9,11 +9,20 @@ the soil or the plan settings change, and published on the latched
 while the node is inactive, the current plan published again on activate). The point
 prediction never waits for it; a change while a plan is computed replaces the waiting
 one (one slot).
+
+Publication rule (issue 31, item 12): the topic never holds a number for other inputs
+than the current ones. A change of the inputs publishes NaN at once (the latched height
+was for the old ones); a finished plan is published when it is of the current inputs,
+and /diagnostics shows a plan's values only then (tracking.plan.plan_values), so that
+both agree. Deciding and publishing happen under one lock on both sides (the node's
+thread that asks, the worker's that delivers), so that a plan finishing as the inputs
+change cannot land after the NaN.
 """
 
 from __future__ import annotations
 
 import math
+import threading
 
 from std_msgs.msg import Float64
 
@@ -37,6 +46,8 @@ class PlanWorker(SlowWorker):
         self._pub = None
         self._asked: tuple | None = None      # (params, target, confidence) last offered
         self._seq = 0
+        self._lock = threading.Lock()         # _asked and what the topic holds, together
+        self._holds_number = False            # the topic holds a height (not NaN)
         self._start()
 
     def update(self, params, settings) -> bool:
@@ -47,23 +58,34 @@ class PlanWorker(SlowWorker):
         """
         target, confidence = settings.plan_target_depth, settings.plan_confidence
         key = (params, target, confidence)
-        if key == self._asked:
-            return False
-        self._asked = key
-        if target <= 0.0:
-            # Off: a recommendation already latched must not outlive its target.
-            if self._pub is not None:
-                self._pub.publish(Float64(data=math.nan))
-            return False
-        self._seq += 1
-        self.slot.offer(plan_outputs.PlanRequest(self._seq, params, target, confidence))
+        with self._lock:
+            if key == self._asked:
+                return False
+            self._asked = key
+            # Off, or new inputs: a recommendation already latched was for the old ones.
+            if self._pub is not None and (target <= 0.0 or self._holds_number):
+                self._publish(math.nan)
+            if target <= 0.0:
+                return False
+            self._seq += 1
+            self.slot.offer(plan_outputs.PlanRequest(self._seq, params, target, confidence))
         return True
+
+    def _publish(self, height: float) -> None:
+        """Publish ``height`` (m, NaN: none); with the lock held."""
+        self._publisher().publish(Float64(data=height))
+        self._holds_number = not math.isnan(height)
 
     def values(self, settings, hang_height_m: float | None):
         """Return the plan's /diagnostics key values for the current settings."""
         last, busy = self.slot.snapshot()
-        return plan_outputs.plan_values(last, settings.plan_target_depth,
-                                        settings.plan_confidence, hang_height_m, busy)
+        with self._lock:
+            current = last is not None and last.request.key == self._asked
+        # Not current yet: asked and waiting in the slot or under way, computing either way.
+        return plan_outputs.plan_values(last if current else None,
+                                        settings.plan_target_depth,
+                                        settings.plan_confidence, hang_height_m,
+                                        busy or not current)
 
     def publishers(self) -> list:
         """Return the publisher of the plan in a list (empty before the first one)."""
@@ -71,13 +93,16 @@ class PlanWorker(SlowWorker):
 
     def republish(self) -> None:
         """Publish the last plan again if it is the current one (on activate)."""
-        if self._asked is not None and self._asked[1] <= 0.0:
-            if self._pub is not None:   # off: as update() says it
-                self._pub.publish(Float64(data=math.nan))
-            return
         last, _ = self.slot.snapshot()
-        if last is not None and last.plan is not None and last.request.key == self._asked:
-            self._publisher().publish(Float64(data=plan_outputs.recommended_height(last)))
+        with self._lock:
+            if self._asked is not None and self._asked[1] <= 0.0:
+                if self._pub is not None:   # off: as update() says it
+                    self._publish(math.nan)
+            elif last is not None and last.plan is not None \
+                    and last.request.key == self._asked:
+                self._publish(plan_outputs.recommended_height(last))
+            elif self._pub is not None:     # the current plan is still being computed
+                self._publish(math.nan)
 
     def _publisher(self):
         if self._pub is None:
@@ -89,5 +114,7 @@ class PlanWorker(SlowWorker):
     def _deliver(self, request, done) -> None:
         if done.plan is None:
             self._log(f"plan failed: {done.error}")
-        elif done.request.key == self._asked:   # not overtaken by a change
-            self._publisher().publish(Float64(data=plan_outputs.recommended_height(done)))
+            return
+        with self._lock:
+            if done.request.key == self._asked:     # of the current inputs
+                self._publish(plan_outputs.recommended_height(done))
