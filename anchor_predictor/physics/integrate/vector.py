@@ -16,7 +16,7 @@ Units: m, s, m/s.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TypeAlias
+from typing import Callable, TypeAlias
 
 import numpy as np
 
@@ -44,6 +44,9 @@ class SoilRun:
     time_to_rest: FloatArray
     failed: BoolArray
     points: tuple[IntArray | FloatArray, ...]  # (sample ids, d, u, du/dt)
+    # Stopped by ``watch`` (integrate_soil): the samples still moving then (ids) and their
+    # depths (m), lower bounds of their final depths (None: every sample ran to its end).
+    moving: tuple[IntArray, FloatArray] | None = None
 
 
 @dataclass(frozen=True)
@@ -145,13 +148,24 @@ class _Active:
             self.wf = self.wf[:, keep]
 
 
+# Looks at a run (final depths m, failed, moving ids, their depths m); True stops it.
+Watch: TypeAlias = Callable[[FloatArray, BoolArray, IntArray, FloatArray], bool]
+# How often (steps) ``watch`` looks at the run: often enough to stop soon after it may,
+# rarely enough that its sorting costs little beside the steps.
+WATCH_EVERY = 16
+
+
 def integrate_soil(tables: EnsembleTables, soil: SampleSoil, start: SoilStart,
-                   limits: Limits) -> SoilRun:
+                   limits: Limits, watch: Watch | None = None) -> SoilRun:
     """
     Integrate every sample from its start state to rest; see the module doc.
 
     A sample that exceeds a limit, stalls or turns non-finite is marked failed (its
-    final values are NaN).
+    final values are NaN). ``watch(final_depth, failed, ids, depths)``, called every
+    WATCH_EVERY steps with the samples still moving (ids, depths), may stop the run
+    early by returning True: the samples already done are exactly those of a full run
+    (each sample's steps are its own), the others are left NaN, not failed, and listed
+    in ``moving``.
     """
     n = len(start.depth)
     final_d, final_t = np.full(n, np.nan), np.full(n, np.nan)
@@ -183,6 +197,10 @@ def integrate_soil(tables: EnsembleTables, soil: SampleSoil, start: SoilStart,
         failed[act.ids[bad]] = True
         if done.any():
             act.keep(~done)
+        if watch is not None and steps % WATCH_EVERY == 0 and len(act.ids) \
+                and watch(final_d, failed, act.ids, act.y[0]):
+            points = tuple(np.concatenate(col) for col in zip(*rec))
+            return SoilRun(final_d, final_t, failed, points, (act.ids.copy(), act.y[0].copy()))
     points = tuple(np.concatenate(col) for col in zip(*rec))
     return SoilRun(final_d, final_t, failed, points)
 
