@@ -23,8 +23,8 @@ from matplotlib.figure import Figure
 from anchor_predictor.physics.prediction.predictor import predict
 from anchor_predictor.physics.schema.parameters import Parameters
 from anchor_predictor.physics.studies.band import predict_band
-from anchor_predictor.physics.studies.planning import (HEIGHT_TOLERANCE_M, DropPlan,
-                                                       final_depth_quantile)
+from anchor_predictor.physics.studies.planning import HEIGHT_TOLERANCE_M, DropPlan
+from anchor_predictor.physics.studies.quantile import final_depth_quantile
 
 DPI = 130
 GRID_POINTS = 31

@@ -19,7 +19,7 @@ import pytest
 from anchor_predictor.model import load_parameters, plan_drop, predict_band
 from anchor_predictor.physics.integrate import dopri, vector
 from anchor_predictor.physics.studies import band as band_module
-from anchor_predictor.physics.studies import planning
+from anchor_predictor.physics.studies import planning, quantile
 
 from ...helpers import REPO
 
@@ -70,17 +70,17 @@ def test_a_stopped_run_keeps_the_bands_samples_and_bounds_its_quantile(crust):
     assert (run.moving_depth <= full.final_depth[run.moving]).all()
     # The watch's bounds hold the band's D_q, for every quantile.
     for q in (0.1, 0.5, 0.9):
-        low, high = planning._Watch(len(done), q, None).bounds(
+        low, high = quantile.QuantileWatch(len(done), q, None).bounds(
             run.final_depth, run.failed, run.moving, run.moving_depth)
-        assert low <= planning.final_depth_quantile(full.final_depth, q) <= high
+        assert low <= quantile.final_depth_quantile(full.final_depth, q) <= high
 
 
 def test_a_run_over_creeping_samples_stops_on_the_targets_side(crust):
     """From the mudline a third creep: the run stops after STALL_STEPS, D_q bounded."""
     prefix = crust.updated({"uncertainty.samples": 512})
-    watch = planning._Watch(512, 0.1, 15.0)
+    watch = quantile.QuantileWatch(512, 0.1, 15.0)
     run = band_module.band_or_depths(prefix, drop_height=0.0, watch=watch)
     assert isinstance(run, band_module.SampleDepths)
-    assert len(run.moving) > planning.STRAGGLERS * 512
-    assert watch.calls * vector.WATCH_EVERY == planning.STALL_STEPS
+    assert len(run.moving) > quantile.STRAGGLERS * 512
+    assert watch.calls * vector.WATCH_EVERY == quantile.STALL_STEPS
     assert watch.low < watch.high < 15.0

@@ -23,7 +23,7 @@ from anchor_predictor.model import (PredictionError, load_parameters, plan_drop,
                                     predict_band)
 from anchor_predictor.physics.prediction.start import MAX_HEIGHT_M
 from anchor_predictor.physics.studies.band import lognormal
-from anchor_predictor.physics.studies.planning import COARSE_SAMPLES
+from anchor_predictor.physics.studies.quantile import COARSE_SAMPLES
 
 from ...cli_run import run_main
 from ...helpers import PARAMS_FILE, REPO
@@ -211,23 +211,23 @@ def test_the_plan_quantile_ranks_failed_samples_deepest(params):
     """Failed samples count as deeper than every resting one in D_q, not dropped."""
     from types import SimpleNamespace
 
-    from anchor_predictor.physics.studies.planning import _Quantile
+    from anchor_predictor.physics.studies.quantile import DepthQuantile
     from anchor_predictor.physics.prediction.predictor import MAX_DEPTH_M
 
     resting = np.arange(1.0, 11.0)           # 10 samples that rest, 1..10 m
     depths = np.concatenate([resting, [np.nan] * 3])
     band = SimpleNamespace(final_depth=depths)
-    median = _Quantile(params, 0.5, 0.0)
+    median = DepthQuantile(params, 0.5, 0.0)
     # 13 samples, the failed three above all: the median is the 7th smallest, 7 m
     # (dropping them gave the median of 1..10, 5.5 m).
     assert median.of_band(band) == pytest.approx(7.0, abs=1e-12)
     # The same as numpy's quantile with the failures replaced by depths beyond all.
     stand_in = np.concatenate([resting, [1e6] * 3])
     for q in (0.1, 0.3, 0.5, 0.7):
-        assert _Quantile(params, q, 0.0).of_band(band) == pytest.approx(
+        assert DepthQuantile(params, q, 0.0).of_band(band) == pytest.approx(
             np.quantile(stand_in, q), abs=1e-9)
     # A quantile among the failed samples is beyond the limit: the limit, finite.
-    assert _Quantile(params, 0.9, 0.0).of_band(band) == MAX_DEPTH_M
+    assert DepthQuantile(params, 0.9, 0.0).of_band(band) == MAX_DEPTH_M
     with pytest.raises(PredictionError, match="no sample of the band comes to rest"):
         median.of_band(SimpleNamespace(final_depth=np.full(4, np.nan)))
     # Without failures, numpy's quantile as before.
