@@ -30,7 +30,7 @@ from anchor_predictor.physics.anchor.embedment import embedment_record
 from anchor_predictor.physics.prediction.start import PredictionError
 from anchor_predictor.physics.schema.parameters import Parameters
 from anchor_predictor.physics.schema.specs import ParameterError
-from anchor_predictor.physics.soil.profile import held_tail_note
+from anchor_predictor.physics.soil.profile import held_tail_note, not_clay_note
 from anchor_predictor.physics.studies.band import BandPrediction
 from anchor_predictor.physics.studies.planning import DropPlan
 
@@ -190,6 +190,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (ParameterError, PredictionError) as exc:
         report_error(PROG, exc)
         return 2
+    if not_clay_note(params):   # issue 31 item 8: the fragment's flag, in every mode
+        sys.stderr.write(f"{PROG}: WARNING: {not_clay_note(params)}\n")
     if args.json:
         sys.stdout.write(json.dumps(plan_record(plan, params), allow_nan=False) + "\n")
     elif plan.reachable:

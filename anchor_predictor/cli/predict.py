@@ -36,7 +36,7 @@ from anchor_predictor.physics.prediction.start import PredictionError
 from anchor_predictor.physics.schema.entries import SCHEMA
 from anchor_predictor.physics.schema.parameters import Parameters, requirement
 from anchor_predictor.physics.schema.specs import ParameterError
-from anchor_predictor.physics.soil.profile import held_tail_note
+from anchor_predictor.physics.soil.profile import held_tail_note, not_clay_note
 
 PROG = "anchor-predict"
 
@@ -90,7 +90,8 @@ site profile (docs/site_profiles.md):
   final_depth_m, time_to_rest_s, max_speed_m_s, depth_at_max_speed_m, beyond_profile
   (true when a site profile is given and the final depth is below its last point;
   also a CSV column), top_depth_m (final tip depth minus anchor.length; negative: the
-  top stays above the mudline) and padeye_depth_m (final tip depth minus
+  top stays above the mudline; then fully_embedded is false and the text says the
+  anchor is not fully embedded) and padeye_depth_m (final tip depth minus
   anchor.padeye_offset; null when the offset is not given), both also CSV columns (the
   final state's on every row of a case; padeye empty without the offset) and text
   lines (the padeye's only with the offset), and profile =
@@ -193,6 +194,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (ParameterError, PredictionError) as exc:
         report_error(PROG, exc)
         return 2
+    # On stderr in every mode: under --json too (issue 31 item 8).
+    if not_clay_note(params):
+        sys.stderr.write(f"{PROG}: WARNING: {not_clay_note(params)}\n")
 
     if args.json:
         records = [case_record(kind, v, r, params) for v, r in zip(values, results)]

@@ -15,10 +15,12 @@ from typing import Sequence, cast
 
 import numpy as np
 
-from anchor_predictor.physics.anchor.embedment import embedment_record
+from anchor_predictor.physics.anchor.embedment import (embedment_record, fully_embedded,
+                                                       not_embedded_note)
 from anchor_predictor.physics.prediction.predictor import Prediction
 from anchor_predictor.physics.schema.parameters import Parameters
 from anchor_predictor.physics.schema.rules import has_profile
+from anchor_predictor.physics.soil.profile import not_clay_note
 
 # Profile columns: JSON key (also the CSV header: name_unit), Profile attribute.
 PROFILE_COLUMNS = (
@@ -49,6 +51,8 @@ def case_record(kind: str, value: float, result: Prediction, params: Parameters)
     })
     # Of the final state; padeye_depth_m is null without anchor.padeye_offset.
     record.update(embedment_record(params, float(result.final_depth)))
+    # False when the top stays above the mudline (top_depth_m < 0; issue 31 item 8).
+    record["fully_embedded"] = fully_embedded(params, float(result.final_depth))
     profile = {key: getattr(result.profile, attr).astype(float).tolist()
                for key, attr in PROFILE_COLUMNS}
     if kind == "drop_height":
@@ -130,12 +134,16 @@ def summary_header(params: Parameters, params_path: str | Path) -> str:
                 f"{p.soil_mudline_strength:g} Pa")
     scale = (f", strength scale {p.soil_strength_scale:g}"
              if p.soil_strength_scale != 1.0 else "")
+    # A profile flagged not clay is not called clay (issue 31 item 8).
+    not_clay = not_clay_note(p)
+    label = "soil:  " if not_clay else "clay:  "
     return (f"Parameters: {params_path}\n"
             f"  anchor: mass {p.anchor_mass:g} kg, radius {p.anchor_radius:g} m, "
             f"length {p.anchor_length:g} m\n"
-            f"  clay:   {clay}{scale}, adhesion {p.soil_adhesion_factor:g}, "
+            f"  {label} {clay}{scale}, adhesion {p.soil_adhesion_factor:g}, "
             f"rate parameter {p.soil_rate_parameter:g}\n"
-            f"  {_model_line(p)}")
+            + (f"  WARNING: {not_clay}\n" if not_clay else "")
+            + f"  {_model_line(p)}")
 
 
 def _model_line(p: Parameters) -> str:
@@ -182,6 +190,9 @@ def format_case(kind: str, value: float, start_speed: float | None,
                      " the strength there is extrapolated"
                      + (f": {extrapolation}" if extrapolation else ""))
     lines += _embedment_lines(params, result.final_depth)
+    not_embedded = not_embedded_note(params, result.final_depth)
+    if not_embedded:
+        lines.append(f"  WARNING: {not_embedded}")
     lines.append(f"  time to rest        {result.time_to_rest:9.3f} s ({since})")
     lines.append(f"  max speed           {result.max_speed:9.3f} m/s at tip depth "
                  f"{result.depth_at_max_speed:.3f} m")

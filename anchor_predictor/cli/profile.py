@@ -302,6 +302,10 @@ def fragment(series: SiteSeries, depth, strength, density, notes, warnings=()) -
     if density is not None:
         lines.append(f"      profile_density: "
                      f"{_flow(checked['soil.profile_density'], 1)}  # kg/m^3")
+    if series.material != "clay":
+        # Data, not a comment: a params file merged from this fragment keeps the flag.
+        material = SPECS["soil.profile_material"].validate(series.material)
+        lines.append(f"      profile_material: {material}  # q_t > 10 MPa: not clay?")
     return "\n".join(lines) + "\n"
 
 

@@ -46,6 +46,7 @@ from anchor_predictor.bags import BagError, BagReader, BagWriteError
 from anchor_predictor.console import report_error, report_write_error
 from anchor_predictor.parameter_files import PARAMS_FILES_HELP, ParamsFiles, shown
 from anchor_predictor.physics.schema.specs import ParameterError
+from anchor_predictor.physics.soil.profile import not_clay_note
 from anchor_predictor.replay import (OutputBag, ReplayError, parse_remaps, print_summary,
                                      replay, write_csv)
 from anchor_predictor.tracking import load_config
@@ -145,6 +146,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (ParameterError, ReplayError, BagError) as exc:
         report_error(PROG, exc)
         return 2
+    if not_clay_note(params):   # issue 31 item 8: the fragment's flag
+        sys.stderr.write(f"{PROG}: WARNING: {not_clay_note(params)}\n")
     for warning in run.warnings:
         sys.stderr.write(f"{PROG}: warning: {warning}\n")
     if run.broken:

@@ -163,14 +163,17 @@ def soil_message_text(params: Parameters) -> str:
     Return the ``soil`` topic text for a parameter set.
 
     YAML, every ``soil.*`` name to its value (lists for a site profile; an empty profile
-    array, the linear default, is left out).
+    array, the linear default, is left out, as is soil.profile_material at its default,
+    clay: a recorded message stays as it was before that entry).
 
     Example: ``"soil.adhesion_factor: 0.4\nsoil.density: 2000.0\n..."``; the node
     applies it as a (here complete) soil update.
     """
     values = {spec.name: list(value) if isinstance(value, tuple) else value
               for spec in SCHEMA if spec.name.startswith("soil.")
-              for value in [params[spec.name]] if value != ()}
+              for value in [params[spec.name]]
+              if value != () and not (spec.name == "soil.profile_material"
+                                      and value == spec.default)}
     return yaml.safe_dump(values, default_flow_style=False, sort_keys=True)
 
 

@@ -176,6 +176,8 @@ def read_ags4_cpt(path: str | Path, n_kt: float, density: float | None = None,
         warnings.append(f"{int(sandy.sum())} of {q_t.size} records have q_t > "
                         f"{NOT_CLAY_QT / 1e6:g} MPa (up to {q_t[k] / 1e6:.3g} MPa at "
                         f"{depth[k]:.2f} m): not clay? s_u = (q_t - sigma_v0) / N_kt holds "
-                        "for clay only")
+                        "for clay only; written as soil.profile_material: not_clay, and "
+                        "every tool that reads the profile warns")
     return SiteSeries(depth, np.maximum(strength, 0.0), rho if measured else None,
-                      f"{path} (SCPT)", notes, warnings)
+                      f"{path} (SCPT)", notes, warnings,
+                      "not_clay" if sandy.any() else "clay")

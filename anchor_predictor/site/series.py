@@ -21,7 +21,9 @@ class SiteSeries:
     Depth (m, increasing), strength (Pa) and optionally density (kg/m^3) samples.
 
     ``notes`` say what was read and how (the output's header); ``warnings`` what the user
-    should check before trusting the profile (also printed on stderr).
+    should check before trusting the profile (also printed on stderr). ``material`` is
+    soil.profile_material's value: "not_clay" written into the fragment as data when the
+    records do not look like clay (a comment is lost when the fragment is merged).
     """
 
     depth: np.ndarray
@@ -30,6 +32,7 @@ class SiteSeries:
     source: str
     notes: list = field(default_factory=list)
     warnings: list = field(default_factory=list)
+    material: str = "clay"
 
 
 def picked_runs(depth: np.ndarray, picked: np.ndarray, places: int = 2) -> str:

@@ -19,9 +19,10 @@ from collections import OrderedDict
 from dataclasses import dataclass
 from typing import Callable, Iterable
 
-from anchor_predictor.physics.anchor.embedment import padeye_depth_m, top_depth_m
+from anchor_predictor.physics.anchor.embedment import (fully_embedded, padeye_depth_m,
+                                                       top_depth_m)
 from anchor_predictor.physics.prediction.predictor import Prediction
-from anchor_predictor.physics.soil.profile import held_tail_note
+from anchor_predictor.physics.soil.profile import held_tail_note, not_clay_note
 from anchor_predictor.stamps import NS_PER_S
 
 from .altimeter import NO_RETURN, TOO_CLOSE
@@ -191,6 +192,13 @@ def _beyond_profile(h: Health, s: Snapshot) -> tuple[int, str] | None:
     return WARN, BEYOND_PROFILE + (f": {held}" if held else "")
 
 
+def _not_clay(h: Health, s: Snapshot) -> tuple[int, str] | None:
+    """WARN while the last prediction's profile is flagged not clay (issue 31 item 8)."""
+    r = h.last_result
+    note = not_clay_note(r.request.params) if r is not None else ""
+    return (WARN, note) if note else None
+
+
 def _predicting(h: Health, s: Snapshot) -> tuple[int, str]:
     if h.last_result is None:
         return OK, "waiting for the first prediction"
@@ -205,7 +213,7 @@ def _predicting(h: Health, s: Snapshot) -> tuple[int, str]:
 
 
 SUMMARY_TASKS: tuple[Summary, ...] = (_failed, _rejection, _no_height, _stale, _problem,
-                                      _beyond_profile, _predicting)
+                                      _beyond_profile, _not_clay, _predicting)
 
 
 # -- value tasks: key values, concatenated in order -------------------------------------
@@ -223,6 +231,10 @@ def _result_values(h: Health, s: Snapshot) -> tuple[tuple[str, str], ...]:
         # Of the final state (issue 17); the padeye's empty without anchor.padeye_offset.
         ("top_depth (m)", fmt(r and top_depth_m(r.request.params, r.final_depth))),
         ("padeye_depth (m)", fmt(r and padeye_depth_m(r.request.params, r.final_depth))),
+        # "false" while the top stays above the mudline (top_depth < 0; issue 31 item 8).
+        ("fully_embedded", ("true" if fully_embedded(r.request.params, r.final_depth)
+                            else "false") if r else ""),
+        ("soil.profile_material", r.request.params.soil_profile_material if r else ""),
         # The latched topic's value: a soil state predicts no impact speed.
         ("impact_speed (m/s)", fmt(h.last_impact_speed)),
         # From the state's stamp; empty from a state in the soil (impact past).

@@ -36,3 +36,17 @@ def embedment_record(params: Parameters, tip_depth_m: float | None
         return {"top_depth_m": None, "padeye_depth_m": None}
     return {"top_depth_m": top_depth_m(params, tip_depth_m),
             "padeye_depth_m": padeye_depth_m(params, tip_depth_m)}
+
+
+def fully_embedded(params: Parameters, tip_depth_m: float) -> bool:
+    """Return whether the anchor's top is at or below the mudline (top depth >= 0)."""
+    return top_depth_m(params, tip_depth_m) >= 0.0
+
+
+def not_embedded_note(params: Parameters, tip_depth_m: float) -> str:
+    """Return the warning of an anchor whose top stays above the mudline (empty if not)."""
+    top = top_depth_m(params, tip_depth_m)
+    if top >= 0.0:
+        return ""
+    return (f"the anchor is not fully embedded: its top stays {-top:.3f} m above the mudline "
+            f"(top depth {top:.3f} m)")

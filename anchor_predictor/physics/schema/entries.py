@@ -33,6 +33,9 @@ FIN_MAX_COUNT = 64
 PROFILE_MAX_POINTS = 1000
 PROFILE_UNUSED = ("When soil.profile_depth is given, soil.mudline_strength and "
                   "soil.strength_gradient are not used.")
+# soil.profile_material: clay (the model's soil, the default) or not (anchor-profile's
+# flag for CPT data that look like sand).
+PROFILE_MATERIALS = ("clay", "not_clay")
 # Required only without a site profile; absent with one, they are 0 (and unused).
 UNUSED_WITH_PROFILE = ("soil.strength_gradient", "soil.mudline_strength")
 
@@ -98,6 +101,14 @@ SCHEMA: tuple[ParameterSpec, ...] = (
           "soil.profile_depth, linear between points, the last value below; empty = "
           "the constant soil.density.", default=(), minimum=0.0, minimum_inclusive=False,
           maximum=5000.0, array=True, max_items=PROFILE_MAX_POINTS),
+    # Issue 31 item 8: anchor-profile's "not clay?" carried as data, so that a params
+    # file merged from the fragment keeps it (a YAML comment is lost) and every tool warns.
+    _spec("soil.profile_material", "", "What the site profile's data are: 'clay', or "
+          "'not_clay', written by anchor-profile when CPT records have q_t > 10 MPa (a "
+          "sand's cone resistance; s_u = (q_t - sigma_v0) / N_kt and this clay model do "
+          "not hold there). With 'not_clay' the prediction is made as for clay and every "
+          "tool warns (stderr, the text summary, /diagnostics WARN).",
+          default=PROFILE_MATERIALS[0], choices=PROFILE_MATERIALS),
     _spec("soil.strength_scale", "", "Multiplier on the whole strength profile (linear "
           "or tabulated): K = R_f x scale x s_u(d) (docs/model.md C11). 1 = the design "
           "line; vary it for a site stronger or weaker than that.", default=1.0,

@@ -138,3 +138,18 @@ def held_tail_note(params: Parameters) -> str:
     return (f"below {prof.last_depth:g} m it is held at its last value, "
             f"{prof.strength[-1]:.6g} Pa, as the profile's last segment falls "
             "(docs/model.md C14)")
+
+
+def not_clay_note(params: Parameters) -> str:
+    """
+    Return the warning of a profile flagged not clay (empty if it is not).
+
+    ``soil.profile_material = not_clay`` is anchor-profile's flag, carried as data, for CPT
+    records with q_t > 10 MPa (issue 31 item 8): every tool shows this text.
+    """
+    if params.soil_profile_material != "not_clay":
+        return ""
+    return ("soil.profile_material = not_clay: the site profile comes from data that do not "
+            "look like clay (anchor-profile: CPT records with q_t > 10 MPa, a sand's); "
+            "s_u = (q_t - sigma_v0) / N_kt and the clay model do not hold there, so the "
+            "prediction, made as for clay, is not reliable")
