@@ -30,7 +30,7 @@ from anchor_predictor.physics.anchor.embedment import embedment_record
 from anchor_predictor.physics.prediction.start import PredictionError
 from anchor_predictor.physics.schema.parameters import Parameters
 from anchor_predictor.physics.schema.specs import ParameterError
-from anchor_predictor.physics.soil.profile import held_tail_note, not_clay_note
+from anchor_predictor.physics.soil.profile import extrapolation_note, not_clay_note
 from anchor_predictor.physics.studies.band import BandPrediction
 from anchor_predictor.physics.studies.planning import DropPlan
 
@@ -158,7 +158,8 @@ def plan_notes(plan: DropPlan, params: Parameters) -> list[str]:
         depth = (plan.final_depth_p90 if plan.reachable else plan.max_reachable_depth)
         what = ("the planned final depth" + (" (P90)" if not plan.deterministic else "")
                 if plan.reachable else "the deepest reachable depth")
-        held = held_tail_note(params)
+        # A plan beyond the profile has its depth (the P90 or the deepest reachable one).
+        held = extrapolation_note(params, depth) if depth is not None else ""
         lines.append(f"WARNING: {what}, {depth:.2f} m, is below the last point of the "
                      f"site profile ({params.soil_profile_depth[-1]:g} m); the strength "
                      "there is extrapolated" + (f": {held}" if held else ""))

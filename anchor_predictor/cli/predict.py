@@ -36,7 +36,7 @@ from anchor_predictor.physics.prediction.start import PredictionError
 from anchor_predictor.physics.schema.entries import SCHEMA
 from anchor_predictor.physics.schema.parameters import Parameters, requirement
 from anchor_predictor.physics.schema.specs import ParameterError
-from anchor_predictor.physics.soil.profile import held_tail_note, not_clay_note
+from anchor_predictor.physics.soil.profile import extrapolation_note, not_clay_note
 
 PROG = "anchor-predict"
 
@@ -206,8 +206,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         sys.stdout.write(json.dumps(document, allow_nan=False) + "\n")
     else:
         blocks = [summary_header(params, params_path)]
-        note = held_tail_note(params)
-        cases = [format_case(kind, v, args.speed, r, params, note)
+        # Held tail or steep extrapolation at each case's depth (issue 31 item 6).
+        cases = [format_case(kind, v, args.speed, r, params,
+                             extrapolation_note(params, float(r.final_depth)))
                  for v, r in zip(values, results)]
         if bands:
             cases = [c + "\n" + band_cli.format_band(b, params) for c, b in zip(cases, bands)]

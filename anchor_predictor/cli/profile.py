@@ -31,6 +31,7 @@ import numpy as np
 from anchor_predictor.physics.schema.entries import PROFILE_MAX_POINTS, SPECS
 from anchor_predictor.physics.schema.rules import check_profile
 from anchor_predictor.physics.schema.specs import ParameterError
+from anchor_predictor.physics.soil.profile import EXTRAPOLATION_FACTOR
 from anchor_predictor.site import units
 from anchor_predictor.site.simplify import (INTEGRAL_TOLERANCE, INTEGRAL_WINDOW, simplify,
                                             worst_by_range)
@@ -73,7 +74,8 @@ output:
   soil.profile_density (interpolated at the kept depths). The header says what was
   read: locations, tests and their gaps, the source of q_t per record, the depths set
   to s_u = 0. WARNING lines (also on stderr): q_t above 10 MPa (not clay?), a last
-  segment whose strength falls.
+  segment whose strength falls, or rises faster than the mean gradient and to 2 times
+  the last value within 10 m.
 
 example:
   anchor-profile --ags4 site.ags --nkt 15 --max-points 20 -o site_profile.yaml
@@ -159,6 +161,30 @@ def falling_end(depth, strength) -> str | None:
             f"{strength[-1]:.6g} Pa at {depth[-1]:g} m): below {depth[-1]:g} m the strength "
             "is not data but the model's extrapolation (docs/site_profiles.md); a "
             "prediction resting there says beyond_profile")
+
+
+# Issue 31 item 6: a last segment that, continued below the data, passes
+# EXTRAPOLATION_FACTOR times the last strength within this depth is warned about (an anchor
+# resting that far below the data rests on the extrapolation alone).
+STEEP_WINDOW = 10.0
+
+
+def steep_end(depth, strength) -> str | None:
+    """Return the warning for a profile whose last segment rises steeply (None otherwise)."""
+    if len(depth) < 2 or not strength[-1] > strength[-2]:
+        return None
+    slope = (strength[-1] - strength[-2]) / (depth[-1] - depth[-2])
+    # Steeper than the profile's mean gradient from the mudline (a clay whose s_u grows
+    # in proportion to depth is not steep), and doubling within STEEP_WINDOW.
+    if not (slope * depth[-1] > strength[-1]
+            and slope * STEEP_WINDOW > (EXTRAPOLATION_FACTOR - 1.0) * strength[-1]):
+        return None
+    reach = (EXTRAPOLATION_FACTOR - 1.0) * strength[-1] / slope
+    return (f"the last segment rises steeply ({slope:.6g} Pa/m from {depth[-2]:g} to "
+            f"{depth[-1]:g} m): below {depth[-1]:g} m the strength continues at that "
+            f"gradient and passes {EXTRAPOLATION_FACTOR:g} times the last value "
+            f"({strength[-1]:.6g} Pa) {reach:.3g} m below it, within {STEEP_WINDOW:g} m; a "
+            "prediction resting there says beyond_profile and warns")
 
 
 _TOP = re.compile(r"\s*([0-9.eE+-]+)\s*(pa|kpa)?\s*\Z", re.IGNORECASE)
@@ -406,7 +432,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             series, args.max_points, args.tolerance, args.top,
             args.integral_tolerance / 100.0)
         warnings = list(series.warnings) + filled
-        falling = falling_end(depth, strength)
+        falling = falling_end(depth, strength) or steep_end(depth, strength)
         if falling:
             warnings.append(falling)
         text = fragment(series, depth, strength, density, notes, warnings)

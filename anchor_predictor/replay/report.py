@@ -10,7 +10,7 @@ from typing import Sequence, TextIO, cast
 
 from anchor_predictor.physics.anchor.embedment import embedment_record
 from anchor_predictor.physics.prediction.predictor import Prediction
-from anchor_predictor.physics.soil.profile import held_tail_note
+from anchor_predictor.physics.soil.profile import extrapolation_note
 from anchor_predictor.stamps import NS_PER_S
 
 from .offline import Problem, Record, ReplayRun
@@ -99,7 +99,7 @@ def _write_prediction(title: str, record: Record, run: ReplayRun, out: TextIO) -
               f"downward speed {q.speed:.3f} m/s):\n"
               f"  final tip depth {p.final_depth:.3f} m, {result}\n")
     if p.beyond_profile:
-        held = held_tail_note(q.params)
+        held = extrapolation_note(q.params, float(p.final_depth))
         out.write("  WARNING: the final depth is below the last point of the site profile; "
                   "the strength there is extrapolated" + (f": {held}" if held else "") + "\n")
 

@@ -22,7 +22,7 @@ from typing import Callable, Iterable
 from anchor_predictor.physics.anchor.embedment import (fully_embedded, padeye_depth_m,
                                                        top_depth_m)
 from anchor_predictor.physics.prediction.predictor import Prediction
-from anchor_predictor.physics.soil.profile import held_tail_note, not_clay_note
+from anchor_predictor.physics.soil.profile import extrapolation_note, not_clay_note
 from anchor_predictor.stamps import NS_PER_S
 
 from .altimeter import NO_RETURN, TOO_CLOSE
@@ -188,7 +188,8 @@ def _beyond_profile(h: Health, s: Snapshot) -> tuple[int, str] | None:
     r = h.last_result
     if r is None or not r.beyond_profile:
         return None
-    held = held_tail_note(r.request.params)     # the strength held there (C14)
+    # The strength held there (C14), or extrapolated far beyond the data (item 6).
+    held = extrapolation_note(r.request.params, r.final_depth)
     return WARN, BEYOND_PROFILE + (f": {held}" if held else "")
 
 

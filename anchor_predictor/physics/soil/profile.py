@@ -153,3 +153,39 @@ def not_clay_note(params: Parameters) -> str:
             "look like clay (anchor-profile: CPT records with q_t > 10 MPa, a sand's); "
             "s_u = (q_t - sigma_v0) / N_kt and the clay model do not hold there, so the "
             "prediction, made as for clay, is not reliable")
+
+
+# Issue 31 item 6: a prediction resting where the strength extrapolated below the profile
+# exceeds this many times the last data point's is warned about (as a held tail is).
+EXTRAPOLATION_FACTOR = 2.0
+
+
+def steep_tail_note(params: Parameters, depth_m: float) -> str:
+    """
+    Return, in words, that the strength at ``depth_m`` is extrapolated far beyond the data.
+
+    Non-empty only with a site profile, ``depth_m`` below its last point and the strength
+    there, continued at the last segment's gradient, more than EXTRAPOLATION_FACTOR times
+    the last point's (before, only a falling tail was said: WFS1-5A's last gradient of
+    32 MPa/m went on silently). Pa (strength_scale included), m.
+    """
+    if not has_profile(params):
+        return ""
+    prof = SoilProfile.from_parameters(params)
+    last = float(prof.strength[-1])
+    if depth_m <= prof.last_depth or prof.tail_held:
+        return ""
+    there = float(prof.strength_at(depth_m))
+    if not there > EXTRAPOLATION_FACTOR * last:
+        return ""
+    slope = float(prof.strength_slope_at(depth_m))
+    ratio = f"{there / last:.3g} times" if last > 0.0 else "infinitely many times"
+    return (f"at {depth_m:.3f} m the strength continued at the last segment's gradient "
+            f"({slope:.6g} Pa/m below {prof.last_depth:g} m) is {there:.6g} Pa, {ratio} "
+            f"the last data point's {last:.6g} Pa: more than {EXTRAPOLATION_FACTOR:g} "
+            "(docs/model.md C14)")
+
+
+def extrapolation_note(params: Parameters, depth_m: float) -> str:
+    """Return the words for a result at ``depth_m`` beyond the profile: held or steep."""
+    return held_tail_note(params) or steep_tail_note(params, depth_m)
