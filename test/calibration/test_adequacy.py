@@ -35,8 +35,8 @@ def result():
 @pytest.mark.parametrize("quantile, fires", [
     (0.98, False), (0.99 - 1e-9, False), (0.99 + 1e-9, True), (0.995, True),
     (0.999, True), (0.9998, True)])
-def test_the_warning_fires_past_the_99th_percentile_of_chi_square(result, dof, quantile,
-                                                                   fires):
+def test_the_warning_fires_past_the_99th_percentile_of_chi_square(
+        result, dof, quantile, fires):
     """A chi-square at ``quantile`` of its distribution for ``dof`` warns past 0.99."""
     at = replace(result, chi2=float(chi2.ppf(quantile, dof)), dof=dof)
     adequacy = model_adequacy(at)
