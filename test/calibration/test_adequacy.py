@@ -23,7 +23,7 @@ from ..helpers import PARAMS_FILE
 
 @pytest.fixture(scope="module")
 def result():
-    """A fit of the strength scale to three drops of the site itself (no site prior)."""
+    """Fit the strength scale to three drops of the site itself (no site prior)."""
     site = load_parameters(PARAMS_FILE)
     records, _ = table_records(site, (10.0, 40.0, 160.0), seed=5)
     out = fit(site, records, ["soil.strength_scale"], Noise(model=DEFAULT_MODEL_ERROR))
