@@ -14,14 +14,17 @@ was running and had the inputs.
 
 import pytest
 from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.parameter import Parameter
+from std_msgs.msg import Float64
 from lifecycle_msgs.msg import TransitionEvent
 from lifecycle_msgs.srv import ChangeState, GetAvailableTransitions, GetState
 from rcl_interfaces.msg import Parameter as ParameterMsg, ParameterType, ParameterValue
 from std_srvs.srv import Trigger
 
-from anchor_predictor.model import predict
+from anchor_predictor.model import load_parameters, plan_drop, predict
 
-from ..ros_harness import RELIABLE, NodeProcess, Side, values_of
+from ..helpers import params_file_with
+from ..ros_harness import LATCHED, RELIABLE, NodeProcess, Side, values_of
 
 NS = "/lc"
 NODE = f"{NS}/anchor_predictor"
@@ -249,3 +252,48 @@ def test_autostart_is_configured_and_active_at_once(node_process, side, params):
     expected = predict(params, drop_height=20.0, speed=5.0)
     assert side.wait_depth(expected.final_depth, every=lambda: side.publish_state(20.0, -5.0))
     proc.stop()
+
+
+def test_a_plan_computed_while_inactive_is_published_on_activate_only(
+        node_process, side, tmp_path_factory):
+    """
+    Check that an inactive node computes its plan but publishes it only once active.
+
+    With plan.target_depth set, configure computes the plan (the /diagnostics status
+    shows it), and so does a plan.* change while inactive; the latched
+    recommended_drop_height, a lifecycle publisher, stays silent until activate, which
+    publishes the current plan, once.
+    """
+    plan_file = params_file_with(tmp_path_factory, "plan",
+                                 "    plan:\n      target_depth: 35.0\n"
+                                 "      confidence: 0.9\n")
+    params = load_parameters(plan_file)
+    first, second = plan_drop(params, 35.0, 0.9), plan_drop(params, 30.0, 0.9)
+    assert first.drop_height != second.drop_height
+    heights: list[float] = []
+    side.node.create_subscription(Float64, "recommended_drop_height",
+                                  lambda m: heights.append(m.data), LATCHED)
+    proc = node_process("-p", "autostart:=false", params_file=plan_file)
+    lc = Lifecycle(side)
+
+    def planned(plan):
+        """Wait for the status showing ``plan``, then for WINDOW_STATUSES more."""
+        shown = f"{plan.drop_height:.4f}"
+        assert side.spin_until(lambda: any(values_of(s).get("plan drop_height (m)") == shown
+                                           for s in lc.statuses), 60.0), proc.output()
+        _quiet_window(lc, lambda: None)
+        assert values_of(lc.statuses[-1])["lifecycle_state"] == "inactive"
+
+    assert lc.set("configure") and lc.state() == "inactive"
+    planned(first)
+    assert heights == []
+    change = side.call(side.parameters(NODE).set_parameters(
+        [Parameter("plan.target_depth", value=30.0)])).results[0]
+    assert change.successful, change.reason
+    planned(second)
+    assert heights == []
+    assert lc.set("activate") and lc.state() == "active"
+    assert side.spin_until(lambda: heights, 10.0), proc.output()
+    side.spin_for(0.6)
+    assert heights == [second.drop_height]
+    assert lc.set("shutdown") and _wait_exit(proc) == 0, proc.output()
