@@ -60,7 +60,7 @@ from anchor_predictor.physics.schema.specs import ParameterError
 
 from .noise import Noise, PathPoints, Whitener
 from .prior import Prior
-from .records import DropRecord
+from .records import DropRecord, check_embedments
 from .residuals import DropFit, compare, misfit
 
 FITTABLE = ("soil.strength_scale", "soil.rate_parameter", "soil.adhesion_factor",
@@ -228,6 +228,7 @@ def fit(base: Parameters, records: Sequence[DropRecord], names: Sequence[str],
         raise CalibrationError(f"error scale {error_scale!r}: must be fixed or chi2")
     if not records:
         raise CalibrationError("no drops to calibrate on")
+    check_embedments(records, base)
     m = sum(r.count for r in records)
     prior = Prior.of_site(base, names)
     if m + len(prior.names) < len(names):

@@ -26,7 +26,7 @@ import csv
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import cast
+from typing import Sequence, cast
 
 import numpy as np
 
@@ -46,6 +46,10 @@ WATER_SKIP = 1.0        # m
 # speed-depth curve is so steep that the few centimetres of dead-reckoning error are no
 # longer a small, linear change of the compared speed (and the final depth is surveyed).
 MIN_SOIL_SPEED = 5.0    # m/s
+# A surveyed tip embedment deeper than this many anchor lengths is not a measurement in
+# metres: a free-fall anchor embeds a few lengths (about 1.5 to 3 in soft clay), and a
+# survey in cm or mm read as metres lies 100 or 1000 times deeper.
+MAX_EMBEDMENT_LENGTHS = 10.0
 
 
 class RecordError(ValueError):
@@ -146,6 +150,25 @@ def read_table(path: str | Path) -> list[DropRecord]:
     if not records:
         raise RecordError(f"{path}: no drops in the table")
     return records
+
+
+def check_embedments(records: Sequence[DropRecord], params: Parameters) -> None:
+    """
+    Raise RecordError for a surveyed embedment beyond the anchor's physical bound.
+
+    The bound is MAX_EMBEDMENT_LENGTHS anchor lengths (``anchor.length``); the message
+    says the value and the bound in metres, and what the value would be in cm and mm.
+    """
+    bound = MAX_EMBEDMENT_LENGTHS * params.anchor_length
+    for record in records:
+        depth = record.final_depth
+        if depth is not None and depth > bound:
+            raise RecordError(
+                f"{record.name}: surveyed embedment {depth:g} m is beyond the physical "
+                f"bound of {bound:g} m ({MAX_EMBEDMENT_LENGTHS:g} anchor lengths of "
+                f"{params.anchor_length:g} m; a free-fall anchor embeds about 1.5 to 3): "
+                f"embedments are in metres (in cm it would be {depth / 100:g} m, in mm "
+                f"{depth / 1000:g} m)")
 
 
 def parse_drop_argument(text: str) -> tuple[Path, float | None]:

@@ -126,6 +126,19 @@ def test_fit_refuses_bad_names(site):
         fit(site, records, ["soil.rate_parameter", "soil.adhesion_factor"])
 
 
+def test_fit_refuses_an_embedment_beyond_the_anchors_bound(site):
+    """A --drop BAG=EMBEDMENT or table depth deeper than 10 anchor lengths, in metres."""
+    bound = 10 * site.anchor_length
+    records = [DropRecord("bag1", drop_height=20.0, final_depth=39.5),
+               DropRecord("bag2", drop_height=45.0, final_depth=4570.0)]
+    with pytest.raises(RecordError, match=r"^bag2: surveyed embedment 4570 m is beyond the "
+                       rf"physical bound of {bound:g} m .* in mm 4\.57 m\)$"):
+        fit(site, records, ["soil.strength_scale"])
+    deep = site.updated({"anchor.length": 30.0})     # the bound follows the anchor
+    fit(deep, [records[0], DropRecord("bag3", drop_height=45.0, final_depth=bound + 1.0)],
+        ["soil.strength_scale"])
+
+
 # --- the error model ------------------------------------------------------------------
 
 def test_whitener_white_noise_only_divides_by_sigma():

@@ -95,6 +95,19 @@ def test_cli_refusals_are_one_line(tmp_path):
     assert proc.returncode == 2 and "speed noise" in proc.stderr
 
 
+def test_cli_refuses_embedments_beyond_the_anchors_bound(tmp_path):
+    """Survey depths in cm (3950, 4570 for 39.5 m, 45.7 m): refused, no file written."""
+    table = write_table(tmp_path / "cm.csv", [(20.0, 3950.0), (45.0, 4570.0)])
+    out = tmp_path / "calibrated.yaml"
+    proc = run("--fit", "soil.strength_scale", "--table", table, "--out", out)
+    assert proc.returncode == 2, proc.stdout
+    assert not out.exists()
+    assert proc.stderr.strip().count("\n") == 0, proc.stderr
+    assert ("d0: surveyed embedment 3950 m is beyond the physical bound of 153 m (10 "
+            "anchor lengths of 15.3 m;") in proc.stderr
+    assert "embedments are in metres (in cm it would be 39.5 m" in proc.stderr
+
+
 def test_cli_on_the_bundled_field(tmp_path):
     """
     Calibrate on the bundled field's first three drops.
