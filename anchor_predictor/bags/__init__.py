@@ -11,14 +11,15 @@ are the package's public interface.
 
 from .messages import header_message, joint_trajectory_cdr, path_cdr, time_message
 from .qos import offered_spec, rosbags_qos
-from .reader import (BAG_VERSION, STORAGES, BagError, BagReader, BagWriteError, RawMessage,
-                     TopicInfo, deserialize, is_bag_directory, serialize, typestore)
+from .reader import (BAG_VERSION, STORAGES, BagError, BagReader, BagWriteError, MessageError,
+                     RawMessage, TopicInfo, deserialize, is_bag_directory, serialize,
+                     typestore)
 from .recording import INPUT_QOS, INPUT_TYPES, write_simulated_drop
 from .topic_names import absolute_topic
 from .writer import BagWriter
 
 __all__ = ["BAG_VERSION", "INPUT_QOS", "INPUT_TYPES", "STORAGES", "BagError", "BagReader",
-           "BagWriteError", "BagWriter", "RawMessage", "TopicInfo", "absolute_topic",
-           "deserialize", "header_message", "is_bag_directory", "joint_trajectory_cdr",
-           "offered_spec", "path_cdr", "rosbags_qos", "serialize", "time_message",
-           "typestore", "write_simulated_drop"]
+           "BagWriteError", "BagWriter", "MessageError", "RawMessage", "TopicInfo",
+           "absolute_topic", "deserialize", "header_message", "is_bag_directory",
+           "joint_trajectory_cdr", "offered_spec", "path_cdr", "rosbags_qos", "serialize",
+           "time_message", "typestore", "write_simulated_drop"]

@@ -45,6 +45,19 @@ class BagWriteError(BagError):
     """
 
 
+class MessageError(BagError):
+    """
+    One recorded message that cannot be used: ``where`` names it, ``reason`` says why.
+
+    The message is ``where: reason``; a caller that lists messages by ``where`` prints
+    the ``reason`` after it (and so names the message once).
+    """
+
+    def __init__(self, where: str, reason: str):
+        super().__init__(f"{where}: {reason}")
+        self.where, self.reason = where, reason
+
+
 @functools.lru_cache(maxsize=1)
 def typestore():
     """Return the ROS 2 Jazzy message types of rosbags (built once)."""
@@ -190,12 +203,12 @@ class BagReader:
 
 
 def deserialize(message: RawMessage):
-    """Return the rosbags message object of a :class:`RawMessage`; BagError names it if corrupt."""
+    """Return the rosbags message object of a :class:`RawMessage`; MessageError if corrupt."""
     try:
         return typestore().deserialize_cdr(message.data, message.msgtype)
     except Exception as exc:  # a corrupt payload can fail in many ways inside rosbags
-        raise BagError(f"{message.where} ({message.msgtype}) cannot be deserialized: "
-                       f"{_describe(exc)}") from None
+        raise MessageError(message.where, f"cannot be deserialized as {message.msgtype} "
+                           f"({_describe(exc)})") from None
 
 
 def serialize(message, msgtype: str) -> bytes:

@@ -257,7 +257,10 @@ def record_from_bag(bag: str | Path, params: Parameters, settings=None,
         # A record needs the tracker's states only: no prediction (nor band) from them.
         run = replay(bag, params, settings, predictions=False)
     except (BagError, ReplayError) as exc:
-        raise RecordError(f"{bag}: {exc}") from None
+        # A BagError names the bag already (and so does "nothing to predict from").
+        text = str(exc)
+        raise RecordError(text if text.startswith(f"{bag}:") else f"{bag}: {text}") \
+            from None
     if run.broken:
         raise RecordError(f"{bag}: the recording breaks off ({run.broken})")
     return record_from_run(run, Path(bag).name, final_depth, min_soil_speed)

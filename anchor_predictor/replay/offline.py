@@ -24,8 +24,8 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Iterable, cast
 
 from anchor_predictor import bags
-from anchor_predictor.bags import (BagError, BagReader, BagWriteError, RawMessage,
-                                   absolute_topic)
+from anchor_predictor.bags import (BagError, BagReader, BagWriteError, MessageError,
+                                   RawMessage, absolute_topic)
 from anchor_predictor.bags.recording import INPUT_TYPES
 from anchor_predictor.physics.prediction.predictor import Prediction
 from anchor_predictor.physics.schema.parameters import Parameters
@@ -168,8 +168,8 @@ def _decode(raw: RawMessage, expected: str, run: ReplayRun):
         return None
     try:
         return bags.deserialize(raw)
-    except BagError as exc:
-        run.skipped.append(Problem(raw.where, raw.timestamp, str(exc)))
+    except MessageError as exc:
+        run.skipped.append(Problem(raw.where, raw.timestamp, exc.reason))
         return None
 
 

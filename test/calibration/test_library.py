@@ -11,6 +11,7 @@ scripts/calibration_coverage.py (docs/calibration.md).
 """
 
 import importlib
+import shutil
 from pathlib import Path
 
 import numpy as np
@@ -191,6 +192,16 @@ def test_table_reading_errors(tmp_path):
 
 
 # --- recorded drops, through the node's tracker --------------------------------------
+
+def test_a_bag_that_cannot_be_read_is_named_once(site, tmp_path):
+    """A bag whose storage file is missing: the bag named once, then why (issue 31)."""
+    bag = tmp_path / "d1trunc"
+    bag.mkdir()
+    shutil.copy(FIELD / "drop1" / "metadata.yaml", bag)
+    with pytest.raises(RecordError) as refused:
+        record_from_bag(bag, site)
+    assert str(refused.value).startswith(f"{bag}: cannot open the bag ("), refused.value
+
 
 def test_record_from_a_field_bag_matches_its_truth(site, truth):
     """

@@ -212,7 +212,10 @@ def test_corrupt_message_is_named_and_skipped(small_bag, tmp_path, capsys):
     status, out, err = run_cli(capsys, bag, "--out", tmp_path / "o")
     assert status == 0
     assert "skipped messages: 1" in out
-    assert "/speed message #5 (geometry_msgs/msg/TwistStamped) cannot be deserialized" in out
+    # Named once, then why.
+    assert "\n  /speed message #5: cannot be deserialized as geometry_msgs/msg/TwistStamped (" \
+        in out
+    assert out.count("/speed message #5") == 1, out
 
 
 def test_invalid_readings_are_rejected_with_reasons(small_bag, tmp_path, capsys):
