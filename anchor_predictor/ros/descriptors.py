@@ -4,9 +4,11 @@
 The parameter schema as ROS 2 parameter descriptors (model parameters and ``node.*``).
 
 Each parameter gets its description with the unit and the allowed values, and a
-FloatingPointRange where the schema has bounds. ROS ranges are inclusive and have two
-ends, so an exclusive bound (``anchor.mass > 0``) is declared as the inclusive one and
-stated in ``additional_constraints``; an open end is +-inf. The node's on-set callback
+FloatingPointRange where the schema's bounds are inclusive (an open end is +-inf). ROS
+ranges are inclusive, so a parameter with an exclusive bound (``anchor.mass > 0``) gets
+no range: one from 0 would say ``Min: 0.0`` (0 allowed) to ``ros2 param describe`` and
+refuse -5 with rclpy's "out of range Min: 0.0" before the schema's reason could be
+given; its rule is in ``additional_constraints`` and on-set. The node's on-set callback
 enforces the exact rule (``tracking.Tracker.check_parameters``), including the rules
 across parameters. Types are checked there too, with the schema's reason, which is why
 the descriptors allow dynamic typing: integers are turned into floats before that
@@ -66,7 +68,9 @@ def descriptor(spec: ParameterSpec) -> ParameterDescriptor:
         result.type = ParameterType.PARAMETER_DOUBLE_ARRAY
     else:
         result.type = ParameterType.PARAMETER_DOUBLE
-        if spec.minimum is not None or spec.maximum is not None:
+        exclusive = (spec.minimum is not None and not spec.minimum_inclusive) or \
+            (spec.maximum is not None and not spec.maximum_inclusive)
+        if not exclusive and (spec.minimum is not None or spec.maximum is not None):
             low = -math.inf if spec.minimum is None else spec.minimum
             high = math.inf if spec.maximum is None else spec.maximum
             result.floating_point_range = [FloatingPointRange(from_value=float(low),

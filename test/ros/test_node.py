@@ -220,6 +220,28 @@ def test_parameter_change_reruns_prediction_and_bad_values_refused(side, node_pr
     assert "parameter rejected: anchor.length" in node_proc.output()  # the log line
 
 
+def test_an_exclusive_bound_is_refused_with_the_schemas_rule(side):
+    """
+    Check the SetParameters reply for a value below an exclusive bound (anchor.mass > 0).
+
+    The node's reason, the schema's rule; not rclpy's range "Min: 0.0", which says 0 is
+    allowed. The descriptor holds the rule as text and no range that contradicts it.
+    """
+    client = side.parameters()
+    for value in (-5.0, 0.0):
+        result = side.call(client.set_parameters([Parameter("anchor.mass", value=value)]))
+        reply = result.results[0]
+        assert not reply.successful
+        assert f"anchor.mass = {value!r}" in reply.reason and "> 0" in reply.reason, reply
+        assert "Min:" not in reply.reason, reply
+    (described,) = side.call(client.describe_parameters(["anchor.mass"])).descriptors
+    assert "must be a finite number > 0 and <= 1e+07" in described.additional_constraints
+    assert not described.floating_point_range
+    (inclusive,) = side.call(client.describe_parameters(["anchor.radius"])).descriptors
+    assert [(r.from_value, r.to_value) for r in inclusive.floating_point_range] == \
+        [(1e-3, 10.0)]
+
+
 def test_soil_message_changes_prediction_and_shows_in_parameters(side, params):
     assert side.wait_depth(predict(params, drop_height=18.0, speed=4.0).final_depth,
                            every=lambda: side.publish_state(18.0, -4.0))
