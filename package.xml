@@ -25,7 +25,8 @@
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
-  <!-- rosbags (anchor-replay) has no rosdep key; install it with pip (requirements.txt). -->
+  <!-- rosbags and mcap (anchor-replay) have no rosdep key; install them with pip
+       (requirements.txt). -->
 
   <test_depend>python3-pytest</test_depend>
 

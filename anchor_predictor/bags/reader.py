@@ -22,11 +22,16 @@ from __future__ import annotations
 import functools
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Final, Iterable, Iterator, Mapping
+from typing import Final, Iterable, Iterator, Mapping, cast
 
-from rosbags.interfaces import Qos
+import yaml
+from mcap.exceptions import McapError
+from rosbags.interfaces import Connection, Qos
 from rosbags.rosbag2 import Reader, StoragePlugin
+from rosbags.rosbag2.metadata import parse_qos
 from rosbags.typesys import Stores, get_typestore
+
+from .mcap_stream import StreamContents, read_stream
 
 STORAGES = {"sqlite3": StoragePlugin.SQLITE3, "mcap": StoragePlugin.MCAP}
 BAG_VERSION: Final = 9  # what rosbag2 on Jazzy writes
@@ -108,7 +113,9 @@ class BagReader:
     ``topics`` maps each recorded topic name to its :class:`TopicInfo`; ``storage`` is
     ``sqlite3`` or ``mcap``; ``custom_data`` is the metadata's ``custom_data`` mapping;
     ``start_time`` and ``end_time`` bound the bag time (ns); ``opened_file`` is the
-    storage file read directly when the directory has no ``metadata.yaml``.
+    storage file read directly when the directory has no ``metadata.yaml``;
+    ``recovered`` says that an mcap file without its summary was read as a stream, and
+    up to where (None otherwise).
     """
 
     def __init__(self, path: str | Path):
@@ -124,19 +131,77 @@ class BagReader:
                 raise BagError(f"{self.path}: not a rosbag2 bag (metadata.yaml is missing "
                                f"and there is {found}; `ros2 bag reindex` can rebuild it)")
             target = self.opened_file = files[0]
+        # A cut-off mcap file (no summary), read front to back: what it holds, and where
+        # it stopped (``recovered`` says so; ``messages`` ends there with a BagError).
+        self._stream: StreamContents | None = None
+        self.recovered: str | None = None
+        self.topics: dict[str, TopicInfo] = {}
+        self.connections: list[Connection] = []
+        self.custom_data: Mapping[str, str] = {}
         try:
             self._reader = Reader(target)
             self._reader.open()
         except FileNotFoundError:
             raise BagError(f"{self.path}: no such bag") from None
         except Exception as exc:  # rosbags raises several types for unreadable bags
-            hint = ""
-            if target.suffix == ".mcap" or any(self.path.glob("*.mcap")):
-                hint = "; an mcap file cut off before it was closed can be repaired " \
-                       "with `mcap recover`"
-            raise BagError(f"{self.path}: cannot open the bag ({_describe(exc)}){hint}") \
-                from None
-        self.topics: dict[str, TopicInfo] = {}
+            self._open_stream(target, exc)
+            return
+        self._take_connections()
+
+    def _open_stream(self, target: Path, exc: Exception) -> None:
+        """Open the bag's mcap file as a stream if rosbags cannot; else say what to do."""
+        failed = f"{self.path}: cannot open the bag ({_describe(exc)})"
+        storage = [target] if target.is_file() else sorted(
+            p for p in target.iterdir() if p.suffix in _STORAGE_SUFFIXES)
+        if target.is_dir() and not _metadata_readable(target / "metadata.yaml"):
+            # The storage may be whole: read without the metadata (the no-metadata path).
+            hint = (f"; move metadata.yaml aside and {storage[0].name} is read directly"
+                    if len(storage) == 1 else "")
+            raise BagError(f"{failed}: metadata.yaml is not a rosbag2 metadata file{hint}")
+        if len(storage) != 1 or storage[0].suffix != ".mcap":
+            raise BagError(failed)
+        try:
+            contents = read_stream(storage[0])
+        except (OSError, McapError) as stream_exc:
+            raise BagError(f"{failed}; read as a stream: {_describe(stream_exc)}") from None
+        if not contents.channels:
+            raise BagError(f"{failed}; read as a stream, {storage[0].name} holds no whole "
+                           f"channel record ({contents.stopped})")
+        self._stream = contents
+        # A cut in the summary (or in the metadata record before it) loses no message:
+        # the data end record says so, or the count metadata.yaml gives.
+        if target.is_dir() and _metadata_count(target / "metadata.yaml") == \
+                len(contents.messages):
+            contents.data_complete = True
+        read = ("every message (the cut is after them)" if contents.data_complete
+                else f"{len(contents.messages)} messages, up to the cut")
+        self.recovered = (f"{storage[0].name} has no summary: read as a stream, {read}; "
+                          f"{contents.stopped}")
+        self.topics = {}
+        self.connections = []
+        for channel in contents.channels.values():
+            schema = contents.schemas.get(channel.schema_id)
+            msgtype = schema.name if schema is not None else ""
+            count = sum(1 for c, _, _ in contents.messages if c == channel.id)
+            qos = tuple(_channel_qos(channel))
+            known = self.topics.get(channel.topic)
+            if known is None:
+                self.topics[channel.topic] = TopicInfo(channel.topic, msgtype, count, qos,
+                                                       (msgtype,))
+            else:
+                types = known.msgtypes + (() if msgtype in known.msgtypes else (msgtype,))
+                self.topics[channel.topic] = TopicInfo(
+                    channel.topic, known.msgtype, known.count + count,
+                    known.offered_qos + (qos if msgtype == known.msgtype else ()), types)
+        self.custom_data = {}
+        self.storage = "mcap"
+        stamps = [t for _, t, _ in contents.messages]
+        self.start_time = min(stamps) if stamps else 0
+        self.end_time = max(stamps) if stamps else 0
+        self.message_count = len(stamps)
+
+    def _take_connections(self) -> None:
+        self.topics = {}
         for conn in self._reader.connections:
             qos_profiles = tuple(getattr(conn.ext, "offered_qos_profiles", ()) or ())
             known = self.topics.get(conn.topic)
@@ -155,7 +220,7 @@ class BagReader:
                                                 types)
         self.connections = list(self._reader.connections)
         metadata = getattr(self._reader.storage, "metadata", None)
-        self.custom_data: Mapping[str, str] = dict(getattr(metadata, "custom", None) or {})
+        self.custom_data = dict(getattr(metadata, "custom", None) or {})
         self.storage = _storage_name(self.path, self._reader)
         self.start_time = self._reader.start_time if self._reader.message_count else 0
         self.end_time = self._reader.end_time if self._reader.message_count else 0
@@ -168,7 +233,7 @@ class BagReader:
         self.close()
 
     def close(self) -> None:
-        if self._reader.is_open:
+        if self._stream is None and self._reader.is_open:
             self._reader.close()
 
     def messages(self, topics: Iterable[str] | None = None) -> Iterator[RawMessage]:
@@ -179,6 +244,9 @@ class BagReader:
         BagError naming the last message read.
         """
         wanted = None if topics is None else set(topics)
+        if self._stream is not None:
+            yield from self._stream_messages(wanted)
+            return
         conns = [c for c in self.connections if wanted is None or c.topic in wanted]
         if not conns:
             return
@@ -200,6 +268,60 @@ class BagReader:
             counts[conn.topic] = index + 1
             last = RawMessage(conn.topic, conn.msgtype, timestamp, index, bytes(data))
             yield last
+
+    def _stream_messages(self, wanted: set[str] | None) -> Iterator[RawMessage]:
+        """Yield the messages read as a stream, in bag-time order; then say where it stopped."""
+        contents = cast(StreamContents, self._stream)
+        channels = {i: c for i, c in contents.channels.items()
+                    if wanted is None or c.topic in wanted}
+        if not channels:
+            return
+        counts: dict[str, int] = {}
+        last: RawMessage | None = None
+        # Stable: messages of one stamp keep their file order, as rosbags keeps them.
+        for channel_id, timestamp, data in sorted(
+                (m for m in contents.messages if m[0] in channels), key=lambda m: m[1]):
+            channel = channels[channel_id]
+            index = counts.get(channel.topic, 0)
+            counts[channel.topic] = index + 1
+            last = RawMessage(channel.topic, self.topics[channel.topic].msgtype, timestamp,
+                              index, data)
+            yield last
+        if contents.data_complete:
+            return
+        after = f"after {last.where} (bag time {last.timestamp} ns)" if last \
+            else "before its first message"
+        raise BagError(f"{self.path}: the bag is truncated or corrupt {after}: read as a "
+                       f"stream, {contents.stopped}")
+
+
+def _metadata_readable(path: Path) -> bool:
+    """Return True if ``path`` is missing or a YAML mapping with the rosbag2 key."""
+    if not path.exists():
+        return True
+    try:
+        document = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, yaml.YAMLError):
+        return False
+    return isinstance(document, dict) and "rosbag2_bagfile_information" in document
+
+
+def _metadata_count(path: Path) -> int | None:
+    """Return the message count a readable metadata.yaml gives (None if none)."""
+    try:
+        document = yaml.safe_load(path.read_text(encoding="utf-8"))
+        count = document["rosbag2_bagfile_information"]["message_count"]
+    except (OSError, UnicodeDecodeError, yaml.YAMLError, KeyError, TypeError):
+        return None
+    return count if isinstance(count, int) else None
+
+
+def _channel_qos(channel) -> list[Qos]:
+    """Return the QoS profiles a rosbag2 mcap channel records (none if unreadable)."""
+    try:
+        return parse_qos(channel.metadata.get("offered_qos_profiles", ""))
+    except Exception:  # rosbags' parser: an unreadable profile is no profile
+        return []
 
 
 def deserialize(message: RawMessage):

@@ -206,6 +206,8 @@ def replay(bag: str | Path | BagReader, params: Parameters, settings: Settings |
         if reader.opened_file is not None:
             run.warnings.append(f"no metadata.yaml (recording interrupted?): read "
                                 f"{reader.opened_file.name} directly")
+        if reader.recovered is not None:
+            run.warnings.append(reader.recovered)
         _check_topics(run, renamed, source)
         tracker = Tracker(params, settings)
         # A bag with speeds is a node with a speed publisher: a first height waits.

@@ -276,6 +276,72 @@ def test_truncated_bag_replays_up_to_the_break_or_says_why(params, tmp_path, cap
         assert (tmp_path / "o" / "metadata.yaml").is_file()
 
 
+def _cut_sample(tmp_path, percent: int, name: str = "mcap.mcap") -> Path:
+    """Copy the sample mcap bag with its storage file cut at ``percent`` of its bytes."""
+    bag = tmp_path / f"cut{percent}"
+    bag.mkdir()
+    shutil.copy(SAMPLE / "mcap" / "metadata.yaml", bag)
+    blob = (SAMPLE / "mcap" / "mcap.mcap").read_bytes()
+    (bag / name).write_bytes(blob[: len(blob) * percent // 100])
+    return bag
+
+
+@pytest.fixture(scope="module")
+def sample_finals(tmp_path_factory):
+    """Return the /final_depth values of the whole sample mcap bag's replay."""
+    out = tmp_path_factory.mktemp("whole") / "o"
+    assert replay_cli.main([str(SAMPLE / "mcap"), "--out", str(out)]) == 0
+    return [m.data for raw, m in read_all(out, ["/final_depth"])]
+
+
+def test_an_mcap_cut_at_half_is_replayed_as_a_stream_up_to_the_cut(
+        tmp_path, capsys, sample_finals):
+    """
+    Check a sample mcap cut at 50 % (inside its one chunk, no summary).
+
+    Read front to back as far as its records are whole: replayed and written up to the
+    cut, which is named (the last message read and the byte), exit 1.
+    """
+    bag = _cut_sample(tmp_path, 50)
+    status, out, err = run_cli(capsys, bag, "--out", tmp_path / "o")
+    assert status == 1, err
+    assert "mcap.mcap has no summary: read as a stream, 205 messages, up to the cut; the " \
+        "file is cut off at byte 23154" in err
+    assert f"{bag}: the bag is truncated or corrupt after /speed message #135 (bag time " \
+        in err
+    assert "replayed what came before" in err and "mcap recover" not in err
+    finals = [m.data for raw, m in read_all(tmp_path / "o", ["/final_depth"])]
+    assert 0 < len(finals) < len(sample_finals)
+    assert finals == sample_finals[:len(finals)]
+
+
+def test_an_mcap_cut_in_its_summary_replays_every_message(tmp_path, capsys, sample_finals):
+    """At 90 % the cut is after the messages (metadata.yaml's count): all of it, exit 0."""
+    bag = _cut_sample(tmp_path, 90)
+    status, out, err = run_cli(capsys, bag, "--out", tmp_path / "o")
+    assert status == 0, err
+    assert "mcap.mcap has no summary: read as a stream, every message (the cut is after " \
+        "them); the file is cut off at byte 41677" in err
+    assert [m.data for raw, m in read_all(tmp_path / "o", ["/final_depth"])] == sample_finals
+
+
+def test_garbage_metadata_beside_an_intact_mcap_says_what_to_do(tmp_path, capsys,
+                                                                sample_finals):
+    """The hint is one the installed tools carry out (no `mcap recover`): and it works."""
+    bag = tmp_path / "garbled"
+    shutil.copytree(SAMPLE / "mcap", bag)
+    (bag / "metadata.yaml").write_text("::: [garbage\n")
+    status, _, err = run_cli(capsys, bag, "--out", tmp_path / "o")
+    assert status == 2 and err.count("\n") == 1
+    assert "metadata.yaml is not a rosbag2 metadata file; move metadata.yaml aside and " \
+        "mcap.mcap is read directly" in err
+    assert "mcap recover" not in err
+    (bag / "metadata.yaml").rename(tmp_path / "metadata.yaml.bad")
+    status, _, err = run_cli(capsys, bag, "--out", tmp_path / "o")
+    assert status == 0, err
+    assert [m.data for raw, m in read_all(tmp_path / "o", ["/final_depth"])] == sample_finals
+
+
 def test_garbage_files_are_clear_errors(tmp_path, capsys):
     status, _, err = run_cli(capsys, tmp_path / "missing", "--out", tmp_path / "o")
     assert status == 2 and "no such bag" in err
