@@ -121,29 +121,53 @@ def summary_header(params: Parameters, params_path: str | Path) -> str:
     if has_profile(p):
         density = ("density profile" if p.soil_profile_density
                    else f"density {p.soil_density:g} kg/m^3")
+        # Top to bottom, and the range when the profile is not monotonic.
+        s_u = p.soil_profile_strength
+        spread = ("" if list(s_u) in (sorted(s_u), sorted(s_u, reverse=True))
+                  else f", min {min(s_u):g}, max {max(s_u):g}")
         clay = (f"site profile of {len(p.soil_profile_depth)} points to "
-                f"{p.soil_profile_depth[-1]:g} m (s_u {min(p.soil_profile_strength):g} to "
-                f"{max(p.soil_profile_strength):g} Pa), {density}")
+                f"{p.soil_profile_depth[-1]:g} m (s_u {s_u[0]:g} Pa at the top, "
+                f"{s_u[-1]:g} Pa at {p.soil_profile_depth[-1]:g} m{spread}), {density}")
     else:
         clay = (f"density {p.soil_density:g} kg/m^3, strength gradient "
                 f"{p.soil_strength_gradient:g} Pa/m, mudline strength "
                 f"{p.soil_mudline_strength:g} Pa")
     scale = (f", strength scale {p.soil_strength_scale:g}"
              if p.soil_strength_scale != 1.0 else "")
+    fins = (f", {p.anchor_fin_count} fins (length {p.anchor_fin_length:g} m, span "
+            f"{p.anchor_fin_span:g} m, thickness {p.anchor_fin_thickness:g} m, from "
+            f"{p.anchor_fin_offset:g} m above the tip, bearing factor "
+            f"{p.anchor_fin_bearing_factor:g})" if p.anchor_fin_count else ", no fins")
     return (f"Parameters: {params_path}\n"
             f"  anchor: mass {p.anchor_mass:g} kg, radius {p.anchor_radius:g} m, "
-            f"length {p.anchor_length:g} m\n"
-            f"  clay:   {clay}{scale}, adhesion {p.soil_adhesion_factor:g}, "
-            f"rate parameter {p.soil_rate_parameter:g}\n"
-            f"  {_model_line(p)}")
+            f"length {p.anchor_length:g} m{fins}\n"
+            f"  clay:   {clay}{scale}, adhesion {p.soil_adhesion_factor:g}\n"
+            f"  rate:   rate parameter {p.soil_rate_parameter:g} per "
+            f"{RATE_CYCLE[p.soil_rate_law]} (rate law {p.soil_rate_law}) above the "
+            f"reference strain rate {p.soil_reference_strain_rate:g} 1/s\n"
+            f"  {model_line(p)}")
 
 
-def _model_line(p: Parameters) -> str:
-    """Return the header's model line: the paper's surface form, or the other model (C15)."""
+# What soil.rate_parameter is per (docs/model.md C13).
+RATE_CYCLE = {"ln": "e-fold of strain rate", "log10": "decade of strain rate"}
+
+
+def model_line(p: Parameters) -> str:
+    """Return the model and its own settings (C15), as the summary and the plot name it."""
     if p.model_kind == "bearing_friction":
         return (f"model: bearing_friction, tip bearing factor {p.model_tip_bearing_factor:g}, "
                 f"soil drag coefficient {p.model_soil_drag_coefficient:g}")
-    return f"traction integral: {p.model_traction_integral}"
+    return f"model: sharma2019 (Sharma 2019), traction integral: {p.model_traction_integral}"
+
+
+# The profile table's force columns, per model: what each one holds.
+FORCE_COLUMNS = {
+    "sharma2019": (("normal kN", "shear kN"),
+                   "normal: normal tractions + added mass, shear: friction"),
+    "bearing_friction": (("bearing kN", "friction kN"),
+                         "bearing: tip (and fin) bearing + soil drag + buoyancy, "
+                         "friction: shaft (and fin) friction"),
+}
 
 
 def _embedment_lines(params: Parameters, final_depth: float) -> list[str]:
@@ -187,13 +211,14 @@ def format_case(kind: str, value: float, start_speed: float | None,
                  f"{result.depth_at_max_speed:.3f} m")
     pr = result.profile
     with_phase = bool(np.any(pr.phase == "water"))
+    (first, second), meaning = FORCE_COLUMNS[params.model_kind]
     head = (f"  {'time s':>8} {'depth m':>9} {'speed m/s':>10} {'decel m/s^2':>12} "
-            f"{'normal kN':>10} {'shear kN':>10}")
-    lines.append("  profile:")
+            f"{first:>12} {second:>12}")
+    lines.append(f"  profile (decel > 0 slows the anchor, < 0 speeds it up; {meaning}):")
     lines.append(head + ("  phase" if with_phase else ""))
     for i in _table_rows(result):
         row = (f"  {pr.time[i]:8.3f} {pr.depth[i]:9.3f} {pr.speed[i]:10.3f} "
-               f"{pr.deceleration[i]:12.3f} {pr.normal_force[i] / 1e3:10.1f} "
-               f"{pr.shear_force[i] / 1e3:10.1f}")
+               f"{pr.deceleration[i]:12.3f} {pr.normal_force[i] / 1e3:12.1f} "
+               f"{pr.shear_force[i] / 1e3:12.1f}")
         lines.append(row + (f"  {pr.phase[i]}" if with_phase else ""))
     return "\n".join(lines)

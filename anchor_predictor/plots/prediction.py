@@ -54,8 +54,15 @@ def _title(params: Parameters, kind: str, start_speed: float | None) -> str:
             f"$\\rho_s$ = {p.soil_density:g} kg/m$^3$, k = {p.soil_strength_gradient:g} Pa/m")
     return (f"Anchor {p.anchor_mass / 1e3:g} t, R = {p.anchor_radius:g} m, length "
             f"{p.anchor_length:g} m;  clay {clay}, $\\alpha$ = {p.soil_adhesion_factor:g}, "
-            f"$\\lambda$ = {p.soil_rate_parameter:g};  traction integral: "
-            f"{p.model_traction_integral};  {start}")
+            f"$\\lambda$ = {p.soil_rate_parameter:g};  {_model(p)};  {start}")
+
+
+def _model(p: Parameters) -> str:
+    """Return the model and its own settings for the title (docs/model.md C15)."""
+    if p.model_kind == "bearing_friction":
+        return (f"model bearing_friction, $N_c$ = {p.model_tip_bearing_factor:g}, soil drag "
+                f"coefficient {p.model_soil_drag_coefficient:g}")
+    return f"model sharma2019, traction integral: {p.model_traction_integral}"
 
 
 def _draw_cases(ax_t, ax_d, kind: str, values, results, colours) -> bool:

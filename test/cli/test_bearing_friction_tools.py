@@ -66,6 +66,10 @@ def test_anchor_predict_gives_the_models_depth(bf_file, bf, paper):
         predict(paper, impact_speed=20.0).final_depth, rel=0.05)
     text = run_predict("--params-file", bf_file, "--impact-speed", 20).stdout
     assert "model: bearing_friction" in text
+    # The force columns are the model's own (issue 31), not the paper's normal/shear.
+    header = next(line for line in text.splitlines() if "time s" in line)
+    assert "bearing kN" in header and "friction kN" in header and "normal" not in header
+    assert "bearing: tip (and fin) bearing + soil drag + buoyancy, friction: shaft" in text
 
 
 def test_anchor_predict_band_is_the_models_band(bf_file, bf):

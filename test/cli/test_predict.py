@@ -212,6 +212,25 @@ def test_text_summary_shows_the_results_with_units(params):
     assert float(last[2]) == 0.0
 
 
+def test_text_summary_names_the_model_rate_law_fins_and_the_signs(params):
+    """The header: model, rate law and reference strain rate, fins; the table's signs."""
+    out = run("--drop-height", 20).stdout
+    assert "  anchor: mass 100000 kg, radius 0.6 m, length 15.3 m, no fins\n" in out
+    assert ("  rate:   rate parameter 0.2 per e-fold of strain rate (rate law ln) above "
+            "the reference strain rate 0.17 1/s\n") in out
+    assert "  model: sharma2019 (Sharma 2019), traction integral: paper\n" in out
+    assert "profile (decel > 0 slows the anchor, < 0 speeds it up; normal: normal " \
+        "tractions + added mass, shear: friction):" in out
+    fall = next(line for line in out.splitlines() if line.endswith("water"))
+    assert float(fall.split()[3]) < 0.0     # the fall speeds the anchor up
+    finned = run("--params-file", REPO / "config" / "scenarios" / "finned_dpa.yaml",
+                 "--impact-speed", 20).stdout
+    p = load_parameters(REPO / "config" / "scenarios" / "finned_dpa.yaml")
+    assert p.anchor_fin_count > 0
+    assert (f", {p.anchor_fin_count} fins (length {p.anchor_fin_length:g} m, span "
+            f"{p.anchor_fin_span:g} m, thickness {p.anchor_fin_thickness:g} m") in finned
+
+
 def test_text_summary_of_a_drop_has_the_fall_and_a_phase_column(params):
     proc = run("--drop-height", 30, 60)
     assert proc.returncode == 0

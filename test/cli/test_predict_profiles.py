@@ -46,6 +46,19 @@ def test_csv_carries_beyond_profile_and_text_warns(tmp_path):
     warning = [line for line in blocks[2].splitlines() if "WARNING" in line]
     assert len(warning) == 1 and "below the last point of the site profile" in warning[0]
     assert "site profile of 5 points to 30 m" in blocks[0]
+    # s_u top to bottom, not min to max (issue 31).
+    assert "(s_u 1000 Pa at the top, 50000 Pa at 30 m)" in blocks[0]
+
+
+def test_a_profile_that_is_not_monotonic_gives_its_range_too(tmp_path):
+    """A soft layer under a crust: s_u top and bottom, then min and max."""
+    soft = tmp_path / "soft.yaml"
+    soft.write_text(LAYERED.read_text().replace(
+        "profile_strength: [1000.0, 6000.0, 20000.0, 30000.0, 50000.0]",
+        "profile_strength: [4000.0, 6000.0, 2000.0, 30000.0, 46000.0]"))
+    proc = run("--params-file", soft, "--impact-speed", 5)
+    assert proc.returncode == 0, proc.stderr
+    assert "(s_u 4000 Pa at the top, 46000 Pa at 30 m, min 2000, max 46000)" in proc.stdout
 
 
 def test_plot_with_a_profile_adds_the_strength_panel(tmp_path):

@@ -63,7 +63,8 @@ def test_predict_summary_gives_the_profile_strength_range(tmp_path):
         "profile_strength: [3000.0, 1000.0, 60000.0, 30000.0, 50000.0]"))
     proc = run_predict("--params-file", path, "--impact-speed", 5)
     assert proc.returncode == 0, proc.stderr
-    assert "site profile of 5 points to 30 m (s_u 1000 to 60000 Pa)" in proc.stdout
+    assert ("site profile of 5 points to 30 m (s_u 3000 Pa at the top, 50000 Pa at 30 m, "
+            "min 1000, max 60000)") in proc.stdout
 
 
 def test_cpt_options_are_refused_with_a_csv(tmp_path, capsys):
