@@ -154,3 +154,21 @@ def test_correlation_and_model_error_from_the_file_and_vary_makes_independent(tm
     proc = run("--params-file", path, "--impact-speed", 20, "--band", "--json",
                "--vary", "soil.rate_parameter=0.3")
     assert proc.returncode == 0, proc.stderr
+
+
+@pytest.mark.parametrize("scenario, start", [
+    (None, ("--impact-speed", 20)), (None, ("--drop-height", 30)),
+    ("finned_dpa.yaml", ("--impact-speed", 15))])
+def test_the_nominal_depth_and_the_final_depth_differ_by_the_stated_reason(scenario, start):
+    """The two depths of one case: --help says why they differ, and by how much at most."""
+    args = ["--vary", "soil.strength_scale=0.2", "--json"]
+    if scenario is not None:
+        args = ["--params-file", PARAMS_FILE.parent / "scenarios" / scenario] + args
+    proc = run(*start, "--band", *args)
+    assert proc.returncode == 0, proc.stderr
+    record = json.loads(proc.stdout)
+    assert abs(record["band"]["nominal_final_depth_m"] - record["final_depth_m"]) <= 1e-3
+    text = " ".join(run("--help").stdout.split())
+    assert ("nominal_final_depth_m is the nominal parameters' final depth integrated with "
+            "the samples (the ensemble solver, rtol 1e-6): it may differ from the case's "
+            "final_depth_m (the scalar solver, rtol 1e-8) by up to about 1e-3 m") in text
