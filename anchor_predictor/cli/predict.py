@@ -120,8 +120,11 @@ def build_parser() -> argparse.ArgumentParser:
         description=textwrap.fill(
             "Predict how a dynamically installed (torpedo) anchor penetrates "
             "rate-dependent clay: final tip depth, time to rest and the speed profile, "
-            "from an impact speed at the mudline or a drop height above it (Sharma "
-            "2019, J. Fluid Mech. Rapids, plus a free fall through the water).", 86),
+            "from an impact speed at the mudline or a drop height above it (plus a free "
+            "fall through the water), under the soil model the parameter file selects "
+            "(model.kind): sharma2019, Sharma (2019), J. Fluid Mech. Rapids, the bundled "
+            "file's, or bearing_friction, tip bearing plus shaft friction (docs/model.md "
+            "C15). The summary's model line names the one used.", 86),
         epilog=EPILOG + "\n" + band_cli.EPILOG)
     parser.add_argument(
         "--params-file", metavar="FILE", type=Path, default=None, action=ParamsFiles,

@@ -444,3 +444,11 @@ def test_help_documents_options_units_and_the_file_format():
         assert spec.name in text
     assert "'paper'" in text and "'area_weighted'" in text
     assert "exit status" in text
+
+
+def test_help_does_not_attribute_every_model_to_sharma_2019():
+    """--help names the models model.kind selects, not the paper's for all (issue 31)."""
+    text = " ".join(run("--help").stdout.split())
+    assert "plus a free fall through the water), under the soil model the parameter file " \
+        "selects (model.kind): sharma2019, Sharma (2019), J. Fluid Mech. Rapids, the " \
+        "bundled file's, or bearing_friction, tip bearing plus shaft friction" in text
