@@ -24,8 +24,8 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Iterable, cast
 
 from anchor_predictor import bags
-from anchor_predictor.bags import (BagError, BagReader, BagWriteError, RawMessage,
-                                   absolute_topic)
+from anchor_predictor.bags import (BagError, BagReader, BagWriteError, MessageError,
+                                   RawMessage, absolute_topic)
 from anchor_predictor.bags.recording import INPUT_TYPES
 from anchor_predictor.physics.prediction.predictor import Prediction
 from anchor_predictor.physics.schema.parameters import Parameters
@@ -168,8 +168,8 @@ def _decode(raw: RawMessage, expected: str, run: ReplayRun):
         return None
     try:
         return bags.deserialize(raw)
-    except BagError as exc:
-        run.skipped.append(Problem(raw.where, raw.timestamp, str(exc)))
+    except MessageError as exc:
+        run.skipped.append(Problem(raw.where, raw.timestamp, exc.reason))
         return None
 
 
@@ -206,6 +206,8 @@ def replay(bag: str | Path | BagReader, params: Parameters, settings: Settings |
         if reader.opened_file is not None:
             run.warnings.append(f"no metadata.yaml (recording interrupted?): read "
                                 f"{reader.opened_file.name} directly")
+        if reader.recovered is not None:
+            run.warnings.append(reader.recovered)
         _check_topics(run, renamed, source)
         tracker = Tracker(params, settings)
         # A bag with speeds is a node with a speed publisher: a first height waits.

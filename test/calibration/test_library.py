@@ -11,6 +11,7 @@ scripts/calibration_coverage.py (docs/calibration.md).
 """
 
 import importlib
+import shutil
 from pathlib import Path
 
 import numpy as np
@@ -126,6 +127,19 @@ def test_fit_refuses_bad_names(site):
         fit(site, records, ["soil.rate_parameter", "soil.adhesion_factor"])
 
 
+def test_fit_refuses_an_embedment_beyond_the_anchors_bound(site):
+    """A --drop BAG=EMBEDMENT or table depth deeper than 10 anchor lengths, in metres."""
+    bound = 10 * site.anchor_length
+    records = [DropRecord("bag1", drop_height=20.0, final_depth=39.5),
+               DropRecord("bag2", drop_height=45.0, final_depth=4570.0)]
+    with pytest.raises(RecordError, match=r"^bag2: surveyed embedment 4570 m is beyond the "
+                       rf"physical bound of {bound:g} m .* in mm 4\.57 m\)$"):
+        fit(site, records, ["soil.strength_scale"])
+    deep = site.updated({"anchor.length": 30.0})     # the bound follows the anchor
+    fit(deep, [records[0], DropRecord("bag3", drop_height=45.0, final_depth=bound + 1.0)],
+        ["soil.strength_scale"])
+
+
 # --- the error model ------------------------------------------------------------------
 
 def test_whitener_white_noise_only_divides_by_sigma():
@@ -178,6 +192,16 @@ def test_table_reading_errors(tmp_path):
 
 
 # --- recorded drops, through the node's tracker --------------------------------------
+
+def test_a_bag_that_cannot_be_read_is_named_once(site, tmp_path):
+    """A bag whose storage file is missing: the bag named once, then why (issue 31)."""
+    bag = tmp_path / "d1trunc"
+    bag.mkdir()
+    shutil.copy(FIELD / "drop1" / "metadata.yaml", bag)
+    with pytest.raises(RecordError) as refused:
+        record_from_bag(bag, site)
+    assert str(refused.value).startswith(f"{bag}: cannot open the bag ("), refused.value
+
 
 def test_record_from_a_field_bag_matches_its_truth(site, truth):
     """

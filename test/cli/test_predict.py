@@ -212,6 +212,25 @@ def test_text_summary_shows_the_results_with_units(params):
     assert float(last[2]) == 0.0
 
 
+def test_text_summary_names_the_model_rate_law_fins_and_the_signs(params):
+    """The header: model, rate law and reference strain rate, fins; the table's signs."""
+    out = run("--drop-height", 20).stdout
+    assert "  anchor: mass 100000 kg, radius 0.6 m, length 15.3 m, no fins\n" in out
+    assert ("  rate:   rate parameter 0.2 per e-fold of strain rate (rate law ln) above "
+            "the reference strain rate 0.17 1/s\n") in out
+    assert "  model: sharma2019 (Sharma 2019), traction integral: paper\n" in out
+    assert "profile (decel > 0 slows the anchor, < 0 speeds it up; normal: normal " \
+        "tractions + added mass, shear: friction):" in out
+    fall = next(line for line in out.splitlines() if line.endswith("water"))
+    assert float(fall.split()[3]) < 0.0     # the fall speeds the anchor up
+    finned = run("--params-file", REPO / "config" / "scenarios" / "finned_dpa.yaml",
+                 "--impact-speed", 20).stdout
+    p = load_parameters(REPO / "config" / "scenarios" / "finned_dpa.yaml")
+    assert p.anchor_fin_count > 0
+    assert (f", {p.anchor_fin_count} fins (length {p.anchor_fin_length:g} m, span "
+            f"{p.anchor_fin_span:g} m, thickness {p.anchor_fin_thickness:g} m") in finned
+
+
 def test_text_summary_of_a_drop_has_the_fall_and_a_phase_column(params):
     proc = run("--drop-height", 30, 60)
     assert proc.returncode == 0
@@ -425,3 +444,11 @@ def test_help_documents_options_units_and_the_file_format():
         assert spec.name in text
     assert "'paper'" in text and "'area_weighted'" in text
     assert "exit status" in text
+
+
+def test_help_does_not_attribute_every_model_to_sharma_2019():
+    """--help names the models model.kind selects, not the paper's for all (issue 31)."""
+    text = " ".join(run("--help").stdout.split())
+    assert "plus a free fall through the water), under the soil model the parameter file " \
+        "selects (model.kind): sharma2019, Sharma (2019), J. Fluid Mech. Rapids, the " \
+        "bundled file's, or bearing_friction, tip bearing plus shaft friction" in text
