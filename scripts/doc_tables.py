@@ -263,6 +263,13 @@ def _s_dead_reckoning_stopped():
     return t, 4 * NS
 
 
+def _s_zero_range_held():
+    t, now = _s_in_soil()
+    t.speed(now + 2 * NS, -1.0, now_ns=now + 2 * NS)     # a 2 s gap in the speeds
+    t.height(now + 2 * NS + NS // 10, 0.0, now_ns=now + 2 * NS + NS // 10)
+    return t, now + 2 * NS + NS // 10
+
+
 def _s_not_paired():
     t = _tracker()
     t.speed(1 * NS, 0.0, now_ns=1 * NS)
@@ -283,6 +290,8 @@ STATUS_SITUATIONS = (
                          "dead-reckoned tip is still above the mudline"),
     (_s_dead_reckoning_stopped, "a gap in the speed samples stopped the dead reckoning; "
                                 "until the next height"),
+    (_s_zero_range_held, "as above, and the altimeter reads 0 (rule Z, \"Dead reckoning\"): "
+                         "until a height above the mudline or a reset"),
     (_s_not_paired, "no speed sample within `node.max_skew` of the (fresh) height's stamp, "
                     "once `node.max_skew` of node time has passed since the height (or a "
                     "later speed sample came and none is that near); before that the "

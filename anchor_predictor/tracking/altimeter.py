@@ -10,7 +10,8 @@ A reading is a tip height above the mudline:
 * ``-Inf`` is "too close to measure" (REP 117): the mudline is nearer than the
   sensor's ``min_range``; for an altimeter that is the tip at (or within ``min_range``
   of) the mudline, taken as the height 0, which the tracker reads as "at or below the
-  mudline" (a 0 while the dead reckoning runs changes nothing);
+  mudline" (rule Z in :mod:`.dead_reckoning`: a 0 never restarts the depth of a drop
+  that has one);
 * a range of exactly 0 while the sensor declares ``min_range`` > 0 is the same case
   (such a sensor cannot measure 0);
 * ``+Inf`` is "no return" (REP 117): nothing within the span, e.g. a buried altimeter

@@ -17,13 +17,17 @@ Below the mudline the altimeter has no echo; the IMU goes on. The rules:
 * a new height restarts the dead reckoning from it (re-integrating the kept speed
   samples newer than it); a reset forgets it; a gap between two integrated instants
   (t_H included) longer than ``node.input_timeout`` stops it until the next height;
-* a range of exactly 0 means "at or below the mudline" (an altimeter that saturates at
-  the seabed): while a dead reckoning runs (a speed sample newer than the height it
-  starts from has been integrated, no gap) such a reading is accepted but changes
-  neither the dead reckoning nor the state, because the integral from the last
-  reading knows where below the mudline the tip is and a restart at 0 would lose the
-  depth gained since the impact; otherwise it is the height 0 (a mudline state), from
-  which the dead reckoning takes over once the integral is positive;
+* rule Z: a range of exactly 0 means "at or below the mudline" (an altimeter that
+  saturates at the seabed), never where below it. It is the height 0 (a mudline state,
+  from which the dead reckoning takes over once the integral is positive) only while
+  the drop has no height yet (start, reset) or its height is itself a 0 that no speed
+  sample has been integrated from. Otherwise it is accepted but changes neither the
+  dead reckoning nor the state: while the dead reckoning runs, the integral from the
+  last height knows the depth, and a restart at 0 would lose what was gained since the
+  impact; once a gap stopped it (or before it started from a positive height), the
+  depth below the mudline is unknown and a 0 cannot tell it, so the last prediction is
+  kept (WARN, :func:`zero_held_message`) until a height above the mudline (a new drop)
+  or a reset;
 * the integral accumulates the IMU's velocity error (noise and drift, see
   ``drop_simulation``): the error b it has at the last height gives b * T after T s,
   a random walk of intensity q from there on about q * T**1.5 / sqrt(3) (1 sigma), and
@@ -38,6 +42,20 @@ from typing import Sequence
 from anchor_predictor.stamps import NS_PER_S
 
 from .inputs import Sample
+from .status import ZERO_RANGE_HELD
+
+
+def zero_held_message(gap_s: float | None) -> str:
+    """
+    Return the WARN of rule Z: ranges 0 arrive but cannot give the depth (module doc).
+
+    ``gap_s``: the speed gap that stopped the dead reckoning (None: the last height is
+    older than node.input_timeout and no dead reckoning from it runs).
+    """
+    why = ("no fresh drop_height above the mudline (older than node.input_timeout)"
+           if gap_s is None else
+           f"dead reckoning stopped (speed gap of {gap_s:.3f} s > node.input_timeout)")
+    return why + f" and {ZERO_RANGE_HELD}"
 
 
 def _dr_increment(height: Sample, last: Sample | None, before: Sample | None,
@@ -89,7 +107,7 @@ class DeadReckoning:
     The dead reckoning from one height over the speed samples after it.
 
     ``depth`` (m) at the last integrated sample ``sample`` (None: none after the height
-    yet); ``stopped`` says why it stopped (a gap), until the next height.
+    yet); ``stopped`` says why it stopped (a gap of ``gap_s`` s), until the next height.
     """
 
     def __init__(self):
@@ -97,6 +115,7 @@ class DeadReckoning:
         self.depth = 0.0
         self.sample: Sample | None = None
         self.stopped = ""
+        self.gap_s: float | None = None
 
     @property
     def running(self) -> bool:
@@ -115,6 +134,7 @@ class DeadReckoning:
         self.depth = 0.0 if height is None else -height.value
         self.sample = None
         self.stopped = ""
+        self.gap_s = None
         if height is None:
             return
         for i, sample in enumerate(speeds):
@@ -136,6 +156,7 @@ class DeadReckoning:
                   else None)
         increment, gap = _dr_increment(height, self.sample, before, sample)
         if gap > gap_limit_s:
+            self.gap_s = gap
             self.stopped = (f"no fresh drop_height and dead reckoning stopped (speed "
                             f"gap of {gap:.3f} s > node.input_timeout): last "
                             "prediction kept")

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 from anchor_predictor.physics.schema.parameters import Parameters
 from anchor_predictor.stamps import NS_PER_S
 
-from .dead_reckoning import DeadReckoning
+from .dead_reckoning import DeadReckoning, zero_held_message
 from .gates import GapLimits, Gates, Reseed, gap_limits
 from .health import Snapshot
 from .inputs import HEIGHT, Sample
@@ -78,6 +78,21 @@ class Measured:
         # A speed publisher exists (the node counts them; None: unknown): with one, a
         # first height waits for its speed sample (.pairing).
         self.speed_source: bool | None = None
+        # Rule Z (.dead_reckoning): the stamp of the newest range 0 not taken as a
+        # height, None since the last height taken; the problems then say so.
+        self.zero_held_ns: int | None = None
+
+    def takes_zero(self) -> bool:
+        """
+        Return True if a range 0 is to be the height 0 (rule Z, .dead_reckoning).
+
+        Only while the drop has no height (start, reset) or its height is a 0 from which
+        no speed sample has been integrated: anywhere else a 0 would throw away what the
+        last height and the speeds after it say, or claim a depth nothing measured.
+        """
+        h = self.height
+        return h is None or (h.value == 0.0 and self.dr.sample is None
+                             and not self.dr.stopped)
 
     def accepted(self, stamp_ns: int) -> None:
         if self.newest_stamp_ns is None or stamp_ns > self.newest_stamp_ns:
@@ -113,6 +128,7 @@ class Measured:
         self.dr.restart(None, self.speeds, input_timeout)
         self.problem = ""
         self.pair_wait.clear()
+        self.zero_held_ns = None
         return names
 
     def next_state(self, params: Parameters, settings: Settings,
@@ -137,12 +153,14 @@ class Measured:
                                     params, now_ns, timeout)
         if self.dr.stopped and newest is not None and newest.stamp_ns > height.stamp_ns \
                 and _older_than(height, now_ns, timeout):
-            self.problem = self.dr.stopped
+            self.problem = (self.dr.stopped if self.zero_held_ns is None
+                            else zero_held_message(self.dr.gap_s))
             return None
         # The height's age first: once it is stale, the speed history (0.5 s at 200 Hz)
         # may no longer reach back to it, and "not paired" would hide the real cause.
         if _older_than(height, now_ns, timeout):
-            self.problem = NO_FRESH_HEIGHT
+            self.problem = (NO_FRESH_HEIGHT if self.zero_held_ns is None
+                            else zero_held_message(None))
             return None
         speed, verdict = pair_speed(height, self.speeds, settings.max_skew,
                                     self.speed_source is True)

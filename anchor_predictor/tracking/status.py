@@ -14,6 +14,10 @@ OK, WARN, ERROR = 0, 1, 2
 INPUTS_STALE = "inputs stale (older than node.input_timeout); last prediction kept"
 NO_FRESH_HEIGHT = ("no fresh drop_height (older than node.input_timeout): "
                    "last prediction kept")
+# Rule Z (tracking/dead_reckoning.py): ranges of 0 arrive, but the depth below the mudline
+# is not known from them; prefixed with why the dead reckoning does not give it.
+ZERO_RANGE_HELD = ("drop_height 0 (at or below the mudline) cannot restart the depth: "
+                   "last prediction kept until a height above the mudline or a reset")
 
 
 @dataclass(frozen=True)

@@ -136,9 +136,13 @@ class Tracker:
                 return refused
             m.height_order_ns = stamp_ns
             self._accepted_locked(HEIGHT, stamp_ns)
-            if value == 0.0 and m.dr.running:
-                # "At or below the mudline": nothing the dead reckoning does not know.
-                return Outcome(True, HEIGHT, reset=reset)
+            if value == 0.0 and not m.takes_zero():
+                # "At or below the mudline", not where (rule Z, .dead_reckoning): the
+                # state stays; scheduled so that a stale one says why.
+                m.zero_held_ns = stamp_ns
+                return Outcome(True, HEIGHT, requested=self._schedule_locked(HEIGHT, now_ns),
+                               reset=reset)
+            m.zero_held_ns = None
             m.height = Sample(stamp_ns, value)
             m.rest.clear()          # a new drop (or the state of this one) starts over
             m.dr.restart(m.height, m.speeds, self.settings.input_timeout)
