@@ -40,7 +40,8 @@ ROS_MODULES = frozenset({"test_node.py", "test_replay_live.py", "test_node_demo.
                          "test_node_profiles.py", "test_node_band.py", "test_node_plan.py",
                          "test_parameter_files_rcl.py", "test_node_plan_profile.py",
                          "test_node_inputs_defects.py", "test_node_padeye.py",
-                         "test_parallel_domains.py", "test_node_bearing_friction.py"})
+                         "test_parallel_domains.py", "test_node_bearing_friction.py",
+                         "test_node_faults.py"})
 # Single tests in otherwise pure modules that import rclpy (module::test name).
 ROS_TESTS = frozenset({
     "test_outputs.py::test_the_node_publishes_exactly_the_outputs_with_their_qos",

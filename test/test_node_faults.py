@@ -1,0 +1,93 @@
+# Copyright 2026 anchor_predictor developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Faults mid-drop over DDS (issue 36): a real node process, the test as its sensors.
+
+Item 1: an altimeter that reads 0 in the soil and an IMU that falls silent for longer
+than node.input_timeout during the penetration. The gap is made by the test side not
+publishing speeds until the node clock has advanced past it, so it is at least that
+long however loaded the machine: no wall-clock luck. The pure tracker:
+test_tracking_faults.py; the offline replay: test_replay_faults.py.
+"""
+
+from __future__ import annotations
+
+import time
+
+from .ros_harness import NodeProcess, Side, values_of
+
+S = 1_000_000_000
+
+
+def _node_and_side(tmp_path, name: str, **kwargs):
+    proc = NodeProcess(tmp_path / f"{name}.log", "-r", f"__ns:=/{name}", **kwargs)
+    side = Side(f"{name}_test", namespace=f"/{name}")
+    return proc, side
+
+
+def _stamp_ns(side: Side) -> int:
+    return side.node.get_clock().now().nanoseconds
+
+
+def _newest_with(side: Side, words: str):
+    """Return the newest status received whose message has ``words``, or None."""
+    return next((status for _, status in reversed(side.diagnostics)
+                 if words in status.message), None)
+
+
+def _level(status) -> int:
+    return status.level[0] if isinstance(status.level, bytes) else int(status.level)
+
+
+def test_a_zero_altimeter_and_a_speed_gap_in_the_soil_keep_the_last_prediction(tmp_path):
+    proc, side = _node_and_side(tmp_path, "zerogap", input_timeout=1.0)
+    try:
+        # Hanging 30 m up, until the node has matched both sensors and answered.
+        assert side.spin_until(lambda: side.depths, 30.0,
+                               every=lambda: side.publish_state(30.0, 0.0)), \
+            proc.output()[-2000:]
+        # 3 s unheard (the gates' references too old to compare with: the fall itself
+        # is not what this test sends), then the last echo 0.3 m above the mudline at
+        # 20 m/s, then 20 m/s for 0.3 s: the tip is about 5.7 m into the clay.
+        side.spin_for(3.0)
+        side.publish_state(0.3, -20.0)
+        start = _stamp_ns(side)
+
+        def penetrating():
+            side.publish_speed(-20.0)
+            side.publish_height(0.0)
+        side.spin_until(lambda: _stamp_ns(side) - start > 0.3 * S, 5.0, every=penetrating,
+                        period=0.03)
+        status = side.wait_status("predicting in the soil", timeout=20.0)
+        assert status is not None, side.diagnostics[-1][1].message
+        side.spin_for(0.3)              # the last soil predictions reach this side
+        before_gap = side.depths[-1]
+        in_soil = len(side.depths)
+        # The IMU silent for 1.3 s of node clock (node.input_timeout = 1 s); the
+        # altimeter goes on reading 0.
+        gap_from = _stamp_ns(side)
+        side.spin_until(lambda: _stamp_ns(side) - gap_from > 1.3 * S, 10.0,
+                        every=lambda: side.publish_height(0.0), period=0.1)
+
+        def resting():                  # the IMU back, slow (1 m/s), and zeros
+            side.publish_speed(-1.0)
+            side.publish_height(0.0)
+        status = side.spin_until(lambda: _newest_with(side, "cannot restart the depth"),
+                                 20.0, every=resting, period=0.05)
+        # Before rule Z: "predicting in the soil" OK from a state restarted at the
+        # mudline, final depth 0.5-2 m instead of the held one.
+        assert status is not None, (side.depths[-3:], side.diagnostics[-1][1].message)
+        assert _level(status) == 1 and "dead reckoning stopped (speed gap of 1." in \
+            status.message
+        # The status keeps saying so while the zeros and speeds come; nothing new.
+        deadline = time.monotonic() + 1.0
+        side.spin_until(lambda: time.monotonic() > deadline, 5.0, every=resting,
+                        period=0.05)
+        assert side.depths[in_soil:] == [] or set(side.depths[in_soil:]) == {before_gap}
+        assert side.depths[-1] == before_gap > 5.0
+        newest = side.diagnostics[-1][1]
+        assert "cannot restart the depth" in newest.message
+        assert float(values_of(newest)["state tip_depth (m)"]) > 3.0   # 0.3 s at 20 m/s
+    finally:
+        side.close()
+        proc.stop()
