@@ -277,6 +277,16 @@ def _s_not_paired():
     return t, 1 * NS + 3 * NS // 10     # node.max_skew after the height: the wait is over
 
 
+def _s_height_late():
+    t = _tracker()
+    for i in range(10):      # a 20 Hz altimeter and IMU, hanging, then the altimeter dead
+        t.height(1 * NS + i * NS // 20, 30.0, now_ns=1 * NS + i * NS // 20)
+        t.speed(1 * NS + i * NS // 20, 0.0, now_ns=1 * NS + i * NS // 20)
+        t.run_pending()
+    t.speed(1 * NS + NS // 2 + NS // 5, 0.0, now_ns=1 * NS + NS // 2 + NS // 5)
+    return t, 1 * NS + NS // 2 + NS // 5
+
+
 # (situation, when): in the order the status method decides.
 STATUS_SITUATIONS = (
     (_s_failed, "the model cannot predict from the state with these parameters (e.g. a "
@@ -297,6 +307,10 @@ STATUS_SITUATIONS = (
                     "later speed sample came and none is that near); before that the "
                     "height waits silently. A stale height shows as `no fresh "
                     "drop_height` above"),
+    (_s_height_late, "the newest height is older than 3 periods of the altimeter (the "
+                     "median interval of its heights in the drop) + `node.max_skew` while "
+                     "the tip is more than `node.height_noise` above the mudline (item 3 "
+                     "of issue 36; key `drop_height age (s)`); until a fresh height"),
     (_s_waiting_prediction, "a state is pending, no prediction has finished yet"),
     (_s_predicting, "the last prediction is from a paired altimeter height and speed"),
     (_s_in_soil, "the last prediction is from a dead-reckoned state in the soil: normal "

@@ -15,7 +15,7 @@ import pytest
 
 from anchor_predictor.sim import drop as drop_simulation
 from anchor_predictor.tracking import OK, WARN, Settings, Tracker
-from test.tracking_feed import MS, S, T0, fed
+from test.tracking_feed import MS, S, T0, deliver, fed
 
 # The gap of the issue: the IMU silent for 1.2 s from 0.4 s after the impact, longer than
 # node.input_timeout (1 s by default).
@@ -132,3 +132,142 @@ def test_a_dead_imu_with_a_zero_altimeter_says_why_no_height_counts(params):
     assert status.level == WARN
     assert status.message.startswith("no fresh drop_height above the mudline")
     assert "cannot restart the depth" in status.message
+
+
+# -- item 2: what came in, per input topic ---------------------------------------------
+
+def test_every_input_is_counted_per_topic_with_the_largest_stamp_gap(params):
+    """
+    Check the counts a stalled node and bad inputs leave on the status (issue 36 item 2).
+
+    A 200 Hz altimeter and IMU, hanging; 3 s of both lost (a stalled node), a NaN height,
+    an upward speed beyond the tolerance, a reordered speed and a +Inf range. Before,
+    the status had no such keys.
+    """
+    tracker = Tracker(params, Settings(input_timeout=1.0))
+    sent = {"drop_height": 0, "speed": 0}
+    t = T0
+    for k in range(1000):                   # 5 s at 200 Hz, of which 3 s are lost
+        t = T0 + k * 5 * MS
+        if 200 <= k < 800:
+            continue
+        tracker.height(t, 30.0, now_ns=t)
+        tracker.speed(t + 2 * MS, 0.0, now_ns=t + 2 * MS)
+        sent["drop_height"] += 1
+        sent["speed"] += 1
+    tracker.height(t + 3 * MS, float("nan"), now_ns=t + 3 * MS)      # refused
+    tracker.speed(t + 4 * MS, 5.0, now_ns=t + 4 * MS)                # refused: upward
+    tracker.speed(t + 1 * MS, 0.0, now_ns=t + 4 * MS)                # ignored: reordered
+    tracker.height(t + 4 * MS, float("inf"), now_ns=t + 4 * MS)      # ignored: no return
+    tracker.soil("soil.density: 1900", now_ns=t + 4 * MS)            # accepted
+    tracker.soil("soil.density: -1", now_ns=t + 4 * MS)              # refused
+    values = dict(tracker.status(t + 5 * MS).values)
+    assert [values[f"drop_height {k}"] for k in ("received", "accepted", "refused",
+                                                 "ignored")] == [
+        str(sent["drop_height"] + 2), str(sent["drop_height"]), "1", "1"]
+    assert [values[f"speed {k}"] for k in ("received", "accepted", "refused", "ignored")] \
+        == [str(sent["speed"] + 2), str(sent["speed"]), "1", "1"]
+    assert [values[f"soil {k}"] for k in ("received", "accepted", "refused", "ignored")] \
+        == ["2", "1", "1", "0"]
+    # The hole: from the stamp before the loss to the one after it, 601 periods.
+    assert values["drop_height largest stamp gap (s)"] == "3.005"
+    assert values["speed largest stamp gap (s)"] == "3.005"
+    assert values["drop_height period (s)"] == "0.0050"
+    # A reset starts a new drop: the gaps start over, the counts stay.
+    tracker.reset("test")
+    values = dict(tracker.status(t + 5 * MS).values)
+    assert values["speed largest stamp gap (s)"] == "0.000"
+    assert values["speed received"] == str(sent["speed"] + 2)
+
+
+# -- item 3: a dead altimeter's age ------------------------------------------------------
+
+def test_a_late_height_is_stated_long_before_the_input_timeout(params):
+    """
+    Check that the status says the altimeter stopped, within a few of its periods.
+
+    Before, the node predicted under OK "predicting" until node.input_timeout (1 s):
+    still OK after 0.3 s here. The silent altimeter of a drop (no echo below the
+    mudline) is never late.
+    """
+    tracker = Tracker(params, Settings(input_timeout=1.0))
+    for k in range(200):                    # 1 s hanging, 200 Hz altimeter and IMU
+        t = T0 + k * 5 * MS
+        tracker.height(t, 30.0, now_ns=t)
+        tracker.speed(t + 2 * MS, 0.0, now_ns=t + 2 * MS)
+        tracker.run_pending()
+    last_height = t
+    levels = {}
+    for k in range(1, 61):                  # the altimeter dead, the IMU on for 0.3 s
+        t = last_height + 2 * MS + k * 5 * MS
+        tracker.speed(t, 0.0, now_ns=t)
+        tracker.run_pending()
+        levels[(t - last_height) // MS] = tracker.status(t)
+    # Late after 3 periods + node.max_skew = 65 ms; not before.
+    assert all(s.level == OK for age, s in levels.items() if age <= 65)
+    late = levels[max(levels)]
+    assert late.level == WARN and late.message.startswith("drop_height late")
+    assert dict(late.values)["drop_height age (s)"] == "0.302"
+    first_late = min(age for age, s in levels.items() if s.level == WARN)
+    assert first_late <= 70
+    # A fresh height ends it.
+    tracker.height(t + 1 * MS, 30.0, now_ns=t + 1 * MS)
+    tracker.run_pending()
+    assert tracker.status(t + 2 * MS).level == OK
+    # A silent altimeter below the mudline (the simulator's, at 200 Hz): never late.
+    drop = drop_simulation.simulate_drop(params, 20.0, seed=3, start_ns=T0,
+                                         altimeter_rate=200.0, imu_rate=200.0)
+    tracker = Tracker(params, Settings())
+    for event in drop.events():
+        deliver(tracker, event.stamp_ns, event.topic, event.value, event.stamp_ns)
+        tracker.run_pending()
+        assert not tracker.status(event.stamp_ns, values=False).message.startswith(
+            "drop_height late"), (event.stamp_ns - drop.impact_ns) / S
+    assert tracker.status(drop.end_ns).message.startswith("at rest in the soil")
+
+
+# -- item 4: the diagnostics rate -------------------------------------------------------
+
+class _Statuses:
+    """A replay sink that keeps the statuses (node time ns, status) that went out."""
+
+    def __init__(self):
+        self.out = []
+
+    def status(self, now_ns, status):
+        self.out.append((now_ns, status))
+
+
+def test_statuses_refusing_every_input_go_out_at_the_diagnostic_period(params):
+    """
+    Check /diagnostics is bounded while every input is refused (issue 36 item 4).
+
+    The node clock jumps back 10 s with the sensors' stamps unchanged (200 Hz + 200 Hz):
+    every input is refused as from the future, the shown refusal alternating between the
+    two topics. The rule of the node and the replay (replay.offline._Diagnostics, the
+    node's StatusGate): a level change at once, a message change at most once per
+    node.diagnostic_period. Before: 2,400 statuses in the 6 s (one per input).
+    """
+    from anchor_predictor.replay.offline import _Diagnostics
+
+    tracker = Tracker(params, Settings(input_timeout=1.0, diagnostic_period=1.0))
+    sink = _Statuses()
+    diagnostics = _Diagnostics(tracker, sink, T0)
+    jump_ns = 10 * S
+    for k in range(1400):                   # 1 s as it should be, then 6 s jumped back
+        stamp = T0 + k * 5 * MS
+        now = stamp if k < 200 else stamp - jump_ns
+        for kind, value, t in (("drop_height", 30.0, stamp), ("speed", 0.0, stamp + 2 * MS)):
+            diagnostics.tick(now)
+            deliver(tracker, t, kind, value, now)
+            diagnostics.publish(now)
+            tracker.run_pending()
+            diagnostics.publish(now)
+    jumped = [(t, s) for t, s in sink.out if t < T0]     # node time after the jump
+    assert all(s.level == WARN for _, s in jumped[1:])
+    assert {s.message.split(" ")[0] for _, s in jumped} >= {"drop_height", "speed"}
+    # 6 s at a 1 s period: the jump's own status, then at most one message change per
+    # second (this rule) plus the period's ticks, which the replay makes at bag time.
+    assert 3 <= len(jumped) <= 14, len(jumped)
+    gaps = [b - a for (a, _), (b, _) in zip(jumped[1:], jumped[2:])]
+    assert min(gaps) >= 1 * S - 10 * MS

@@ -177,7 +177,8 @@ def test_the_tracker_status_is_the_health_of_its_snapshot(params):
     tracker.run_pending()
     status = tracker.status(T0 + 10 * MS)
     assert status == Health.status(tracker.health, _snapshot(
-        now_ns=T0 + 10 * MS, implausible=tuple(tracker.measured.gates.refused.items())))
+        now_ns=T0 + 10 * MS, implausible=tuple(tracker.measured.gates.refused.items()),
+        newest_height_ns=T0, echo_expected=True, max_skew=0.05))
 
 
 def test_the_executables_are_recognised_by_script_and_module():

@@ -130,7 +130,8 @@ class _Diagnostics:
     """
     The node's /diagnostics rule, on bag time.
 
-    A status goes out on every change of level or message, and every
+    A status goes out on every change of level, on a change of message at most once per
+    ``node.diagnostic_period`` (tracking/status.py StatusGate), and every
     ``node.diagnostic_period`` of node time (here bag time, from the bag's start).
     """
 
@@ -144,7 +145,7 @@ class _Diagnostics:
 
     def publish(self, now_ns: int, force: bool = False) -> None:
         status = self.gate.admit_built(lambda values: self.tracker.status(now_ns, values),
-                                       force)
+                                       force, now_ns, self.tracker.settings.diagnostic_period)
         if status is not None and self.sink is not None:
             self.sink.status(now_ns, status)
 

@@ -201,6 +201,7 @@ class PredictorNode(LifecycleNode):
         if not self.active:
             return
         now = self.now_ns()
+        self.tracker.received(SOIL)
         try:
             changes = self.tracker.check_soil(msg.data)
         except InputRejected as exc:
@@ -261,8 +262,10 @@ class PredictorNode(LifecycleNode):
         with self._diag_lock:
             now = self.now_ns()
             # At 400 inputs/s most calls change nothing: the headline decides cheaply.
+            # A changing message waits out the diagnostic period (tracking/status.py).
+            period = 0.0 if pipeline is None else pipeline.tracker.settings.diagnostic_period
             status = self._status_gate.admit_built(
-                lambda values: self._status(pipeline, now, values), force)
+                lambda values: self._status(pipeline, now, values), force, now, period)
             if status is None:
                 return
             array = diagnostic_array(outputs.status_fields(

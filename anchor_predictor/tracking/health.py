@@ -25,6 +25,7 @@ from anchor_predictor.physics.soil.profile import held_tail_note
 from anchor_predictor.stamps import NS_PER_S
 
 from .altimeter import NO_RETURN, TOO_CLOSE
+from .input_stats import InputStats, late_after
 from .inputs import HEIGHT, PARAMETER, SOIL, SPEED, InputRejected
 from .requests import Request, Result
 from .status import ERROR, INPUTS_STALE, OK, WARN, Status, fmt
@@ -39,6 +40,13 @@ NO_SPEED_PUBLISHER = ("predicting at speed 0: no publisher on the speed topic, t
                       "is taken to hang at rest")
 BEYOND_PROFILE = ("final depth below the last point of the site profile (soil.profile_depth):"
                   " the strength there is extrapolated")
+# The message (WARN) while the newest height is late for the altimeter's own period
+# (.input_stats) with the tip above the mudline: predictions still pair it with newer
+# speed samples, which makes them look fresh. Its age is a key value, not in the message,
+# so that the message does not change with every input.
+HEIGHT_LATE = ("drop_height late: the newest is older than 3 altimeter periods + "
+               "node.max_skew (its age: drop_height age (s)); predictions pair it with "
+               "newer speed samples")
 
 
 @dataclass(frozen=True)
@@ -58,6 +66,9 @@ class Snapshot:
     speed_reseeds: int = 0             # the speed gate's outlier references dropped
     last_speed_reseed: str = ""        # the last one, described
     speed_source: bool | None = None   # a speed publisher exists (None: unknown)
+    newest_height_ns: int | None = None  # stamp of the newest accepted height (0s too)
+    echo_expected: bool = False        # the tip is above the mudline: heights should come
+    max_skew: float = 0.0              # s (node.max_skew)
 
     @property
     def input_age(self) -> float | None:
@@ -65,6 +76,13 @@ class Snapshot:
         if self.newest_stamp_ns is None or not self.now_ns:
             return None
         return (self.now_ns - self.newest_stamp_ns) / NS_PER_S
+
+    @property
+    def height_age(self) -> float | None:
+        """Return the age (s) of the newest accepted height, None without one or a clock."""
+        if self.newest_height_ns is None or not self.now_ns:
+            return None
+        return (self.now_ns - self.newest_height_ns) / NS_PER_S
 
 
 class Health:
@@ -86,6 +104,8 @@ class Health:
         self.resets = 0
         # REP 117 readings (tracking/altimeter.py): -Inf or 0 below min_range; +Inf.
         self.range_meanings = {TOO_CLOSE: 0, NO_RETURN: 0}
+        # Per input topic: received, accepted, refused, ignored; stamp gaps (.input_stats).
+        self.inputs = InputStats()
 
     # -- events --------------------------------------------------------------------
 
@@ -96,13 +116,16 @@ class Health:
         self.rejections.pop(exc.kind, None)
         self.rejections[exc.kind] = (exc.reason, now_ns or None)
         self.last_error = str(exc)
+        self.inputs.refused(exc.kind)
 
-    def accepted(self, kind: str) -> None:
+    def accepted(self, kind: str, stamp_ns: int | None = None) -> None:
         """Show a rejection of ``kind`` no longer: an input of that kind was taken."""
         self.rejections.pop(kind, None)
+        self.inputs.accepted(kind, stamp_ns)
 
-    def ignored_out_of_order(self) -> None:
+    def ignored_out_of_order(self, kind: str | None = None) -> None:
         self.out_of_order += 1
+        self.inputs.ignored(kind)
 
     def range_read(self, meaning: str | None) -> None:
         """Count a REP 117 reading (too close, no return); other meanings are not counted."""
@@ -112,6 +135,7 @@ class Health:
     def reset(self, reason: str) -> None:
         self.resets += 1
         self.last_reset = reason
+        self.inputs.new_drop()
 
     def result(self, request: Request, prediction: Prediction, compute_s: float) -> Result:
         """Record a finished prediction as the last result and return it."""
@@ -183,6 +207,15 @@ def _problem(h: Health, s: Snapshot):
     return (WARN, s.problem) if s.problem else None
 
 
+def _height_late(h: Health, s: Snapshot):
+    """WARN while the newest height is late for the altimeter's period (.input_stats)."""
+    r, period, age = h.last_result, h.inputs.height_period_s, s.height_age
+    if r is None or r.request.in_soil or not s.echo_expected or period is None \
+            or age is None or age <= late_after(period, s.max_skew):
+        return None
+    return WARN, HEIGHT_LATE
+
+
 def _beyond_profile(h: Health, s: Snapshot):
     r = h.last_result
     if r is None or not r.beyond_profile:
@@ -205,7 +238,7 @@ def _predicting(h: Health, s: Snapshot):
 
 
 SUMMARY_TASKS: tuple[Summary, ...] = (_failed, _rejection, _no_height, _stale, _problem,
-                                      _beyond_profile, _predicting)
+                                      _height_late, _beyond_profile, _predicting)
 
 
 # -- value tasks: key values, concatenated in order -------------------------------------
@@ -267,4 +300,13 @@ def _counter_values(h: Health, s: Snapshot):
     )
 
 
-VALUE_TASKS: tuple[Values, ...] = (_result_values, _rest_values, _counter_values)
+def _input_values(h: Health, s: Snapshot):
+    """Return the newest height's age, the altimeter's period and the per-topic counts."""
+    period = h.inputs.height_period_s
+    return (("drop_height age (s)", fmt(s.height_age, 3)),
+            ("drop_height period (s)", fmt(period, 4)),
+            *h.inputs.values())
+
+
+VALUE_TASKS: tuple[Values, ...] = (_result_values, _rest_values, _counter_values,
+                                   _input_values)

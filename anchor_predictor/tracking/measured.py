@@ -245,4 +245,18 @@ class Measured:
             rest.at_rest, rest.depth if rest.at_rest else None,
             rest.sample.stamp_ns if rest.at_rest else None,
             tuple(self.gates.refused.items()), requests_coalesced, settings.input_timeout,
-            self.gates.reseeds, self.gates.last_reseed, self.speed_source)
+            self.gates.reseeds, self.gates.last_reseed, self.speed_source,
+            self.height_order_ns, self._echo_expected(settings), settings.max_skew)
+
+    def _echo_expected(self, settings: Settings) -> bool:
+        """
+        Return True while the altimeter should still echo: the tip above the mudline.
+
+        By more than node.height_noise, as the dead reckoning (else the last height)
+        says; not at rest, not in the soil, not while 0s say "at or below the mudline".
+        """
+        h = self.height
+        if h is None or self.rest.at_rest or self.dr.in_soil or self.zero_held_ns is not None:
+            return False
+        tip = self.dr.depth if self.dr.running else -h.value
+        return tip < -settings.height_noise

@@ -7,6 +7,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable
 
+from anchor_predictor.stamps import NS_PER_S
+
 # Diagnostic levels, as diagnostic_msgs/DiagnosticStatus.
 OK, WARN, ERROR = 0, 1, 2
 
@@ -41,39 +43,54 @@ class StatusGate:
     """
     When a status goes out on /diagnostics.
 
-    The node and the replay alike: when forced (the ``node.diagnostic_period`` tick) or
-    when its level or message differs from the last one that went out.
+    The node and the replay alike: when forced (the ``node.diagnostic_period`` tick), at
+    once when its level differs from the last one out, and when only its message differs,
+    once at least ``period_s`` (the diagnostic period) of node time has passed since the
+    last one out: a message that changes with every input (a refusal naming each stamp)
+    goes out at most about twice per period (this and the tick), not with every input.
+    ``period_s`` 0 (or no clock): every change at once.
     """
 
     def __init__(self):
         self._last: tuple[int, str] | None = None
+        self._last_ns: int | None = None
 
-    def changed(self, status: Status) -> bool:
+    def changed(self, status: Status, now_ns: int | None = None,
+                period_s: float = 0.0) -> bool:
         """
-        Return True if ``status`` differs in level or message from the last one out.
+        Return True if ``status`` is due unforced: its level, or (period past) its message.
 
         Records nothing: checked on a headline (:meth:`Health.status` without values),
         which is all the comparison needs, before the whole status is built.
         """
-        return (status.level, status.message) != self._last
-
-    def admit(self, status: Status, force: bool = False) -> bool:
-        """Return True if ``status`` is to be published now (and is then the last one)."""
-        key = (status.level, status.message)
-        if not force and key == self._last:
+        if self._last is None:
+            return True
+        level, message = self._last
+        if status.level != level:
+            return True
+        if status.message == message:
             return False
-        self._last = key
+        return not now_ns or self._last_ns is None or \
+            now_ns - self._last_ns >= period_s * NS_PER_S
+
+    def admit(self, status: Status, force: bool = False, now_ns: int | None = None,
+              period_s: float = 0.0) -> bool:
+        """Return True if ``status`` is to be published now (and is then the last one)."""
+        if not force and not self.changed(status, now_ns, period_s):
+            return False
+        self._last = (status.level, status.message)
+        self._last_ns = now_ns or None
         return True
 
-    def admit_built(self, status_of: Callable[[bool], Status],
-                    force: bool = False) -> Status | None:
+    def admit_built(self, status_of: Callable[[bool], Status], force: bool = False,
+                    now_ns: int | None = None, period_s: float = 0.0) -> Status | None:
         """
         Return the status to publish now (then the last one), or None.
 
         ``status_of(values)`` builds it; unforced, its headline (``values`` False: no key
         values, most of the cost) decides first, so an unchanged status costs only that.
         """
-        if not force and not self.changed(status_of(False)):
+        if not force and not self.changed(status_of(False), now_ns, period_s):
             return None
         status = status_of(True)
-        return status if self.admit(status, force) else None
+        return status if self.admit(status, force, now_ns, period_s) else None

@@ -120,6 +120,7 @@ class Tracker:
         """
         m = self.measured
         with self._lock:
+            self.health.inputs.received(HEIGHT, stamp_ns)
             reset = self._clock_locked(now_ns)
             try:
                 value, meaning = read_range(range_m, min_range, max_range)
@@ -128,6 +129,7 @@ class Tracker:
                 return self._reject_locked(exc, now_ns, reset)
             self.health.range_read(meaning)
             if value is None:
+                self.health.inputs.ignored(HEIGHT)
                 return Outcome(False, HEIGHT, "range = +Inf: no return (REP 117), no "
                                "height: ignored", reset=reset, ignored=True)
             refused = self._gate_locked(HEIGHT, stamp_ns, value, m.height_order_ns,
@@ -144,6 +146,8 @@ class Tracker:
                                reset=reset)
             m.zero_held_ns = None
             m.height = Sample(stamp_ns, value)
+            if m.rest.at_rest and value > 0.0:     # a new drop: its gaps start over
+                self.health.inputs.new_drop(HEIGHT, stamp_ns)
             m.rest.clear()          # a new drop (or the state of this one) starts over
             m.dr.restart(m.height, m.speeds, self.settings.input_timeout)
             return Outcome(True, HEIGHT, requested=self._schedule_locked(HEIGHT, now_ns),
@@ -163,6 +167,7 @@ class Tracker:
         """Take a vertical velocity (m/s, z up: ``twist.linear.z``)."""
         m = self.measured
         with self._lock:
+            self.health.inputs.received(SPEED, stamp_ns)
             reset = self._clock_locked(now_ns)
             try:
                 value = vertical_speed(vz, self.settings.upward_speed_tolerance)
@@ -228,9 +233,10 @@ class Tracker:
         Validate and apply a soil message in one step.
 
         What the replay uses; the node goes through its parameter interface instead, so
-        that the change shows in its parameters.
+        that the change shows in its parameters (and counts it with :meth:`received`).
         """
         with self._lock:
+            self.health.inputs.received(SOIL)
             params, settings = self.params, self.settings
         try:
             _, params = parameter_updates.soil_updated(params, settings, text)
@@ -239,6 +245,11 @@ class Tracker:
                 return self._reject_locked(exc, now_ns)
         requested = self.apply(params, now_ns=now_ns, kind=SOIL)
         return Outcome(True, SOIL, requested=requested)
+
+    def received(self, kind: str) -> None:
+        """Count a message of ``kind`` that does not go through :meth:`soil` (the node's soil)."""
+        with self._lock:
+            self.health.inputs.received(kind)
 
     def reject(self, kind: str, reason: str, now_ns: int | None = None) -> None:
         """Count and show a rejection decided outside (e.g. by rclpy's descriptor)."""
@@ -342,7 +353,7 @@ class Tracker:
         refused by the gates; None once the gates have taken it.
         """
         if newest_ns is not None and stamp_ns < newest_ns:
-            self.health.ignored_out_of_order()
+            self.health.ignored_out_of_order(kind)
             return Outcome(False, kind, f"older than the newest {kind}: ignored",
                            reset=reset, ignored=True)
         try:
@@ -352,7 +363,7 @@ class Tracker:
         return None
 
     def _accepted_locked(self, kind: str, stamp_ns: int) -> None:
-        self.health.accepted(kind)
+        self.health.accepted(kind, stamp_ns)
         self.measured.accepted(stamp_ns)
 
     def _reset_locked(self, reason: str) -> tuple[str, ...]:
