@@ -15,6 +15,7 @@ import pytest
 
 from anchor_predictor.sim import drop as drop_simulation
 from anchor_predictor.tracking import OK, WARN, Settings, Tracker
+from anchor_predictor.tracking.status import MESSAGE_BURST
 from test.tracking_feed import MS, S, T0, deliver, fed
 
 # The gap of the issue: the IMU silent for 1.2 s from 0.4 s after the impact, longer than
@@ -245,7 +246,7 @@ def test_statuses_refusing_every_input_go_out_at_the_diagnostic_period(params):
     The node clock jumps back 10 s with the sensors' stamps unchanged (200 Hz + 200 Hz):
     every input is refused as from the future, the shown refusal alternating between the
     two topics. The rule of the node and the replay (replay.offline._Diagnostics, the
-    node's StatusGate): a level change at once, a message change at most once per
+    node's StatusGate): a level change at once, a few message changes per
     node.diagnostic_period. Before: 2,400 statuses in the 6 s (one per input).
     """
     from anchor_predictor.replay.offline import _Diagnostics
@@ -266,8 +267,8 @@ def test_statuses_refusing_every_input_go_out_at_the_diagnostic_period(params):
     jumped = [(t, s) for t, s in sink.out if t < T0]     # node time after the jump
     assert all(s.level == WARN for _, s in jumped[1:])
     assert {s.message.split(" ")[0] for _, s in jumped} >= {"drop_height", "speed"}
-    # 6 s at a 1 s period: the jump's own status, then at most one message change per
-    # second (this rule) plus the period's ticks, which the replay makes at bag time.
-    assert 3 <= len(jumped) <= 14, len(jumped)
-    gaps = [b - a for (a, _), (b, _) in zip(jumped[1:], jumped[2:])]
-    assert min(gaps) >= 1 * S - 10 * MS
+    # 6 s at a 1 s period: at most MESSAGE_BURST message changes per second, then the
+    # rest waits (the replay's ticks at bag time do not come: its clock went back).
+    assert 6 <= len(jumped) <= 6 * (MESSAGE_BURST + 1) + 1, len(jumped)
+    for t, _ in jumped:
+        assert sum(t <= u < t + 1 * S for u, _ in jumped) <= MESSAGE_BURST + 1

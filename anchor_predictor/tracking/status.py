@@ -39,26 +39,34 @@ def fmt(value: float | None, digits: int = 4) -> str:
     return "" if value is None else f"{value:.{digits}f}"
 
 
+# Message changes (same level) that go out at once per diagnostic period; more wait for
+# the next period. Sporadic changes (a refused parameter, a new phase) are seen at once,
+# a message that changes with every input is bounded.
+MESSAGE_BURST = 3
+
+
 class StatusGate:
     """
     When a status goes out on /diagnostics.
 
     The node and the replay alike: when forced (the ``node.diagnostic_period`` tick), at
     once when its level differs from the last one out, and when only its message differs,
-    once at least ``period_s`` (the diagnostic period) of node time has passed since the
-    last one out: a message that changes with every input (a refusal naming each stamp)
-    goes out at most about twice per period (this and the tick), not with every input.
+    at once for the first :data:`MESSAGE_BURST` such changes in a window of ``period_s``
+    (the diagnostic period) of node time, later ones at the start of the next window: a
+    message that changes with every input (a refusal naming each stamp, alternating
+    topics) goes out a few times per period plus the tick, not with every input.
     ``period_s`` 0 (or no clock): every change at once.
     """
 
     def __init__(self):
         self._last: tuple[int, str] | None = None
-        self._last_ns: int | None = None
+        self._window_ns: int | None = None   # start of the current window
+        self._in_window = 0                  # message changes out in it
 
     def changed(self, status: Status, now_ns: int | None = None,
                 period_s: float = 0.0) -> bool:
         """
-        Return True if ``status`` is due unforced: its level, or (period past) its message.
+        Return True if ``status`` is due unforced: its level, or its message within budget.
 
         Records nothing: checked on a headline (:meth:`Health.status` without values),
         which is all the comparison needs, before the whole status is built.
@@ -70,16 +78,24 @@ class StatusGate:
             return True
         if status.message == message:
             return False
-        return not now_ns or self._last_ns is None or \
-            now_ns - self._last_ns >= period_s * NS_PER_S
+        return self._window_open(now_ns, period_s) or self._in_window < MESSAGE_BURST
+
+    def _window_open(self, now_ns: int | None, period_s: float) -> bool:
+        """Return True if a new window starts at ``now_ns`` (or no budget applies)."""
+        return not now_ns or not period_s or self._window_ns is None or \
+            not 0 <= now_ns - self._window_ns < period_s * NS_PER_S
 
     def admit(self, status: Status, force: bool = False, now_ns: int | None = None,
               period_s: float = 0.0) -> bool:
         """Return True if ``status`` is to be published now (and is then the last one)."""
         if not force and not self.changed(status, now_ns, period_s):
             return False
+        if self._last is not None and status.level == self._last[0] \
+                and status.message != self._last[1] and not force:
+            if self._window_open(now_ns, period_s):
+                self._window_ns, self._in_window = now_ns or None, 0
+            self._in_window += 1
         self._last = (status.level, status.message)
-        self._last_ns = now_ns or None
         return True
 
     def admit_built(self, status_of: Callable[[bool], Status], force: bool = False,
