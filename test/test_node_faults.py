@@ -91,3 +91,54 @@ def test_a_zero_altimeter_and_a_speed_gap_in_the_soil_keep_the_last_prediction(t
     finally:
         side.close()
         proc.stop()
+
+
+def test_the_inputs_received_and_their_largest_gap_are_on_diagnostics(tmp_path):
+    """
+    Check that every input shows in a count on /diagnostics, and a pause as a gap (item 2).
+
+    Before, /diagnostics had no count of the inputs received: a stalled sensor or node
+    left no trace.
+    """
+    proc, side = _node_and_side(tmp_path, "counts")
+    keys = [f"{topic} {what}" for topic in ("drop_height", "speed")
+            for what in ("received", "accepted", "refused", "ignored")]
+    try:
+        assert side.spin_until(lambda: side.depths, 30.0,
+                               every=lambda: side.publish_state(30.0, 0.0)), \
+            proc.output()[-2000:]
+        # Quiet until what was in flight has arrived and a periodic status shows it.
+        side.spin_for(1.5)
+        seen = len(side.diagnostics)
+        assert side.spin_until(lambda: len(side.diagnostics) > seen, 10.0)
+        base = values_of(side.diagnostics[-1][1])
+        assert all(k in base for k in keys), sorted(base)
+        count = {k: int(base[k]) for k in keys}
+
+        def send(n):
+            for _ in range(n):
+                side.publish_state(30.0, 0.0)
+                side.spin_for(0.05)
+        send(20)
+        side.spin_for(2.5)              # both sensors paused: a 2.5 s hole in the stamps
+        send(20)
+        side.publish_height(float("nan"))   # refused: not finite
+        side.publish_speed(5.0)             # refused: upward beyond the tolerance
+        for topic in ("drop_height", "speed"):
+            count[f"{topic} received"] += 41
+            count[f"{topic} accepted"] += 40
+            count[f"{topic} refused"] += 1
+
+        def shows_all(status):
+            values = values_of(status)
+            return all(values.get(k) == str(n) for k, n in count.items())
+        status = side.wait_status("", timeout=20.0, check=shows_all)
+        assert status is not None, ({k: values_of(side.diagnostics[-1][1]).get(k)
+                                     for k in keys}, count)
+        values = values_of(status)
+        for topic in ("drop_height", "speed"):
+            assert 2.5 <= float(values[f"{topic} largest stamp gap (s)"]) < 10.0
+        assert 0.0 < float(values["drop_height period (s)"]) < 0.2
+    finally:
+        side.close()
+        proc.stop()

@@ -15,7 +15,6 @@ import pytest
 
 from anchor_predictor.sim import drop as drop_simulation
 from anchor_predictor.tracking import OK, WARN, Settings, Tracker
-from anchor_predictor.tracking.status import MESSAGE_BURST
 from test.tracking_feed import MS, S, T0, deliver, fed
 
 # The gap of the issue: the IMU silent for 1.2 s from 0.4 s after the impact, longer than
@@ -267,8 +266,9 @@ def test_statuses_refusing_every_input_go_out_at_the_diagnostic_period(params):
     jumped = [(t, s) for t, s in sink.out if t < T0]     # node time after the jump
     assert all(s.level == WARN for _, s in jumped[1:])
     assert {s.message.split(" ")[0] for _, s in jumped} >= {"drop_height", "speed"}
-    # 6 s at a 1 s period: at most MESSAGE_BURST message changes per second, then the
-    # rest waits (the replay's ticks at bag time do not come: its clock went back).
-    assert 6 <= len(jumped) <= 6 * (MESSAGE_BURST + 1) + 1, len(jumped)
+    # 6 s at a 1 s period: at most 3 message changes per period go out at once
+    # (status.MESSAGE_BURST, as docs/ros_interface.md says), then the rest waits (the
+    # replay's ticks at bag time do not come: its clock went back). 19 now.
+    assert 6 <= len(jumped) <= 6 * 4 + 1, len(jumped)
     for t, _ in jumped:
-        assert sum(t <= u < t + 1 * S for u, _ in jumped) <= MESSAGE_BURST + 1
+        assert sum(t <= u < t + 1 * S for u, _ in jumped) <= 4
