@@ -32,14 +32,15 @@ calibrate-demo: $(STAMP)
 test: $(STAMP)
 	$(PY) -m pytest -q test
 
-# Speed, measured (not asserted in tests): model, profiles, replay, node latency and
-# stop, calibration, band, plan (docs/benchmarks.md).
+# Speed and memory, measured (not asserted in tests): model, profiles, replay, node
+# latency and stop, lifecycle memory, calibration, band, plan (docs/benchmarks.md).
 bench: $(STAMP)
 	$(PY) scripts/benchmark_model.py
 	$(PY) scripts/benchmark_profiles.py
 	$(PY) scripts/benchmark_replay.py
 	$(PY) scripts/benchmark_node_latency.py
 	$(PY) scripts/benchmark_node_stop.py
+	$(PY) scripts/benchmark_lifecycle_memory.py
 	$(PY) scripts/benchmark_calibration.py
 	$(PY) scripts/benchmark_band.py
 	$(PY) scripts/benchmark_plan.py
