@@ -10,7 +10,7 @@ does; the package's node is the console script itself) and driven from this proc
 through its ``~/change_state`` service, as a lifecycle manager would; *in process*, the
 node's own ``trigger_*`` calls without an executor (the transitions alone). RSS
 (``/proc/<pid>/statm``) after ``--warmup`` cycles (an eighth of them served) and then
-every 100 cycles over ``--cycles`` (``--served-cycles``); the growth per cycle is the
+20 times over ``--cycles`` (``--served-cycles``); the growth per cycle is the
 least-squares slope of RSS over cycles. The bare node (``BareLifecycleNode`` below)
 creates in configure and destroys in cleanup the same kinds of entities as the
 package's ``Pipeline``: subscriptions to Range, TwistStamped and String (two with QoS
@@ -45,7 +45,8 @@ from bench_common import REPO, isolate_ros, machine
 
 _LOCK = isolate_ros()   # before rclpy is imported (here and in the child processes)
 KINDS = ("package", "bare")
-CHECK_EVERY = 100
+# RSS read this many times over a run, for the slope.
+CHECKS = 20
 
 
 def rss_kib() -> int:
@@ -139,22 +140,21 @@ def _bare_node_class():
 
 
 def serve_bare() -> int:
-    """Spin the bare node until SIGINT/SIGTERM (the served bare node's process)."""
-    import signal
-
+    """Spin the bare node until SIGINT/SIGTERM or its driver is gone (the served bare node)."""
     import rclpy
     from rclpy.experimental import EventsExecutor
-    rclpy.init()
+
+    from anchor_predictor.ros import runtime
+    driver = os.getppid()
+    stop = runtime.init_with_stop_signals([])    # the package's own stop handling
     node = _bare_node_class()()
     executor = EventsExecutor()
     executor.add_node(node)
-    stop = []
-    for sig in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(sig, lambda *_: stop.append(1))
-    while not stop:
-        executor.spin_once(timeout_sec=0.05)
+    # An orphan (the driver killed by a timeout) ends itself instead of lingering.
+    runtime.spin_until(executor, stop, lambda: os.getppid() != driver)
+    executor.shutdown()
     node.destroy_node()
-    rclpy.shutdown()
+    rclpy.try_shutdown()
     return 0
 
 
@@ -218,7 +218,7 @@ def served(kind: str, cycles: int, warmup: int) -> dict:
         points, started = [(0, rss_of(proc.pid))], time.monotonic()
         for n in range(1, cycles + 1):
             cycle()
-            if n % CHECK_EVERY == 0:
+            if n % max(cycles // CHECKS, 1) == 0:
                 points.append((n, rss_of(proc.pid)))
         return {"kind": kind, "cycles": cycles, "points": points,
                 "seconds": time.monotonic() - started}
@@ -266,7 +266,7 @@ def child(kind: str, cycles: int, warmup: int, traced: bool) -> dict:
     points, started = [(0, rss_kib())], time.monotonic()
     for n in range(1, cycles + 1):
         cycle()
-        if n % CHECK_EVERY == 0 and not traced:
+        if n % max(cycles // CHECKS, 1) == 0 and not traced:
             points.append((n, rss_kib()))
     out["seconds"] = time.monotonic() - started
     if traced:
