@@ -265,11 +265,28 @@ def _s_dead_reckoning_stopped():
     return t, 4 * NS
 
 
+def _s_zero_range_held():
+    t, now = _s_in_soil()
+    t.speed(now + 2 * NS, -1.0, now_ns=now + 2 * NS)     # a 2 s gap in the speeds
+    t.height(now + 2 * NS + NS // 10, 0.0, now_ns=now + 2 * NS + NS // 10)
+    return t, now + 2 * NS + NS // 10
+
+
 def _s_not_paired():
     t = _tracker()
     t.speed(1 * NS, 0.0, now_ns=1 * NS)
     t.height(1 * NS + NS // 5, 30.0, now_ns=1 * NS + NS // 5)
     return t, 1 * NS + 3 * NS // 10     # node.max_skew after the height: the wait is over
+
+
+def _s_height_late():
+    t = _tracker()
+    for i in range(10):      # a 20 Hz altimeter and IMU, hanging, then the altimeter dead
+        t.height(1 * NS + i * NS // 20, 30.0, now_ns=1 * NS + i * NS // 20)
+        t.speed(1 * NS + i * NS // 20, 0.0, now_ns=1 * NS + i * NS // 20)
+        t.run_pending()
+    t.speed(1 * NS + NS // 2 + NS // 5, 0.0, now_ns=1 * NS + NS // 2 + NS // 5)
+    return t, 1 * NS + NS // 2 + NS // 5
 
 
 # (situation, when): in the order the status method decides.
@@ -285,11 +302,17 @@ STATUS_SITUATIONS = (
                          "dead-reckoned tip is still above the mudline"),
     (_s_dead_reckoning_stopped, "a gap in the speed samples stopped the dead reckoning; "
                                 "until the next height"),
+    (_s_zero_range_held, "as above, and the altimeter reads 0 (rule Z, \"Dead reckoning\"): "
+                         "until a height above the mudline or a reset"),
     (_s_not_paired, "no speed sample within `node.max_skew` of the (fresh) height's stamp, "
                     "once `node.max_skew` of node time has passed since the height (or a "
                     "later speed sample came and none is that near); before that the "
                     "height waits silently. A stale height shows as `no fresh "
                     "drop_height` above"),
+    (_s_height_late, "the newest height is older than 3 periods of the altimeter (the "
+                     "median interval of its heights in the drop) + `node.max_skew` while "
+                     "the tip is more than `node.height_noise` above the mudline (item 3 "
+                     "of issue 36; key `drop_height age (s)`); until a fresh height"),
     (_s_waiting_prediction, "a state is pending, no prediction has finished yet"),
     (_s_predicting, "the last prediction is from a paired altimeter height and speed"),
     (_s_in_soil, "the last prediction is from a dead-reckoned state in the soil: normal "
