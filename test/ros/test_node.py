@@ -209,7 +209,9 @@ def test_parameter_change_reruns_prediction_and_bad_values_refused(side, node_pr
         result = side.call(client.set_parameters([Parameter(name, value=value)]))
         assert not result.results[0].successful, name
         assert result.results[0].reason
-        status = side.wait_status(f"parameter rejected: {name}")
+        # This rejection's own status (an earlier one of the same name is in the history;
+        # diagnostics may hold a burst's later message changes to the next period).
+        status = side.wait_status(f"parameter rejected: {name} = {value!r}")
         assert status is not None and status.level == b"\x01", (name, value)
         assert words in status.message
     # Nothing changed: the set still gives the prediction of the accepted change.
