@@ -1,7 +1,7 @@
 # Copyright 2026 anchor_predictor developers
 # SPDX-License-Identifier: Apache-2.0
 """
-What the soil models share: the unit parameter sets of the band's tables, the fins' terms.
+What the soil models share: R_f and the profile's end, the band's unit sets, the fins' terms.
 
 The interface every model provides is ``integrate.contract`` (docs/model.md C15).
 
@@ -13,17 +13,47 @@ from __future__ import annotations
 from typing import Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from anchor_predictor.physics.anchor import fins
 from anchor_predictor.physics.arrays import FloatArray
 from anchor_predictor.physics.integrate.contract import RowValues
 from anchor_predictor.physics.schema.parameters import Parameters
 from anchor_predictor.physics.schema.rules import has_fins, has_profile
+from anchor_predictor.physics.soil import rate_law
+from anchor_predictor.physics.soil.profile import SoilProfile
 
 # Reset in the unit parameter sets of the band's tables: their soil coefficients are 0 or 1.
 UNIT: dict[str, float | list[float]] = {
     "soil.strength_scale": 1.0, "uncertainty.parameters": [], "uncertainty.cov": [],
     "uncertainty.correlation": []}
+
+
+class ProfileResistance:
+    """
+    What every model's fast path reads alike: R_f (2.11) and whether a tip is below the profile.
+
+    A base of each model's resistance (``integrate.contract.Resistance``), which sets
+    ``params`` and ``profile`` (the site profile, or the linear one) in its constructor.
+    """
+
+    params: Parameters
+    profile: SoilProfile
+
+    def rate_factor(self, speed_m_s: ArrayLike) -> FloatArray:
+        """R_f (2.11) at downward speeds u (m/s)."""
+        p = self.params
+        return rate_law.rate_factor(speed_m_s, p.anchor_radius, p.soil_rate_parameter,
+                                    p.soil_reference_strain_rate, p.soil_rate_law)
+
+    def beyond_profile(self, tip_depth_m: float) -> bool:
+        """
+        Return True when the tip lies below a site profile's last point (C11, C14).
+
+        False without a site profile; below the last point the strength is the profile's
+        extrapolation.
+        """
+        return self.profile.tabulated and tip_depth_m > self.profile.last_depth
 
 
 def fin_terms(p: Parameters, units: Sequence[fins.FinStrength], value: RowValues,

@@ -31,8 +31,8 @@ from anchor_predictor.physics.anchor.fins import Fins, FinStrength
 from anchor_predictor.physics.arrays import FloatArray
 from anchor_predictor.physics.integrate.contract import ResistanceCoefficients, ScalarAcceleration
 from anchor_predictor.physics.integrate.scalar import Crossing
+from anchor_predictor.physics.models.base import ProfileResistance
 from anchor_predictor.physics.schema.parameters import Parameters
-from anchor_predictor.physics.soil import rate_law
 from anchor_predictor.physics.soil.profile import SoilProfile
 
 
@@ -58,7 +58,7 @@ def piecewise(depth: Iterable[float], value: ArrayLike, slope: ArrayLike, integr
     return at
 
 
-class BearingFrictionResistance:
+class BearingFrictionResistance(ProfileResistance):
     """The soil force of the bearing-friction model for one parameter set (C15)."""
 
     def __init__(self, params: Parameters) -> None:
@@ -91,12 +91,6 @@ class BearingFrictionResistance:
                                       self.drag_area * prof.density_at(d), bearing, shear,
                                       np.zeros_like(d))
 
-    def rate_factor(self, speed_m_s: ArrayLike) -> FloatArray:
-        """R_f (2.11) at downward speeds u (m/s)."""
-        p = self.params
-        return rate_law.rate_factor(speed_m_s, p.anchor_radius, p.soil_rate_parameter,
-                                    p.soil_reference_strain_rate, p.soil_rate_law)
-
     def forces(self, tip_depth_m: ArrayLike, speed_m_s: ArrayLike
                ) -> tuple[FloatArray, FloatArray, FloatArray]:
         """Return du/dt (m/s^2) and the normal and shear resistance (N) at (d, u); M_a = 0."""
@@ -126,10 +120,6 @@ class BearingFrictionResistance:
         u_ref = self.reference_speed
         return ([Crossing(1, 0.0, -1), Crossing(1, u_ref, +1), Crossing(1, u_ref, -1)]
                 + [Crossing(0, x, +1) for x in self.kinks()])
-
-    def beyond_profile(self, tip_depth_m: float) -> bool:
-        """Return True when the tip lies below a site profile's last point (C11, C14)."""
-        return self.profile.tabulated and tip_depth_m > self.profile.last_depth
 
     def scalar_acceleration(self) -> ScalarAcceleration:
         """Return du/dt(d, u) on plain floats for the ODE solver; same model as ``forces``."""

@@ -38,10 +38,10 @@ from anchor_predictor.physics.arrays import FloatArray
 from anchor_predictor.physics.integrate.contract import (FloatOrArray, ResistanceCoefficients,
                                                          ScalarAcceleration)
 from anchor_predictor.physics.integrate.scalar import Crossing
+from anchor_predictor.physics.models.base import ProfileResistance
 from anchor_predictor.physics.models.sharma2019 import clay, scalar_rhs
 from anchor_predictor.physics.models.sharma2019.layered import convolution
 from anchor_predictor.physics.schema.parameters import Parameters
-from anchor_predictor.physics.soil import rate_law
 from anchor_predictor.physics.soil.profile import SoilProfile
 
 TWO_PI = 2.0 * math.pi
@@ -164,7 +164,7 @@ def combine(polys: Sequence[RangePolys], weights: FloatArray) -> "RangePolys":
                       first.switch, total("value"), total("slope"))
 
 
-class PenetrationResistance:
+class PenetrationResistance(ProfileResistance):
     """
     Soil force model (2.15) for one parameter set, fast to evaluate at any (d, u).
 
@@ -294,15 +294,6 @@ class PenetrationResistance:
                        if depth > 0.0 and depth not in known]
         return events
 
-    def beyond_profile(self, tip_depth_m: float) -> bool:
-        """
-        Return True when the tip lies below the site profile's last point.
-
-        False without a site profile; below the last point the strength is the profile's
-        extrapolation.
-        """
-        return self.profile.tabulated and tip_depth_m > self.profile.last_depth
-
     def coefficients(self, tip_depth_m: ArrayLike) -> ResistanceCoefficients:
         """Coefficients at tip depths d >= 0 (m), vectorised; with the fins' (C12)."""
         body = self._body_coefficients(tip_depth_m)
@@ -330,12 +321,6 @@ class PenetrationResistance:
             beyond = np.where((d < self.switch_depth)[..., None], deep, beyond)
         return ResistanceCoefficients(*np.moveaxis(
             np.where(entering[..., None], inside, beyond), -1, 0))
-
-    def rate_factor(self, speed_m_s: ArrayLike) -> FloatArray:
-        """R_f (2.11) at downward speeds u (m/s)."""
-        p = self.params
-        return rate_law.rate_factor(speed_m_s, p.anchor_radius, p.soil_rate_parameter,
-                                    p.soil_reference_strain_rate, p.soil_rate_law)
 
     def forces(self, tip_depth_m: ArrayLike, speed_m_s: ArrayLike
                ) -> tuple[FloatArray, FloatArray, FloatArray]:
