@@ -8,8 +8,9 @@ REPO = Path(__file__).resolve().parent.parent
 PARAMS_FILE = REPO / "config" / "params.yaml"
 
 
-def params_file_with(tmp_path_factory, folder: str, extra: str) -> Path:
-    """Write config/params.yaml plus ``extra`` lines to a fresh folder; return the file."""
-    path = tmp_path_factory.mktemp(folder) / "params.yaml"
-    path.write_text(PARAMS_FILE.read_text() + extra)
+def params_file_with(tmp_path_factory, folder: str, extra: str,
+                     base: Path = PARAMS_FILE) -> Path:
+    """Write ``base`` (config/params.yaml) plus ``extra`` lines to a fresh folder; return it."""
+    path = tmp_path_factory.mktemp(folder) / base.name
+    path.write_text(base.read_text() + extra)
     return path

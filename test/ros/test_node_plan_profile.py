@@ -14,19 +14,16 @@ from rclpy.parameter import Parameter
 
 from anchor_predictor.model import load_parameters, plan_drop
 
-from ..helpers import REPO
+from ..helpers import REPO, params_file_with
 from ..ros_harness import open_side, run_node, values_of
-from .test_node_plan import PlanSide
+from .test_node_plan import PLAN, PlanSide
 
 LAYERED = REPO / "config" / "scenarios" / "layered_site.yaml"
-PLAN = "    plan:\n      target_depth: 35.0\n      confidence: 0.9\n"
 
 
 @pytest.fixture(scope="module")
 def plan_file(tmp_path_factory):
-    path = tmp_path_factory.mktemp("plan_profile") / "layered_plan.yaml"
-    path.write_text(LAYERED.read_text() + PLAN)
-    return path
+    return params_file_with(tmp_path_factory, "plan_profile", PLAN, base=LAYERED)
 
 
 @pytest.fixture(scope="module")

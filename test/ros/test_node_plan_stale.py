@@ -20,19 +20,16 @@ from std_msgs.msg import String
 
 from anchor_predictor.model import load_parameters, plan_drop
 
-from ..helpers import REPO
+from ..helpers import REPO, params_file_with
 from ..ros_harness import open_side, run_node, values_of
-from .test_node_plan import PlanSide
+from .test_node_plan import PLAN, PlanSide
 
 UNCERTAIN = REPO / "config" / "scenarios" / "figure3_uncertain.yaml"
-PLAN = "    plan:\n      target_depth: 35.0\n      confidence: 0.9\n"
 
 
 @pytest.fixture(scope="module")
 def plan_file(tmp_path_factory):
-    path = tmp_path_factory.mktemp("plan_stale") / "uncertain_plan.yaml"
-    path.write_text(UNCERTAIN.read_text() + PLAN)
-    return path
+    return params_file_with(tmp_path_factory, "plan_stale", PLAN, base=UNCERTAIN)
 
 
 @pytest.fixture(scope="module")
