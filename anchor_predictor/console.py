@@ -1,6 +1,6 @@
 # Copyright 2026 anchor_predictor developers
 # SPDX-License-Identifier: Apache-2.0
-"""The one-line error messages of the command-line tools (stderr)."""
+"""The one-line error and warning messages of the command-line tools (stderr)."""
 
 from __future__ import annotations
 
@@ -16,6 +16,12 @@ def report_error(prog: str, message, stream: TextIO | None = None) -> None:
     """
     stream = sys.stderr if stream is None else stream
     stream.write(f"{prog}: error: {' '.join(str(message).split())}\n")
+
+
+def report_warning(prog: str, message: str, stream: TextIO | None = None) -> None:
+    """Write ``prog: WARNING: message`` as a line to ``stream`` (stderr); nothing if empty."""
+    if message:
+        (sys.stderr if stream is None else stream).write(f"{prog}: WARNING: {message}\n")
 
 
 def report_write_error(prog: str, exc: OSError, stream: TextIO | None = None) -> None:

@@ -39,6 +39,7 @@ from anchor_predictor.calibration.compare import (ModelFit, check_kinds, compare
                                                   model_kinds)
 from anchor_predictor.calibration.fit import MAX_RELATIVE_SE
 from anchor_predictor.calibration.noise import DEFAULT_MODEL_ERROR, DEFAULTS, UNITS
+from anchor_predictor.console import report_warning
 from anchor_predictor.parameter_files import PARAMS_FILES_HELP, ParamsFiles, default_params_path
 from anchor_predictor.physics.schema.specs import ParameterError
 from anchor_predictor.physics.soil.profile import not_clay_note
@@ -125,8 +126,7 @@ def _run(args) -> int:
         check_kinds(args.compare_models)
     site_file = args.params_file or [default_params_path()]
     params, settings, _ = load_config(args.params_file)
-    if not_clay_note(params):   # issue 31 item 8: the fragment's flag
-        sys.stderr.write(f"{PROG}: WARNING: {not_clay_note(params)}\n")
+    report_warning(PROG, not_clay_note(params))  # issue 31 item 8: the fragment's flag
     model_error = args.model_error
     if model_error is None:
         model_error = params.calibration_model_error or DEFAULT_MODEL_ERROR

@@ -24,7 +24,7 @@ import time
 from pathlib import Path
 from typing import Sequence, cast
 
-from anchor_predictor.console import report_error, report_write_error
+from anchor_predictor.console import report_error, report_warning, report_write_error
 from anchor_predictor.model import load_parameters, plan_drop
 from anchor_predictor.parameter_files import (PARAMS_FILES_HELP, ParamsFiles,
                                               default_params_path, shown)
@@ -248,8 +248,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (ParameterError, PredictionError) as exc:
         report_error(PROG, exc)
         return 2
-    if not_clay_note(params):   # issue 31 item 8: the fragment's flag, in every mode
-        sys.stderr.write(f"{PROG}: WARNING: {not_clay_note(params)}\n")
+    report_warning(PROG, not_clay_note(params))  # issue 31 item 8: the fragment's flag
     if args.json:
         sys.stdout.write(json.dumps(plan_record(plan, params), allow_nan=False) + "\n")
     elif plan.reachable:

@@ -27,7 +27,7 @@ from typing import Sequence
 from anchor_predictor.cli import band as band_cli
 from anchor_predictor.cli.predict_report import (case_record, format_case, summary_header,
                                                  write_csv)
-from anchor_predictor.console import report_error, report_write_error
+from anchor_predictor.console import report_error, report_warning, report_write_error
 from anchor_predictor.model import load_parameters, predict
 from anchor_predictor.parameter_files import (PARAMS_FILES_HELP, ParamsFiles,
                                               default_params_path, shown)
@@ -198,8 +198,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         report_error(PROG, exc)
         return 2
     # On stderr in every mode: under --json too (issue 31 item 8).
-    if not_clay_note(params):
-        sys.stderr.write(f"{PROG}: WARNING: {not_clay_note(params)}\n")
+    report_warning(PROG, not_clay_note(params))  # issue 31 item 8: the fragment's flag
 
     if args.json:
         records = [case_record(kind, v, r, params) for v, r in zip(values, results)]

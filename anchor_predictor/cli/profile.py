@@ -28,6 +28,7 @@ from typing import Sequence
 
 import numpy as np
 
+from anchor_predictor.console import report_error, report_warning
 from anchor_predictor.physics.schema.entries import PROFILE_MAX_POINTS, SPECS
 from anchor_predictor.physics.schema.rules import check_profile
 from anchor_predictor.physics.schema.specs import ParameterError
@@ -437,10 +438,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             warnings.append(falling)
         text = fragment(series, depth, strength, density, notes, warnings)
     except (SiteDataError, ParameterError) as exc:
-        sys.stderr.write(f"{PROG}: error: {' '.join(str(exc).split())}\n")
+        report_error(PROG, exc)
         return 2
     for warning in warnings:
-        sys.stderr.write(f"{PROG}: WARNING: {warning}\n")
+        report_warning(PROG, warning)
     if args.output is None:
         sys.stdout.write(text)
         return 0

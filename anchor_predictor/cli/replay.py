@@ -43,7 +43,7 @@ from typing import Sequence
 
 from anchor_predictor import bags
 from anchor_predictor.bags import BagError, BagReader, BagWriteError
-from anchor_predictor.console import report_error, report_write_error
+from anchor_predictor.console import report_error, report_warning, report_write_error
 from anchor_predictor.parameter_files import PARAMS_FILES_HELP, ParamsFiles, shown
 from anchor_predictor.physics.schema.specs import ParameterError
 from anchor_predictor.physics.soil.profile import not_clay_note
@@ -146,8 +146,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (ParameterError, ReplayError, BagError) as exc:
         report_error(PROG, exc)
         return 2
-    if not_clay_note(params):   # issue 31 item 8: the fragment's flag
-        sys.stderr.write(f"{PROG}: WARNING: {not_clay_note(params)}\n")
+    report_warning(PROG, not_clay_note(params))  # issue 31 item 8: the fragment's flag
     for warning in run.warnings:
         sys.stderr.write(f"{PROG}: warning: {warning}\n")
     if run.broken:
