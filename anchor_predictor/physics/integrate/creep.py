@@ -30,9 +30,14 @@ import numpy as np
 
 from anchor_predictor.physics.arrays import BoolArray, FloatArray, IntArray
 
-# How often (steps) the samples still moving are checked: a band's samples come to
-# rest in 16-200 steps; a creeping one takes all 100,000.
-CHECK_EVERY = 256
+# The step of the first check of the samples still moving: most of a band's samples
+# come to rest in 16-200 steps; a creeping one takes all 100,000.
+CHECK_EVERY = 128
+# Then the few still moving are checked this often: most reach their balance within
+# tens of steps and are moved along it at once (C19) or failed (C18), not carried at
+# their held step to a next check 256 steps on (docs/model.md, after C18).
+RECHECK_EVERY = 32
+
 # The speed bracket, as multiples of the sample's speed: on the balance u = u_c, du/dt
 # is within ~1e-6 m/s^2 of 0 and changes by ~1e-2 m/s^2 over 5 % of u; at 1 % of u
 # (below the threshold, R_f = 1 for the creeping ones) it is the static balance.
@@ -44,6 +49,11 @@ GRID = 129
 
 # du/dt (m/s^2) of the rows ``sel`` of the samples at depths and speeds (one row each).
 Acceleration = Callable[[FloatArray, FloatArray, IntArray], FloatArray]
+
+
+def check_due(steps: int) -> bool:
+    """Return True at the steps where the moving samples are checked (C18, C19)."""
+    return steps >= CHECK_EVERY and steps % RECHECK_EVERY == 0
 
 
 def cannot_rest(acceleration: Acceleration, t: FloatArray, d: FloatArray, u: FloatArray,

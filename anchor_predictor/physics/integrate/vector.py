@@ -43,6 +43,9 @@ class SoilRun:
     # Stopped by ``watch`` (integrate_soil): the samples still moving then (ids) and their
     # depths (m), lower bounds of their final depths (None: every sample ran to its end).
     moving: tuple[IntArray, FloatArray] | None = None
+    # m, per sample: where a failed one was when it was failed (a depth its trajectory
+    # reached, or on a balance path, would reach); NaN for the others.
+    failure_depth: FloatArray | None = None
 
 
 @dataclass(frozen=True)
@@ -168,6 +171,7 @@ def integrate_soil(tables: EnsembleTables, soil: SampleSoil, start: SoilStart,
     n = len(start.depth)
     final_d, final_t = np.full(n, np.nan), np.full(n, np.nan)
     failed = np.zeros(n, bool)
+    failure_d = np.full(n, np.nan)
     act = _Active(tables, soil, start, limits)
     record = n if limits.record is None else int(limits.record)
     rec = [(act.ids[:record], act.d[:record].copy(), act.u[:record].copy(),
@@ -178,7 +182,7 @@ def integrate_soil(tables: EnsembleTables, soil: SampleSoil, start: SoilStart,
     while len(act.ids):
         steps += 1
         # On the rate law's balance: along it at once (docs/model.md C19).
-        path_failed = _follow_balances(act, rec, record) if steps % creep.CHECK_EVERY == 0 \
+        path_failed = _follow_balances(act, rec, record) if creep.check_due(steps) \
             else None
         bad = _out_of_bounds(act, steps)
         if path_failed is not None:
@@ -202,14 +206,16 @@ def integrate_soil(tables: EnsembleTables, soil: SampleSoil, start: SoilStart,
         if stop is not None:
             final_d[act.ids[stop]], final_t[act.ids[stop]] = act.y[0, stop], act.t[stop]
         failed[act.ids[bad]] = True
+        failure_d[act.ids[bad]] = act.y[0, bad]
         if done.any():
             act.keep(~done)
         if watch is not None and steps % WATCH_EVERY == 0 and len(act.ids) \
                 and watch(final_d, failed, act.ids, act.y[0]):
             points = tuple(np.concatenate(col) for col in zip(*rec))
-            return SoilRun(final_d, final_t, failed, points, (act.ids.copy(), act.y[0].copy()))
+            return SoilRun(final_d, final_t, failed, points, (act.ids.copy(), act.y[0].copy()),
+                           failure_d)
     points = tuple(np.concatenate(col) for col in zip(*rec))
-    return SoilRun(final_d, final_t, failed, points)
+    return SoilRun(final_d, final_t, failed, points, failure_depth=failure_d)
 
 
 # The recorded step ends of integrate_soil: (sample ids, d, u, du/dt).
@@ -245,7 +251,7 @@ def _out_of_bounds(act: _Active, steps: int) -> BoolArray:
     if steps % 16 == 0:
         # It takes many steps for a step to collapse.
         bad |= act.h < 10.0 * np.spacing(np.abs(act.t))
-    if steps % creep.CHECK_EVERY == 0:
+    if creep.check_due(steps):
         # Creeping at the rate law's threshold: no rest before t_max (docs/model.md C18;
         # t_max, not the steps left: the balance's paths, C19, take it on).
         bad |= creep.cannot_rest(act.rhs, act.t, act.y[0], act.y[1], act.t_max, act.kinks)

@@ -20,6 +20,7 @@ and P90 and the others nominal. Units: m, s, m/s.
 
 from __future__ import annotations
 
+import copy
 import functools
 import math
 import time
@@ -43,6 +44,8 @@ from anchor_predictor.physics.studies.percentiles import (PERCENTILES, beyond, b
                                                           censored_percentiles, data_depth)
 # The samples' design (Sobol normals, correlation, lognormal values in range).
 from anchor_predictor.physics.studies.samples import clip, correlated_normals, lognormal
+# A run's depths per sample where a watch stopped it (or for the plan's runs of a few).
+from anchor_predictor.physics.studies.sample_depths import SampleDepths, sample_depths_of
 
 GRID_POINTS = 101
 # The ensemble's tolerances: looser than the scalar path's 1e-8 (which keeps the final
@@ -116,6 +119,9 @@ class BandPrediction:
     model_error: ModelErrorRow | None = None   # its own source beside the tornado's
     beyond_data: int = 0               # samples censored there (failed included)
     compute_time: float = field(default=0.0, compare=False)  # s
+    # m, per sample, with the model error: where a failed one was failed (a depth it
+    # reaches), NaN for the others.
+    failure_depth: np.ndarray | None = field(default=None, compare=False, repr=False)
 
     @property
     def spread(self) -> float:
@@ -159,6 +165,23 @@ class Ensemble:
         self.values = values
         self._build(params, all_values, n + 2 * m + 1)
 
+    def rows(self, rows: np.ndarray) -> "Ensemble":
+        """
+        Return this ensemble with the samples ``rows`` alone (no tornado rows).
+
+        Each sample's steps are its own (``vector.integrate_soil``): it runs here as in
+        the whole (``sample_bounds.run_samples``).
+        """
+        part = copy.copy(self)
+        for name in ("density_ratio", "rate_parameter", "drag_factor", "model_error",
+                     "model_factor", "strength_weights", "fin_weights"):
+            value = getattr(self, name)
+            if value is not None and np.ndim(value):
+                setattr(part, name, np.asarray(value)[rows])
+        part.samples = len(rows)
+        part.tornado_values = []
+        return part
+
     def _value(self, all_values, name, count):
         return all_values.get(name, np.full(count, float(self.params[name])))
 
@@ -198,16 +221,11 @@ def run(ens: Ensemble, d0: float, u0: float, record=None, watch=None):
     (``vector.integrate_soil``).
     """
     count = len(ens.rate_parameter)
-    impact = None
-    if d0 < 0.0:
-        impact, t_imp = water.fall_per_drag(-d0, u0, ens.submerged_weight,
-                                            ens.effective_mass, ens.drag_factor)
+    impact, t_imp = impact_speeds(ens, d0, u0)
+    if d0 < 0.0 and impact is not None:     # (it is, from above the mudline)
         u_soil, d_soil = impact, np.zeros(count)
     else:
-        t_imp = np.zeros(count)
         u_soil, d_soil = np.full(count, u0), np.full(count, d0)
-        if d0 == 0.0:
-            impact = u_soil.copy()
     # s^-1 x m/s: the speed's absolute tolerance scales with the speed it starts from.
     atol_u = ATOL_SPEED * np.maximum(np.abs(u_soil), ens.tables.reference_speed)
     soil = ensemble_integrator.integrate_soil(
@@ -218,6 +236,21 @@ def run(ens: Ensemble, d0: float, u0: float, record=None, watch=None):
                                    atol_u, t_imp + MAX_TIME_S,
                                    d_soil + MAX_DEPTH_M, record), watch)
     return soil.final_depth, soil.time_to_rest, impact, soil
+
+
+def impact_speeds(ens: Ensemble, d0: float, u0: float) -> tuple[np.ndarray | None, np.ndarray]:
+    """
+    Return each row's speed at the mudline (m/s; None for a start in the soil) and time.
+
+    The time (s) is the fall's from a start above the mudline, else 0. A row's final
+    depth grows with its impact speed (the soil phase's trajectories in (d, u) cannot
+    cross), which ``sample_bounds`` relies on.
+    """
+    count = len(ens.rate_parameter)
+    if d0 < 0.0:
+        return water.fall_per_drag(-d0, u0, ens.submerged_weight, ens.effective_mass,
+                                   ens.drag_factor)
+    return (np.full(count, u0) if d0 == 0.0 else None), np.zeros(count)
 
 
 def _speed_band(ens: Ensemble, soil, d0: float, u0: float, fd_ok: np.ndarray,
@@ -298,10 +331,7 @@ def _band(params: Parameters, d0: float, u0: float, watch=None):
         final, t_rest, impact, soil = run(ens, d0, u0, record=m,
                                           watch=None if watch is None else soil_watch)
     if soil.moving is not None:
-        moving, depth = soil.moving
-        rows = moving < n
-        return SampleDepths(final[:n] * factor + error, soil.failed[:n].copy(), moving[rows],
-                            depth[rows] * factor[moving[rows]] + error[moving[rows]])
+        return sample_depths_of(soil, final, t_rest, impact, factor, error, n)
     ok = ~soil.failed[:n]
     fd, tr = final[:n], t_rest[:n]
     fd_ok = fd[ok]
@@ -325,28 +355,13 @@ def _band(params: Parameters, d0: float, u0: float, watch=None):
         impact_speed_p10=p_i[0], impact_speed_p50=p_i[1], impact_speed_p90=p_i[2],
         depth_grid=grid, speed_p10=band[0], speed_p50=band[1], speed_p90=band[2],
         samples=n, failed=int(np.count_nonzero(~ok)), clipped=dict(ens.clipped),
+        failure_depth=soil.failure_depth[:n] * factor + error,
         nominal_final_depth=float(rows[-1]), tornado=tuple(tornado),
         model_error=model_error_row(params, float(rows[-1])),
         beyond_limit=beyond("final_depth", p_d) + beyond("time_to_rest", p_t),
         data_depth=limit, beyond_data=int(np.count_nonzero(censored)) if limit < math.inf
         else 0,
         compute_time=time.perf_counter() - start)
-
-
-@dataclass(frozen=True)
-class SampleDepths:
-    """
-    The band's final depths per sample (m, with the model error), maybe left unfinished.
-
-    ``final_depth`` is NaN where a sample failed (``failed``) or was still moving when a
-    watch stopped the run; those (``moving``) end at least ``moving_depth`` deep (their
-    depth then, with the model error) or do not come to rest.
-    """
-
-    final_depth: np.ndarray
-    failed: np.ndarray
-    moving: np.ndarray          # sample indices
-    moving_depth: np.ndarray    # m
 
 
 def band_or_depths(params: Parameters, *, drop_height: float, speed: float = 0.0,

@@ -24,10 +24,15 @@ HEIGHT_TOLERANCE_M = 1e-3
 # Full-ensemble evaluations of the root search at most (it ends at the bracket's upper
 # end); a bracket halves at least every third one (Illinois), so 1 mm is met far sooner.
 MAX_FULL_EVALUATIONS = 60
-# The first root guesses: the prefix's root shifted by its offset from the full ensemble
-# at the last height (cheap and close where the offset varies slowly with H).
+# The first root guesses: the prefix's root, then shifted by its offset from the full
+# ensemble at the first (cheap and close where the offset varies slowly with H).
 PREFIX_GUESSES = 2
 PREFIX_XTOL = 0.01      # sqrt(m): 2 sqrt(H) x 0.01 of height, 12 cm at 36 m
+# The second guess goes on past its root by this fraction of its step from the first.
+OVERSHOOT = 0.5
+# Where both guesses land on one side of the target: steps over the root (``step_over``).
+STEP_OVER = 2.0
+OVER_TRIES = 3
 
 
 def deeper(quantile: DepthQuantile, lo: float, hi: float) -> bool:
@@ -93,9 +98,10 @@ def banded_root(quantile: DepthQuantile, target: float, lo: float, hi: float,
     (D_q is monotone, so no lower height reaches the target by more than that), or the
     upper end of a bracket narrower than HEIGHT_TOLERANCE_M (D_q may jump where a
     sample at the quantile stops resting). The search runs in s = sqrt(H), where D_q
-    is nearly linear at small heights (the impact speed goes as sqrt(H)): a first guess
-    from the Sobol prefix, shifted by its offset from the full ensemble, then
-    false-position steps with the Illinois rule on the full ensemble's bracket.
+    is nearly linear at small heights (the impact speed goes as sqrt(H)): two guesses
+    from the Sobol prefix, the second shifted by the first's offset from the full
+    ensemble; a step over the root where both fell on one side (:func:`step_over`);
+    then false-position steps with the Illinois rule on the full ensemble's bracket.
     """
     tol = DEPTH_TOLERANCE_M
     aim = target + 0.5 * tol
@@ -112,46 +118,113 @@ def banded_root(quantile: DepthQuantile, target: float, lo: float, hi: float,
 
     if deepest <= target + tol:
         return hi
-    a, b = lo, hi               # heights (m): D_q(a) < target <= D_q(b)
-    ga: float | None = None
-    gb = deepest - aim
     try:
-        # The prefix's root, shifted by what the full ensemble adds at the last height.
-        offset = deepest - quantile(hi, True, exact=True)
-        kept = 0            # the end the last false-position step moved (-1: a, 1: b)
-        for n in range(MAX_FULL_EVALUATIONS):
-            if n < PREFIX_GUESSES:
-                h = prefix_root(quantile, aim - offset, a, b)
-            else:
-                assert ga is not None  # set at the last prefix guess, below
-                sa, sb = math.sqrt(a), math.sqrt(b)
-                h = (sa + (sb - sa) * ga / (ga - gb)) ** 2
-            if not a < h < b:
-                h = (0.5 * (math.sqrt(a) + math.sqrt(b))) ** 2
-            if not a < h < b:
-                break       # no float between them
-            gh = g(h)
-            # Illinois: the end kept again halves its weight, so that the other end
-            # moves to the root rather than creeping to it from one side (the values
-            # are bounds on the target's side where a run stopped early, nearer the
-            # target than D_q: without it 25 steps on WS12, test_plan_search.py).
-            side = (-1 if gh < 0.0 else 1) if n >= PREFIX_GUESSES else 0
-            if gh < 0.0:
-                a, ga, gb = h, gh, 0.5 * gb if side == kept == -1 else gb
-            else:
-                b, gb = h, gh
-                ga = 0.5 * ga if side == kept == 1 and ga is not None else ga
-            kept = side
-            if n + 1 < PREFIX_GUESSES:
-                offset = quantile(h) - quantile(h, True)
-            if ga is None and n + 1 >= PREFIX_GUESSES:
-                # Not below the target yet: the prefix guesses went on too high.
-                ga = g(a)
-            if b - a <= HEIGHT_TOLERANCE_M:
-                break
+        bracket = Bracket(lo, None, hi, deepest - aim)
+        # The prefix's root as it is first (the same sequence: no offset expected; the
+        # one at the top, where the tip is far beyond the target, was 1.5 m on WS11 and
+        # cost two full runs), then shifted by what the full ensemble adds at the first.
+        offset = 0.0
+        for n in range(PREFIX_GUESSES):
+            h = prefix_root(quantile, aim - offset, bracket.a, bracket.b)
+            if n:
+                # On past the shifted root, away from the last guess, so that the two
+                # more likely bracket the root (runs inside a bracket cost a few of
+                # their samples, quantile.DepthQuantile).
+                last = math.sqrt(bracket.tried[-1][0])
+                h = (math.sqrt(h) + OVERSHOOT * (math.sqrt(h) - last)) ** 2
+            inside = bracket.inside(h)
+            if inside is None:
+                return bracket.b
+            bracket.move(inside, g(inside))
+            # The full run's middle where it stopped on a side, the prefix's value.
+            offset = (0.5 * sum(quantile.bounds(inside))
+                      - quantile(inside, True, exact=True))
+        if bracket.ga is None or bracket.b == hi:
+            step_over(g, bracket)
+        return false_position(g, bracket)
     except _Found as found:
         return found.height
-    return b
+
+
+class Bracket:
+    """The root's bracket in H (m): g(a) < 0 <= g(b) (``ga`` None: g(a) not known yet)."""
+
+    def __init__(self, a: float, ga: float | None, b: float, gb: float):
+        self.a, self.ga, self.b, self.gb = a, ga, b, gb
+        self.tried: list[tuple[float, float]] = []     # (H, g) of the evaluations
+
+    def inside(self, h: float) -> float | None:
+        """Return ``h`` if strictly inside, else the midpoint in sqrt(H) (None: no float)."""
+        a, b = self.a, self.b
+        if not a < h < b:
+            h = (0.5 * (math.sqrt(a) + math.sqrt(b))) ** 2
+        return h if a < h < b else None
+
+    def move(self, h: float, gh: float) -> int:
+        """Move the end on g's side to ``h``; return which moved (-1: a, 1: b)."""
+        self.tried.append((h, gh))
+        if gh < 0.0:
+            self.a, self.ga = h, gh
+            return -1
+        self.b, self.gb = h, gh
+        return 1
+
+
+def false_position(g, bracket: Bracket) -> float:
+    """Return the bracket's upper end (m) once false-position steps have narrowed it."""
+    if bracket.ga is None:
+        bracket.ga = g(bracket.a)
+    kept = 0            # the end the last step moved (-1: a, 1: b)
+    for _ in range(MAX_FULL_EVALUATIONS):
+        if bracket.b - bracket.a <= HEIGHT_TOLERANCE_M:
+            break
+        a, b, ga, gb = bracket.a, bracket.b, bracket.ga, bracket.gb
+        sa, sb = math.sqrt(a), math.sqrt(b)
+        h = bracket.inside((sa + (sb - sa) * ga / (ga - gb)) ** 2)
+        if h is None:
+            break       # no float between them
+        side = bracket.move(h, g(h))
+        # Illinois: the end kept again halves its weight, so that the other end moves to
+        # the root rather than creeping to it from one side (the values are bounds on
+        # the target's side where a run stopped early, nearer the target than D_q:
+        # without it 25 steps on WS12, test_plan_search.py).
+        if side == kept == -1:
+            bracket.gb *= 0.5
+        elif side == kept == 1:
+            bracket.ga *= 0.5
+        kept = side
+    return bracket.b
+
+
+def step_over(g, bracket: Bracket) -> None:
+    """
+    Bring ``bracket``'s open side to a height just over the root.
+
+    Where both prefix guesses fell on one side of the target: from the nearer (the
+    higher of two below, the lower of two above), on in s = sqrt(H) by STEP_OVER times
+    the secant's distance to the root (the secant through the two), doubled while g
+    keeps its sign (up to OVER_TRIES runs), within the bracket: a run near the root
+    costs less than one at the bracket's far end (a release from the mudline creeps
+    longest), and the bracket comes out narrow.
+    """
+    (h1, g1), (h2, g2) = bracket.tried[-2:]
+    below = g1 < 0.0 and g2 < 0.0
+    if below != (g1 < 0.0 or g2 < 0.0):
+        return          # the guesses bracket the root already
+    near, far = ((h1, g1), (h2, g2)) if (h1 > h2) == below else ((h2, g2), (h1, g1))
+    if near[0] == far[0] or (near[1] - far[1]) * (near[0] - far[0]) <= 0.0:
+        return          # D_q rises with H: bounds that do not give no secant to follow
+    slope = (near[1] - far[1]) / (math.sqrt(near[0]) - math.sqrt(far[0]))
+    s, gs = math.sqrt(near[0]), near[1]
+    factor = STEP_OVER
+    for _ in range(OVER_TRIES):
+        s_next = s - factor * gs / slope
+        if not math.sqrt(bracket.a) < s_next < math.sqrt(bracket.b):
+            return
+        gh = g(s_next * s_next)
+        if bracket.move(s_next * s_next, gh) != (-1 if below else 1):
+            return      # over the root
+        s, gs, factor = s_next, gh, 2.0 * factor
 
 
 def prefix_root(quantile: DepthQuantile, depth: float, lo: float, hi: float) -> float:

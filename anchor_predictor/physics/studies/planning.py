@@ -202,8 +202,7 @@ def plan_drop(params: Parameters, target_depth: float, confidence: float = 0.5,
         return DropPlan(target, c, False, None, u0, None, None, None, None, None, deepest,
                         terminal, None, False, None, None, quantile.evaluations,
                         beyond_profile=_beyond_profile(params, deepest + offset), **extra)
-    at_lo = (deepest if deep_at_lo else
-             quantile(lo) if quantile(lo, True) >= target - MARGIN_M else -math.inf)
+    at_lo = (deepest if deep_at_lo else _depth_at_lo(quantile, lo, target))
     if at_lo >= target:
         height = lo
     elif not quantile.banded:
@@ -213,6 +212,21 @@ def plan_drop(params: Parameters, target_depth: float, confidence: float = 0.5,
     mudline = height == 0.0 and (at_lo >= target or quantile(0.0) >= target)
     return _plan_at(quantile, params, target, c, u0, height, deepest, terminal,
                     mudline, hi, extra)
+
+
+def _depth_at_lo(quantile: DepthQuantile, lo: float, target: float) -> float:
+    """
+    Return D_q at the bracket's lower end where it may reach the target (m), else -inf.
+
+    Where the prefix is beyond the target by MARGIN_M, the plan is likely that height,
+    whose band it reports: the band itself, not a run that stops on the target's side
+    and then the band (a release from the mudline is the slowest to come to rest: 3.8 s
+    each for the finned DPA on WS07).
+    """
+    prefix = quantile(lo, True)
+    if not quantile.banded or prefix < target + MARGIN_M:
+        return quantile(lo) if prefix >= target - MARGIN_M else -math.inf
+    return quantile.of_band(quantile.band(lo))
 
 
 def _check_site_data(params: Parameters, target: float, offset: float = 0.0) -> None:

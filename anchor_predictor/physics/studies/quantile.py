@@ -21,10 +21,14 @@ import numpy as np
 
 from anchor_predictor.physics.integrate.vector import WATCH_EVERY
 from anchor_predictor.physics.prediction.predictor import MAX_DEPTH_M, predict
-from anchor_predictor.physics.prediction.start import PredictionError
+from anchor_predictor.physics.prediction.start import PredictionError, start_state
 from anchor_predictor.physics.schema.parameters import Parameters
-from anchor_predictor.physics.studies.band import BandPrediction, band_or_depths, predict_band
+from anchor_predictor.physics.studies.band import (BandPrediction, band_or_depths, ensemble_for,
+                                                   impact_speeds, predict_band)
 from anchor_predictor.physics.studies.percentiles import data_depth
+from anchor_predictor.physics.studies.sample_bounds import (RunBounds, SampleBounds, place,
+                                                            run_bounds, run_samples)
+from anchor_predictor.physics.studies.sample_depths import SampleDepths
 
 # Sobol prefix that brackets the root before the full ensemble refines it.
 COARSE_SAMPLES = 512
@@ -163,6 +167,9 @@ class DepthQuantile:
             COARSE_SAMPLES, params.uncertainty_samples)}) if self.banded else params
         self._bands: dict[float, BandPrediction] = {}
         self._depths: dict[tuple[float, bool], tuple[float, float]] = {}
+        # Per sample, from the runs so far (full ensemble False, prefix True): a height's
+        # run is of the samples they do not place (sample_bounds).
+        self._samples = {False: SampleBounds(), True: SampleBounds()}
         self.failure = ""       # the last failed prediction's error
 
     def band(self, height: float) -> BandPrediction:
@@ -228,18 +235,73 @@ class DepthQuantile:
                 depth = predict(self.params, drop_height=height,
                                 speed=self.start_speed).final_depth - float(self.offset)
                 return depth, depth
-            params = self.coarse_params if coarse else self.params
-            watch = QuantileWatch(params.uncertainty_samples, self.q,
-                                  None if exact else self.target, known_stops=coarse,
-                                  offset=self.offset, limit=data_depth(params),
-                                  window=0.0 if coarse else self.window)
-            run = band_or_depths(params, drop_height=height, speed=self.start_speed,
-                                 watch=watch)
-            if isinstance(run, BandPrediction):
-                if not coarse:      # the plan's band, should the search end here
-                    self._bands[height] = run
-                return (self.of_band(run),) * 2
-            return watch.low, watch.high    # stopped early (equal: D_q known)
+            return self._run(height, coarse, exact)
         except PredictionError as exc:
             self.failure = str(exc)
             return math.nan, math.nan
+
+    def _run(self, height: float, coarse: bool, exact: bool) -> tuple[float, float]:
+        """Return (low, high) of D_q(height) from a band's run of the samples not placed."""
+        params = self.coarse_params if coarse else self.params
+        n, limit = params.uncertainty_samples, data_depth(params)
+        ens = ensemble_for(params)
+        speeds = impact_speeds(ens, *start_state(None, height, None, self.start_speed))[0]
+        assert speeds is not None      # a release: every sample meets the mudline
+        impact = speeds[:n]
+        bounds = self._samples[coarse].at(height, impact)
+        placed = place(ens, bounds, self.q, sample_offsets(self.offset, n), limit)
+        rows = placed.to_run
+        whole = len(rows) == n
+        watch = QuantileWatch(n, self.q, None if exact or not whole else self.target,
+                              known_stops=coarse or not whole, offset=self.offset,
+                              limit=limit, window=0.0 if coarse else self.window)
+        if whole:
+            run = band_or_depths(params, drop_height=height, speed=self.start_speed,
+                                 watch=watch)
+        else:
+            # A sample placed below stands in at its rest above (on its side of L).
+            run = self._run_rows(params, height, rows, bounds[2], placed.below, watch)
+        self._samples[coarse].add(height, _bounds_of(run, impact, rows, bounds[0]))
+        if isinstance(run, BandPrediction):
+            if not coarse:      # the plan's band, should the search end here
+                self._bands[height] = run
+            return (self.of_band(run),) * 2
+        return watch.low, watch.high    # stopped early (equal: D_q known)
+
+    def _run_rows(self, params: Parameters, height: float, rows: np.ndarray,
+                  stand_in: np.ndarray, below: np.ndarray, watch: QuantileWatch
+                  ) -> SampleDepths:
+        """
+        Run the samples ``rows`` alone, ``watch`` seeing every sample.
+
+        The samples placed below D_q stand in at ``stand_in`` (m, a depth on their side),
+        those above as failed (ranked deepest).
+        """
+        n = params.uncertainty_samples
+        known = np.where(below, stand_in, math.nan)
+        none = np.zeros(n, bool)
+
+        def on_rows(final_depth, failed, ids, depths):
+            everyone, failed_all = known.copy(), none.copy()
+            everyone[rows], failed_all[rows] = final_depth, failed
+            return watch(everyone, failed_all, rows[ids], depths)
+
+        run = run_samples(params, rows, drop_height=height, speed=self.start_speed,
+                          watch=on_rows)
+        if not len(run.moving):     # ran to the end: D_q from every sample at rest
+            on_rows(run.final_depth, run.failed, run.moving, run.moving_depth)
+        return run
+
+
+def _bounds_of(run, impact: np.ndarray, rows: np.ndarray, lower: np.ndarray) -> RunBounds:
+    """Return a run's bounds per sample; the placed ones keep their ``lower`` (no rest)."""
+    if isinstance(run, BandPrediction):
+        assert run.failure_depth is not None     # every band gives it
+        return run_bounds(impact, run.final_depth, run.time_to_rest, run.failure_depth)
+    got = run_bounds(impact[rows], run.final_depth, run.time_to_rest, run.failure_depth,
+                     run.moving, run.moving_depth)
+    if len(rows) == len(impact):
+        return got
+    lower, rest = lower.copy(), np.full(len(impact), math.inf)
+    lower[rows], rest[rows] = got.lower, got.rest
+    return RunBounds(impact, lower, rest)

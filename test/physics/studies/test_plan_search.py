@@ -54,3 +54,51 @@ def test_the_ws12_plan_takes_few_full_evaluations_and_is_the_smallest(ws12):
     assert 35.0 <= at_plan <= 35.0 + height_search.DEPTH_TOLERANCE_M
     below = predict_band(ws12, drop_height=0.99 * plan.drop_height)
     assert float(np.quantile(below.final_depth, 0.1)) < 35.0
+
+
+class Analytic:
+    """A quantile with D_q(H) known: the full ensemble's and a prefix offset from it."""
+
+    def __init__(self, full, offset):
+        self.full, self.offset = full, offset
+        self.runs = []      # (H, on the prefix)
+
+    def __call__(self, height, coarse=False, exact=False):
+        self.runs.append((height, coarse))
+        return self.full(height) + (self.offset if coarse else 0.0)
+
+    def bounds(self, height, coarse=False):
+        return (self(height, coarse),) * 2
+
+
+@pytest.mark.parametrize("offset", [0.3, -0.3, 0.02, -0.02])
+def test_the_guesses_bracket_the_root_and_few_full_runs_follow(offset):
+    # D_q(H) = 10 + 2 sqrt(H) (m), linear in s = sqrt(H) as near a release at rest, with
+    # a prefix offset by 30 or 2 cm: the second guess goes past its shifted root, so the
+    # first two full runs bracket the root (each run inside a bracket costs a few of its
+    # samples, sample_bounds) and the false-position steps end it.
+    quantile = Analytic(lambda h: 10.0 + 2.0 * np.sqrt(h), offset)
+    height = height_search.banded_root(quantile, 15.0, 0.0, 1000.0, quantile.full(1000.0))
+    assert 15.0 <= quantile.full(height) <= 15.0 + height_search.DEPTH_TOLERANCE_M
+    full = list(dict.fromkeys(h for h, coarse in quantile.runs if not coarse))
+    first, second = quantile.full(full[0]) - 15.0, quantile.full(full[1]) - 15.0
+    assert first * second < 0.0
+    assert len(full) <= 6
+
+
+def test_a_step_over_the_root_where_both_guesses_fall_on_one_side():
+    # Both below: from the higher, on by twice the secant's distance, across the root.
+    def g(h):
+        return 2.0 * np.sqrt(h) - 5.0      # root at H = 6.25 m
+    bracket = height_search.Bracket(0.0, None, 1000.0, g(1000.0))
+    for h in (4.0, 5.0):
+        bracket.move(h, g(h))
+    height_search.step_over(g, bracket)
+    assert bracket.ga is not None and bracket.ga < 0.0 <= bracket.gb
+    assert 5.0 <= bracket.a < 6.25 <= bracket.b < 9.0
+    # Both above, the other way.
+    bracket = height_search.Bracket(0.0, None, 1000.0, g(1000.0))
+    for h in (9.0, 7.0):
+        bracket.move(h, g(h))
+    height_search.step_over(g, bracket)
+    assert bracket.a > 4.0 and bracket.ga < 0.0 and bracket.b == 7.0
