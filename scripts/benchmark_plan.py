@@ -177,7 +177,11 @@ def node_burst(folder: Path, target: float) -> None:
     try:
         for seq, (name, fragment) in enumerate(shared_profiles(folder)):
             w, c = time.perf_counter(), _child_cpu(child)
-            done = child.compute(PlanRequest(seq, dpa.updated(fragment), target, 0.9))
+            # On the strength extrapolated below the profile, as the rows above (a
+            # banded target beyond the site data is refused otherwise, issue 32).
+            params = dpa.updated(fragment).updated(
+                {"uncertainty.data_depth": EXTRAPOLATED_DEPTH_M})
+            done = child.compute(PlanRequest(seq, params, target, 0.9))
             wall, cpu = time.perf_counter() - w, _child_cpu(child) - c
             worst = max(worst, done.compute_s)
             height = "failed: " + done.error if done.plan is None else (
