@@ -240,11 +240,9 @@ def run(ens: Ensemble, d0: float, u0: float, record=None, watch=None):
 
 def impact_speeds(ens: Ensemble, d0: float, u0: float) -> tuple[np.ndarray | None, np.ndarray]:
     """
-    Return each row's speed at the mudline (m/s; None for a start in the soil) and time.
+    Return each row's speed at the mudline (m/s; None: a start in the soil) and time (s).
 
-    The time (s) is the fall's from a start above the mudline, else 0. A row's final
-    depth grows with its impact speed (the soil phase's trajectories in (d, u) cannot
-    cross), which ``sample_bounds`` relies on.
+    The time is the fall's, 0 from the mudline or below (``sample_bounds`` ranks by it).
     """
     count = len(ens.rate_parameter)
     if d0 < 0.0:
