@@ -29,6 +29,7 @@ from typing import Callable
 import numpy as np
 
 from anchor_predictor.physics.arrays import BoolArray, FloatArray, IntArray
+from anchor_predictor.physics.integrate.contract import EnsembleTables
 
 # The step of the first check of the samples still moving: most of a band's samples
 # come to rest in 16-200 steps; a creeping one takes all 100,000.
@@ -49,6 +50,12 @@ GRID = 129
 
 # du/dt (m/s^2) of the rows ``sel`` of the samples at depths and speeds (one row each).
 Acceleration = Callable[[FloatArray, FloatArray, IntArray], FloatArray]
+
+
+def depth_kinks(tables: EnsembleTables) -> FloatArray:
+    """Return the depths (m) where the right-hand side has a kink: its depth events."""
+    # events[0] is the rest (u through 0), not a kink.
+    return np.array([e.value for e in tables.events[1:] if e.component == 0], float)
 
 
 def check_due(steps: int) -> bool:

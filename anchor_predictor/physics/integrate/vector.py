@@ -106,8 +106,7 @@ class _Active:
         self.d_max: FloatArray = np.array(limits.d_max, float)
         self.atol_u: FloatArray = np.array(
             np.broadcast_to(np.asarray(limits.atol_speed, float), (n,)))
-        self.kinks: FloatArray = np.array([e.value for e in tables.events[1:]
-                                           if e.component == 0], float)
+        self.kinks: FloatArray = creep.depth_kinks(tables)
         self.a = self.rhs(self.d, self.u)
 
     def rhs(self, dd: FloatArray, uu: FloatArray, sel: slice | IntArray = slice(None)

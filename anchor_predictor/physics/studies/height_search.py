@@ -139,8 +139,7 @@ def banded_root(quantile: DepthQuantile, target: float, lo: float, hi: float,
             # The full run's middle where it stopped on a side, the prefix's value.
             offset = (0.5 * sum(quantile.bounds(inside))
                       - quantile(inside, True, exact=True))
-        if bracket.ga is None or bracket.b == hi:
-            step_over(g, bracket)
+        step_over(g, bracket)
         return false_position(g, bracket)
     except _Found as found:
         return found.height
@@ -200,7 +199,8 @@ def step_over(g, bracket: Bracket) -> None:
     """
     Bring ``bracket``'s open side to a height just over the root.
 
-    Where both prefix guesses fell on one side of the target: from the nearer (the
+    Nothing where the last two guesses bracket the root. Where both prefix guesses fell
+    on one side of the target: from the nearer (the
     higher of two below, the lower of two above), on in s = sqrt(H) by STEP_OVER times
     the secant's distance to the root (the secant through the two), doubled while g
     keeps its sign (up to OVER_TRIES runs), within the bracket: a run near the root
@@ -208,9 +208,9 @@ def step_over(g, bracket: Bracket) -> None:
     longest), and the bracket comes out narrow.
     """
     (h1, g1), (h2, g2) = bracket.tried[-2:]
-    below = g1 < 0.0 and g2 < 0.0
-    if below != (g1 < 0.0 or g2 < 0.0):
+    if (g1 < 0.0) != (g2 < 0.0):
         return          # the guesses bracket the root already
+    below = g1 < 0.0
     near, far = ((h1, g1), (h2, g2)) if (h1 > h2) == below else ((h2, g2), (h1, g1))
     if near[0] == far[0] or (near[1] - far[1]) * (near[0] - far[0]) <= 0.0:
         return          # D_q rises with H: bounds that do not give no secant to follow

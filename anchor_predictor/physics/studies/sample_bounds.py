@@ -131,8 +131,7 @@ def _held(ens: Ensemble, rows: np.ndarray, below: np.ndarray, above: np.ndarray
     factor, error = ens.model_factor[rows], ens.model_error[rows]
     top = (below - error) / factor
     reach = np.maximum((above - error) / factor - top, 0.0)
-    kinks = np.array([e.value for e in ens.tables.events[1:] if e.component == 0], float)
-    depths = creep._depths(top, reach, kinks)
+    depths = creep._depths(top, reach, creep.depth_kinks(ens.tables))
     width = depths.shape[1]
     rep = np.repeat(rows, width)
     fins = None if ens.fin_weights is None else np.asarray(ens.fin_weights)[rep].T
