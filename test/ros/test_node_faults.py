@@ -19,8 +19,8 @@ from ..ros_harness import NodeProcess, Side, values_of
 S = 1_000_000_000
 
 
-def _node_and_side(tmp_path, name: str, **kwargs):
-    proc = NodeProcess(tmp_path / f"{name}.log", "-r", f"__ns:=/{name}", **kwargs)
+def _node_and_side(tmp_path, name: str, *ros_args: str, **kwargs):
+    proc = NodeProcess(tmp_path / f"{name}.log", "-r", f"__ns:=/{name}", *ros_args, **kwargs)
     side = Side(f"{name}_test", namespace=f"/{name}")
     return proc, side
 
@@ -40,7 +40,11 @@ def _level(status) -> int:
 
 
 def test_a_zero_altimeter_and_a_speed_gap_in_the_soil_keep_the_last_prediction(tmp_path):
-    proc, side = _node_and_side(tmp_path, "zerogap", input_timeout=1.0)
+    # Statuses every 0.2 s: "predicting in the soil" holds from the first soil prediction
+    # until the inputs go stale, 1 s after the last; at the default 1 s period (and its
+    # burst budget of message changes) a loaded CI machine saw only the stale one.
+    proc, side = _node_and_side(tmp_path, "zerogap", "-p", "node.diagnostic_period:=0.2",
+                                input_timeout=1.0)
     try:
         # Hanging 30 m up, until the node has matched both sensors and answered.
         assert side.spin_until(lambda: side.depths, 30.0,
