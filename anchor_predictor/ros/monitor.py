@@ -7,7 +7,9 @@ It prints the prediction, then a summary, then exits.
 
 Subscribes (relative names) to ``profile`` of the predictor (reliable, transient local;
 it carries the final depth and the impact speed too), ``/diagnostics`` for the predictor's
-counters and ``drop_simulator/truth`` (the simulator's JSON truth, with the recording's end stamp).
+counters and ``drop_simulator/truth`` (the simulator's JSON truth, with the recording's end stamp;
+subscribed to once ``profile`` has a publisher, so that a simulator waiting for it starts
+its drop only when the predictor's profiles reach this monitor).
 It prints one line per prediction, at most one per ``print_period`` s of measurement
 time (the first, and every change of phase, always): the state predicted from (tip
 depth below the mudline, negative above it; in the soil the node's dead-reckoned one),
@@ -58,9 +60,14 @@ class Monitor(Node):
         self.printed_phase = ""
         self.done = False
         self.started_ns = self.get_clock().now().nanoseconds
-        self.create_subscription(JointTrajectory, "profile", self._on_profile, LATCHED)
+        self.profile_sub = self.create_subscription(JointTrajectory, "profile",
+                                                    self._on_profile, LATCHED)
         self.create_subscription(DiagnosticArray, "/diagnostics", self._on_diag, 10)
-        self.create_subscription(String, "drop_simulator/truth", self._on_truth, LATCHED)
+        # The truth is subscribed to once the predictor's profile is heard: the simulator
+        # starts its drop when the truth has a subscriber, and a drop started before the
+        # predictor and this monitor found each other lost its hanging phase from view (a
+        # loaded CI machine printed no "hanging" row).
+        self.truth_sub = None
         self.create_timer(0.1, self._check_end)
         self._print(f"{'time [s]':>9} {'tip depth [m]':>14} {'speed [m/s]':>12} "
                     f"{'final depth [m]':>16} {'impact [m/s]':>13}  phase")
@@ -114,6 +121,9 @@ class Monitor(Node):
         self.printed_ns, self.printed_phase = stamp, phase
 
     def _check_end(self) -> None:
+        if self.truth_sub is None and self.profile_sub.get_publisher_count() > 0:
+            self.truth_sub = self.create_subscription(String, "drop_simulator/truth",
+                                                      self._on_truth, LATCHED)
         now = self.get_clock().now().nanoseconds
         if self.truth is not None:
             end = self.truth["end_ns"] + self.settle_time * NS
